@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(pbdvr VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(PBDVR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PBDVR_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(PBDVR_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(PBDVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(PBDVR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(deps)
+include(pbdvr)
+if(PBDVR_BUILD_TESTS)
+  include(GoogleTest)
+  enable_testing()
+endif()
+
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/version.h @ONLY)
+
+# Modules, bottom-up (DESIGN.md). A module may use only those listed before it; the
+# dependency edges themselves are declared in each module's CMakeLists.txt.
+set(PBDVR_MODULES core session devices capture signal hmm nurbs traj hand scene task robot
+                  grasp stats fixtures synth report)
+foreach(m ${PBDVR_MODULES})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/pbdvr/${m}/CMakeLists.txt)
+    add_subdirectory(src/pbdvr/${m})
+  endif()
+endforeach()
+
+add_subdirectory(apps/pbdvr)
+
+if(PBDVR_BUILD_TESTS OR PBDVR_BUILD_BENCHMARKS OR PBDVR_BUILD_FUZZERS)
+  file(GLOB _test_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
+  foreach(d ${_test_dirs})
+    if(EXISTS ${d}/CMakeLists.txt)
+      add_subdirectory(${d})
+    endif()
+  endforeach()
+endif()

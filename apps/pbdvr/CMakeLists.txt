@@ -1,0 +1,21 @@
+# The CLI is thin: every cmd_<group>.cc defines pbdvr::cli::AddCommands_<group>(app, ctx); the
+# table of groups is generated from the file names, so adding a command group is adding a file.
+file(GLOB PBDVR_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+set(_groups "")
+foreach(f ${PBDVR_CMD_SOURCES})
+  get_filename_component(n ${f} NAME_WE)
+  string(REGEX REPLACE "^cmd_" "" g ${n})
+  string(APPEND _groups "PBDVR_GROUP(${g})\n")
+endforeach()
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/pbdvr_command_groups.inc CONTENT "${_groups}")
+
+add_executable(pbdvr main.cc cli_options.cc ${PBDVR_CMD_SOURCES})
+target_include_directories(pbdvr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+set(_module_targets "")
+foreach(m ${PBDVR_MODULES})
+  if(TARGET pbdvr_${m})
+    list(APPEND _module_targets pbdvr_${m})
+  endif()
+endforeach()
+target_link_libraries(pbdvr PRIVATE ${_module_targets} CLI11::CLI11 Threads::Threads)
+target_compile_definitions(pbdvr PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,38 @@
+#pragma once
+// Glue between the options registry and CLI11, shared by every command group.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "pbdvr/core/options.h"
+
+namespace pbdvr::cli {
+
+struct Context {
+  int exit_code = 0;  // set by a command that ran but found problems (validate: 1)
+  std::string argv_line;  // the command line as typed, for resolved configs
+};
+
+// Adds `--config FILE` (repeatable) and one `--<section>.<name>` flag (plus aliases) per
+// registry field to `cmd`, each with its comment and default in --help. Call Resolve() first
+// thing in the command's callback: it applies the config files, then the flags given.
+class OptionBinding {
+ public:
+  OptionBinding(CLI::App* cmd, OptionRegistry* registry);
+  void Resolve();
+  const std::vector<std::string>& config_files() const { return config_files_; }
+
+ private:
+  OptionRegistry* registry_;
+  std::vector<std::string> config_files_;
+  std::vector<std::pair<std::string, std::string>> flags_;  // key, value in command-line order
+};
+
+// The resolved configuration of a run, with the version and command line as a comment header.
+std::string ResolvedConfig(const OptionRegistry& registry, const Context& ctx,
+                           uint64_t seed_or_zero = 0);
+
+}  // namespace pbdvr::cli

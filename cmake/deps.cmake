@@ -1,0 +1,58 @@
+# Every dependency is a Debian 12 package; scripts/install-deps.sh installs them all.
+# pbdvr_require(<find_package args> DEBIAN <pkg>) fails with the package to install.
+macro(pbdvr_require name)
+  cmake_parse_arguments(_req "" "DEBIAN" "" ${ARGN})
+  find_package(${name} ${_req_UNPARSED_ARGUMENTS} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR "pbdvr: missing dependency ${name}: install the Debian package "
+                        "'${_req_DEBIAN}' (or run scripts/install-deps.sh)")
+  endif()
+endmacro()
+
+pbdvr_require(Eigen3 3.3 NO_MODULE DEBIAN libeigen3-dev)
+pbdvr_require(SQLite3 DEBIAN libsqlite3-dev)
+pbdvr_require(CLI11 CONFIG DEBIAN libcli11-dev)
+pbdvr_require(tomlplusplus DEBIAN libtomlplusplus-dev)
+pbdvr_require(nlohmann_json DEBIAN nlohmann-json3-dev)
+pbdvr_require(fmt DEBIAN libfmt-dev)
+pbdvr_require(Ceres DEBIAN libceres-dev)
+pbdvr_require(OpenCV COMPONENTS core DEBIAN libopencv-dev)
+pbdvr_require(NLopt DEBIAN libnlopt-cxx-dev)
+pbdvr_require(ompl DEBIAN libompl-dev)
+pbdvr_require(fcl DEBIAN libfcl-dev)
+pbdvr_require(urdfdom DEBIAN liburdfdom-dev)
+pbdvr_require(Boost 1.74 DEBIAN libboost-dev)
+pbdvr_require(Threads DEBIAN libc6-dev)
+if(PBDVR_BUILD_TESTS)
+  pbdvr_require(GTest DEBIAN libgtest-dev)
+endif()
+if(PBDVR_BUILD_BENCHMARKS)
+  pbdvr_require(benchmark DEBIAN libbenchmark-dev)
+endif()
+
+# CHOLMOD ships no CMake config on Debian 12: find it by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
+  message(FATAL_ERROR "pbdvr: missing dependency CHOLMOD: install the Debian package "
+                      "'libsuitesparse-dev' (or run scripts/install-deps.sh)")
+endif()
+add_library(pbdvr_cholmod INTERFACE)
+target_include_directories(pbdvr_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(pbdvr_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+add_library(pbdvr::cholmod ALIAS pbdvr_cholmod)
+
+add_library(pbdvr_ompl INTERFACE)
+target_include_directories(pbdvr_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(pbdvr_ompl INTERFACE ${OMPL_LIBRARIES})
+add_library(pbdvr::ompl ALIAS pbdvr_ompl)
+
+add_library(pbdvr_opencv INTERFACE)
+target_include_directories(pbdvr_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(pbdvr_opencv INTERFACE ${OpenCV_LIBS})
+add_library(pbdvr::opencv ALIAS pbdvr_opencv)
+
+add_library(pbdvr_urdfdom INTERFACE)
+target_include_directories(pbdvr_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(pbdvr_urdfdom INTERFACE ${urdfdom_LIBRARIES})
+add_library(pbdvr::urdfdom ALIAS pbdvr_urdfdom)

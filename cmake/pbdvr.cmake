@@ -1,0 +1,44 @@
+# pbdvr_add_library(<module> SOURCES a.cc ... DEPS <targets>)
+#   defines the static library pbdvr_<module> (alias pbdvr::<module>) from sources in
+#   src/pbdvr/<module>/; headers live beside them and are included as "pbdvr/<module>/x.h".
+function(pbdvr_add_library module)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(pbdvr_${module} STATIC ${ARG_SOURCES})
+  add_library(pbdvr::${module} ALIAS pbdvr_${module})
+  target_include_directories(pbdvr_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pbdvr_${module} PUBLIC ${ARG_DEPS})
+  target_compile_features(pbdvr_${module} PUBLIC cxx_std_20)
+endfunction()
+
+# pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
+#   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
+function(pbdvr_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT PBDVR_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PBDVR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    PBDVR_BINARY="$<TARGET_FILE:pbdvr>")
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# pbdvr_add_bench(<name> SOURCES a_bench.cc ... DEPS <targets>): a Google Benchmark binary.
+function(pbdvr_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT PBDVR_BUILD_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             PBDVR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endfunction()

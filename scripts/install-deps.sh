@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package pbdvr builds, tests and draws figures with.
+# Idempotent: when every package is already present it does nothing. Only apt-get, only Debian.
+set -euo pipefail
+
+PACKAGES=(
+  # build tools
+  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev
+  # numerics and geometry
+  libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libnlopt-cxx-dev
+  libompl-dev libfcl-dev libccd-dev liburdfdom-dev libboost-dev libboost-math-dev
+  # OMPL's CMake config links these without libompl-dev pulling them in
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  libboost-program-options-dev libode-dev
+  # storage, CLI, config, formatting
+  libsqlite3-dev sqlite3 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libspdlog-dev
+  # tests, benchmarks, figures
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,239 @@
+#include "pbdvr/core/options.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+
+namespace pbdvr {
+namespace {
+
+template <class T>
+T ParseInt(const std::string& s, std::string_view key, std::string_view source) {
+  T v{};
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {
+    Fail("{}: option '{}': '{}' is not a whole number in range", source, key, s);
+  }
+  return v;
+}
+
+double ParseDouble(const std::string& s, std::string_view key, std::string_view source) {
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) {
+    Fail("{}: option '{}': '{}' is not a finite number", source, key, s);
+  }
+  return v;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+OptionRegistry::Field& OptionRegistry::NewField(std::string_view section, std::string_view name,
+                                                std::string type, std::string help) {
+  const std::string key = std::string(section) + "." + std::string(name);
+  if (Find(key)) throw std::logic_error("option registered twice: " + key);
+  Field f;
+  f.key = key;
+  f.type = std::move(type);
+  f.help = std::move(help);
+  fields_.push_back(std::move(f));
+  return fields_.back();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, int* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "int", std::move(help));
+  f.set = [field, key = f.key](const std::string& s) { *field = ParseInt<int>(s, key, "value"); };
+  f.get = [field] { return std::to_string(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, int64_t* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "int", std::move(help));
+  f.set = [field, key = f.key](const std::string& s) {
+    *field = ParseInt<int64_t>(s, key, "value");
+  };
+  f.get = [field] { return std::to_string(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, uint64_t* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "int", std::move(help));
+  f.set = [field, key = f.key](const std::string& s) {
+    *field = ParseInt<uint64_t>(s, key, "value");
+  };
+  f.get = [field] { return std::to_string(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, double* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "float", std::move(help));
+  f.set = [field, key = f.key](const std::string& s) { *field = ParseDouble(s, key, "value"); };
+  f.get = [field] {
+    std::string t = FormatNumber(*field);
+    if (t.find_first_of(".eE") == std::string::npos) t += ".0";  // stays a TOML float
+    return t;
+  };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, bool* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "bool", std::move(help));
+  f.set = [field, key = f.key](const std::string& s) {
+    if (s == "true" || s == "1" || s == "on" || s == "yes") {
+      *field = true;
+    } else if (s == "false" || s == "0" || s == "off" || s == "no") {
+      *field = false;
+    } else {
+      Fail("option '{}': '{}' is not true or false", key, s);
+    }
+  };
+  f.get = [field] { return std::string(*field ? "true" : "false"); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Add(std::string_view section, std::string_view name, std::string* field,
+                         std::string help) {
+  Field& f = NewField(section, name, "string", std::move(help));
+  f.set = [field](const std::string& s) { *field = s; };
+  f.get = [field] { return Quote(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::AddChoice(std::string_view section, std::string_view name,
+                               std::string* field, std::vector<std::string> choices,
+                               std::string help) {
+  Field& f = NewField(section, name, "choice", std::move(help));
+  f.choices = choices;
+  f.set = [field, choices, key = f.key](const std::string& s) {
+    for (const auto& c : choices) {
+      if (c == s) {
+        *field = s;
+        return;
+      }
+    }
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
+    Fail("option '{}': '{}' is not one of {}", key, s, list);
+  };
+  f.get = [field] { return Quote(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::Alias(std::string_view key, std::string_view alias) {
+  for (auto& f : fields_) {
+    if (f.key == key) {
+      f.aliases.emplace_back(alias);
+      return;
+    }
+  }
+  throw std::logic_error("alias for unknown option " + std::string(key));
+}
+
+const OptionRegistry::Field* OptionRegistry::Find(std::string_view key) const {
+  for (const auto& f : fields_) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+void OptionRegistry::Set(std::string_view key, const std::string& value, std::string_view source) {
+  const Field* f = Find(key);
+  if (!f) Fail("{}: unknown option '{}'", source, key);
+  try {
+    f->set(value);
+  } catch (const Error& e) {
+    Fail("{}: {}", source, e.what());
+  }
+}
+
+void OptionRegistry::ApplyTomlText(std::string_view text, std::string_view source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    Fail("{}:{}: not valid TOML: {}", source, e.source().begin.line, e.description());
+  }
+  std::set<std::string> sections;
+  for (const auto& f : fields_) sections.insert(f.key.substr(0, f.key.find('.')));
+  for (const auto& [section_key, node] : root) {
+    const std::string section(section_key.str());
+    if (!sections.count(section)) continue;  // another command's section
+    const toml::table* table = node.as_table();
+    if (!table) Fail("{}: '{}' must be a [section]", source, section);
+    for (const auto& [name_key, value] : *table) {
+      const std::string key = section + "." + std::string(name_key.str());
+      const Field* f = Find(key);
+      if (!f) Fail("{}: [{}] has no key '{}'", source, section, name_key.str());
+      std::string text_value;
+      if (auto s = value.as_string()) {
+        text_value = s->get();
+      } else if (auto i = value.as_integer()) {
+        text_value = std::to_string(i->get());
+      } else if (auto d = value.as_floating_point()) {
+        text_value = FormatNumber(d->get());
+      } else if (auto b = value.as_boolean()) {
+        text_value = b->get() ? "true" : "false";
+      } else {
+        Fail("{}: [{}] {}: expected a number, string or boolean", source, section,
+             name_key.str());
+      }
+      Set(key, text_value, source);
+    }
+  }
+}
+
+void OptionRegistry::ApplyTomlFile(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0) Fail("{}: cannot read: {}", path, e.description());
+    Fail("{}:{}: not valid TOML: {}", path, e.source().begin.line, e.description());
+  }
+  std::ostringstream ss;
+  ss << root;
+  ApplyTomlText(ss.str(), path);
+}
+
+std::string OptionRegistry::ToToml() const {
+  std::map<std::string, std::vector<const Field*>> by_section;
+  std::vector<std::string> order;
+  for (const auto& f : fields_) {
+    const std::string section = f.key.substr(0, f.key.find('.'));
+    if (!by_section.count(section)) order.push_back(section);
+    by_section[section].push_back(&f);
+  }
+  std::string out;
+  for (const auto& section : order) {
+    out += "[" + section + "]\n";
+    for (const Field* f : by_section[section]) {
+      out += "# " + f->help + "\n";
+      out += f->key.substr(section.size() + 1) + " = " + f->get() + "\n";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace pbdvr

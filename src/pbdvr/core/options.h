@@ -1,0 +1,63 @@
+#pragma once
+// The options registry: one description of every stage's Options fields serves the command line
+// (`--hmm.states 10`), experiment files (`[hmm] states = 10`), --help (default and comment) and
+// the resolved config written beside each run's outputs. An Options struct describes itself:
+//
+//   void HmmOptions::Describe(OptionRegistry& r, std::string_view section) {
+//     r.Add(section, "states", &num_states, "number of hidden states Q");
+//   }
+//
+// Precedence: defaults < TOML file(s) < command-line flags.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pbdvr {
+
+class OptionRegistry {
+ public:
+  struct Field {
+    std::string key;                   // "section.name"
+    std::string type;                  // int, float, bool, string, choice
+    std::string help;                  // one line
+    std::string default_text;          // value at registration, as TOML text
+    std::vector<std::string> choices;  // for type "choice"
+    std::vector<std::string> aliases;  // extra long flags ("threshold" for "cluster.threshold")
+    std::function<void(const std::string&)> set;  // parses text; throws pbdvr::Error
+    std::function<std::string()> get;             // current value as TOML text
+  };
+
+  void Add(std::string_view section, std::string_view name, int* field, std::string help);
+  void Add(std::string_view section, std::string_view name, int64_t* field, std::string help);
+  void Add(std::string_view section, std::string_view name, uint64_t* field, std::string help);
+  void Add(std::string_view section, std::string_view name, double* field, std::string help);
+  void Add(std::string_view section, std::string_view name, bool* field, std::string help);
+  void Add(std::string_view section, std::string_view name, std::string* field,
+           std::string help);
+  void AddChoice(std::string_view section, std::string_view name, std::string* field,
+                 std::vector<std::string> choices, std::string help);
+  // A short flag name for an existing key: `--threshold` for `cluster.threshold`.
+  void Alias(std::string_view key, std::string_view alias);
+
+  const std::vector<Field>& fields() const { return fields_; }
+  const Field* Find(std::string_view key) const;
+
+  // Sets `key` from text; `source` names where the text came from for error messages.
+  void Set(std::string_view key, const std::string& value, std::string_view source);
+  // Applies a TOML file: keys of sections this registry knows must exist (typos are errors);
+  // sections it does not know are left for other commands (for example [experiment]).
+  void ApplyTomlFile(const std::string& path);
+  void ApplyTomlText(std::string_view text, std::string_view source);
+  // The resolved configuration as TOML, grouped by section, with each field's comment.
+  std::string ToToml() const;
+
+ private:
+  Field& NewField(std::string_view section, std::string_view name, std::string type,
+                  std::string help);
+  std::vector<Field> fields_;
+};
+
+}  // namespace pbdvr

@@ -1,0 +1,45 @@
+#pragma once
+// Deterministic randomness: the only source of random numbers in pbdvr. The engine
+// (mt19937_64) is fully specified by the standard and the distributions are written here, so
+// the same seed gives the same numbers with any standard library.
+
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace pbdvr {
+
+class Rng {
+ public:
+  explicit Rng(uint64_t seed) : engine_(seed) {}
+
+  uint64_t NextU64() { return engine_(); }
+  // Uniform in [0, 1).
+  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  // Uniform integer in [lo, hi] (inclusive), unbiased.
+  int64_t UniformInt(int64_t lo, int64_t hi);
+  // Standard normal (Marsaglia polar method).
+  double Normal();
+  double Normal(double mean, double sd) { return mean + sd * Normal(); }
+  bool Bernoulli(double p) { return Uniform() < p; }
+
+  template <class T>
+  void Shuffle(std::vector<T>& v) {
+    for (size_t i = v.size(); i > 1; --i) {
+      std::swap(v[i - 1], v[static_cast<size_t>(UniformInt(0, static_cast<int64_t>(i) - 1))]);
+    }
+  }
+
+  // An independent stream derived from this generator's seed and `stream` (SplitMix64 mix),
+  // so that sub-generators do not shift when another part draws more numbers.
+  static Rng Derive(uint64_t seed, uint64_t stream);
+
+ private:
+  std::mt19937_64 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+}  // namespace pbdvr

@@ -1,0 +1,12 @@
+# The report sits on top of every module: it runs the thesis experiments end to end.
+file(GLOB PBDVR_REPORT_CHAPTERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ch*_*.cc)
+set(_deps "")
+foreach(m ${PBDVR_MODULES})
+  if(TARGET pbdvr_${m} AND NOT m STREQUAL "report")
+    list(APPEND _deps pbdvr_${m})
+  endif()
+endforeach()
+pbdvr_add_library(report
+  SOURCES table.cc thesis_report.cc chapters.cc ${PBDVR_REPORT_CHAPTERS}
+  DEPS ${_deps} pbdvr_core)
+target_compile_definitions(pbdvr_report PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

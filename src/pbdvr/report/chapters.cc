@@ -1,0 +1,16 @@
+// The chapters of the regenerated thesis report, in thesis order. Each chapter's builder
+// lives in its own file (ch<N>_<topic>.cc) and is listed here with one line.
+
+#include "pbdvr/report/thesis_report.h"
+
+namespace pbdvr::report {
+
+// Chapter builders (defined in ch<N>_*.cc).
+
+const std::vector<Chapter>& Chapters() {
+  static const std::vector<Chapter> chapters = {
+  };
+  return chapters;
+}
+
+}  // namespace pbdvr::report

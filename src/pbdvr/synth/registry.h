@@ -1,0 +1,30 @@
+#pragma once
+// The registry of synthetic-data generators behind `pbdvr synth`. Each thesis experiment that
+// needs data has one generator; chapters add theirs in registry.cc (one line each).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pbdvr::synth {
+
+struct GeneratorRequest {
+  uint64_t seed = 1;
+  std::string out;         // a session file, a folder, or a CSV, as the generator says
+  bool overwrite = false;  // replace an existing output
+};
+
+struct Generator {
+  std::string name;         // "ch4-exp1"
+  std::string output_kind;  // "session", "folder", "csv"
+  std::string description;  // one line for `pbdvr synth LIST`
+  // Writes the output atomically (temp then rename); returns a one-line summary.
+  std::function<std::string(const GeneratorRequest&)> run;
+};
+
+const std::vector<Generator>& Generators();
+// Throws pbdvr::UsageError listing the known names when `name` is unknown.
+const Generator& FindGenerator(const std::string& name);
+
+}  // namespace pbdvr::synth

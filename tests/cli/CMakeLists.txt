@@ -1,0 +1,10 @@
+# End-to-end tests of the pbdvr binary: one executable per <group>_test.cc, label "cli".
+file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(f ${_cli_tests})
+  get_filename_component(n ${f} NAME_WE)
+  pbdvr_add_test(cli_${n} SOURCES ${f} cli_util.cc DEPS pbdvr_core LABELS cli)
+  if(TARGET cli_${n})
+    add_dependencies(cli_${n} pbdvr)
+    target_include_directories(cli_${n} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+endforeach()

@@ -1,0 +1,83 @@
+#include "cli_util.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace pbdvr::testing {
+namespace fs = std::filesystem;
+
+RunResult RunPbdvr(const std::vector<std::string>& args) {
+  char out_tpl[] = "/tmp/pbdvr-out-XXXXXX";
+  char err_tpl[] = "/tmp/pbdvr-err-XXXXXX";
+  const int out_fd = ::mkstemp(out_tpl);
+  const int err_fd = ::mkstemp(err_tpl);
+  if (out_fd < 0 || err_fd < 0) throw std::runtime_error("mkstemp failed");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int in_fd = ::open("/dev/null", O_RDONLY);
+    ::dup2(in_fd, 0);
+    ::dup2(out_fd, 1);
+    ::dup2(err_fd, 2);
+    std::vector<char*> argv;
+    std::string bin = PBDVR_BINARY;
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(out_fd);
+  ::close(err_fd);
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadText(out_tpl);
+  r.err = ReadText(err_tpl);
+  ::unlink(out_tpl);
+  ::unlink(err_tpl);
+  return r;
+}
+
+TempDir::TempDir() {
+  char tpl[] = "/tmp/pbdvr-test-XXXXXX";
+  if (!::mkdtemp(tpl)) throw std::runtime_error("mkdtemp failed");
+  dir_ = tpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool Exists(const std::string& path) { return fs::exists(path); }
+
+std::vector<std::string> ListDir(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace pbdvr::testing
