@@ -41,6 +41,13 @@ void OptionBinding::Resolve() {
   }
 }
 
+CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description) {
+  if (CLI::App* existing = app.get_subcommand_no_throw(name)) return existing;
+  CLI::App* group = app.add_subcommand(name, description);
+  group->require_subcommand(1);
+  return group;
+}
+
 std::string ResolvedConfig(const OptionRegistry& registry, const Context& ctx, uint64_t seed) {
   std::string out = fmt::format("# resolved configuration written by pbdvr {}\n", kVersion);
   if (!ctx.argv_line.empty()) out += "# command: " + ctx.argv_line + "\n";

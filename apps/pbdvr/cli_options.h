@@ -31,6 +31,10 @@ class OptionBinding {
   std::vector<std::pair<std::string, std::string>> flags_;  // key, value in command-line order
 };
 
+// The subcommand `name` of `app`, created with `description` if no other group made it yet
+// (several files add subcommands under one group, e.g. `calibrate glove`, `calibrate registration`).
+CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description);
+
 // The resolved configuration of a run, with the version and command line as a comment header.
 std::string ResolvedConfig(const OptionRegistry& registry, const Context& ctx,
                            uint64_t seed_or_zero = 0);

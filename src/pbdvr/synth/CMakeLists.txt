@@ -1,0 +1,12 @@
+# Synthetic data for every thesis experiment: uses any module listed before it.
+file(GLOB _synth_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+set(_deps "")
+foreach(m ${PBDVR_MODULES})
+  if(m STREQUAL "synth")
+    break()
+  endif()
+  if(TARGET pbdvr_${m})
+    list(APPEND _deps pbdvr_${m})
+  endif()
+endforeach()
+pbdvr_add_library(synth SOURCES ${_synth_sources} DEPS ${_deps})

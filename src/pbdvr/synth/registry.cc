@@ -1,0 +1,31 @@
+// Every generator of `pbdvr synth`. Each source file of this module that defines generators
+// exposes one function returning them; list it here with two lines (declaration and add).
+
+#include "pbdvr/synth/registry.h"
+
+#include "pbdvr/core/error.h"
+
+namespace pbdvr::synth {
+
+// Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
+
+const std::vector<Generator>& Generators() {
+  static const std::vector<Generator> all = [] {
+    std::vector<Generator> g;
+    auto add = [&g](std::vector<Generator> v) { g.insert(g.end(), v.begin(), v.end()); };
+    (void)add;
+    return g;
+  }();
+  return all;
+}
+
+const Generator& FindGenerator(const std::string& name) {
+  std::string names;
+  for (const auto& g : Generators()) {
+    if (g.name == name) return g;
+    names += (names.empty() ? "" : ", ") + g.name;
+  }
+  throw UsageError("unknown generator '" + name + "' (available: " + names + ")");
+}
+
+}  // namespace pbdvr::synth
