@@ -42,7 +42,9 @@ void OptionBinding::Resolve() {
 }
 
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description) {
-  if (CLI::App* existing = app.get_subcommand_no_throw(name)) return existing;
+  for (CLI::App* existing : app.get_subcommands({})) {
+    if (existing->get_name() == name) return existing;
+  }
   CLI::App* group = app.add_subcommand(name, description);
   group->require_subcommand(1);
   return group;
