@@ -42,7 +42,7 @@ void OptionBinding::Resolve() {
 }
 
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description) {
-  for (CLI::App* existing : app.get_subcommands({})) {
+  for (CLI::App* existing : app.get_subcommands([](CLI::App*) { return true; })) {
     if (existing->get_name() == name) return existing;
   }
   CLI::App* group = app.add_subcommand(name, description);
