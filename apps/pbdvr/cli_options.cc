@@ -22,10 +22,11 @@ OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry
     const std::string key = f.key;
     auto* opt = cmd->add_option_function<std::string>(
         names, [this, key](const std::string& v) { flags_.emplace_back(key, v); }, help);
-    opt->type_name(f.type == "choice" ? "CHOICE" : f.type == "float" ? "FLOAT"
-                   : f.type == "int"  ? "INT"
-                   : f.type == "bool" ? "BOOL"
-                                      : "TEXT");
+    opt->type_name(f.type == "choice"  ? "CHOICE"
+                   : f.type == "float" ? "FLOAT"
+                   : f.type == "int"   ? "INT"
+                   : f.type == "bool"  ? "BOOL"
+                                       : "TEXT");
     opt->group("Options (also [section] keys in --config files)");
   }
 }

@@ -12,7 +12,7 @@
 namespace pbdvr::cli {
 
 struct Context {
-  int exit_code = 0;  // set by a command that ran but found problems (validate: 1)
+  int exit_code = 0;      // set by a command that ran but found problems (validate: 1)
   std::string argv_line;  // the command line as typed, for resolved configs
 };
 
@@ -32,7 +32,8 @@ class OptionBinding {
 };
 
 // The subcommand `name` of `app`, created with `description` if no other group made it yet
-// (several files add subcommands under one group, e.g. `calibrate glove`, `calibrate registration`).
+// (several files add subcommands under one group, e.g. `calibrate glove`, `calibrate
+// registration`).
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description);
 
 // The resolved configuration of a run, with the version and command line as a comment header.

@@ -98,7 +98,8 @@ double CsvTable::Number(size_t row, int col) const {
   if (s.empty()) FailAt(row, col, "empty value, expected a number");
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range) FailAt(row, col, fmt::format("'{}' is out of range", s));
+  if (ec == std::errc::result_out_of_range)
+    FailAt(row, col, fmt::format("'{}' is out of range", s));
   if (ec != std::errc() || ptr != s.data() + s.size()) {
     FailAt(row, col, fmt::format("'{}' is not a number", s));
   }
@@ -128,8 +129,8 @@ CsvTable ParseCsv(std::string_view text, std::string source) {
     const size_t start = pos;
     // Skip blank and comment lines without splitting them.
     size_t eol = text.find('\n', pos);
-    std::string_view raw = text.substr(pos, eol == std::string_view::npos ? text.size() - pos
-                                                                           : eol - pos);
+    std::string_view raw =
+        text.substr(pos, eol == std::string_view::npos ? text.size() - pos : eol - pos);
     if (Trim(raw).empty() || Trim(raw).front() == '#') {
       pos = eol == std::string_view::npos ? text.size() : eol + 1;
       ++line;
@@ -146,9 +147,10 @@ CsvTable ParseCsv(std::string_view text, std::string source) {
       continue;
     }
     if (fields.size() != t.header.size()) {
-      pbdvr::FailAt(t.source, this_line, "",
-                    fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
-                                fields.size(), t.header.size()));
+      pbdvr::FailAt(
+          t.source, this_line, "",
+          fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
+                      fields.size(), t.header.size()));
     }
     t.rows.push_back(std::move(fields));
     t.lines.push_back(this_line);

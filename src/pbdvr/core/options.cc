@@ -120,9 +120,8 @@ void OptionRegistry::Add(std::string_view section, std::string_view name, std::s
   f.default_text = f.get();
 }
 
-void OptionRegistry::AddChoice(std::string_view section, std::string_view name,
-                               std::string* field, std::vector<std::string> choices,
-                               std::string help) {
+void OptionRegistry::AddChoice(std::string_view section, std::string_view name, std::string* field,
+                               std::vector<std::string> choices, std::string help) {
   Field& f = NewField(section, name, "choice", std::move(help));
   f.choices = choices;
   f.set = [field, choices, key = f.key](const std::string& s) {
@@ -195,8 +194,7 @@ void OptionRegistry::ApplyTomlText(std::string_view text, std::string_view sourc
       } else if (auto b = value.as_boolean()) {
         text_value = b->get() ? "true" : "false";
       } else {
-        Fail("{}: [{}] {}: expected a number, string or boolean", source, section,
-             name_key.str());
+        Fail("{}: [{}] {}: expected a number, string or boolean", source, section, name_key.str());
       }
       Set(key, text_value, source);
     }

@@ -35,8 +35,7 @@ class OptionRegistry {
   void Add(std::string_view section, std::string_view name, uint64_t* field, std::string help);
   void Add(std::string_view section, std::string_view name, double* field, std::string help);
   void Add(std::string_view section, std::string_view name, bool* field, std::string help);
-  void Add(std::string_view section, std::string_view name, std::string* field,
-           std::string help);
+  void Add(std::string_view section, std::string_view name, std::string* field, std::string help);
   void AddChoice(std::string_view section, std::string_view name, std::string* field,
                  std::vector<std::string> choices, std::string help);
   // A short flag name for an existing key: `--threshold` for `cluster.threshold`.

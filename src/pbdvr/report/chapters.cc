@@ -8,8 +8,7 @@ namespace pbdvr::report {
 // Chapter builders (defined in ch<N>_*.cc).
 
 const std::vector<Chapter>& Chapters() {
-  static const std::vector<Chapter> chapters = {
-  };
+  static const std::vector<Chapter> chapters = {};
   return chapters;
 }
 

@@ -15,7 +15,13 @@ std::string LatexEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '%': case '&': case '_': case '#': case '$': case '{': case '}':
+      case '%':
+      case '&':
+      case '_':
+      case '#':
+      case '$':
+      case '{':
+      case '}':
         out += '\\';
         out += c;
         break;

@@ -50,7 +50,8 @@ const std::vector<Item>& ExpectedItems() {
 
 ThesisReport::ThesisReport(const AtomicDir& dir, ReportOptions options)
     : dir_(dir), options_(std::move(options)) {
-  if (options_.scripts_dir.empty()) options_.scripts_dir = std::string(PBDVR_SOURCE_DIR) + "/scripts";
+  if (options_.scripts_dir.empty())
+    options_.scripts_dir = std::string(PBDVR_SOURCE_DIR) + "/scripts";
 }
 
 std::string ThesisReport::Path(const std::string& relative) const { return dir_.Path(relative); }
@@ -124,14 +125,16 @@ std::string ThesisReport::IndexMarkdown() const {
     bool expected = false;
     for (const auto& e : ExpectedItems()) expected |= e.id == i.id;
     if (!expected) {
-      extra += fmt::format("| [{}]({}) | {} | {} | {} |\n", i.id, i.link, i.title, i.source,
-                           i.note);
+      extra +=
+          fmt::format("| [{}]({}) | {} | {} | {} |\n", i.id, i.link, i.title, i.source, i.note);
     }
   }
   out += fmt::format("\n{} of {} thesis items regenerated.\n", done, ExpectedItems().size());
   if (!extra.empty()) {
-    out += "\n## Further results (not in the thesis)\n\n| item | title | data | note |\n"
-           "| --- | --- | --- | --- |\n" + extra;
+    out +=
+        "\n## Further results (not in the thesis)\n\n| item | title | data | note |\n"
+        "| --- | --- | --- | --- |\n" +
+        extra;
   }
   if (!figure_failures_.empty()) {
     out += "\n## Figures not drawn\n\n";

@@ -17,8 +17,8 @@ class AtomicDir;
 namespace pbdvr::report {
 
 struct ReportOptions {
-  uint64_t random_seed = 1;  // seed of every synthetic experiment in the report
-  bool quick = false;        // smaller repetition counts (for tests); the report says so
+  uint64_t random_seed = 1;        // seed of every synthetic experiment in the report
+  bool quick = false;              // smaller repetition counts (for tests); the report says so
   std::string python = "python3";  // interpreter for the figure scripts in scripts/
   std::string scripts_dir;         // folder of the figure scripts (default: the source tree's)
 };

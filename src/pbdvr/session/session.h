@@ -40,15 +40,15 @@ struct DeviceInfo {
 struct GloveSample {
   int64_t device_id = 0;
   int64_t t_ns = 0;
-  std::vector<uint8_t> raw;         // the record's sensor bytes as received
-  std::vector<double> angles_rad;   // calibrated joint angles, sensor order of PROTOCOLS.md
+  std::vector<uint8_t> raw;        // the record's sensor bytes as received
+  std::vector<double> angles_rad;  // calibrated joint angles, sensor order of PROTOCOLS.md
 };
 
 struct TrackerSample {
   int64_t device_id = 0;
   int station = 1;  // 1..4
   int64_t t_ns = 0;
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();              // in the transmitter frame
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();             // in the transmitter frame
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // transmitter_from_receiver
   Eigen::Isometry3d transmitter_from_receiver() const;
 };
@@ -75,8 +75,8 @@ struct ObjectPose {
 
 struct Event {
   int64_t t_ns = 0;
-  std::string kind;  // grasp, release, trial_start, trial_end, fixture_on, fixture_off, marker
-  std::string object;           // may be empty
+  std::string kind;    // grasp, release, trial_start, trial_end, fixture_on, fixture_off, marker
+  std::string object;  // may be empty
   std::string data_json = "{}";
 };
 
