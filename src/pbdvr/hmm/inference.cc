@@ -1,0 +1,1 @@
+#include "pbdvr/hmm/inference.h"

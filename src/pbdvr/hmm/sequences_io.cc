@@ -1,0 +1,1 @@
+#include "pbdvr/hmm/sequences_io.h"

@@ -1,0 +1,94 @@
+#pragma once
+// Baum-Welch training over several sequences (thesis appendix B.3-B.4; Rabiner's
+// multiple-observation re-estimation, eq. 109-110: the expected counts of every sequence are
+// summed before normalising, each sequence's posteriors already being divided by its own
+// P(O_k | lambda)).
+//
+// Initialisation (segmental): each sequence is split evenly over the Q states (frame t of a
+// T-frame sequence goes to state floor(t Q / T)); state j's frames initialise its mixture by
+// k-means into M groups (pbdvr::signal::KMeans, seeded), weights = group sizes, variances =
+// group variances; the transition matrix starts at the duration implied by the split
+// (InitialTransmat with d = mean T / Q). Discrete models start from the per-state symbol
+// counts of the split.
+//
+// Variance floor: every re-estimated variance of dimension d is at least
+//   max(variance_floor, relative_variance_floor * pooled variance of dimension d),
+// the pooled variance taken over all training frames. Clamping to the floor is the exact
+// maximiser of the constrained M-step, so the likelihood still never decreases.
+// Components whose occupancy is (numerically) zero keep their previous mean and variance.
+// Discrete emissions are floored at probability_floor and renormalised (0 = plain ML, the
+// setting under which the likelihood provably never decreases).
+//
+// Convergence (as Murphy's HMM toolbox, used by the thesis): stop when
+//   |L_k - L_{k-1}| / ((|L_k| + |L_{k-1}| + eps) / 2) < tolerance,
+// or after max_iterations re-estimations.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pbdvr/core/options.h"
+#include "pbdvr/hmm/model.h"
+
+namespace pbdvr::hmm {
+
+struct HmmTrainOptions {
+  int num_states = 10;                    // Q, hidden states (thesis: 10)
+  int num_mixtures = 2;                   // M, Gaussian components per state (thesis: 2)
+  std::string topology = "leftright";     // leftright (Bakis) | ergodic
+  int max_jump = 1;                       // left-right: largest forward jump i -> i + max_jump
+  int max_iterations = 50;                // cap on Baum-Welch re-estimations
+  double tolerance = 1e-4;                // relative change of the total log-likelihood
+  double variance_floor = 1e-6;           // absolute floor on every variance (units^2)
+  double relative_variance_floor = 1e-3;  // floor as a fraction of the pooled variance
+  double probability_floor = 1e-5;        // discrete models: floor on emission probabilities
+  int kmeans_attempts = 3;                // k-means restarts of the mixture initialisation
+  uint64_t random_seed = 1;               // k-means initialisation
+
+  std::string Check() const;
+  void Describe(OptionRegistry& registry, std::string_view section);
+};
+
+enum class TrainStatus { kConverged, kMaxIterations };
+
+// loglik_history[k] = sum over sequences of log P(O | lambda_k), lambda_0 the initial model
+// and lambda_k the model after k re-estimations (figure 4.12 of the thesis); it has
+// iterations + 1 entries and the returned model is lambda_iterations.
+struct GmmTrainResult {
+  GaussianMixtureHmm model;
+  std::vector<double> loglik_history;
+  int iterations = 0;
+  TrainStatus status = TrainStatus::kMaxIterations;
+  std::string message;
+  std::string summary;
+};
+
+struct DiscreteTrainResult {
+  DiscreteHmm model;
+  std::vector<double> loglik_history;
+  int iterations = 0;
+  TrainStatus status = TrainStatus::kMaxIterations;
+  std::string message;
+  std::string summary;
+};
+
+// Throws pbdvr::Error (naming the 0-based sequence) when there is no sequence, a sequence has
+// fewer frames than states, column counts differ, or a value is not finite.
+GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
+                           const std::vector<Eigen::MatrixXd>& sequences);
+// Baum-Welch from a given model (no initialisation): for tests and for refining a model.
+GmmTrainResult RefineGmmHmm(const HmmTrainOptions& options, GaussianMixtureHmm model,
+                            const std::vector<Eigen::MatrixXd>& sequences);
+
+// num_symbols: alphabet size per stream; empty = 1 + the largest symbol seen in each stream.
+// Symbols must be >= 0 (and < num_symbols when given).
+DiscreteTrainResult TrainDiscreteHmm(const HmmTrainOptions& options,
+                                     const std::vector<Eigen::MatrixXi>& sequences,
+                                     std::vector<int> num_symbols = {});
+DiscreteTrainResult RefineDiscreteHmm(const HmmTrainOptions& options, DiscreteHmm model,
+                                      const std::vector<Eigen::MatrixXi>& sequences);
+
+}  // namespace pbdvr::hmm

@@ -1,0 +1,1 @@
+#include "pbdvr/signal/distance_filter.h"

@@ -1,0 +1,1 @@
+#include "pbdvr/signal/spectral_symbols.h"
