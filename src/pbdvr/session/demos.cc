@@ -1,0 +1,235 @@
+#include "pbdvr/session/demos.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/progress.h"
+
+namespace pbdvr::session {
+namespace {
+
+int64_t SecondsToNs(double t) { return std::llround(t * 1e9); }
+
+// The demo id and start time recorded by WriteDemonstrationsSession, so export restores them.
+void ReadGraspData(const std::string& data_json, Demonstration& d, double& t0_s) {
+  try {
+    const auto j = nlohmann::json::parse(data_json);
+    if (j.contains("demo") && j["demo"].is_number_integer()) d.index = j["demo"].get<int>();
+    if (j.contains("t0_s") && j["t0_s"].is_number()) t0_s = j["t0_s"].get<double>();
+  } catch (const nlohmann::json::exception&) {
+    // Free-form event data from other tools: nothing to restore.
+  }
+}
+
+}  // namespace
+
+std::vector<Demonstration> ExtractDemonstrations(const SessionReader& session, int station) {
+  const auto events = session.Events();
+  std::map<std::string, ObjectInfo> objects;
+  for (const auto& o : session.Objects()) objects[o.name] = o;
+  const Eigen::Isometry3d world_from_transmitter =
+      session.Transform("world", "transmitter").value_or(Eigen::Isometry3d::Identity());
+
+  std::vector<Demonstration> demos;
+  int ordinal = 0;
+  bool any_grasp = false;
+  for (size_t i = 0; i < events.size(); ++i) {
+    if (events[i].kind != "grasp") continue;
+    any_grasp = true;
+    const Event& grasp = events[i];
+    if (!objects.count(grasp.object)) {
+      Fail("{}: grasp event at t={:.3f} s names unknown object '{}'", session.path(),
+           grasp.t_ns * 1e-9, grasp.object);
+    }
+    const Event* release = nullptr;
+    for (size_t k = i + 1; k < events.size(); ++k) {
+      if (events[k].object == grasp.object && events[k].kind == "release") {
+        release = &events[k];
+        break;
+      }
+      if (events[k].object == grasp.object && events[k].kind == "grasp") break;
+    }
+    if (!release) {
+      Warn(fmt::format("{}: grasp of '{}' at t={:.3f} s has no release: skipped", session.path(),
+                       grasp.object, grasp.t_ns * 1e-9));
+      continue;
+    }
+    Demonstration d;
+    d.source = session.path();
+    d.index = ordinal++;
+    d.object = grasp.object;
+    double t0_s = 0.0;
+    ReadGraspData(grasp.data_json, d, t0_s);
+    const TimeRange range{grasp.t_ns, release->t_ns + 1};
+    session.ForEachObjectPose(
+        [&](const ObjectPose& p) {
+          d.t_s.push_back(t0_s + (p.t_ns - grasp.t_ns) * 1e-9);
+          d.position_m.push_back(p.world_from_object.translation());
+        },
+        range, grasp.object);
+    if (d.position_m.empty()) {
+      // No recorded object poses: carry the object with the hand receiver (eq. 2.3).
+      Eigen::Isometry3d world_from_object = objects[grasp.object].initial_pose;
+      for (const auto& p :
+           session.ObjectPoses({std::numeric_limits<int64_t>::min(), grasp.t_ns}, grasp.object)) {
+        world_from_object = p.world_from_object;
+      }
+      const auto samples = session.TrackerSamples(range, std::nullopt, station);
+      if (samples.empty()) {
+        Fail("{}: no tracker samples (station {}) between grasp and release of '{}' at t={:.3f} s",
+             session.path(), station, grasp.object, grasp.t_ns * 1e-9);
+      }
+      const Eigen::Isometry3d receiver_from_object =
+          (world_from_transmitter * samples.front().transmitter_from_receiver()).inverse() *
+          world_from_object;
+      for (const auto& s : samples) {
+        d.t_s.push_back(t0_s + (s.t_ns - grasp.t_ns) * 1e-9);
+        d.position_m.push_back(
+            (world_from_transmitter * s.transmitter_from_receiver() * receiver_from_object)
+                .translation());
+      }
+    }
+    demos.push_back(std::move(d));
+  }
+  if (!any_grasp) Fail("{}: no grasp events: no demonstrations to extract", session.path());
+  if (demos.empty()) Fail("{}: no complete grasp/release pair", session.path());
+  return demos;
+}
+
+std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
+                                                 const DemoCsvOptions& options) {
+  if (!(options.rate_hz > 0) || !std::isfinite(options.rate_hz)) {
+    throw UsageError(fmt::format("rate must be a positive number of Hz, got {}", options.rate_hz));
+  }
+  const CsvTable t = ReadCsv(path);
+  const int c_demo = t.RequireColumn("demo");
+  const int c_x = t.RequireColumn("x");
+  const int c_y = t.RequireColumn("y");
+  const int c_z = t.RequireColumn("z");
+  const int c_t = t.Column("t");
+  if (t.num_rows() == 0) Fail("{}: no samples (header only)", path);
+  std::map<int64_t, size_t> slot;
+  std::vector<Demonstration> demos;
+  for (size_t r = 0; r < t.num_rows(); ++r) {
+    const int64_t id = t.Integer(r, c_demo);
+    if (id < 0 || id > 1'000'000'000) t.FailAt(r, c_demo, "demo id must be 0..1e9");
+    auto it = slot.find(id);
+    if (it == slot.end()) {
+      it = slot.emplace(id, demos.size()).first;
+      Demonstration d;
+      d.source = path;
+      d.index = static_cast<int>(id);
+      demos.push_back(std::move(d));
+    }
+    Demonstration& d = demos[it->second];
+    const double time =
+        c_t >= 0 ? t.Number(r, c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
+    if (!d.t_s.empty() && time <= d.t_s.back()) {
+      t.FailAt(r, c_t,
+               fmt::format("time {} does not increase (previous sample of demo {} at {}): "
+                           "unsorted or duplicate time stamps",
+                           time, id, d.t_s.back()));
+    }
+    d.t_s.push_back(time);
+    d.position_m.emplace_back(t.Number(r, c_x), t.Number(r, c_y), t.Number(r, c_z));
+  }
+  return demos;
+}
+
+void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstration>& demos) {
+  AtomicFile f(path);
+  CsvWriter w(f.stream());
+  w.Row({"demo", "t", "x", "y", "z"});
+  for (const auto& d : demos) {
+    for (size_t i = 0; i < d.position_m.size(); ++i) {
+      w << d.index << (i < d.t_s.size() ? d.t_s[i] : 0.0) << d.position_m[i].x()
+        << d.position_m[i].y() << d.position_m[i].z();
+      w.End();
+    }
+  }
+  f.Commit();
+}
+
+bool IsSessionFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[16] = {};
+  in.read(header, 16);
+  return in.gcount() == 16 && std::string(header, 15) == "SQLite format 3";
+}
+
+std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& inputs,
+                                              const DemoCsvOptions& options) {
+  if (inputs.empty()) throw UsageError("no input given (sessions or demonstrations CSV)");
+  std::vector<Demonstration> all;
+  for (const auto& in : inputs) {
+    std::vector<Demonstration> some = IsSessionFile(in) ? ExtractDemonstrations(SessionReader(in))
+                                                        : ReadDemonstrationsCsv(in, options);
+    for (auto& d : some) all.push_back(std::move(d));
+  }
+  return all;
+}
+
+void WriteDemonstrationsSession(const std::string& path, const std::vector<Demonstration>& demos,
+                                bool overwrite) {
+  if (demos.empty()) Fail("{}: no demonstrations to write", path);
+  WriterOptions options;
+  options.overwrite = overwrite;
+  auto w = SessionWriter::Create(path, options);
+  // Rate as measured from the first demo with times (informational).
+  double rate = 0.0;
+  for (const auto& d : demos) {
+    if (d.t_s.size() > 1) {
+      rate = static_cast<double>(d.t_s.size() - 1) / (d.t_s.back() - d.t_s.front());
+      break;
+    }
+  }
+  DeviceInfo tracker{0,          "tracker",
+                     "imported", "import:" + demos.front().source,
+                     rate,       R"({"stations":1,"note":"receiver carries the object centre"})"};
+  const int64_t dev = w->AddDevice(tracker);
+  w->SetMeta("rig", "imported demonstrations CSV");
+  w->SetMeta("source", demos.front().source);
+  w->AddFrame({"transmitter", "world", Eigen::Isometry3d::Identity()});
+  ObjectInfo object;
+  object.name = "object";
+  object.role = "graspable";
+  object.shape = "box";
+  object.size_json = R"({"x":0.05,"y":0.05,"z":0.05})";
+  object.initial_pose.translation() = demos.front().position_m.front();
+  w->AddObject(object);
+  int64_t offset_ns = 0;
+  for (const auto& d : demos) {
+    if (d.position_m.empty()) continue;
+    const double t0 = d.t_s.empty() ? 0.0 : d.t_s.front();
+    const int64_t start = offset_ns;
+    w->AddEvent(
+        {start, "grasp", object.name, nlohmann::json{{"demo", d.index}, {"t0_s", t0}}.dump()});
+    int64_t last = start;
+    for (size_t i = 0; i < d.position_m.size(); ++i) {
+      const double t = i < d.t_s.size() ? d.t_s[i] - t0 : static_cast<double>(i) * 0.01;
+      last = start + SecondsToNs(t);
+      TrackerSample s;
+      s.device_id = dev;
+      s.station = 1;
+      s.t_ns = last;
+      s.position_m = d.position_m[i];
+      w->AddTrackerSample(s);
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = d.position_m[i];
+      w->AddObjectPose({last, object.name, pose});
+    }
+    w->AddEvent({last, "release", object.name, nlohmann::json{{"demo", d.index}}.dump()});
+    offset_ns = last + 1'000'000'000;
+  }
+  w->Close();
+}
+
+}  // namespace pbdvr::session
