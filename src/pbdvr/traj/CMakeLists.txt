@@ -1,4 +1,9 @@
 # Trajectory learning (thesis chapter 4) and robot-ready trajectory export.
 file(GLOB _traj_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-pbdvr_add_library(traj SOURCES ${_traj_sources}
-  DEPS pbdvr_core pbdvr_session pbdvr_signal pbdvr_hmm pbdvr_nurbs)
+set(_traj_deps pbdvr_core)
+foreach(m session signal hmm nurbs)
+  if(TARGET pbdvr_${m})
+    list(APPEND _traj_deps pbdvr_${m})
+  endif()
+endforeach()
+pbdvr_add_library(traj SOURCES ${_traj_sources} DEPS ${_traj_deps})
