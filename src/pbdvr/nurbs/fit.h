@@ -64,6 +64,10 @@ struct LeastSquaresOptions {
   // Parameter correction (off by default): after each fit every point is re-projected onto the
   // curve and the fit repeated with the new parameters (P&T 9.4.1 remark); ends stay at 0 and 1.
   int parameter_correction_iterations = 0;
+  // Interior knots: "centered" (default) places knot j at the data parameters interpolated at
+  // index j d - 1/2, the mirror-symmetric form of eq. 9.69, so that reversing the points gives
+  // exactly the reversed curve; "piegl" is eq. 9.69 as printed (index j d - 1).
+  std::string knot_placement = "centered";
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };
@@ -80,6 +84,10 @@ FitResult FitLeastSquares(const LeastSquaresOptions& options, const Points& poin
 // u_{p+j} = (1-a) u_{i-1} + a u_i with i = int(j d), a = j d - i, j = 1..n-p.
 std::vector<double> LeastSquaresKnots(const std::vector<double>& params, int degree,
                                       int num_control_points);
+// The same with the centered placement (index j d - 1/2 instead of j d - 1; see
+// LeastSquaresOptions::knot_placement).
+std::vector<double> CenteredLeastSquaresKnots(const std::vector<double>& params, int degree,
+                                              int num_control_points);
 
 struct ErrorBoundOptions {
   int degree = 3;                          // final curve degree p

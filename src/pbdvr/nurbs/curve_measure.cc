@@ -1,0 +1,168 @@
+// Geometric measures of a curve: closest point, arc length, curvature.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/nurbs/curve.h"
+
+namespace pbdvr::nurbs {
+namespace {
+
+// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+constexpr std::array<double, 8> kGaussX = {
+    -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGaussW = {
+    0.1012285362903763, 0.2223810344533745, 0.3137066278286366, 0.3626837833783620,
+    0.3626837833783620, 0.3137066278286366, 0.2223810344533745, 0.1012285362903763};
+constexpr int kPiecesPerSpan = 8;
+
+// Distinct knot values: the breakpoints between polynomial (rational) pieces.
+std::vector<double> Breaks(const Curve& c) {
+  std::vector<double> b(c.knots().begin(), c.knots().end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+template <class F>
+double Integrate(double a, double b, F&& f) {
+  const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+  double sum = 0.0;
+  for (int i = 0; i < 8; ++i) sum += kGaussW[i] * f(mid + half * kGaussX[i]);
+  return sum * half;
+}
+
+// Integral of f over [u0, u1], split at the knots and into kPiecesPerSpan pieces per span.
+template <class F>
+double IntegrateOverSpans(const Curve& c, double u0, double u1, F&& f) {
+  const auto breaks = Breaks(c);
+  double total = 0.0;
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    const double a = std::max(u0, breaks[k]), b = std::min(u1, breaks[k + 1]);
+    if (!(b > a)) continue;
+    const double h = (breaks[k + 1] - breaks[k]) / kPiecesPerSpan;
+    for (double x = a; x < b;) {
+      const double next = std::min(b, x + h);
+      total += Integrate(x, next, f);
+      if (next <= x) break;
+      x = next;
+    }
+  }
+  return total;
+}
+
+}  // namespace
+
+double Curve::ClosestParameter(const Point& q, double* distance) const {
+  // Coarse search over every span, then Newton on f(u) = C'(u).(C(u) - q) (P&T 6.1).
+  const auto breaks = Breaks(*this);
+  const int per_span = std::max(8, 4 * degree_);
+  std::vector<std::pair<double, double>> candidates;  // (squared distance, u)
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    for (int i = 0; i <= per_span; ++i) {
+      const double u = breaks[k] + (breaks[k + 1] - breaks[k]) * i / per_span;
+      candidates.emplace_back((Evaluate(u) - q).squaredNorm(), u);
+    }
+  }
+  const size_t keep = std::min<size_t>(3, candidates.size());
+  std::partial_sort(candidates.begin(), candidates.begin() + keep, candidates.end());
+  double best_u = candidates[0].second, best_d2 = candidates[0].first;
+  for (size_t c = 0; c < keep; ++c) {
+    double u = candidates[c].second;
+    for (int it = 0; it < 30; ++it) {
+      const auto d = Derivatives(u, 2);
+      const Eigen::Vector3d diff = d[0] - q;
+      const double f = d[1].dot(diff);
+      const double fp = d[2].dot(diff) + d[1].squaredNorm();
+      if (std::abs(fp) < 1e-300) break;
+      double next = std::clamp(u - f / fp, u_min(), u_max());
+      const double step = std::abs(next - u);
+      u = next;
+      if (step < 1e-14 * (u_max() - u_min())) break;
+    }
+    const double d2 = (Evaluate(u) - q).squaredNorm();
+    if (d2 < best_d2) best_d2 = d2, best_u = u;
+  }
+  if (distance) *distance = std::sqrt(best_d2);
+  return best_u;
+}
+
+double Curve::DistanceTo(const Point& q) const {
+  double d = 0.0;
+  ClosestParameter(q, &d);
+  return d;
+}
+
+double Curve::ArcLength(double u0, double u1) const {
+  if (u1 < u0) return -ArcLength(u1, u0);
+  return IntegrateOverSpans(*this, u0, u1,
+                            [this](double u) { return Derivatives(u, 1)[1].norm(); });
+}
+
+std::vector<double> Curve::EqualArcLengthParameters(int count) const {
+  if (count < 2) Fail("equal arc-length sampling needs at least 2 samples (got {})", count);
+  // Cumulative arc length at a fine grid, then Newton on s(u) - target within a cell.
+  const auto breaks = Breaks(*this);
+  std::vector<double> grid_u, grid_s;
+  grid_u.push_back(u_min());
+  grid_s.push_back(0.0);
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    for (int i = 1; i <= kPiecesPerSpan; ++i) {
+      const double u = breaks[k] + (breaks[k + 1] - breaks[k]) * i / kPiecesPerSpan;
+      grid_s.push_back(grid_s.back() + Integrate(grid_u.back(), u, [this](double x) {
+                         return Derivatives(x, 1)[1].norm();
+                       }));
+      grid_u.push_back(u);
+    }
+  }
+  const double total = grid_s.back();
+  std::vector<double> out(count);
+  out.front() = u_min();
+  out.back() = u_max();
+  size_t cell = 0;
+  for (int j = 1; j + 1 < count; ++j) {
+    const double target = total * j / (count - 1);
+    while (cell + 2 < grid_s.size() && grid_s[cell + 1] < target) ++cell;
+    const double a = grid_u[cell], b = grid_u[cell + 1];
+    const double sa = grid_s[cell], sb = grid_s[cell + 1];
+    double u = sb > sa ? a + (b - a) * (target - sa) / (sb - sa) : a;
+    for (int it = 0; it < 20; ++it) {
+      const double s =
+          sa + Integrate(a, u, [this](double x) { return Derivatives(x, 1)[1].norm(); });
+      const double speed = Derivatives(u, 1)[1].norm();
+      if (speed < 1e-300) break;
+      const double next = std::clamp(u - (s - target) / speed, a, b);
+      const double step = std::abs(next - u);
+      u = next;
+      if (step < 1e-15) break;
+    }
+    out[j] = u;
+  }
+  return out;
+}
+
+double Curve::MaxCurvature() const {
+  const auto breaks = Breaks(*this);
+  double best = 0.0;
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    for (int i = 0; i <= 64; ++i) {
+      best = std::max(best, Curvature(breaks[k] + (breaks[k + 1] - breaks[k]) * i / 64));
+    }
+  }
+  return best;
+}
+
+double Curve::BendingEnergy() const {
+  // |d2C/ds2| = curvature, so the integral over s is the integral of k(u)^2 |C'(u)| over u.
+  return IntegrateOverSpans(*this, u_min(), u_max(), [this](double u) {
+    const auto d = Derivatives(u, 2);
+    const double speed = d[1].norm();
+    if (speed < 1e-300) return 0.0;
+    const double k = d[1].cross(d[2]).norm() / (speed * speed * speed);
+    return k * k * speed;
+  });
+}
+
+}  // namespace pbdvr::nurbs

@@ -1,0 +1,243 @@
+// Global approximation within an error bound (thesis 4.3.3; P&T 9.4.4 with knot removal 5.4).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/options.h"
+#include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/fit.h"
+#include "pbdvr/nurbs/fit_internal.h"
+
+namespace pbdvr::nurbs {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Value of the single basis function N_{index,p}(u) of `curve`.
+double BasisValue(const Curve& curve, int index, double u) {
+  const int p = curve.degree();
+  const int span = FindSpan(p, curve.knots(), curve.num_control_points(), u);
+  if (index < span - p || index > span) return 0.0;
+  return BasisFunctions(span, u, p, curve.knots())[index - (span - p)];
+}
+
+// The change of the curve at u caused by removing the knot with last index r once, per unit of
+// the bound B_r (P&T 9.4.4): N_{i,p}(u) with i = r - (p+s)/2 when p + s is even; when odd the
+// two control points i-1 and i next to the mismatch share it (a conservative sum).
+double RemovalWeight(const Curve& curve, int r, int s, double u) {
+  const int p = curve.degree();
+  if ((p + s) % 2 == 0) return BasisValue(curve, r - (p + s) / 2, u);
+  const int i = r - p + (p - s + 1) / 2;
+  return std::min(1.0, BasisValue(curve, i - 1, u) + BasisValue(curve, i, u));
+}
+
+// Removes as many interior knots of `curve` as the bound allows, always trying the knot with
+// the smallest removal bound first; `errors` holds each point's accumulated error bound.
+Curve RemoveKnotsWithinBound(Curve curve, const std::vector<double>& params,
+                             std::vector<double>& errors, double tolerance) {
+  const int p = curve.degree();
+  std::vector<double> blocked;  // knots that failed (their bound changes only when neighbours go)
+  for (;;) {
+    const auto interior = InteriorKnots(curve);
+    if (interior.empty()) break;
+    double best_bound = kInf, best_u = 0.0;
+    int best_s = 0;
+    for (const auto& [u, s] : interior) {
+      if (std::find(blocked.begin(), blocked.end(), u) != blocked.end()) continue;
+      const double b = curve.KnotRemovalErrorBound(u);
+      if (b < best_bound) best_bound = b, best_u = u, best_s = s;
+    }
+    if (!std::isfinite(best_bound)) break;
+    const auto& knots = curve.knots();
+    const int r =
+        static_cast<int>(std::upper_bound(knots.begin(), knots.end(), best_u) - knots.begin()) - 1;
+    // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
+    const double lo = knots[std::max(0, r - p - 1)];
+    const double hi = knots[std::min<int>(static_cast<int>(knots.size()) - 1, r + p + 1)];
+    const size_t k0 = std::lower_bound(params.begin(), params.end(), lo) - params.begin();
+    const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
+    std::vector<double> updated;
+    updated.reserve(k1 - k0);
+    bool ok = true;
+    for (size_t k = k0; k < k1 && ok; ++k) {
+      const double e = errors[k] + best_bound * RemovalWeight(curve, r, best_s, params[k]);
+      ok = e <= tolerance;
+      updated.push_back(e);
+    }
+    if (!ok) {
+      blocked.push_back(best_u);
+      continue;
+    }
+    int removed = 0;
+    Curve next = curve.RemoveKnot(best_u, 1, kInf, &removed);
+    if (removed != 1) {
+      blocked.push_back(best_u);
+      continue;
+    }
+    for (size_t k = k0; k < k1; ++k) errors[k] = updated[k - k0];
+    curve = std::move(next);
+    // Neighbours' bounds changed: give the blocked knots another chance.
+    blocked.clear();
+  }
+  return curve;
+}
+
+// Knot vector of the degree-1 curve through the distinct parameters (group means).
+Curve PolylineThrough(const Points& points, const std::vector<double>& params,
+                      std::vector<double>& errors) {
+  std::vector<double> knots = {0.0, 0.0};
+  Points ctrl;
+  errors.assign(points.size(), 0.0);
+  size_t k = 0;
+  while (k < points.size()) {
+    size_t end = k;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (end < points.size() && params[end] == params[k]) sum += points[end++];
+    const Eigen::Vector3d mean = sum / static_cast<double>(end - k);
+    for (size_t i = k; i < end; ++i) errors[i] = (points[i] - mean).norm();
+    if (params[k] > 0.0 && params[k] < 1.0) knots.push_back(params[k]);
+    ctrl.push_back(mean);
+    k = end;
+  }
+  knots.push_back(1.0);
+  knots.push_back(1.0);
+  return Curve(1, std::move(knots), std::move(ctrl));
+}
+
+struct Checked {
+  Curve curve;
+  std::vector<double> params, dist;
+  double max_error = kInf;
+};
+
+Checked Verify(const Curve& curve, const Points& points, std::vector<double> params) {
+  Checked c{curve, {}, {}, 0.0};
+  c.dist = internal::ProjectAll(curve, points, params, false);
+  for (double d : c.dist) c.max_error = std::max(c.max_error, d);
+  c.params = std::move(params);
+  return c;
+}
+
+}  // namespace
+
+std::string ErrorBoundOptions::Check() const {
+  if (degree < 1) return fmt::format("error-bounded fit degree {} must be at least 1", degree);
+  if (!(tolerance_m > 0.0) || !std::isfinite(tolerance_m)) {
+    return fmt::format("error bound E = {} must be positive (metres)", tolerance_m);
+  }
+  if (parameterization != "chord" && parameterization != "centripetal" &&
+      parameterization != "uniform") {
+    return "error-bounded fit parameterization must be chord, centripetal or uniform";
+  }
+  if (max_refinements < 0) return "max refinements must be >= 0";
+  return {};
+}
+
+void ErrorBoundOptions::Describe(OptionRegistry& registry, std::string_view section) {
+  registry.Add(section, "degree", &degree, "final curve degree p");
+  registry.Add(section, "tolerance", &tolerance_m,
+               "error bound E: largest distance of a point to the curve (m)");
+  registry.AddChoice(section, "parameterization", &parameterization,
+                     {"chord", "centripetal", "uniform"}, "parameters of the data points");
+  registry.Add(section, "max_refinements", &max_refinements,
+               "extra-knot passes when the final refit exceeds E");
+}
+
+FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& points,
+                              const std::vector<double>& given_params) {
+  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  internal::RequireFinite(points, "error-bounded fit");
+  if (points.size() < 2)
+    Fail("error-bounded fit: at least 2 points are needed (got {})", points.size());
+  std::vector<double> params;
+  if (given_params.empty()) {
+    params = ParameterizePoints(points, options.parameterization);
+  } else {
+    internal::RequireParams(points, given_params);
+    params = given_params;
+    bool distinct = false;
+    for (const auto& q : points) distinct = distinct || (q - points[0]).norm() > 0.0;
+    if (!distinct) Fail("curve fit: all {} points coincide", points.size());
+  }
+  const double tol = options.tolerance_m;
+  const int p_final = options.degree;
+  std::vector<double> errors;
+  Curve curve = PolylineThrough(points, params, errors);
+  if (curve.num_control_points() < 2) Fail("error-bounded fit: the points have one parameter");
+  // The polyline ends must be the data ends (clamped): the mean of a group at 0 or 1 is fine.
+  for (int deg = 1;; ++deg) {
+    curve = RemoveKnotsWithinBound(curve, params, errors, tol);
+    if (deg >= p_final) break;
+    // Raise the degree, refit on the raised knots, re-project (P&T 9.4.4 loop body).
+    Curve raised = curve.ElevateDegree(1);
+    try {
+      Curve refit = internal::SolveLeastSquares(points, params, deg + 1, raised.knots());
+      std::vector<double> projected = params;
+      errors = internal::ProjectAll(refit, points, projected, true);
+      // Projection may reorder points with equal parameters by round-off: keep them sorted.
+      if (std::is_sorted(projected.begin(), projected.end())) params = projected;
+      curve = std::move(refit);
+    } catch (const Error&) {
+      // Too few points for the raised knots: keep the elevated curve (same shape, same errors).
+      curve = std::move(raised);
+    }
+  }
+  // The removal-only curve is within the bound by construction; check it anyway.
+  Checked removal_only = Verify(curve, points, params);
+  // A final least-squares refit on the final knots is usually closer and smoother.
+  Checked best = removal_only;
+  int refinements = 0;
+  std::vector<double> knots = curve.knots();
+  for (; refinements <= options.max_refinements; ++refinements) {
+    Checked refit;
+    try {
+      refit = Verify(internal::SolveLeastSquares(points, params, p_final, knots), points, params);
+    } catch (const Error&) {
+      break;
+    }
+    if (refit.max_error <= tol) {
+      best = std::move(refit);
+      break;
+    }
+    // Insert a knot in the middle of each span that holds a point beyond E, and retry.
+    std::vector<double> extra;
+    for (size_t k = 0; k < points.size(); ++k) {
+      if (refit.dist[k] <= tol) continue;
+      const int span =
+          FindSpan(p_final, knots, static_cast<int>(knots.size()) - p_final - 1, params[k]);
+      const double mid = 0.5 * (knots[span] + knots[span + 1]);
+      if (knots[span + 1] - knots[span] > 1e-9 && (extra.empty() || extra.back() != mid)) {
+        extra.push_back(mid);
+      }
+    }
+    std::sort(extra.begin(), extra.end());
+    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+    if (extra.empty()) break;
+    knots.insert(knots.end(), extra.begin(), extra.end());
+    std::sort(knots.begin(), knots.end());
+  }
+  FitResult result;
+  if (best.max_error > tol && removal_only.max_error <= tol) best = removal_only;
+  result.curve = best.curve;
+  result.params = best.params;
+  result.num_control_points = best.curve.num_control_points();
+  double sum2 = 0.0;
+  for (double d : best.dist) sum2 += d * d;
+  result.max_error_m = best.max_error;
+  result.rms_error_m = std::sqrt(sum2 / best.dist.size());
+  result.iterations = refinements;
+  if (best.max_error <= tol) {
+    result.status = FitStatus::kOk;
+    result.message = fmt::format("within E = {} m", tol);
+  } else {
+    result.status = FitStatus::kToleranceNotMet;
+    result.message = fmt::format("largest error {:.6g} m exceeds E = {} m", best.max_error, tol);
+  }
+  return result;
+}
+
+}  // namespace pbdvr::nurbs

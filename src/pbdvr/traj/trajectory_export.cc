@@ -1,0 +1,216 @@
+#include "pbdvr/traj/trajectory_export.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/options.h"
+#include "pbdvr/nurbs/curve_io.h"
+
+namespace pbdvr::traj {
+namespace {
+
+// Peak |s''| of the quintic minimum-jerk law per L / T^2: 10 / sqrt(3).
+constexpr double kMinJerkPeakAccel = 5.773502691896258;
+constexpr double kMinJerkPeakSpeed = 1.875;  // per L / T
+constexpr int kArcTable = 1024;
+
+struct Profile {
+  double duration_s = 0.0, peak_speed = 0.0;
+  double accel_time = 0.0;  // trapezoid: time spent accelerating
+  bool minjerk = false;
+  double length = 0.0, accel = 0.0;
+  // Arc length and speed at time t.
+  std::pair<double, double> At(double t) const {
+    t = std::clamp(t, 0.0, duration_s);
+    if (minjerk) {
+      const double r = t / duration_s;
+      const double s = length * r * r * r * (10.0 + r * (-15.0 + 6.0 * r));
+      const double v = length / duration_s * 30.0 * r * r * (1.0 - r) * (1.0 - r);
+      return {s, v};
+    }
+    const double ta = accel_time, tc = duration_s - 2.0 * ta;
+    if (t < ta) return {0.5 * accel * t * t, accel * t};
+    if (t <= ta + tc) return {0.5 * accel * ta * ta + peak_speed * (t - ta), peak_speed};
+    const double tr = duration_s - t;
+    return {length - 0.5 * accel * tr * tr, accel * tr};
+  }
+};
+
+Profile MakeProfile(const TrajectoryExportOptions& o, double length) {
+  Profile p;
+  p.length = length;
+  p.accel = o.max_accel_m_s2;
+  if (o.profile == "minjerk") {
+    p.minjerk = true;
+    p.duration_s = std::max(kMinJerkPeakSpeed * length / o.speed_m_s,
+                            std::sqrt(kMinJerkPeakAccel * length / o.max_accel_m_s2));
+    p.peak_speed = kMinJerkPeakSpeed * length / p.duration_s;
+    return p;
+  }
+  const double v = o.speed_m_s, a = o.max_accel_m_s2;
+  if (v * v / a >= length) {
+    // Triangle: the curve is too short to reach the cruise speed.
+    p.peak_speed = std::sqrt(a * length);
+    p.accel_time = p.peak_speed / a;
+    p.duration_s = 2.0 * p.accel_time;
+  } else {
+    p.peak_speed = v;
+    p.accel_time = v / a;
+    p.duration_s = 2.0 * p.accel_time + (length - v * v / a) / v;
+  }
+  return p;
+}
+
+}  // namespace
+
+std::string TrajectoryExportOptions::Check() const {
+  if (!(speed_m_s > 0.0) || !std::isfinite(speed_m_s)) return "trajectory speed must be positive";
+  if (!(max_accel_m_s2 > 0.0) || !std::isfinite(max_accel_m_s2)) {
+    return "trajectory acceleration limit must be positive";
+  }
+  if (profile != "trapezoid" && profile != "minjerk") {
+    return "trajectory profile must be trapezoid or minjerk";
+  }
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
+    return "trajectory sample period must be positive";
+  }
+  if (frame.empty()) return "trajectory frame name must not be empty";
+  return {};
+}
+
+void TrajectoryExportOptions::Describe(OptionRegistry& registry, std::string_view section) {
+  registry.Add(section, "speed", &speed_m_s, "cruise speed along the path (m/s)");
+  registry.Add(section, "max_accel", &max_accel_m_s2, "tangential acceleration limit (m/s^2)");
+  registry.AddChoice(section, "profile", &profile, {"trapezoid", "minjerk"},
+                     "speed profile along arc length");
+  registry.Add(section, "sample_period", &sample_period_s, "time between waypoints (s)");
+  registry.Add(section, "frame", &frame, "name of the output frame");
+}
+
+std::string RobotTrajectory::summary() const {
+  std::string dev =
+      max_deviation_m ? fmt::format(", max deviation {:.4g} m", *max_deviation_m) : std::string();
+  return fmt::format("{} waypoints over {:.4g} s along {:.4g} m ({} profile, peak {:.4g} m/s){}",
+                     waypoints.size(), duration_s, length_m, profile, peak_speed_m_s, dev);
+}
+
+RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const nurbs::Curve& curve,
+                                 const nurbs::Points& demo_points,
+                                 const std::optional<Eigen::Isometry3d>& frame_from_curve) {
+  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  if (curve.empty()) Fail("trajectory: the curve is empty");
+  RobotTrajectory out;
+  out.curve = frame_from_curve ? curve.Transformed(*frame_from_curve) : curve;
+  out.frame = options.frame;
+  out.profile = options.profile;
+  out.speed_m_s = options.speed_m_s;
+  out.max_accel_m_s2 = options.max_accel_m_s2;
+  const nurbs::Curve& c = out.curve;
+  out.length_m = c.Length();
+  if (!(out.length_m > 1e-12)) Fail("trajectory: the curve has zero length");
+  const Profile profile = MakeProfile(options, out.length_m);
+  out.duration_s = profile.duration_s;
+  out.peak_speed_m_s = profile.peak_speed;
+
+  // Arc length -> parameter: an equal-arc-length table refined by Newton steps.
+  const std::vector<double> table = c.EqualArcLengthParameters(kArcTable);
+  const double ds = out.length_m / (kArcTable - 1);
+  auto param_at = [&](double s) {
+    s = std::clamp(s, 0.0, out.length_m);
+    const int j = std::min(kArcTable - 2, static_cast<int>(s / ds));
+    const double s0 = j * ds;
+    double u = table[j] + (table[j + 1] - table[j]) * (s - s0) / ds;
+    for (int it = 0; it < 3; ++it) {
+      const double speed = c.Derivatives(u, 1)[1].norm();
+      if (!(speed > 1e-300)) break;
+      u = std::clamp(u - (c.ArcLength(table[j], u) - (s - s0)) / speed, table[j], table[j + 1]);
+    }
+    return u;
+  };
+  const double dt = options.sample_period_s;
+  const long steps = std::max(1L, static_cast<long>(std::ceil(out.duration_s / dt - 1e-9)));
+  out.waypoints.reserve(steps + 1);
+  for (long i = 0; i <= steps; ++i) {
+    nurbs::Point pos;
+    Waypoint w;
+    w.t_s = i == steps ? out.duration_s : i * dt;
+    const auto [s, sdot] = profile.At(w.t_s);
+    w.s_m = i == steps ? out.length_m : s;
+    w.u = i == 0 ? c.u_min() : (i == steps ? c.u_max() : param_at(w.s_m));
+    const auto d = c.Derivatives(w.u, 1);
+    w.position_m = d[0];
+    const double speed = d[1].norm();
+    w.velocity_m_s =
+        speed > 1e-300 ? Eigen::Vector3d(d[1] * (sdot / speed)) : Eigen::Vector3d::Zero();
+    out.waypoints.push_back(w);
+  }
+  if (!demo_points.empty()) {
+    double worst = 0.0;
+    for (const auto& q : demo_points) {
+      if (!q.allFinite()) Fail("trajectory: a demonstration point is not finite");
+      const nurbs::Point qf = frame_from_curve ? nurbs::Point(*frame_from_curve * q) : q;
+      worst = std::max(worst, c.DistanceTo(qf));
+    }
+    out.max_deviation_m = worst;
+  }
+  out.message = "ok";
+  return out;
+}
+
+Json TrajectoryToJson(const RobotTrajectory& t) {
+  Json j;
+  j["frame"] = t.frame;
+  j["units"] = {{"length", "m"}, {"time", "s"}};
+  j["curve"] = nurbs::CurveToJson(t.curve);
+  j["profile"] = t.profile;
+  j["speed_m_s"] = t.speed_m_s;
+  j["max_accel_m_s2"] = t.max_accel_m_s2;
+  j["peak_speed_m_s"] = t.peak_speed_m_s;
+  j["length_m"] = t.length_m;
+  j["duration_s"] = t.duration_s;
+  j["max_deviation_m"] = t.max_deviation_m ? Json(*t.max_deviation_m) : Json(nullptr);
+  Json w = Json::array();
+  for (const auto& p : t.waypoints) {
+    w.push_back({{"t", p.t_s},
+                 {"x", p.position_m.x()},
+                 {"y", p.position_m.y()},
+                 {"z", p.position_m.z()},
+                 {"vx", p.velocity_m_s.x()},
+                 {"vy", p.velocity_m_s.y()},
+                 {"vz", p.velocity_m_s.z()}});
+  }
+  j["waypoints"] = std::move(w);
+  return j;
+}
+
+void WriteTrajectoryCsv(std::ostream& out, const RobotTrajectory& t) {
+  CsvWriter csv(out);
+  csv.Row({"t", "x", "y", "z", "vx", "vy", "vz"});
+  for (const auto& p : t.waypoints) {
+    csv << p.t_s << p.position_m.x() << p.position_m.y() << p.position_m.z() << p.velocity_m_s.x()
+        << p.velocity_m_s.y() << p.velocity_m_s.z();
+    csv.End();
+  }
+}
+
+void WriteTrajectoryFiles(const RobotTrajectory& t, const std::string& json_path,
+                          std::string csv_path) {
+  if (csv_path.empty()) {
+    csv_path = json_path;
+    if (csv_path.size() > 5 && csv_path.ends_with(".json")) csv_path.resize(csv_path.size() - 5);
+    csv_path += ".csv";
+  }
+  if (csv_path == json_path) Fail("trajectory: the CSV and JSON outputs are the same file");
+  AtomicFile json(json_path), csv(csv_path);
+  json.stream() << TrajectoryToJson(t).dump(2) << "\n";
+  WriteTrajectoryCsv(csv.stream(), t);
+  csv.Commit();
+  json.Commit();
+}
+
+}  // namespace pbdvr::traj
