@@ -1,1 +1,449 @@
 #include "pbdvr/hmm/train.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/progress.h"
+#include "pbdvr/core/random.h"
+#include "pbdvr/hmm/inference.h"
+#include "pbdvr/signal/vq.h"
+
+namespace pbdvr::hmm {
+namespace {
+
+// Below this expected count a component or state is treated as unvisited (keeps its values).
+constexpr double kMinOccupancy = 1e-10;
+
+bool Converged(double previous, double current, double tolerance) {
+  if (!std::isfinite(previous) || !std::isfinite(current)) return false;
+  const double avg = (std::abs(current) + std::abs(previous) + 1e-300) / 2.0;
+  return std::abs(current - previous) / avg < tolerance;
+}
+
+template <class Matrix>
+void CheckSequences(const std::vector<Matrix>& sequences, int min_length, const char* what) {
+  if (sequences.empty()) Fail("{}: no training sequence", what);
+  const Eigen::Index cols = sequences[0].cols();
+  if (cols == 0) Fail("{}: sequences have no observation column", what);
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    const auto& s = sequences[k];
+    if (s.cols() != cols) {
+      Fail("{}: sequence {} has {} columns, sequence 0 has {}", what, k, s.cols(), cols);
+    }
+    if (s.rows() == 0) Fail("{}: sequence {} is empty", what, k);
+    if (s.rows() < min_length) {
+      Fail("{}: sequence {} has {} frames, fewer than the {} states", what, k, s.rows(),
+           min_length);
+    }
+    if constexpr (std::is_same_v<typename Matrix::Scalar, double>) {
+      for (Eigen::Index t = 0; t < s.rows(); ++t) {
+        if (!s.row(t).allFinite()) {
+          Fail("{}: sequence {} frame {} holds a non-finite value", what, k, t);
+        }
+      }
+    }
+  }
+}
+
+// Effective variance floor per dimension (train.h).
+Eigen::RowVectorXd VarianceFloor(const HmmTrainOptions& options,
+                                 const std::vector<Eigen::MatrixXd>& sequences) {
+  const Eigen::Index dim = sequences[0].cols();
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(dim), sq = sum;
+  double n = 0.0;
+  const Eigen::RowVectorXd ref = sequences[0].row(0);  // shift for numerical stability
+  for (const auto& s : sequences) {
+    for (Eigen::Index t = 0; t < s.rows(); ++t) {
+      const Eigen::RowVectorXd d = s.row(t) - ref;
+      sum += d;
+      sq += d.cwiseProduct(d);
+      n += 1.0;
+    }
+  }
+  const Eigen::RowVectorXd mean = sum / n;
+  const Eigen::RowVectorXd var = (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0);
+  return (options.relative_variance_floor * var).cwiseMax(options.variance_floor);
+}
+
+int SegmentState(Eigen::Index t, Eigen::Index length, int num_states) {
+  return static_cast<int>((t * num_states) / length);
+}
+
+// Expected counts of one E-step over all sequences.
+struct GmmStats {
+  double loglik = 0.0;
+  Eigen::VectorXd prior;
+  Eigen::MatrixXd trans;
+  Eigen::MatrixXd occ;                  // Q x M
+  std::vector<Eigen::MatrixXd> sum_x;   // Q x (M x D): sum resp * (o - mu_old)
+  std::vector<Eigen::MatrixXd> sum_xx;  // Q x (M x D): sum resp * (o - mu_old)^2
+};
+
+GmmStats GmmEStep(const GaussianMixtureHmm& model, const std::vector<Eigen::MatrixXd>& sequences) {
+  const int q = model.num_states, m = model.num_mixtures, d = model.dim;
+  GmmStats st;
+  st.prior = Eigen::VectorXd::Zero(q);
+  st.trans = Eigen::MatrixXd::Zero(q, q);
+  st.occ = Eigen::MatrixXd::Zero(q, m);
+  st.sum_x.assign(static_cast<size_t>(q), Eigen::MatrixXd::Zero(m, d));
+  st.sum_xx.assign(static_cast<size_t>(q), Eigen::MatrixXd::Zero(m, d));
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    const auto& obs = sequences[k];
+    const Eigen::MatrixXd log_b = model.LogEmissions(obs);
+    const ForwardBackwardResult fb = ForwardBackward(model.prior, model.transmat, log_b);
+    if (!std::isfinite(fb.loglik)) {
+      Fail("Baum-Welch: training sequence {} has probability 0 under the model", k);
+    }
+    st.loglik += fb.loglik;
+    st.prior += fb.gamma.row(0).transpose();
+    st.trans += fb.xi_sum;
+    for (int j = 0; j < q; ++j) {
+      const Eigen::MatrixXd comp = model.LogComponentDensities(j, obs);
+      const auto& mu = model.means[static_cast<size_t>(j)];
+      for (Eigen::Index t = 0; t < obs.rows(); ++t) {
+        const double g = fb.gamma(t, j);
+        if (g <= 0.0) continue;
+        for (int c = 0; c < m; ++c) {
+          const double r = g * std::exp(comp(t, c) - log_b(t, j));
+          if (!(r > 0.0)) continue;
+          const Eigen::RowVectorXd diff = obs.row(t) - mu.row(c);
+          st.occ(j, c) += r;
+          st.sum_x[static_cast<size_t>(j)].row(c) += r * diff;
+          st.sum_xx[static_cast<size_t>(j)].row(c) += r * diff.cwiseProduct(diff);
+        }
+      }
+    }
+  }
+  return st;
+}
+
+void NormaliseRowsKeepingEmpty(const Eigen::MatrixXd& counts, Eigen::MatrixXd* target) {
+  for (Eigen::Index i = 0; i < counts.rows(); ++i) {
+    const double s = counts.row(i).sum();
+    if (s > kMinOccupancy) target->row(i) = counts.row(i) / s;
+  }
+}
+
+void GmmMStep(const GmmStats& st, size_t num_sequences, const Eigen::RowVectorXd& floor,
+              GaussianMixtureHmm* model) {
+  model->prior = st.prior / static_cast<double>(num_sequences);
+  model->prior /= model->prior.sum();
+  NormaliseRowsKeepingEmpty(st.trans, &model->transmat);
+  NormaliseRowsKeepingEmpty(st.occ, &model->weights);
+  for (int j = 0; j < model->num_states; ++j) {
+    auto& mu = model->means[static_cast<size_t>(j)];
+    auto& var = model->variances[static_cast<size_t>(j)];
+    for (int c = 0; c < model->num_mixtures; ++c) {
+      const double n = st.occ(j, c);
+      if (n <= kMinOccupancy) continue;
+      // Moments about the old mean: var = E[(o - mu_old)^2] - (mu_new - mu_old)^2.
+      const Eigen::RowVectorXd shift = st.sum_x[static_cast<size_t>(j)].row(c) / n;
+      const Eigen::RowVectorXd v =
+          st.sum_xx[static_cast<size_t>(j)].row(c) / n - shift.cwiseProduct(shift);
+      mu.row(c) += shift;
+      var.row(c) = v.cwiseMax(floor);
+    }
+  }
+}
+
+GaussianMixtureHmm InitGmm(const HmmTrainOptions& options,
+                           const std::vector<Eigen::MatrixXd>& sequences,
+                           const Eigen::RowVectorXd& floor) {
+  const int q = options.num_states, m = options.num_mixtures;
+  const int d = static_cast<int>(sequences[0].cols());
+  const Topology topology = ParseTopology(options.topology);
+  GaussianMixtureHmm model;
+  model.num_states = q;
+  model.num_mixtures = m;
+  model.dim = d;
+  double total_frames = 0.0;
+  std::vector<std::vector<Eigen::RowVectorXd>> frames(static_cast<size_t>(q));
+  for (const auto& s : sequences) {
+    total_frames += static_cast<double>(s.rows());
+    for (Eigen::Index t = 0; t < s.rows(); ++t) {
+      frames[static_cast<size_t>(SegmentState(t, s.rows(), q))].push_back(s.row(t));
+    }
+  }
+  model.prior = InitialPrior(topology, q);
+  model.transmat = InitialTransmat(topology, q, options.max_jump,
+                                   total_frames / static_cast<double>(sequences.size()) / q);
+  model.weights = Eigen::MatrixXd::Zero(q, m);
+  for (int j = 0; j < q; ++j) {
+    const auto& fj = frames[static_cast<size_t>(j)];
+    Eigen::MatrixXd pts(static_cast<Eigen::Index>(fj.size()), d);
+    for (size_t i = 0; i < fj.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = fj[i];
+    const Eigen::RowVectorXd state_mean = pts.colwise().mean();
+    const Eigen::RowVectorXd state_var =
+        ((pts.rowwise() - state_mean).array().square().colwise().sum() /
+         static_cast<double>(pts.rows()))
+            .matrix()
+            .cwiseMax(floor);
+    const signal::KMeansResult km = signal::KMeans(pts, m, options.kmeans_attempts, 100,
+                                                   Rng::Derive(options.random_seed, j).NextU64());
+    const int groups = static_cast<int>(km.centers.rows());
+    Eigen::MatrixXd mu(m, d), var(m, d);
+    Eigen::VectorXd count = Eigen::VectorXd::Zero(groups);
+    Eigen::MatrixXd sq = Eigen::MatrixXd::Zero(groups, d);
+    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+      const int l = km.labels[static_cast<size_t>(i)];
+      count(l) += 1.0;
+      sq.row(l) += (pts.row(i) - km.centers.row(l)).array().square().matrix();
+    }
+    for (int c = 0; c < m; ++c) {
+      // Fewer distinct frames than components: the extra components repeat a group (they
+      // then stay identical; the mixture is effectively smaller).
+      const int l = c % groups;
+      mu.row(c) = km.centers.row(l);
+      var.row(c) =
+          count(l) > 1.0 ? Eigen::RowVectorXd((sq.row(l) / count(l)).cwiseMax(floor)) : state_var;
+      int copies = 0;
+      for (int c2 = 0; c2 < m; ++c2) copies += (c2 % groups) == l;
+      model.weights(j, c) = count(l) / static_cast<double>(pts.rows()) / copies;
+    }
+    model.weights.row(j) /= model.weights.row(j).sum();
+    model.means.push_back(std::move(mu));
+    model.variances.push_back(std::move(var));
+  }
+  return model;
+}
+
+std::string Summary(const char* kind, int q, const std::string& topology, size_t sequences,
+                    int iterations, TrainStatus status, double loglik) {
+  return fmt::format(
+      "trained a {}-state {} {} HMM on {} sequences: {} after {} iterations, "
+      "total log-likelihood {:.6g}",
+      q, topology, kind, sequences,
+      status == TrainStatus::kConverged ? "converged" : "stopped at the cap", iterations, loglik);
+}
+
+// Discrete models -------------------------------------------------------------------------
+
+struct DiscreteStats {
+  double loglik = 0.0;
+  Eigen::VectorXd prior;
+  Eigen::MatrixXd trans;
+  std::vector<Eigen::MatrixXd> counts;  // per stream Q x L_s
+};
+
+DiscreteStats DiscreteEStep(const DiscreteHmm& model,
+                            const std::vector<Eigen::MatrixXi>& sequences) {
+  const int q = model.num_states;
+  DiscreteStats st;
+  st.prior = Eigen::VectorXd::Zero(q);
+  st.trans = Eigen::MatrixXd::Zero(q, q);
+  for (int s = 0; s < model.num_streams(); ++s) {
+    st.counts.push_back(Eigen::MatrixXd::Zero(q, model.num_symbols[static_cast<size_t>(s)]));
+  }
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    const auto& obs = sequences[k];
+    const ForwardBackwardResult fb =
+        ForwardBackward(model.prior, model.transmat, model.LogEmissions(obs));
+    if (!std::isfinite(fb.loglik)) {
+      Fail("Baum-Welch: training sequence {} has probability 0 under the model", k);
+    }
+    st.loglik += fb.loglik;
+    st.prior += fb.gamma.row(0).transpose();
+    st.trans += fb.xi_sum;
+    for (int s = 0; s < model.num_streams(); ++s) {
+      for (Eigen::Index t = 0; t < obs.rows(); ++t) {
+        st.counts[static_cast<size_t>(s)].col(obs(t, s)) += fb.gamma.row(t).transpose();
+      }
+    }
+  }
+  return st;
+}
+
+void ApplyProbabilityFloor(double floor, Eigen::MatrixXd* e) {
+  if (floor <= 0.0) return;
+  for (Eigen::Index j = 0; j < e->rows(); ++j) {
+    e->row(j) = e->row(j).cwiseMax(floor);
+    e->row(j) /= e->row(j).sum();
+  }
+}
+
+void DiscreteMStep(const DiscreteStats& st, size_t num_sequences, double floor,
+                   DiscreteHmm* model) {
+  model->prior = st.prior / static_cast<double>(num_sequences);
+  model->prior /= model->prior.sum();
+  NormaliseRowsKeepingEmpty(st.trans, &model->transmat);
+  for (int s = 0; s < model->num_streams(); ++s) {
+    NormaliseRowsKeepingEmpty(st.counts[static_cast<size_t>(s)],
+                              &model->emissions[static_cast<size_t>(s)]);
+    ApplyProbabilityFloor(floor, &model->emissions[static_cast<size_t>(s)]);
+  }
+}
+
+}  // namespace
+
+std::string HmmTrainOptions::Check() const {
+  if (num_states < 1) return "states must be >= 1";
+  if (num_mixtures < 1) return "mixtures must be >= 1";
+  if (topology != "leftright" && topology != "ergodic") {
+    return "topology must be leftright or ergodic (got '" + topology + "')";
+  }
+  if (max_jump < 1) return "max_jump must be >= 1";
+  if (max_iterations < 0) return "max_iterations must be >= 0";
+  if (!std::isfinite(tolerance) || tolerance < 0.0) return "tolerance must be >= 0";
+  if (!std::isfinite(variance_floor) || variance_floor <= 0.0) {
+    return "variance_floor must be > 0";
+  }
+  if (!std::isfinite(relative_variance_floor) || relative_variance_floor < 0.0) {
+    return "relative_variance_floor must be >= 0";
+  }
+  if (!std::isfinite(probability_floor) || probability_floor < 0.0 || probability_floor >= 1.0) {
+    return "probability_floor must be in [0, 1)";
+  }
+  if (kmeans_attempts < 1) return "kmeans_attempts must be >= 1";
+  return {};
+}
+
+void HmmTrainOptions::Describe(OptionRegistry& registry, std::string_view section) {
+  registry.Add(section, "states", &num_states, "number of hidden states Q (thesis: 10)");
+  registry.Add(section, "mixtures", &num_mixtures, "Gaussian components M per state (thesis: 2)");
+  registry.AddChoice(section, "topology", &topology, {"leftright", "ergodic"},
+                     "left-right (Bakis) or fully connected transitions");
+  registry.Add(section, "max_jump", &max_jump,
+               "left-right: largest forward jump i -> i+max_jump (1 = next state only)");
+  registry.Add(section, "max_iterations", &max_iterations, "cap on Baum-Welch iterations");
+  registry.Add(section, "tolerance", &tolerance,
+               "stop when the total log-likelihood changes by less than this (relative)");
+  registry.Add(section, "variance_floor", &variance_floor,
+               "absolute lower bound on every variance (observation units squared)");
+  registry.Add(section, "relative_variance_floor", &relative_variance_floor,
+               "lower bound on variances as a fraction of the pooled data variance");
+  registry.Add(section, "probability_floor", &probability_floor,
+               "discrete models: lower bound on emission probabilities (0 = plain ML)");
+  registry.Add(section, "kmeans_attempts", &kmeans_attempts,
+               "k-means restarts in the mixture initialisation");
+  registry.Add(section, "random_seed", &random_seed, "seed of the k-means initialisation");
+}
+
+GmmTrainResult RefineGmmHmm(const HmmTrainOptions& options, GaussianMixtureHmm model,
+                            const std::vector<Eigen::MatrixXd>& sequences) {
+  if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
+  if (std::string why = model.Validate(); !why.empty()) Fail("HMM training: bad model: {}", why);
+  CheckSequences(sequences, 1, "HMM training");
+  if (sequences[0].cols() != model.dim) {
+    Fail("HMM training: sequences have {} columns, the model has dim {}", sequences[0].cols(),
+         model.dim);
+  }
+  const Eigen::RowVectorXd floor = VarianceFloor(options, sequences);
+  GmmTrainResult result;
+  GmmStats st = GmmEStep(model, sequences);
+  result.loglik_history.push_back(st.loglik);
+  Progress progress("Baum-Welch", static_cast<size_t>(options.max_iterations));
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    GmmMStep(st, sequences.size(), floor, &model);
+    st = GmmEStep(model, sequences);
+    result.loglik_history.push_back(st.loglik);
+    result.iterations = it;
+    progress.Tick();
+    if (Converged(result.loglik_history[static_cast<size_t>(it - 1)], st.loglik,
+                  options.tolerance)) {
+      result.status = TrainStatus::kConverged;
+      break;
+    }
+  }
+  result.model = std::move(model);
+  result.message = result.status == TrainStatus::kConverged
+                       ? ""
+                       : fmt::format("no convergence within {} iterations", options.max_iterations);
+  result.summary = Summary("Gaussian-mixture", result.model.num_states, options.topology,
+                           sequences.size(), result.iterations, result.status, st.loglik);
+  return result;
+}
+
+GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
+                           const std::vector<Eigen::MatrixXd>& sequences) {
+  if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
+  CheckSequences(sequences, options.num_states, "HMM training");
+  const Eigen::RowVectorXd floor = VarianceFloor(options, sequences);
+  return RefineGmmHmm(options, InitGmm(options, sequences, floor), sequences);
+}
+
+DiscreteTrainResult RefineDiscreteHmm(const HmmTrainOptions& options, DiscreteHmm model,
+                                      const std::vector<Eigen::MatrixXi>& sequences) {
+  if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
+  if (std::string why = model.Validate(); !why.empty()) Fail("HMM training: bad model: {}", why);
+  CheckSequences(sequences, 1, "HMM training");
+  DiscreteTrainResult result;
+  DiscreteStats st = DiscreteEStep(model, sequences);
+  result.loglik_history.push_back(st.loglik);
+  Progress progress("Baum-Welch", static_cast<size_t>(options.max_iterations));
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    DiscreteMStep(st, sequences.size(), options.probability_floor, &model);
+    st = DiscreteEStep(model, sequences);
+    result.loglik_history.push_back(st.loglik);
+    result.iterations = it;
+    progress.Tick();
+    if (Converged(result.loglik_history[static_cast<size_t>(it - 1)], st.loglik,
+                  options.tolerance)) {
+      result.status = TrainStatus::kConverged;
+      break;
+    }
+  }
+  result.model = std::move(model);
+  result.message = result.status == TrainStatus::kConverged
+                       ? ""
+                       : fmt::format("no convergence within {} iterations", options.max_iterations);
+  result.summary = Summary("discrete", result.model.num_states, options.topology, sequences.size(),
+                           result.iterations, result.status, st.loglik);
+  return result;
+}
+
+DiscreteTrainResult TrainDiscreteHmm(const HmmTrainOptions& options,
+                                     const std::vector<Eigen::MatrixXi>& sequences,
+                                     std::vector<int> num_symbols) {
+  if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
+  CheckSequences(sequences, options.num_states, "HMM training");
+  const int streams = static_cast<int>(sequences[0].cols());
+  if (num_symbols.empty()) {
+    num_symbols.assign(static_cast<size_t>(streams), 1);
+    for (const auto& s : sequences) {
+      for (int c = 0; c < streams; ++c) {
+        num_symbols[static_cast<size_t>(c)] =
+            std::max(num_symbols[static_cast<size_t>(c)], s.col(c).maxCoeff() + 1);
+      }
+    }
+  }
+  if (static_cast<int>(num_symbols.size()) != streams) {
+    Fail("HMM training: {} alphabet sizes given for {} streams", num_symbols.size(), streams);
+  }
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    for (int c = 0; c < streams; ++c) {
+      const int lo = sequences[k].col(c).minCoeff(), hi = sequences[k].col(c).maxCoeff();
+      if (lo < 0 || hi >= num_symbols[static_cast<size_t>(c)]) {
+        Fail("HMM training: sequence {} stream {} has symbols outside 0..{}", k, c,
+             num_symbols[static_cast<size_t>(c)] - 1);
+      }
+    }
+  }
+  const int q = options.num_states;
+  const Topology topology = ParseTopology(options.topology);
+  DiscreteHmm model;
+  model.num_states = q;
+  model.num_symbols = num_symbols;
+  model.prior = InitialPrior(topology, q);
+  double total = 0.0;
+  for (const auto& s : sequences) total += static_cast<double>(s.rows());
+  model.transmat = InitialTransmat(topology, q, options.max_jump,
+                                   total / static_cast<double>(sequences.size()) / q);
+  for (int c = 0; c < streams; ++c) {
+    Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(q, num_symbols[static_cast<size_t>(c)]);
+    for (const auto& s : sequences) {
+      for (Eigen::Index t = 0; t < s.rows(); ++t) {
+        counts(SegmentState(t, s.rows(), q), s(t, c)) += 1.0;
+      }
+    }
+    for (int j = 0; j < q; ++j) counts.row(j) /= counts.row(j).sum();
+    ApplyProbabilityFloor(options.probability_floor, &counts);
+    model.emissions.push_back(std::move(counts));
+  }
+  return RefineDiscreteHmm(options, std::move(model), sequences);
+}
+
+}  // namespace pbdvr::hmm

@@ -38,7 +38,7 @@ struct Codebook {
   // Index of the nearest code word (squared Euclidean; ties to the lower index).
   int Quantize(const Eigen::Ref<const Eigen::VectorXd>& frame) const;
   // One symbol per row of `frames` (rows x dim).
-  std::vector<int> Quantize(const Eigen::Ref<const Eigen::MatrixXd>& frames) const;
+  std::vector<int> QuantizeRows(const Eigen::Ref<const Eigen::MatrixXd>& frames) const;
 };
 
 enum class VqStatus { kOk, kCapped };
