@@ -36,6 +36,13 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/version.
 # dependency edges themselves are declared in each module's CMakeLists.txt.
 set(PBDVR_MODULES core session devices capture signal hmm nurbs traj hand scene task robot
                   grasp stats fixtures synth report)
+# Development aid: -DPBDVR_ONLY="core;session" builds just those modules, and
+# -DPBDVR_ONLY_COMMANDS="session;run" just those CLI groups (and their CLI tests).
+set(PBDVR_ONLY "" CACHE STRING "Build only these modules (empty: all)")
+set(PBDVR_ONLY_COMMANDS "" CACHE STRING "Build only these CLI command groups (empty: all)")
+if(PBDVR_ONLY)
+  set(PBDVR_MODULES ${PBDVR_ONLY})
+endif()
 foreach(m ${PBDVR_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/pbdvr/${m}/CMakeLists.txt)
     add_subdirectory(src/pbdvr/${m})
@@ -47,6 +54,10 @@ add_subdirectory(apps/pbdvr)
 if(PBDVR_BUILD_TESTS OR PBDVR_BUILD_BENCHMARKS OR PBDVR_BUILD_FUZZERS)
   file(GLOB _test_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
   foreach(d ${_test_dirs})
+    get_filename_component(dn ${d} NAME)
+    if(PBDVR_ONLY AND NOT dn IN_LIST PBDVR_ONLY AND NOT dn MATCHES "^(cli|bench|fuzz)$")
+      continue()
+    endif()
     if(EXISTS ${d}/CMakeLists.txt)
       add_subdirectory(${d})
     endif()

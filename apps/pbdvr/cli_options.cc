@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "pbdvr/core/error.h"
 #include "pbdvr/version.h"
 
 namespace pbdvr::cli {

@@ -228,6 +228,8 @@ void WriteDemonstrationsSession(const std::string& path, const std::vector<Demon
     }
     w->AddEvent({last, "release", object.name, nlohmann::json{{"demo", d.index}}.dump()});
     offset_ns = last + 1'000'000'000;
+    // The pause between demonstrations is not missing data: record it as an explained gap.
+    if (&d != &demos.back()) w->AddGap({dev, last, offset_ns, "between demonstrations"});
   }
   w->Close();
 }

@@ -1,0 +1,27 @@
+// The thesis report and experiment runs.
+
+#include <fmt/format.h>
+
+#include "cli_options.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/report/thesis_report.h"
+
+namespace pbdvr::cli {
+
+void AddCommands_report(CLI::App& app, Context& ctx) {
+  auto* group = GetOrAddGroup(app, "report", "Regenerate reports");
+  auto* cmd = group->add_subcommand(
+      "thesis",
+      "Regenerate every table and figure of the thesis that pbdvr can (synthetic data "
+      "from fixed seeds, thesis numbers beside ours) into a folder with an index");
+  cmd->footer("Example:\n  pbdvr report thesis -o reports/thesis");
+  auto out = std::make_shared<std::string>();
+  auto options = std::make_shared<report::ReportOptions>();
+  cmd->add_option("-o,--output", *out, "report folder (replaced atomically)")->required();
+  cmd->add_option("--seed", options->random_seed, "seed of every synthetic experiment (default 1)");
+  cmd->add_flag("--quick", options->quick, "fewer repetitions (for tests); the report says so");
+  cmd->add_option("--python", options->python, "Python interpreter for the figure scripts");
+  cmd->callback([out, options] { fmt::print("{}\n", report::BuildThesisReport(*out, *options)); });
+}
+
+}  // namespace pbdvr::cli

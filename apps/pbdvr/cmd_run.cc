@@ -1,0 +1,133 @@
+// `pbdvr run experiments/NAME.toml -o OUTDIR`: runs the steps an experiment file names, each a
+// pbdvr command line, into one output folder written atomically.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_options.h"
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/progress.h"
+#include "pbdvr/version.h"
+
+namespace pbdvr::cli {
+namespace {
+
+// Splits a step into arguments: whitespace separates, double quotes group.
+std::vector<std::string> SplitArgs(const std::string& line) {
+  std::vector<std::string> args;
+  std::string cur;
+  bool quoted = false, have = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+      have = true;
+    } else if (!quoted && (c == ' ' || c == '\t')) {
+      if (have) args.push_back(cur);
+      cur.clear();
+      have = false;
+    } else {
+      cur += c;
+      have = true;
+    }
+  }
+  if (quoted) throw Error("unterminated quote in step: " + line);
+  if (have) args.push_back(cur);
+  return args;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size()) {
+    s.replace(pos, from.size(), to);
+  }
+  return s;
+}
+
+int RunSelf(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid < 0) Fail("cannot start a step: fork failed");
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string self = "/proc/self/exe";
+    argv.push_back(self.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+void AddCommands_run(CLI::App& app, Context& ctx) {
+  auto* cmd = app.add_subcommand(
+      "run",
+      "Run an experiment file: each step of [experiment] steps is a pbdvr command line; "
+      "{out} is the output folder, {config} the experiment file, {source} the source tree");
+  cmd->footer("Example:\n  pbdvr run experiments/ch4-exp4.toml -o /tmp/ch4-exp4");
+  auto config = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("EXPERIMENT", *config, "experiment TOML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *out, "output folder (replaced atomically when all steps pass)")
+      ->required();
+  cmd->callback([config, out] {
+    toml::table root;
+    try {
+      root = toml::parse_file(*config);
+    } catch (const toml::parse_error& e) {
+      Fail("{}:{}: not valid TOML: {}", *config, e.source().begin.line, e.description());
+    }
+    const auto* steps = root["experiment"]["steps"].as_array();
+    if (!steps || steps->empty()) Fail("{}: [experiment] steps must be a non-empty list", *config);
+    const std::string name = root["experiment"]["name"].value_or(
+        std::string(std::filesystem::path(*config).stem().string()));
+    AtomicDir dir(*out);
+    const std::string config_abs = std::filesystem::absolute(*config).string();
+    WriteFileAtomic(dir.Path("experiment.toml"), ReadFile(*config));
+    nlohmann::json record = {{"experiment", name},
+                             {"pbdvr_version", kVersion},
+                             {"config", *config},
+                             {"steps", nlohmann::json::array()}};
+    Progress progress("run " + name, steps->size());
+    for (size_t i = 0; i < steps->size(); ++i) {
+      const auto* text = (*steps)[i].as_string();
+      if (!text) Fail("{}: [experiment] steps[{}] must be a string", *config, i);
+      std::string line = Replace(text->get(), "{out}", dir.temp_dir());
+      line = Replace(line, "{config}", config_abs);
+      line = Replace(line, "{source}", PBDVR_SOURCE_DIR);
+      const auto args = SplitArgs(line);
+      if (args.empty()) Fail("{}: [experiment] steps[{}] is empty", *config, i);
+      progress.Set(i, args[0]);
+      const auto t0 = std::chrono::steady_clock::now();
+      const int rc = RunSelf(args);
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      record["steps"].push_back({{"command", Replace(text->get(), "{config}", *config)},
+                                 {"exit_code", rc},
+                                 {"seconds", secs}});
+      if (rc != 0) {
+        Fail("{}: step {} ('{}') failed with exit code {}; nothing written to {}", *config, i + 1,
+             text->get(), rc, *out);
+      }
+    }
+    WriteFileAtomic(dir.Path("run.json"), record.dump(2) + "\n");
+    dir.Commit();
+    fmt::print("{}: {} steps ok, outputs in {}\n", name, steps->size(), *out);
+  });
+}
+
+}  // namespace pbdvr::cli

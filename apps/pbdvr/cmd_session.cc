@@ -1,0 +1,99 @@
+// Session files: info, validate, import, export.
+
+#include <fmt/format.h>
+
+#include "cli_options.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/session/inspect.h"
+#include "pbdvr/session/plain_text.h"
+#include "pbdvr/session/session.h"
+
+namespace pbdvr::cli {
+
+void AddCommands_session(CLI::App& app, Context& ctx) {
+  {
+    auto* cmd = app.add_subcommand("info", "One-screen summary of a session file");
+    cmd->footer("Example:\n  pbdvr info /tmp/a.db");
+    auto path = std::make_shared<std::string>();
+    cmd->add_option("SESSION", *path, "session file (.db)")->required();
+    cmd->callback(
+        [path] { fmt::print("{}", session::SessionSummary(session::SessionReader(*path))); });
+  }
+  {
+    auto* cmd = app.add_subcommand(
+        "validate",
+        "Check a session: schema, monotonic time per device, finite values, unit "
+        "quaternions, gaps, event pairing. Exit 0 when clean, 1 with one line per "
+        "problem otherwise");
+    cmd->footer("Example:\n  pbdvr validate /tmp/a.db --validate.max_gap_s 0.1");
+    struct State {
+      std::string path;
+      session::ValidateOptions options;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    cmd->add_option("SESSION", st->path, "session file")->required();
+    st->options.Describe(st->registry, "validate");
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st, &ctx] {
+      st->binding->Resolve();
+      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      const auto problems = session::ValidateSession(st->path, st->options);
+      for (const auto& p : problems) fmt::print("{}\n", p);
+      if (problems.empty()) {
+        fmt::print("{}: ok\n", st->path);
+      } else {
+        fmt::print(stderr, "pbdvr: {}: {} problem line(s)\n", st->path, problems.size());
+        ctx.exit_code = 1;
+      }
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand(
+        "import",
+        "Build a session from plain-text CSV: demonstrations (demo,t,x,y,z; t optional), "
+        "or tracker / glove / events CSV as written by export");
+    cmd->footer(
+        "Examples:\n"
+        "  pbdvr import demos.csv -o demos.db\n"
+        "  pbdvr import ../shared/datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db\n"
+        "  pbdvr import tracker.csv glove.csv events.csv -o session.db");
+    auto files = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    auto options = std::make_shared<session::ImportOptions>();
+    cmd->add_option("FILE", *files, "CSV file(s)")->required();
+    cmd->add_option("-o,--output", *out, "session file to write")->required();
+    cmd->add_option("--rate-hz", options->rate_hz,
+                    "sample rate for demonstrations CSV without a t column (default 100)");
+    cmd->add_flag("--overwrite", options->overwrite, "replace an existing session file");
+    cmd->callback([files, out, options] {
+      if (!(options->rate_hz > 0)) throw UsageError("--rate-hz must be positive");
+      session::ImportCsv(*files, *out, *options);
+      const session::SessionReader r(*out);
+      fmt::print("wrote {}: {} tracker samples, {} glove samples, {} events\n", *out,
+                 r.CountTrackerSamples(), r.CountGloveSamples(), r.Events().size());
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("export", "Write one kind of a session's data as CSV");
+    cmd->footer(
+        "Formats: demos demo,t,x,y,z (grasped object between grasp and release); tracker\n"
+        "device_id,station,t,x,y,z,qw,qx,qy,qz; glove device_id,t,a0..; events "
+        "t,kind,object,data_json\n"
+        "Example:\n  pbdvr export /tmp/a.db --what demos -o /tmp/a.csv");
+    auto path = std::make_shared<std::string>();
+    auto what = std::make_shared<std::string>("demos");
+    auto out = std::make_shared<std::string>();
+    cmd->add_option("SESSION", *path, "session file")->required();
+    cmd->add_option("--what", *what, "demos|tracker|glove|events")->required();
+    cmd->add_option("-o,--output", *out, "CSV file to write")->required();
+    cmd->callback([path, what, out] {
+      const auto kind = session::ParsePlainTextKind(*what);
+      const size_t rows = session::ExportCsv(*path, kind, *out);
+      fmt::print("wrote {}: {} rows of {}\n", *out, rows, *what);
+    });
+  }
+}
+
+}  // namespace pbdvr::cli
