@@ -1,0 +1,197 @@
+#include "pbdvr/hmm/train.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/hmm/inference.h"
+#include "pbdvr/hmm/sample.h"
+#include "test_models.h"
+
+namespace pbdvr::hmm {
+namespace {
+
+void ExpectNonDecreasing(const std::vector<double>& h) {
+  ASSERT_GE(h.size(), 2u);
+  for (size_t i = 1; i < h.size(); ++i) {
+    EXPECT_GE(h[i], h[i - 1] - 1e-9 * std::abs(h[i - 1])) << "iteration " << i;
+  }
+}
+
+// A 3-state left-right model with well-separated 2-D means, M = 1.
+GaussianMixtureHmm KnownLeftRight() {
+  GaussianMixtureHmm m;
+  m.num_states = 3;
+  m.num_mixtures = 1;
+  m.dim = 2;
+  m.prior = Eigen::Vector3d(1, 0, 0);
+  m.transmat.resize(3, 3);
+  m.transmat << 0.9, 0.1, 0, 0, 0.9, 0.1, 0, 0, 1;
+  m.weights = Eigen::MatrixXd::Ones(3, 1);
+  const double mu[3][2] = {{0, 0}, {6, -3}, {12, 3}};
+  for (int j = 0; j < 3; ++j) {
+    m.means.push_back(Eigen::RowVector2d(mu[j][0], mu[j][1]));
+    m.variances.push_back(Eigen::RowVector2d(1.0, 0.5));
+  }
+  return m;
+}
+
+TEST(BaumWelch, RecoversAKnownLeftRightModel) {
+  const GaussianMixtureHmm truth = KnownLeftRight();
+  Rng rng(17);
+  std::vector<Eigen::MatrixXd> seqs;
+  // The transition frequencies of the sampled state paths: what an ideal estimator recovers.
+  Eigen::Matrix3d counts = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 30; ++k) {
+    const GmmSample s = SampleGmmHmm(truth, 40, rng);
+    seqs.push_back(s.obs);
+    for (int t = 1; t < 40; ++t) counts(s.states[t - 1], s.states[t]) += 1.0;
+  }
+  HmmTrainOptions opt;
+  opt.num_states = 3;
+  opt.num_mixtures = 1;
+  opt.max_iterations = 100;
+  opt.tolerance = 1e-7;
+  const GmmTrainResult r = TrainGmmHmm(opt, seqs);
+  ExpectNonDecreasing(r.loglik_history);
+  EXPECT_EQ(r.loglik_history.size(), static_cast<size_t>(r.iterations) + 1);
+  // Left-right: the state order is fixed by the topology, so no permutation is needed.
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_LT((r.model.means[j] - truth.means[j]).norm(), 0.15) << j;
+    EXPECT_LT((r.model.variances[j] - truth.variances[j]).cwiseAbs().maxCoeff(), 0.2) << j;
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(r.model.transmat(i, i), counts(i, i) / counts.row(i).sum(), 0.02) << i;
+  }
+  EXPECT_EQ(r.model.transmat(0, 2), 0.0);  // the topology's zeros stay zero
+  EXPECT_EQ(r.model.transmat(2, 0), 0.0);
+  EXPECT_TRUE(r.model.Validate().empty()) << r.model.Validate();
+  // The trained model explains the data at least as well as the truth (up to noise).
+  double truth_ll = 0.0;
+  for (const auto& s : seqs) truth_ll += LogLikelihood(truth, s);
+  EXPECT_GT(r.loglik_history.back(), truth_ll - 1.0);
+}
+
+TEST(BaumWelch, NeverLowersTheLikelihood) {
+  for (const char* topology : {"leftright", "ergodic"}) {
+    const GaussianMixtureHmm truth = testing::RandomGmm(4, 2, 3, 31);
+    Rng rng(32);
+    std::vector<Eigen::MatrixXd> seqs;
+    for (int k = 0; k < 12; ++k) seqs.push_back(SampleGmmHmm(truth, 30 + k, rng).obs);
+    HmmTrainOptions opt;
+    opt.num_states = 5;
+    opt.num_mixtures = 2;
+    opt.topology = topology;
+    opt.max_iterations = 30;
+    opt.tolerance = 0.0;  // run every iteration
+    const GmmTrainResult r = TrainGmmHmm(opt, seqs);
+    EXPECT_EQ(r.iterations, 30);
+    EXPECT_EQ(r.status, TrainStatus::kMaxIterations);
+    ExpectNonDecreasing(r.loglik_history);
+    // The history is the likelihood of the returned model.
+    double ll = 0.0;
+    for (const auto& s : seqs) ll += LogLikelihood(r.model, s);
+    EXPECT_NEAR(ll, r.loglik_history.back(), 1e-8 * std::abs(ll));
+  }
+}
+
+TEST(BaumWelch, DiscreteNeverLowersAndRecovers) {
+  // Two streams; states emit mostly their own symbols.
+  DiscreteHmm truth;
+  truth.num_states = 3;
+  truth.num_symbols = {3, 4};
+  truth.prior = Eigen::Vector3d(1, 0, 0);
+  truth.transmat.resize(3, 3);
+  truth.transmat << 0.8, 0.2, 0, 0, 0.8, 0.2, 0, 0, 1;
+  Eigen::MatrixXd e0(3, 3), e1(3, 4);
+  e0 << 0.9, 0.05, 0.05, 0.05, 0.9, 0.05, 0.05, 0.05, 0.9;
+  e1 << 0.7, 0.1, 0.1, 0.1, 0.1, 0.1, 0.7, 0.1, 0.1, 0.1, 0.1, 0.7;
+  truth.emissions = {e0, e1};
+  Rng rng(5);
+  std::vector<Eigen::MatrixXi> seqs;
+  for (int k = 0; k < 40; ++k) seqs.push_back(SampleDiscreteHmm(truth, 30, rng).obs);
+  HmmTrainOptions opt;
+  opt.num_states = 3;
+  opt.probability_floor = 0.0;
+  opt.max_iterations = 60;
+  opt.tolerance = 1e-8;
+  const DiscreteTrainResult r = TrainDiscreteHmm(opt, seqs, {3, 4});
+  ExpectNonDecreasing(r.loglik_history);
+  EXPECT_LT((r.model.emissions[0] - e0).cwiseAbs().maxCoeff(), 0.08);
+  EXPECT_LT((r.model.emissions[1] - e1).cwiseAbs().maxCoeff(), 0.1);
+  // Default floor: no zero probability left.
+  opt.probability_floor = 1e-5;
+  const DiscreteTrainResult f = TrainDiscreteHmm(opt, seqs);
+  EXPECT_GE(f.model.emissions[1].minCoeff(), 1e-5 * 0.99);
+  EXPECT_EQ(f.model.num_symbols, (std::vector<int>{3, 4}));
+}
+
+TEST(BaumWelch, ConvergesAndIsDeterministic) {
+  const GaussianMixtureHmm truth = KnownLeftRight();
+  Rng rng(3);
+  std::vector<Eigen::MatrixXd> seqs;
+  for (int k = 0; k < 12; ++k) seqs.push_back(SampleGmmHmm(truth, 30, rng).obs);
+  HmmTrainOptions opt;  // thesis defaults Q = 10, M = 2
+  const GmmTrainResult a = TrainGmmHmm(opt, seqs);
+  const GmmTrainResult b = TrainGmmHmm(opt, seqs);
+  EXPECT_EQ(a.loglik_history, b.loglik_history);
+  EXPECT_EQ(a.model.means[4], b.model.means[4]);
+  EXPECT_EQ(a.status, TrainStatus::kConverged);
+  EXPECT_LT(a.iterations, opt.max_iterations);
+  ExpectNonDecreasing(a.loglik_history);
+  EXPECT_FALSE(a.summary.empty());
+}
+
+TEST(BaumWelch, VarianceFloorHoldsOnConstantData) {
+  // Identical sequences of a constant signal: the variance collapses onto the floor.
+  std::vector<Eigen::MatrixXd> seqs(3, Eigen::MatrixXd::Constant(20, 2, 5.0));
+  HmmTrainOptions opt;
+  opt.num_states = 4;
+  const GmmTrainResult r = TrainGmmHmm(opt, seqs);
+  for (const auto& v : r.model.variances) EXPECT_GE(v.minCoeff(), opt.variance_floor);
+  EXPECT_TRUE(std::isfinite(r.loglik_history.back()));
+  EXPECT_TRUE(r.model.Validate().empty());
+}
+
+TEST(BaumWelch, BadInput) {
+  HmmTrainOptions opt;  // Q = 10
+  EXPECT_THROW(TrainGmmHmm(opt, {}), Error);
+  EXPECT_THROW(TrainGmmHmm(opt, {Eigen::MatrixXd::Random(9, 3)}), Error);  // fewer than Q
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Random(20, 3);
+  nan(4, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TrainGmmHmm(opt, {nan}), Error);
+  EXPECT_THROW(TrainGmmHmm(opt, {Eigen::MatrixXd::Random(20, 3), Eigen::MatrixXd::Random(20, 2)}),
+               Error);
+  EXPECT_THROW(TrainDiscreteHmm(opt, {Eigen::MatrixXi::Constant(20, 1, -1)}), Error);
+  opt.topology = "circular";
+  EXPECT_FALSE(opt.Check().empty());
+  EXPECT_THROW(TrainGmmHmm(opt, {Eigen::MatrixXd::Random(20, 3)}), Error);
+  try {
+    HmmTrainOptions o;
+    TrainGmmHmm(o, {Eigen::MatrixXd::Random(20, 3), Eigen::MatrixXd::Random(5, 3)});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sequence 1 has 5 frames"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Topology, InitialMatrices) {
+  const Eigen::MatrixXd a = InitialTransmat(Topology::kLeftRight, 4, 2, 5.0);
+  EXPECT_NEAR(a(0, 0), 0.8, 1e-12);
+  EXPECT_NEAR(a(0, 1), 0.1, 1e-12);
+  EXPECT_NEAR(a(0, 2), 0.1, 1e-12);
+  EXPECT_EQ(a(0, 3), 0.0);
+  EXPECT_NEAR(a(2, 3), 0.2, 1e-12);
+  EXPECT_EQ(a(3, 3), 1.0);
+  EXPECT_EQ(a(1, 0), 0.0);
+  const Eigen::MatrixXd e = InitialTransmat(Topology::kErgodic, 3, 1, 2.0);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(e.row(i).sum(), 1.0, 1e-12);
+  EXPECT_GT(e.minCoeff(), 0.0);
+  EXPECT_EQ(ParseTopology("ergodic"), Topology::kErgodic);
+  EXPECT_THROW(ParseTopology("x"), Error);
+}
+
+}  // namespace
+}  // namespace pbdvr::hmm
