@@ -17,7 +17,7 @@ std::string Seconds(int64_t ns) { return fmt::format("{:.3f} s", ns * 1e-9); }
 // Per stream (device, station) time statistics gathered in one pass.
 struct Stream {
   int64_t count = 0, first = 0, last = 0, prev = 0;
-  int64_t non_increasing = 0, gaps = 0, non_finite = 0, bad_quaternion = 0;
+  int64_t gaps = 0, non_finite = 0, bad_quaternion = 0;
   std::vector<std::string> reports;
 };
 
@@ -39,11 +39,6 @@ void CheckTime(Stream& s, int64_t t, const std::string& name, const ValidateOpti
                const GapList* recorded = nullptr) {
   if (s.count == 0) {
     s.first = t;
-  } else if (t <= s.prev) {
-    ++s.non_increasing;
-    Report(s, o.max_reports,
-           fmt::format("{}: time not increasing at sample {} (t={} after {})", name, s.count,
-                       Seconds(t), Seconds(s.prev)));
   } else if ((t - s.prev) * 1e-9 > o.max_gap_s && !Explained(recorded, s.prev, t)) {
     ++s.gaps;
     Report(s, o.max_reports,
@@ -58,13 +53,13 @@ void CheckTime(Stream& s, int64_t t, const std::string& name, const ValidateOpti
 void Flush(const Stream& s, const std::string& path, const std::string& name,
            std::vector<std::string>& problems, int max_reports) {
   for (const auto& r : s.reports) problems.push_back(path + ": " + r);
-  const int64_t total = s.non_increasing + s.gaps + s.non_finite + s.bad_quaternion;
+  const int64_t total = s.gaps + s.non_finite + s.bad_quaternion;
   if (total > static_cast<int64_t>(s.reports.size())) {
     problems.push_back(
-        fmt::format("{}: {}: {} more problems of the same kinds ({} non-increasing "
-                    "times, {} gaps, {} non-finite, {} non-unit quaternions)",
-                    path, name, total - static_cast<int64_t>(s.reports.size()), s.non_increasing,
-                    s.gaps, s.non_finite, s.bad_quaternion));
+        fmt::format("{}: {}: {} more problems of the same kinds ({} gaps, {} non-finite, {} "
+                    "non-unit quaternions)",
+                    path, name, total - static_cast<int64_t>(s.reports.size()), s.gaps,
+                    s.non_finite, s.bad_quaternion));
   }
 }
 
@@ -178,6 +173,41 @@ std::vector<std::string> ValidateSession(const std::string& path, const Validate
   }
   const SessionReader& s = *reader;
   try {
+    // Time order as recorded (row order): the readers return rows sorted by time, which would
+    // hide samples written out of order.
+    {
+      internal::Database db(path, internal::Database::Mode::kReadOnly);
+      for (const char* table : {"tracker_samples", "glove_samples"}) {
+        const bool tracker = std::string(table) == "tracker_samples";
+        internal::Statement q = db.Prepare(fmt::format(
+            "SELECT device_id, {}, t_ns FROM {} ORDER BY rowid", tracker ? "station" : "0", table));
+        std::map<std::pair<int64_t, int64_t>, std::pair<int64_t, int64_t>> last;  // t, index
+        std::map<std::pair<int64_t, int64_t>, int64_t> bad;
+        while (q.Step()) {
+          const auto key = std::make_pair(q.Int(0), q.Int(1));
+          const int64_t t = q.Int(2);
+          auto it = last.find(key);
+          if (it != last.end() && t <= it->second.first) {
+            if (bad[key]++ < o.max_reports) {
+              problems.push_back(fmt::format(
+                  "{}: {} device {}{}: time not increasing at sample {} (t={} after {})", path,
+                  tracker ? "tracker" : "glove", key.first,
+                  tracker ? fmt::format(" station {}", key.second) : "", it->second.second,
+                  Seconds(t), Seconds(it->second.first)));
+            }
+          }
+          const int64_t index = it == last.end() ? 1 : it->second.second + 1;
+          last[key] = {t, index};
+        }
+        for (const auto& [key, n] : bad) {
+          if (n > o.max_reports) {
+            problems.push_back(fmt::format("{}: {} device {}: {} more non-increasing times", path,
+                                           tracker ? "tracker" : "glove", key.first,
+                                           n - o.max_reports));
+          }
+        }
+      }
+    }
     std::map<int64_t, GapList> recorded;
     for (const auto& g : s.Gaps()) recorded[g.device_id].emplace_back(g.t_start_ns, g.t_end_ns);
     auto gaps_of = [&](int64_t id) { return recorded.count(id) ? &recorded[id] : nullptr; };

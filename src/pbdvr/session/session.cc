@@ -517,8 +517,12 @@ void SessionReader::ForEachTrackerSample(const std::function<void(const TrackerS
     t.device_id = s.Int(0);
     t.station = static_cast<int>(s.Int(1));
     t.t_ns = s.Int(2);
-    t.position_m = Eigen::Vector3d(s.Real(3), s.Real(4), s.Real(5));
-    t.orientation = Eigen::Quaterniond(s.Real(6), s.Real(7), s.Real(8), s.Real(9));
+    // SQLite stores a NaN as NULL: read it back as NaN so that validation sees it.
+    auto real = [&s](int col) {
+      return s.IsNull(col) ? std::numeric_limits<double>::quiet_NaN() : s.Real(col);
+    };
+    t.position_m = Eigen::Vector3d(real(3), real(4), real(5));
+    t.orientation = Eigen::Quaterniond(real(6), real(7), real(8), real(9));
     fn(t);
   }
 }

@@ -1,0 +1,153 @@
+#include "pbdvr/session/demos.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/session/plain_text.h"
+
+namespace pbdvr::session {
+namespace {
+namespace fs = std::filesystem;
+
+std::string TempPath(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("pbdvr-demos-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string p = TempPath(name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(Demos, CsvRoundTripThroughASession) {
+  const std::string csv = Write("in.csv",
+                                "demo,t,x,y,z\n3,0.5,0,0,0\n3,0.6,0.1,0,0\n3,0.75,0.2,0.1,0\n"
+                                "7,0,1,1,1\n7,0.01,1.1,1.05,1\n");
+  const auto demos = ReadDemonstrationsCsv(csv);
+  ASSERT_EQ(demos.size(), 2u);
+  EXPECT_EQ(demos[0].index, 3);
+  const std::string db = TempPath("rt.db");
+  WriteDemonstrationsSession(db, demos, true);
+  const auto back = ExtractDemonstrations(SessionReader(db));
+  ASSERT_EQ(back.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(back[k].index, demos[k].index);
+    ASSERT_EQ(back[k].position_m.size(), demos[k].position_m.size());
+    for (size_t i = 0; i < demos[k].t_s.size(); ++i) {
+      EXPECT_NEAR(back[k].t_s[i], demos[k].t_s[i], 1e-9);
+      EXPECT_EQ(back[k].position_m[i], demos[k].position_m[i]);
+    }
+  }
+  const std::string out = TempPath("out.csv");
+  ExportCsv(db, PlainTextKind::kDemos, out);
+  const auto again = ReadDemonstrationsCsv(out);
+  EXPECT_EQ(again.size(), 2u);
+  EXPECT_EQ(again[1].position_m.back(), demos[1].position_m.back());
+}
+
+TEST(Demos, NoTimeColumnMeansEquallySpacedAndExtraColumnsAreIgnored) {
+  const std::string csv = Write("not.csv", "demo,x,y,z,vx\n0,0,0,0,9\n0,1,0,0,9\n0,2,0,0,9\n");
+  DemoCsvOptions o;
+  o.rate_hz = 50;
+  const auto demos = ReadDemonstrationsCsv(csv, o);
+  ASSERT_EQ(demos[0].t_s.size(), 3u);
+  EXPECT_DOUBLE_EQ(demos[0].t_s[2], 2.0 / 50);
+}
+
+TEST(Demos, BadCsvInputsNameTheProblem) {
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"", "empty file"},
+      {"demo,t,x,y,z\n", "no samples"},
+      {"demo,t,x,y\n0,0,0,0\n", "missing column 'z'"},
+      {"demo,t,x,y,z\n0,0,0,0,nan\n", "not a finite number"},
+      {"demo,t,x,y,z\n0,0,0,0,inf\n", "not a finite number"},
+      {"demo,t,x,y,z\n0,0,0,0,abc\n", "not a number"},
+      {"demo,t,x,y,z\n0,0,0,0\n", "4 fields"},
+      {"demo,t,x,y,z\n0,1,0,0,0\n0,0.5,0,0,0\n", "does not increase"},
+      {"demo,t,x,y,z\n0,1,0,0,0\n0,1,0,0,0\n", "does not increase"},
+      {"demo,t,x,y,z\nx,1,0,0,0\n", "not an integer"},
+  };
+  for (const auto& c : cases) {
+    const std::string p = Write("bad.csv", c.text);
+    try {
+      ReadDemonstrationsCsv(p);
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos)
+          << "input: " << c.text << "\nmessage: " << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Demos, FromTrackerWithReceiverFromObjectFixedAtGrasp) {
+  // The object sits 0.1 m in front of the receiver when grasped; afterwards the hand translates
+  // and turns: the object must follow rigidly (eq. 2.3), through world_from_transmitter.
+  const std::string db = TempPath("tracker.db");
+  WriterOptions wo;
+  wo.overwrite = true;
+  Eigen::Isometry3d world_from_transmitter = Eigen::Isometry3d::Identity();
+  world_from_transmitter.translation() = Eigen::Vector3d(1, 0, 0);
+  world_from_transmitter.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  {
+    auto w = SessionWriter::Create(db, wo);
+    const int64_t dev = w->AddDevice({0, "tracker", "FASTRAK", "synth", 100, "{}"});
+    w->AddFrame({"transmitter", "world", world_from_transmitter});
+    ObjectInfo box{"box", "graspable", "box", "{}", Eigen::Isometry3d::Identity()};
+    box.initial_pose.translation() = world_from_transmitter * Eigen::Vector3d(0.1, 0, 0);
+    w->AddObject(box);
+    for (int i = 0; i <= 10; ++i) {
+      TrackerSample s;
+      s.device_id = dev;
+      s.t_ns = i * 10'000'000;
+      s.position_m = Eigen::Vector3d(0, 0, 0.01 * i);
+      s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
+      w->AddTrackerSample(s);
+    }
+    w->AddEvent({0, "grasp", "box", "{}"});
+    w->AddEvent({100'000'000, "release", "box", "{}"});
+    w->Close();
+  }
+  const auto demos = ExtractDemonstrations(SessionReader(db));
+  ASSERT_EQ(demos.size(), 1u);
+  ASSERT_EQ(demos[0].position_m.size(), 11u);
+  for (int i = 0; i <= 10; ++i) {
+    const Eigen::Vector3d in_transmitter =
+        Eigen::Vector3d(0, 0, 0.01 * i) +
+        Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0.1, 0, 0);
+    EXPECT_TRUE(demos[0].position_m[i].isApprox(world_from_transmitter * in_transmitter, 1e-12))
+        << i << ": " << demos[0].position_m[i].transpose();
+  }
+}
+
+TEST(Demos, SessionWithoutGraspsOrWithUnknownObjectIsAnError) {
+  const std::string db = TempPath("nograsp.db");
+  WriterOptions wo;
+  wo.overwrite = true;
+  {
+    auto w = SessionWriter::Create(db, wo);
+    w->AddEvent({0, "marker", "", "{}"});
+    w->Close();
+  }
+  EXPECT_THROW(ExtractDemonstrations(SessionReader(db)), Error);
+  {
+    auto w = SessionWriter::Create(db, wo);
+    w->AddEvent({0, "grasp", "ghost", "{}"});
+    w->AddEvent({1, "release", "ghost", "{}"});
+    w->Close();
+  }
+  EXPECT_THROW(ExtractDemonstrations(SessionReader(db)), Error);
+}
+
+}  // namespace
+}  // namespace pbdvr::session
