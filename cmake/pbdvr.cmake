@@ -57,6 +57,13 @@ function(pbdvr_add_test name)
     set(labels ${ARG_LABELS})
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # The sanitizer build compiles only the unit tests: `cmake --build B --target pbdvr_unit_tests`.
+  if(NOT TARGET pbdvr_unit_tests)
+    add_custom_target(pbdvr_unit_tests)
+  endif()
+  if("unit" IN_LIST labels OR "slow" IN_LIST labels)
+    add_dependencies(pbdvr_unit_tests ${name})
+  endif()
 endfunction()
 
 # pbdvr_add_bench(<name> SOURCES a_bench.cc ... DEPS <targets>): a Google Benchmark binary.

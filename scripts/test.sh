@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs every test:
+#   1. Release build of everything, all ctest suites (unit, cli, slow);
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests, run;
+#   3. libFuzzer targets (CSV importer, session reader) for a bounded time, when clang is present;
+#   4. clang-format check of every C++ file.
+# Environment: JOBS (default: nproc), FUZZ_SECONDS (default 20 per target), SKIP_SANITIZERS=1.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc)}
+FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+start=$(date +%s)
+stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
+
+stamp "dependencies"
+scripts/install-deps.sh
+
+stamp "release build"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPBDVR_STRICT_SOURCES=ON > build.configure.log 2>&1 \
+  || { cat build.configure.log; exit 1; }
+cmake --build build -j"$JOBS"
+
+stamp "tests (release)"
+ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
+
+if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
+  stamp "sanitizer build (ASan + UBSan, unit tests)"
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
+    -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_STRICT_SOURCES=ON > build-asan.configure.log 2>&1 \
+    || { cat build-asan.configure.log; exit 1; }
+  cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests
+  stamp "tests (sanitizers)"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -L unit --output-on-failure -j"$JOBS" --timeout 900
+fi
+
+if command -v clang++ > /dev/null 2>&1; then
+  stamp "fuzzing (${FUZZ_SECONDS}s per target)"
+  cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBDVR_BUILD_FUZZERS=ON -DPBDVR_BUILD_TESTS=OFF \
+    -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_ONLY="core;session" -DPBDVR_ONLY_COMMANDS="session" \
+    > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
+  cmake --build build-fuzz -j"$JOBS" --target fuzz_csv fuzz_session
+  for target in fuzz_csv fuzz_session; do
+    corpus=$(mktemp -d)
+    cp tests/fuzz/corpus/"${target#fuzz_}"/* "$corpus"/ 2> /dev/null || true
+    build-fuzz/bin/$target -max_total_time="$FUZZ_SECONDS" -max_len=65536 -print_final_stats=0 \
+      "$corpus" 2>&1 | tail -n 3
+    rm -rf "$corpus"
+  done
+else
+  stamp "fuzzing skipped: clang++ not found"
+fi
+
+stamp "clang-format check"
+files=$(git ls-files '*.cc' '*.h' | grep -E '^(src|apps|tests)/')
+clang-format --dry-run --Werror $files
+stamp "all tests passed"
