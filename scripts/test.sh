@@ -40,14 +40,18 @@ if command -v clang++ > /dev/null 2>&1; then
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBDVR_BUILD_FUZZERS=ON -DPBDVR_BUILD_TESTS=OFF \
     -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_ONLY="core;session" -DPBDVR_ONLY_COMMANDS="session" \
     > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
-  cmake --build build-fuzz -j"$JOBS" --target fuzz_csv fuzz_session
-  for target in fuzz_csv fuzz_session; do
-    corpus=$(mktemp -d)
-    cp tests/fuzz/corpus/"${target#fuzz_}"/* "$corpus"/ 2> /dev/null || true
-    build-fuzz/bin/$target -max_total_time="$FUZZ_SECONDS" -max_len=65536 -print_final_stats=0 \
-      "$corpus" 2>&1 | tail -n 3
-    rm -rf "$corpus"
+  cmake --build build-fuzz -j"$JOBS" --target fuzz_csv fuzz_session pbdvr
+  corpus=$(mktemp -d)
+  mkdir -p "$corpus/csv" "$corpus/session"
+  cp tests/fuzz/corpus/csv/* "$corpus/csv/"
+  # Session seeds are made, not stored: a real session file from the CSV seeds.
+  build-fuzz/bin/pbdvr import tests/fuzz/corpus/csv/demos.csv -o "$corpus/session/demos.db"
+  build-fuzz/bin/pbdvr import tests/fuzz/corpus/csv/tracker.csv -o "$corpus/session/tracker.db"
+  for target in csv session; do
+    build-fuzz/bin/fuzz_$target -max_total_time="$FUZZ_SECONDS" -max_len=131072 \
+      -print_final_stats=0 "$corpus/$target" 2>&1 | tail -n 2
   done
+  rm -rf "$corpus" /tmp/pbdvr-fuzz-*
 else
   stamp "fuzzing skipped: clang++ not found"
 fi

@@ -1,0 +1,13 @@
+# libFuzzer targets (clang only): the CSV importer and the session reader must never crash.
+if(NOT PBDVR_BUILD_FUZZERS)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PBDVR_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+endif()
+foreach(t csv session)
+  add_executable(fuzz_${t} fuzz_${t}.cc)
+  target_link_libraries(fuzz_${t} PRIVATE pbdvr_session)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
