@@ -8,12 +8,16 @@
 namespace pbdvr::synth {
 
 // Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
+std::vector<Generator> ReachGenerators();    // generic_reach.cc
+std::vector<Generator> Ch4Exp1Generators();  // generic_ch4_exp1.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
     std::vector<Generator> g;
     auto add = [&g](std::vector<Generator> v) { g.insert(g.end(), v.begin(), v.end()); };
     (void)add;
+    add(ReachGenerators());
+    add(Ch4Exp1Generators());
     return g;
   }();
   return all;

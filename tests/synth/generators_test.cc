@@ -1,0 +1,204 @@
+// The registered generators `reach` and `ch4-exp1`: what they write, their rates, the
+// geometry of the thesis experiment (obstacles avoided), determinism for a seed.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/session/demos.h"
+#include "pbdvr/session/session.h"
+#include "pbdvr/synth/registry.h"
+
+namespace pbdvr::synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Temp {
+  Temp() {
+    dir = fs::temp_directory_path() /
+          ("pbdvr_synth_gen_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(dir);
+  }
+  ~Temp() { fs::remove_all(dir); }
+  std::string Path(const std::string& name) const { return (dir / name).string(); }
+  fs::path dir;
+  static inline int counter = 0;
+};
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string RunGenerator(const std::string& name, uint64_t seed, const std::string& out) {
+  GeneratorRequest request;
+  request.seed = seed;
+  request.out = out;
+  return FindGenerator(name).run(request);
+}
+
+// Median interval between consecutive samples (s).
+double MedianDt(const std::vector<int64_t>& t) {
+  std::vector<double> dt;
+  for (size_t i = 1; i < t.size(); ++i) dt.push_back((t[i] - t[i - 1]) * 1e-9);
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  return dt[dt.size() / 2];
+}
+
+TEST(Registry, NamesAreUniqueAndKnown) {
+  std::set<std::string> names;
+  for (const auto& g : Generators()) {
+    EXPECT_TRUE(names.insert(g.name).second) << g.name;
+    EXPECT_FALSE(g.description.empty());
+    EXPECT_FALSE(g.output_kind.empty());
+    EXPECT_TRUE(g.run);
+  }
+  EXPECT_TRUE(names.count("reach"));
+  EXPECT_TRUE(names.count("ch4-exp1"));
+  try {
+    FindGenerator("nope");
+    FAIL() << "no throw";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("ch4-exp1"), std::string::npos);
+  }
+}
+
+// Axis-aligned box of an object from its size_json (cylinders by their bounding box).
+struct Aabb {
+  Eigen::Vector3d lo, hi;
+};
+Aabb BoxOf(const session::ObjectInfo& o) {
+  const auto j = nlohmann::json::parse(o.size_json);
+  Eigen::Vector3d half;
+  if (o.shape == "cylinder") {
+    half = Eigen::Vector3d(j["radius"], j["radius"], 0.5 * j["height"].get<double>());
+  } else {
+    half = 0.5 * Eigen::Vector3d(j["x"], j["y"], j["z"]);
+  }
+  const Eigen::Vector3d c = o.initial_pose.translation();
+  return {c - half, c + half};
+}
+bool Overlap(const Aabb& a, const Aabb& b) {
+  return (a.lo.array() < b.hi.array()).all() && (b.lo.array() < a.hi.array()).all();
+}
+
+TEST(Ch4Exp1, OneDemonstrationPastTheObstacles) {
+  Temp tmp;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::string path = tmp.Path("e" + std::to_string(seed) + ".db");
+    const std::string summary = RunGenerator("ch4-exp1", seed, path);
+    EXPECT_NE(summary.find("1 demonstration"), std::string::npos) << summary;
+    session::SessionReader s(path);
+    const auto objects = s.Objects();
+    ASSERT_EQ(objects.size(), 4u);
+    int obstacles = 0;
+    session::ObjectInfo box;
+    for (const auto& o : objects) {
+      obstacles += o.role == "obstacle";
+      if (o.role == "graspable") box = o;
+    }
+    EXPECT_EQ(obstacles, 2);
+    EXPECT_EQ(box.shape, "box");
+
+    // Tracker at 50 Hz (thesis 4.3: 20 ms), glove at 150 Hz.
+    std::vector<int64_t> tt, gt;
+    for (const auto& t : s.TrackerSamples()) tt.push_back(t.t_ns);
+    for (const auto& g : s.GloveSamples()) gt.push_back(g.t_ns);
+    EXPECT_NEAR(MedianDt(tt), 0.020, 1e-9);
+    EXPECT_NEAR(MedianDt(gt), 1.0 / 150.0, 1e-9);
+    EXPECT_NEAR(static_cast<double>(gt.size()) / tt.size(), 3.0, 0.05);
+
+    const auto demos = session::ExtractDemonstrations(s);
+    ASSERT_EQ(demos.size(), 1u);
+    const auto& d = demos[0];
+    EXPECT_EQ(d.object, box.name);
+    EXPECT_GT(d.position_m.size(), 50u);
+    EXPECT_LT((d.position_m.front() - box.initial_pose.translation()).norm(), 1e-9);
+    // Put down on the plane on the other side of the obstacles.
+    EXPECT_NEAR(d.position_m.back().y(), 0.25, 0.01);
+    EXPECT_NEAR(d.position_m.back().z(), 0.025, 0.005);
+    EXPECT_LT(d.position_m.front().y(), -0.2);
+    // The carried box never touches an obstacle and stays above the table.
+    const Eigen::Vector3d half = 0.5 * (BoxOf(box).hi - BoxOf(box).lo);
+    for (const auto& p : d.position_m) {
+      EXPECT_GT(p.z() - half.z(), -0.004);
+      for (const auto& o : objects) {
+        if (o.role != "obstacle") continue;
+        ASSERT_FALSE(Overlap({p - half, p + half}, BoxOf(o))) << "seed " << seed << " " << o.name;
+      }
+    }
+  }
+}
+
+TEST(Reach, EightReachesBetweenRandomPoints) {
+  Temp tmp;
+  const std::string path = tmp.Path("r.db");
+  RunGenerator("reach", 4, path);
+  session::SessionReader s(path);
+  std::vector<int64_t> tt;
+  for (const auto& t : s.TrackerSamples()) tt.push_back(t.t_ns);
+  EXPECT_NEAR(MedianDt(tt), 1.0 / 120.0, 1e-9);
+  const auto demos = session::ExtractDemonstrations(s);
+  ASSERT_EQ(demos.size(), 8u);
+  std::set<double> starts;
+  for (const auto& d : demos) {
+    EXPECT_GT((d.position_m.back() - d.position_m.front()).norm(), 0.18);
+    starts.insert(d.position_m.front().x());
+  }
+  EXPECT_EQ(starts.size(), 8u);  // every reach starts somewhere else
+  int trials = 0;
+  for (const auto& e : s.Events()) trials += e.kind == "trial_start";
+  EXPECT_EQ(trials, 8);
+  // A few dropped records across seeds, each recorded as a gap.
+  int dropped = 0;
+  for (const auto& g : s.Gaps()) dropped += g.reason == "dropped";
+  for (uint64_t seed = 5; seed <= 6; ++seed) {
+    RunGenerator("reach", seed, tmp.Path("r" + std::to_string(seed) + ".db"));
+    for (const auto& g :
+         session::SessionReader(tmp.Path("r" + std::to_string(seed) + ".db")).Gaps()) {
+      dropped += g.reason == "dropped";
+    }
+  }
+  EXPECT_GT(dropped, 0);
+}
+
+TEST(Generators, DeterministicForTheSeed) {
+  Temp tmp;
+  for (const std::string name : {"reach", "ch4-exp1"}) {
+    RunGenerator(name, 7, tmp.Path(name + "_a.db"));
+    RunGenerator(name, 7, tmp.Path(name + "_b.db"));
+    RunGenerator(name, 8, tmp.Path(name + "_c.db"));
+    const std::string a = Bytes(tmp.Path(name + "_a.db"));
+    EXPECT_EQ(a, Bytes(tmp.Path(name + "_b.db"))) << name;
+    EXPECT_NE(a, Bytes(tmp.Path(name + "_c.db"))) << name;
+  }
+}
+
+TEST(Generators, ExistingOutputIsAnError) {
+  Temp tmp;
+  const std::string path = tmp.Path("x.db");
+  std::ofstream(path) << "keep";
+  EXPECT_THROW(RunGenerator("ch4-exp1", 1, path), Error);
+  EXPECT_EQ(Bytes(path), "keep");
+  GeneratorRequest request;
+  request.seed = 1;
+  request.out = path;
+  request.overwrite = true;
+  FindGenerator("ch4-exp1").run(request);
+  EXPECT_NO_THROW(session::SessionReader{path});
+}
+
+}  // namespace
+}  // namespace pbdvr::synth
