@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <fmt/format.h>
@@ -108,6 +109,14 @@ Curve PolylineThrough(const Points& points, const std::vector<double>& params,
   return Curve(1, std::move(knots), std::move(ctrl));
 }
 
+// The distinct interior knots of `curve`, each once, in a clamped vector of `degree`.
+std::vector<double> SimpleKnots(const Curve& curve, int degree) {
+  std::vector<double> knots(degree + 1, curve.u_min());
+  for (const auto& [u, mult] : InteriorKnots(curve)) knots.push_back(u);
+  knots.insert(knots.end(), degree + 1, curve.u_max());
+  return knots;
+}
+
 struct Checked {
   Curve curve;
   std::vector<double> params, dist;
@@ -172,56 +181,117 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
   for (int deg = 1;; ++deg) {
     curve = RemoveKnotsWithinBound(curve, params, errors, tol);
     if (deg >= p_final) break;
-    // Raise the degree, refit on the raised knots, re-project (P&T 9.4.4 loop body).
+    // Raise the degree and refit (P&T 9.4.4 loop body). The refit uses the surviving knots at
+    // multiplicity one (the smoothest raised curve, and fewer unknowns than the elevated knot
+    // vector of P&T); when that system is singular, the elevated knots; when both are, the
+    // elevated curve itself (same shape, same errors).
     Curve raised = curve.ElevateDegree(1);
-    try {
-      Curve refit = internal::SolveLeastSquares(points, params, deg + 1, raised.knots());
-      std::vector<double> projected = params;
-      errors = internal::ProjectAll(refit, points, projected, true);
-      // Projection may reorder points with equal parameters by round-off: keep them sorted.
-      if (std::is_sorted(projected.begin(), projected.end())) params = projected;
-      curve = std::move(refit);
-    } catch (const Error&) {
-      // Too few points for the raised knots: keep the elevated curve (same shape, same errors).
-      curve = std::move(raised);
+    bool refitted = false;
+    for (const std::vector<double>& knots : {SimpleKnots(curve, deg + 1), raised.knots()}) {
+      try {
+        Curve refit = internal::SolveLeastSquares(points, params, deg + 1, knots);
+        std::vector<double> projected = params;
+        errors = internal::ProjectAll(refit, points, projected, true);
+        // Projection may reorder points with equal parameters by round-off: keep them sorted.
+        if (std::is_sorted(projected.begin(), projected.end())) params = projected;
+        curve = std::move(refit);
+        refitted = true;
+        break;
+      } catch (const Error&) {
+      }
     }
+    if (!refitted) curve = std::move(raised);
   }
-  // The removal-only curve is within the bound by construction; check it anyway.
+  // Candidates, best first: a least-squares refit on the final knots (closest and smoothest),
+  // the same with knots added where it exceeds E, the removal-only curve (within the bound by
+  // construction, checked anyway), and last the starting polyline raised to degree p.
   Checked removal_only = Verify(curve, points, params);
-  // A final least-squares refit on the final knots is usually closer and smoother.
-  Checked best = removal_only;
+  Checked best;
   int refinements = 0;
   std::vector<double> knots = curve.knots();
+  std::vector<double> previous;  // knots before the last refinement
+  Checked last;                  // the last successful refit
+  bool one_at_a_time = false;    // after a refinement made the system singular
   for (; refinements <= options.max_refinements; ++refinements) {
     Checked refit;
     try {
       refit = Verify(internal::SolveLeastSquares(points, params, p_final, knots), points, params);
     } catch (const Error&) {
-      break;
+      if (previous.empty() || one_at_a_time) break;
+      // Too many knots at once: go back and add only the worst span's knot per pass.
+      knots = previous;
+      one_at_a_time = true;
+      refit = last;
     }
     if (refit.max_error <= tol) {
       best = std::move(refit);
       break;
     }
-    // Insert a knot in the middle of each span that holds a point beyond E, and retry.
-    std::vector<double> extra;
+    // Insert a knot in the middle of each span that holds a point beyond E (when both halves
+    // keep data), worst span first, and retry.
+    std::vector<std::pair<double, double>> extra;  // (error, knot)
     for (size_t k = 0; k < points.size(); ++k) {
       if (refit.dist[k] <= tol) continue;
       const int span =
           FindSpan(p_final, knots, static_cast<int>(knots.size()) - p_final - 1, params[k]);
-      const double mid = 0.5 * (knots[span] + knots[span + 1]);
-      if (knots[span + 1] - knots[span] > 1e-9 && (extra.empty() || extra.back() != mid)) {
-        extra.push_back(mid);
-      }
+      const double a = knots[span], b = knots[span + 1], mid = 0.5 * (a + b);
+      const auto lo = std::lower_bound(params.begin(), params.end(), a);
+      const auto at = std::lower_bound(params.begin(), params.end(), mid);
+      const auto hi = std::lower_bound(params.begin(), params.end(), b);
+      if (b - a > 1e-9 && lo != at && at != hi) extra.emplace_back(refit.dist[k], mid);
     }
-    std::sort(extra.begin(), extra.end());
-    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
     if (extra.empty()) break;
-    knots.insert(knots.end(), extra.begin(), extra.end());
+    std::sort(extra.begin(), extra.end(), std::greater<>());
+    if (one_at_a_time) extra.resize(1);
+    previous = knots;
+    last = refit;
+    for (const auto& [err, u] : extra) {
+      if (std::find(knots.begin(), knots.end(), u) == knots.end()) knots.push_back(u);
+    }
     std::sort(knots.begin(), knots.end());
   }
+  // The refit is usually well inside E: spend the slack on more removals at degree p, refitting
+  // after each pass, while the refit stays within E.
+  for (int pass = 0; pass < 8 && best.max_error <= tol; ++pass) {
+    std::vector<double> slack_errors = best.dist;
+    std::vector<double> pass_params = best.params;
+    if (!std::is_sorted(pass_params.begin(), pass_params.end())) break;
+    const Curve fewer = RemoveKnotsWithinBound(best.curve, pass_params, slack_errors, tol);
+    if (fewer.num_control_points() == best.curve.num_control_points()) break;
+    try {
+      Checked refit =
+          Verify(internal::SolveLeastSquares(points, pass_params, p_final, fewer.knots()), points,
+                 pass_params);
+      if (!(refit.max_error <= tol)) break;
+      best = std::move(refit);
+    } catch (const Error&) {
+      break;
+    }
+  }
+  if (!(best.max_error <= tol) && removal_only.max_error <= tol) best = removal_only;
+  if (!(best.max_error <= tol)) {
+    std::vector<double> unused;
+    std::vector<double> start_params =
+        given_params.empty() ? ParameterizePoints(points, options.parameterization) : given_params;
+    // E below the data's own scatter: as many control points as points (interpolation when the
+    // parameters are distinct), then the starting polyline.
+    try {
+      const int count = static_cast<int>(points.size());
+      if (count >= p_final + 1) {
+        Checked dense = Verify(
+            internal::SolveLeastSquares(points, start_params, p_final,
+                                        CenteredLeastSquaresKnots(start_params, p_final, count)),
+            points, start_params);
+        if (dense.max_error < best.max_error) best = std::move(dense);
+      }
+    } catch (const Error&) {
+    }
+    Checked polyline =
+        Verify(PolylineThrough(points, start_params, unused).ElevateDegree(p_final - 1), points,
+               start_params);
+    if (polyline.max_error < best.max_error) best = std::move(polyline);
+  }
   FitResult result;
-  if (best.max_error > tol && removal_only.max_error <= tol) best = removal_only;
   result.curve = best.curve;
   result.params = best.params;
   result.num_control_points = best.curve.num_control_points();

@@ -59,13 +59,20 @@ Curve SolveLeastSquares(const Points& points, const std::vector<double>& params,
     }
     Eigen::SparseMatrix<double> ntn(unknowns, unknowns);
     ntn.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    // Natural ordering: a banded matrix factors without fill-in outside its band.
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+        ldlt;
     ldlt.compute(ntn);
     bool singular = ldlt.info() != Eigen::Success;
     if (!singular) {
+      // A pivot that is tiny relative to its own diagonal entry means that basis function is
+      // (nearly) a combination of the others over the data: no unique solution.
       const Eigen::VectorXd d = ldlt.vectorD();
-      const double dmax = d.cwiseAbs().maxCoeff();
-      singular = !(d.minCoeff() > 1e-12 * dmax);
+      const Eigen::VectorXd diag = ntn.diagonal();
+      for (int i = 0; i < unknowns && !singular; ++i) {
+        const double di = d[i], ai = diag[i];
+        singular = !(ai > 0.0) || !(di > 1e-13 * ai);
+      }
     }
     if (singular) {
       Fail(
