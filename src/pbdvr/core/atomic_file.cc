@@ -99,7 +99,7 @@ void AtomicPath::Commit() {
 AtomicDir::AtomicDir(std::string dir) : dir_(std::move(dir)) {
   if (dir_.empty()) throw UsageError("empty output folder");
   while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
-  EnsureParent(dir_ + "/x");
+  EnsureParent(dir_);
   if (fs::exists(dir_) && !fs::is_directory(dir_)) Fail("{}: exists and is not a folder", dir_);
   temp_dir_ = TempSibling(dir_, "tmpdir");
   std::error_code ec;
