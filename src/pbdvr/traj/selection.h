@@ -1,0 +1,71 @@
+#pragma once
+// HMM-based selection of the most consistent demonstrations in each cluster (thesis section
+// 4.3.2, steps 3-8 of algorithm 4): STFT of each axis, one k-means codebook per axis over all
+// demonstrations, one left-right HMM per cluster trained by Baum-Welch on the cluster's
+// demonstrations, every demonstration scored by log P(O | lambda) (forward algorithm), and the
+// n best of each cluster kept. A cluster with fewer than n demonstrations is not trained and
+// keeps all of them (the thesis skips the selection there).
+//
+// Modes (what the HMM observes at each STFT frame):
+//   thesis      the 3-vector of code-word indices (one per axis) as real numbers, Gaussian
+//               mixture emissions (thesis eq. 4.5-4.6). Code words are in canonical order
+//               (increasing norm), so nearby indices mean spectra of similar energy.
+//   discrete    the same symbols, one categorical emission per axis, product over the axes.
+//   continuous  the magnitude spectra themselves (3 x bins values), Gaussian mixtures.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pbdvr/hmm/train.h"
+#include "pbdvr/signal/stft.h"
+#include "pbdvr/signal/vq.h"
+
+namespace pbdvr {
+class OptionRegistry;
+}
+
+namespace pbdvr::traj {
+
+struct SelectionOptions {
+  std::string mode = "thesis";  // thesis | discrete | continuous (see above)
+  int num_selected = 2;         // n, demonstrations kept per cluster (thesis: 2)
+  std::string Check() const;
+  void Describe(OptionRegistry& registry, std::string_view section);
+};
+
+struct FeatureOptions {
+  signal::StftOptions stft;
+  signal::VqOptions vq;
+  hmm::HmmTrainOptions hmm;
+};
+
+struct ClusterSelection {
+  int cluster = 0;             // 1-based label
+  std::vector<int> members;    // demo indices, best score first (index order when not trained)
+  std::vector<double> loglik;  // log P(O | lambda) per member (same order); empty if not trained
+  std::vector<bool> selected;  // per member (same order)
+  bool trained = false;        // false: fewer than n members, selection skipped
+  std::vector<double> convergence;  // total log-likelihood after 0, 1, ... re-estimations
+  int iterations = 0;
+  bool converged = false;
+  std::string message;
+};
+
+struct SelectionResult {
+  std::vector<ClusterSelection> clusters;  // in label order
+  int frames_per_demo = 0;                 // STFT frames of each (equalized) demonstration
+  bool codebook_capped = false;            // fewer distinct frames than L on some axis
+  std::string summary;
+};
+
+// `demos`: equalized demonstrations, each N x 3 (metres); `labels`: 1-based cluster of each.
+// Throws pbdvr::Error for invalid options, demos shorter than one STFT window, fewer STFT
+// frames than HMM states, or labels that do not match the demos.
+SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureOptions& features,
+                                 const std::vector<Eigen::MatrixXd>& demos,
+                                 const std::vector<int>& labels);
+
+}  // namespace pbdvr::traj
