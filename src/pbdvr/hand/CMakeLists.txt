@@ -1,2 +1,2 @@
 # The kinematic hand model driven by glove angles, and tracker-to-world registration.
-pbdvr_add_library(hand SOURCES hand_model.cc registration.cc DEPS pbdvr_core)
+pbdvr_add_library(hand SOURCES hand_model.cc postures.cc registration.cc DEPS pbdvr_core)

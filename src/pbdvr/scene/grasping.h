@@ -1,0 +1,93 @@
+#pragma once
+// Virtual grasping (thesis 2.2.4.3 and 3.1.1). An object is grasped when at least two fingers,
+// one of them the thumb, touch it and the contacts give enough friction; it is released when the
+// condition stops holding. While grasped the object keeps receiver_from_object (eq. 2.3).
+//
+// Friction-cone test (documented in datasets/README.md): for the thumb contact (p_t, n_t) and
+// another finger's contact (p_f, n_f), with outward object normals n and the grasp line
+// d = (p_f - p_t) / |p_f - p_t|, the pair can squeeze the object when the thumb's push d lies in
+// the friction cone around its inward normal -n_t and the finger's push -d in the cone around
+// -n_f: angle(d, -n_t) <= atan(mu) and angle(-d, -n_f) <= atan(mu) (two-contact force closure
+// with Coulomb friction coefficient mu). The grasp holds when at least min_fingers - 1 fingers
+// other than the thumb pass the test with the thumb.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "pbdvr/hand/hand_model.h"
+#include "pbdvr/scene/contacts.h"
+#include "pbdvr/scene/scene.h"
+#include "pbdvr/session/session.h"
+
+namespace pbdvr {
+class OptionRegistry;
+}
+
+namespace pbdvr::scene {
+
+struct GraspOptions {
+  double friction_coefficient = 0.5;  // Coulomb mu: friction cone half-angle atan(mu)
+  int min_fingers = 2;                // fingers in force closure with the thumb, thumb included
+  double grasp_epsilon_m = 0.004;     // contact distance to start a grasp (m)
+  double release_epsilon_m = 0.008;  // contact distance to keep it (hysteresis against glove noise)
+  // Visual snap fixture of experiment 3: a box released nearly on top of another is aligned on it.
+  bool snap_fixture = false;
+  double snap_xy_m = 0.025;      // largest horizontal offset of the centres to snap (m)
+  double snap_gap_m = 0.03;      // largest gap between the faces to snap (m)
+  double snap_yaw_rad = 0.5;     // largest yaw difference to snap (rad)
+  double speed_window_s = 0.05;  // hand speed at release is measured over this window (s)
+
+  std::string Check() const;
+  void Describe(OptionRegistry& registry, std::string_view section);
+};
+
+struct GraspCheck {
+  bool grasped = false;
+  std::vector<std::string> parts;  // contacts that hold the object (thumb first)
+  std::string reason;              // why not, when not grasped
+};
+
+// The grasp condition on the contacts of one object (contacts of other objects are ignored).
+GraspCheck EvaluateGrasp(const std::vector<HandContact>& contacts, std::string_view object,
+                         const GraspOptions& options, double epsilon_m);
+
+// One time step of the demonstration: the receiver in the world and the glove's joint angles.
+struct HandFrame {
+  int64_t t_ns = 0;
+  Eigen::Isometry3d world_from_receiver = Eigen::Isometry3d::Identity();
+  hand::HandJoints joints;
+};
+
+struct GraspingResult {
+  enum class Status { kOk, kNoGrasps };
+  Status status = Status::kOk;
+  std::string message;
+  std::vector<session::Event> events;      // grasp / release (data_json: parts, hand speed)
+  std::vector<session::ObjectPose> poses;  // initial poses, every frame of a grasped object,
+                                           // and the pose after each release (snapped)
+  std::vector<session::Contact> contacts;  // contacts within the grasp epsilon, every frame
+  PoseMap final_poses;
+  int grasps = 0;
+  int snaps = 0;
+  std::string summary;
+};
+
+// Runs the grasp state machine over the frames (time order; throws on unsorted time). One
+// object is held at a time; objects do not fall when released (as in the thesis's virtual
+// environment), so a release in mid-air leaves the object where it was let go.
+GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
+                                  const hand::HandModel& model,
+                                  const std::vector<HandFrame>& frames);
+
+// The snap fixture applied to a released object: the pose aligned on top of the supporting
+// box, or the pose unchanged when no box qualifies. `snapped_on` names the support.
+Eigen::Isometry3d SnapOnTop(const GraspOptions& options, const Scene& scene, const PoseMap& poses,
+                            const std::string& object, const Eigen::Isometry3d& released,
+                            std::string* snapped_on);
+
+}  // namespace pbdvr::scene
