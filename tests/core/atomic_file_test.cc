@@ -1,0 +1,61 @@
+#include "pbdvr/core/atomic_file.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "pbdvr/core/error.h"
+
+namespace pbdvr {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path Fresh(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("pbdvr-atomic-" + std::to_string(::getpid())) / name;
+  fs::remove_all(p.parent_path());
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+TEST(AtomicFile, NothingAppearsUntilCommit) {
+  const fs::path p = Fresh("out.csv");
+  {
+    AtomicFile f(p.string());
+    f.stream() << "partial";
+    EXPECT_FALSE(fs::exists(p));
+  }
+  EXPECT_TRUE(fs::is_empty(p.parent_path()));
+  WriteFileAtomic(p.string(), "whole");
+  EXPECT_EQ(ReadFile(p.string()), "whole");
+}
+
+TEST(AtomicDir, ReplacesOnlyWhenComplete) {
+  const fs::path d = Fresh("report");
+  {
+    AtomicDir dir(d.string());
+    WriteFileAtomic(dir.Path("a/b.txt"), "1");
+    EXPECT_FALSE(fs::exists(d));
+    dir.Commit();
+  }
+  EXPECT_EQ(ReadFile((d / "a/b.txt").string()), "1");
+  {
+    AtomicDir dir(d.string());
+    WriteFileAtomic(dir.Path("c.txt"), "2");
+    // Not committed: the old folder stays as it was.
+  }
+  EXPECT_TRUE(fs::exists(d / "a/b.txt"));
+  EXPECT_FALSE(fs::exists(d / "c.txt"));
+  {
+    AtomicDir dir(d.string());
+    WriteFileAtomic(dir.Path("c.txt"), "2");
+    dir.Commit();
+  }
+  EXPECT_FALSE(fs::exists(d / "a/b.txt"));
+  EXPECT_TRUE(fs::exists(d / "c.txt"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(d.parent_path()), fs::directory_iterator()), 1);
+  EXPECT_THROW(ReadFile((d / "missing").string()), Error);
+}
+
+}  // namespace
+}  // namespace pbdvr

@@ -1,0 +1,53 @@
+#include "pbdvr/core/random.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace pbdvr {
+namespace {
+
+TEST(Rng, SameSeedSameNumbers) {
+  Rng a(42), b(42), c(43);
+  for (int i = 0; i < 100; ++i) {
+    const double x = a.Normal();
+    EXPECT_EQ(x, b.Normal());
+    (void)c;
+  }
+  EXPECT_NE(Rng(42).NextU64(), Rng(43).NextU64());
+  EXPECT_NE(Rng::Derive(1, 0).NextU64(), Rng::Derive(1, 1).NextU64());
+}
+
+TEST(Rng, DistributionsHaveTheirMoments) {
+  Rng r(7);
+  const int n = 200000;
+  double sum = 0, sum2 = 0, usum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.Normal(2.0, 3.0);
+    sum += x;
+    sum2 += x * x;
+    usum += r.Uniform();
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  EXPECT_NEAR(mean, 2.0, 0.03);
+  EXPECT_NEAR(std::sqrt(var), 3.0, 0.03);
+  EXPECT_NEAR(usum / n, 0.5, 0.005);
+  std::vector<int> counts(5, 0);
+  for (int i = 0; i < 50000; ++i) ++counts[static_cast<size_t>(r.UniformInt(0, 4))];
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+}
+
+TEST(Rng, ShuffleIsAPermutation) {
+  Rng r(3);
+  std::vector<int> v(50);
+  for (int i = 0; i < 50; ++i) v[static_cast<size_t>(i)] = i;
+  r.Shuffle(v);
+  std::vector<int> s = v;
+  std::sort(s.begin(), s.end());
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(s[static_cast<size_t>(i)], i);
+  EXPECT_FALSE(std::is_sorted(v.begin(), v.end()));
+}
+
+}  // namespace
+}  // namespace pbdvr
