@@ -1,0 +1,106 @@
+// Speed of the signal and HMM stages at the thesis's sizes (experiment 4: 12 demos of 159
+// samples, 20-sample windows -> 14 frames of 16 bins per axis, L = 64, Q = 10, M = 2) and larger.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "pbdvr/core/random.h"
+#include "pbdvr/hmm/inference.h"
+#include "pbdvr/hmm/sample.h"
+#include "pbdvr/hmm/train.h"
+#include "pbdvr/signal/spectral_symbols.h"
+#include "pbdvr/signal/stft.h"
+#include "pbdvr/signal/vq.h"
+
+namespace {
+
+using namespace pbdvr;
+
+Eigen::MatrixXd Demo(int n, uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd p(n, 3);
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      p(i, c) =
+          std::sin(0.03 * i * (c + 1) + 0.1 * static_cast<double>(seed)) + 0.01 * rng.Normal();
+    }
+  }
+  return p;
+}
+
+void BM_Stft(benchmark::State& state) {
+  const Eigen::MatrixXd demo = Demo(static_cast<int>(state.range(0)), 1);
+  for (auto _ : state) benchmark::DoNotOptimize(signal::StftPerAxis(signal::StftOptions{}, demo));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Stft)->Arg(159)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// Spectral symbols of `demos` demos of 159 samples: STFT + three codebooks of L = 64.
+void BM_SpectralVq(benchmark::State& state) {
+  std::vector<Eigen::MatrixXd> demos;
+  for (int d = 0; d < state.range(0); ++d)
+    demos.push_back(Demo(static_cast<int>(state.range(1)), d));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        signal::SpectralSymbols(signal::StftOptions{}, signal::VqOptions{}, demos));
+  }
+}
+BENCHMARK(BM_SpectralVq)->Args({12, 159})->Args({1000, 500})->Unit(benchmark::kMillisecond);
+
+hmm::GaussianMixtureHmm ThesisModel(int dim, std::vector<Eigen::MatrixXd>* seqs, int count,
+                                    int length) {
+  Rng rng(7);
+  std::vector<Eigen::MatrixXd> train;
+  for (int k = 0; k < 12; ++k) {
+    Eigen::MatrixXd s(30, dim);
+    for (int t = 0; t < 30; ++t) {
+      for (int d = 0; d < dim; ++d) s(t, d) = 2.0 * t + d + rng.Normal();
+    }
+    train.push_back(s);
+  }
+  hmm::HmmTrainOptions opt;
+  opt.max_iterations = 5;
+  const hmm::GaussianMixtureHmm model = hmm::TrainGmmHmm(opt, train).model;
+  for (int k = 0; k < count; ++k) seqs->push_back(hmm::SampleGmmHmm(model, length, rng).obs);
+  return model;
+}
+
+void BM_Forward(benchmark::State& state) {
+  std::vector<Eigen::MatrixXd> seqs;
+  const hmm::GaussianMixtureHmm model = ThesisModel(3, &seqs, 1, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(hmm::LogLikelihood(model, seqs[0]));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Forward)->Arg(30)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// Baum-Welch to convergence (cap 50) on `count` sequences of `length` steps, Q = 10, M = 2, D = 3.
+void BM_BaumWelch(benchmark::State& state) {
+  std::vector<Eigen::MatrixXd> seqs;
+  ThesisModel(3, &seqs, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  int iterations = 0;
+  for (auto _ : state) {
+    const hmm::GmmTrainResult r = hmm::TrainGmmHmm(hmm::HmmTrainOptions{}, seqs);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.loglik_history);
+  }
+  state.counters["bw_iterations"] = iterations;
+}
+BENCHMARK(BM_BaumWelch)
+    ->Args({12, 30})
+    ->Args({100, 200})
+    ->Args({1000, 48})
+    ->Unit(benchmark::kMillisecond);
+
+// One Baum-Welch iteration exactly (fixed count), the unit cost at the thesis's size.
+void BM_BaumWelchIteration(benchmark::State& state) {
+  std::vector<Eigen::MatrixXd> seqs;
+  const hmm::GaussianMixtureHmm model =
+      ThesisModel(3, &seqs, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  hmm::HmmTrainOptions opt;
+  opt.max_iterations = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(hmm::RefineGmmHmm(opt, model, seqs).loglik_history);
+}
+BENCHMARK(BM_BaumWelchIteration)->Args({12, 30})->Args({1000, 48})->Unit(benchmark::kMillisecond);
+
+}  // namespace
