@@ -1,0 +1,1 @@
+pbdvr_add_test(report_test SOURCES table_test.cc index_test.cc DEPS pbdvr_report)
