@@ -6,9 +6,12 @@
 namespace pbdvr::report {
 
 // Chapter builders (defined in ch<N>_*.cc).
+Chapter Ch4LearningChapter();  // ch4_learning.cc
 
 const std::vector<Chapter>& Chapters() {
-  static const std::vector<Chapter> chapters = {};
+  static const std::vector<Chapter> chapters = {
+      Ch4LearningChapter(),
+  };
   return chapters;
 }
 

@@ -10,6 +10,7 @@ namespace pbdvr::synth {
 // Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
 std::vector<Generator> ReachGenerators();    // generic_reach.cc
 std::vector<Generator> Ch4Exp1Generators();  // generic_ch4_exp1.cc
+std::vector<Generator> Ch4LearningGenerators();  // ch4_learning.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
@@ -18,6 +19,7 @@ const std::vector<Generator>& Generators() {
     (void)add;
     add(ReachGenerators());
     add(Ch4Exp1Generators());
+    add(Ch4LearningGenerators());
     return g;
   }();
   return all;

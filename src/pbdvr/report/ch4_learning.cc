@@ -1,0 +1,277 @@
+// Chapter 4, trajectory learning (thesis section 4.4, experiments 4 and 5): table 4.1, figures
+// 4.12, 4.13 and 4.15, and the experiment-5 rejection statistics per HMM mode. Data are
+// synthetic (pbdvr synth ch4-exp4 / ch4-exp5, documented in src/pbdvr/synth/ch4_learning.h).
+
+#include <chrono>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/progress.h"
+#include "pbdvr/core/random.h"
+#include "pbdvr/report/thesis_report.h"
+#include "pbdvr/synth/ch4_learning.h"
+#include "pbdvr/traj/learn.h"
+
+namespace pbdvr::report {
+namespace {
+
+// Thesis table 4.1: (cluster, trajectory, log probability), in the thesis's order.
+struct ThesisRow {
+  int cluster, trajectory;
+  double loglik;
+};
+constexpr ThesisRow kThesisTable41[] = {
+    {1, 10, -180.253}, {1, 12, -185.522}, {1, 6, -199.228}, {1, 1, -203.882},
+    {1, 8, -214.307},  {2, 11, -152.138}, {2, 5, -213.171}, {2, 2, -231.993},
+    {3, 3, -118.992},  {3, 7, -192.809},  {3, 4, -200.911}, {3, 9, -203.675},
+};
+constexpr double kThesisExp5RejectionRate = 0.94;
+constexpr int kThesisExp5Repetitions = 1000;
+
+// Points of the demonstrations and samples of each fitted curve, for the path figures.
+void WritePathCsvs(ThesisReport& report, const std::string& stem, const traj::LearnResult& r) {
+  std::ostringstream points, curves;
+  CsvWriter p(points), c(curves);
+  p.Row({"cluster", "demo", "selected", "x", "y", "z"});
+  c.Row({"cluster", "x", "y", "z"});
+  for (const auto& sel : r.selection.clusters) {
+    for (size_t k = 0; k < sel.members.size(); ++k) {
+      const Eigen::MatrixXd& m = r.clusters.filtered[sel.members[k]];
+      for (Eigen::Index row = 0; row < m.rows(); ++row) {
+        p << sel.cluster << r.clusters.demo_names[sel.members[k]] << (sel.selected[k] ? 1 : 0)
+          << m(row, 0) << m(row, 1) << m(row, 2);
+        p.End();
+      }
+    }
+  }
+  for (const auto& t : r.trajectories) {
+    if (!t.fitted) continue;
+    for (int s = 0; s <= 200; ++s) {
+      const Eigen::Vector3d x = t.fit.curve.Evaluate(s / 200.0);
+      c << t.cluster << x.x() << x.y() << x.z();
+      c.End();
+    }
+  }
+  WriteFileAtomic(report.Path(stem + "_points.csv"), points.str());
+  WriteFileAtomic(report.Path(stem + "_curves.csv"), curves.str());
+}
+
+std::string Source(const std::string& generator, uint64_t seed) {
+  return fmt::format("synthetic (pbdvr synth {}, seed {})", generator, seed);
+}
+
+void Experiment4(ThesisReport& report, std::string& page) {
+  const uint64_t seed = report.options().random_seed;
+  traj::LearnOptions options;  // defaults = experiments/ch4-exp4.toml
+  options.clustering.seed = seed;
+  options.ApplySeed();
+  const auto demos = synth::Ch4Exp4Demos(seed);
+  const traj::LearnResult r = traj::RunLearn(options, demos);
+  const std::string dir = "ch4_learning/";
+
+  Table t;
+  t.caption = "Table 4.1: results of trajectory clustering for experiment 4";
+  t.columns = {"cluster",  "trajectory",        "log probability",
+               "selected", "thesis trajectory", "thesis log probability"};
+  std::vector<const ThesisRow*> thesis_rows;
+  for (const auto& row : kThesisTable41) thesis_rows.push_back(&row);
+  for (const auto& c : r.selection.clusters) {
+    std::vector<const ThesisRow*> th;
+    for (const auto* row : thesis_rows) {
+      if (row->cluster == c.cluster) th.push_back(row);
+    }
+    const size_t n = std::max(c.members.size(), th.size());
+    for (size_t k = 0; k < n; ++k) {
+      std::vector<std::string> cells(6, Empty());
+      if (k == 0) cells[0] = std::to_string(c.cluster);
+      if (k < c.members.size()) {
+        cells[1] = r.clusters.demo_names[c.members[k]];
+        if (c.trained) cells[2] = Fixed(c.loglik[k], 3);
+        cells[3] = c.selected[k] ? "yes" : "no";
+      }
+      if (k < th.size()) {
+        cells[4] = std::to_string(th[k]->trajectory);
+        cells[5] = Fixed(th[k]->loglik, 3);
+      }
+      t.AddRow(cells);
+    }
+  }
+  std::string sizes;
+  for (const auto& c : r.selection.clusters) {
+    sizes += (sizes.empty() ? "" : ", ") + std::to_string(c.members.size());
+  }
+  t.note = fmt::format(
+      "Ours: {}; clusters of {} (thesis: 5, 3, 4), Q = {}, M = {}, L = {}, mode {}, n = {}. "
+      "Thesis columns: the published table 4.1. Log probabilities are not comparable in value: "
+      "they depend on the data, the codebook and the emission densities.",
+      Source("ch4-exp4", seed), sizes, options.features.hmm.num_states,
+      options.features.hmm.num_mixtures, options.features.vq.codebook_size, options.select.mode,
+      options.select.num_selected);
+  const std::string table_md = report.WriteTable(dir + "table_4_1", t);
+  report.Record({"table 4.1", "Results of trajectory clustering for experiment 4", true, table_md,
+                 Source("ch4-exp4", seed), fmt::format("clusters of {} (thesis 5, 3, 4)", sizes)});
+
+  // Figure 4.12: total log-likelihood per Baum-Welch iteration.
+  std::ostringstream conv;
+  CsvWriter cw(conv);
+  cw.Row({"cluster", "iteration", "loglik"});
+  std::string iterations;
+  for (const auto& c : r.selection.clusters) {
+    for (size_t k = 0; k < c.convergence.size(); ++k) {
+      cw << c.cluster << k << c.convergence[k];
+      cw.End();
+    }
+    iterations += (iterations.empty() ? "" : ", ") + std::to_string(c.iterations);
+  }
+  WriteFileAtomic(report.Path(dir + "figure_4_12.csv"), conv.str());
+  const bool fig12 = report.DrawFigure(
+      "fig_ch4_learning.py",
+      {"convergence", report.Path(dir + "figure_4_12.csv"), report.Path(dir + "figure_4_12.png")});
+  report.Record({"figure 4.12", "Iteration convergence graph for experiment 4", true,
+                 dir + (fig12 ? "figure_4_12.png" : "figure_4_12.csv"), Source("ch4-exp4", seed),
+                 fmt::format("Baum-Welch iterations per cluster: {} (thesis: 4)", iterations)});
+
+  // Figure 4.13: the demonstrations and one NURBS per cluster.
+  WritePathCsvs(report, dir + "figure_4_13", r);
+  const bool fig13 = report.DrawFigure(
+      "fig_ch4_learning.py",
+      {"paths", report.Path(dir + "figure_4_13_points.csv"),
+       report.Path(dir + "figure_4_13_curves.csv"), report.Path(dir + "figure_4_13.png"),
+       "Experiment 4: demonstrations and NURBS per cluster"});
+  std::string fits;
+  for (const auto& tr : r.trajectories) {
+    fits += fmt::format("{}cluster {}: {} control points, max error {:.1f} mm",
+                        fits.empty() ? "" : "; ", tr.cluster, tr.fit.num_control_points,
+                        1e3 * tr.fit.max_error_m);
+  }
+  report.Record({"figure 4.13", "NURBS curves and sampled points for experiment 4", true,
+                 dir + (fig13 ? "figure_4_13.png" : "figure_4_13_points.csv"),
+                 Source("ch4-exp4", seed), fits});
+
+  page += fmt::format(
+      "## Experiment 4: clustering and selection\n\n"
+      "Twelve synthetic demonstrations of 159 samples on three routes around a box and a "
+      "cylinder ({}). Pipeline: {}; {}.\n\n"
+      "- [Table 4.1](table_4_1.md) (our selection beside the thesis's published values)\n"
+      "- Figure 4.12: ![convergence](figure_4_12.png) (data: figure_4_12.csv). Baum-Welch "
+      "iterations per cluster: {} (thesis: converged in 4).\n"
+      "- Figure 4.13: ![paths](figure_4_13.png) (data: figure_4_13_points.csv, "
+      "figure_4_13_curves.csv). {}.\n\n",
+      Source("ch4-exp4", seed), r.clusters.summary, r.selection.summary, iterations, fits);
+}
+
+// Share of repetitions in which demo 5 (the wiggly one) is not among the n selected.
+struct Rejection {
+  std::string mode;
+  int repetitions = 0, rejected = 0, one_cluster = 0;
+  double seconds = 0.0;
+};
+
+Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResult& clusters,
+                          uint64_t seed, int repetitions) {
+  Rejection out;
+  out.mode = mode;
+  out.repetitions = repetitions;
+  const auto t0 = std::chrono::steady_clock::now();
+  traj::SelectionOptions select;
+  select.mode = mode;
+  Progress progress("ch4-exp5 " + mode, static_cast<size_t>(repetitions));
+  for (int rep = 0; rep < repetitions; ++rep) {
+    traj::FeatureOptions f;
+    const uint64_t s = Rng::Derive(seed, static_cast<uint64_t>(rep)).NextU64();
+    f.vq.random_seed = s;
+    f.hmm.random_seed = s;
+    const auto r =
+        traj::SelectConsistent(select, f, clusters.equalized, clusters.clustering.labels);
+    for (const auto& c : r.clusters) {
+      for (size_t k = 0; k < c.members.size(); ++k) {
+        if (clusters.demo_names[c.members[k]] == "5" && !c.selected[k]) ++out.rejected;
+      }
+    }
+    progress.Tick();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void Experiment5(ThesisReport& report, std::string& page) {
+  const uint64_t seed = report.options().random_seed;
+  const std::string dir = "ch4_learning/";
+  traj::LearnOptions options;
+  options.clustering.seed = seed;
+  options.ApplySeed();
+  const auto demos = synth::Ch4Exp5Demos(seed);
+  const traj::LearnResult r = traj::RunLearn(options, demos);
+  WritePathCsvs(report, dir + "figure_4_15", r);
+  const bool fig15 = report.DrawFigure(
+      "fig_ch4_learning.py",
+      {"paths", report.Path(dir + "figure_4_15_points.csv"),
+       report.Path(dir + "figure_4_15_curves.csv"), report.Path(dir + "figure_4_15.png"),
+       "Experiment 5: demonstrations (5 = wiggly) and the NURBS of the selected ones"});
+  std::string selected;
+  for (const auto& c : r.selection.clusters) {
+    for (size_t k = 0; k < c.members.size(); ++k) {
+      if (c.selected[k]) {
+        selected += (selected.empty() ? "" : ", ") + r.clusters.demo_names[c.members[k]];
+      }
+    }
+  }
+  report.Record({"figure 4.15", "NURBS and sampled points for experiment 5", true,
+                 dir + (fig15 ? "figure_4_15.png" : "figure_4_15_points.csv"),
+                 Source("ch4-exp5", seed),
+                 fmt::format("{} cluster(s) (thesis: 1); selected demos {}",
+                             r.clusters.clustering.num_clusters, selected)});
+
+  const int reps = report.options().quick ? 20 : kThesisExp5Repetitions;
+  Table t;
+  t.caption = "Experiment 5: how often the wiggly demonstration is rejected";
+  t.columns = {"HMM mode", "repetitions", "rejected", "rejection rate", "thesis", "run time (s)"};
+  std::string rates;
+  for (const std::string mode : {"thesis", "discrete", "continuous"}) {
+    const Rejection rej = RepeatSelection(mode, r.clusters, seed, reps);
+    const double rate = static_cast<double>(rej.rejected) / rej.repetitions;
+    t.AddRow({mode, std::to_string(rej.repetitions), std::to_string(rej.rejected), Percent(rate),
+              mode == "thesis" ? Percent(kThesisExp5RejectionRate, 0) + " of 1000" : Empty(),
+              Fixed(rej.seconds, 2)});
+    rates += fmt::format("{}{} {}", rates.empty() ? "" : ", ", mode, Percent(rate));
+  }
+  t.note = fmt::format(
+      "Ours: {}; {} clusters; each repetition re-runs STFT, k-means (L = 64 per axis) and "
+      "Baum-Welch (Q = 10, M = 2) with a different seed on the same demonstrations and keeps "
+      "the n = 2 best. Thesis: 94% over 1000 repetitions with the setting of experiment 4 (its "
+      "mode is our 'thesis' mode).{}",
+      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters,
+      report.options().quick ? " Quick mode: reduced repetitions." : "");
+  const std::string md = report.WriteTable(dir + "exp5_rejection", t);
+  report.Record({"ch4-exp5 rejection", "Rejection of the wiggly demonstration per HMM mode", true,
+                 md, Source("ch4-exp5", seed), rates + " (thesis 94%)"});
+  page += fmt::format(
+      "## Experiment 5: robustness of the selection\n\n"
+      "Five synthetic demonstrations of 200 samples on one route, the fifth with strong "
+      "wiggles ({}). {} cluster(s); selected demos in one run: {}.\n\n"
+      "- Figure 4.15: ![paths](figure_4_15.png) (data: figure_4_15_points.csv, "
+      "figure_4_15_curves.csv)\n"
+      "- [Rejection statistics per HMM mode](exp5_rejection.md): {} over {} repetitions each "
+      "(thesis: 94% of 1000).\n",
+      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps);
+}
+
+}  // namespace
+
+Chapter Ch4LearningChapter() {
+  return {"Chapter 4: trajectory learning (experiments 4 and 5)", [](ThesisReport& report) {
+            std::string page =
+                "# Chapter 4: trajectory clustering and HMM selection (experiments 4 and 5)\n\n"
+                "Algorithm 4 of the thesis run by `pbdvr learn` on synthetic demonstrations "
+                "(the thesis's recordings are not available). Every number below computed by "
+                "pbdvr is *synthetic*; the thesis's published numbers sit beside them.\n\n";
+            Experiment4(report, page);
+            Experiment5(report, page);
+            report.WritePage("ch4_learning/README.md", page);
+          }};
+}
+
+}  // namespace pbdvr::report

@@ -1,0 +1,125 @@
+// Trajectory learning (thesis algorithm 4): each stage and the whole `learn` pipeline on
+// ch4-exp4 (12 demos x 159 samples) and on 1,000 demos x 500 samples (three routes).
+
+#include <benchmark/benchmark.h>
+
+#include "pbdvr/core/random.h"
+#include "pbdvr/signal/spectral_symbols.h"
+#include "pbdvr/synth/ch4_learning.h"
+#include "pbdvr/synth/motion.h"
+#include "pbdvr/traj/learn.h"
+
+namespace {
+
+using namespace pbdvr;
+
+const std::vector<session::Demonstration>& Exp4() {
+  static const auto demos = synth::Ch4Exp4Demos(1);
+  return demos;
+}
+
+// 1,000 demonstrations of 500 samples on the three routes of ch4-exp4.
+const std::vector<session::Demonstration>& Large() {
+  static const auto demos = [] {
+    std::vector<session::Demonstration> out;
+    const auto base = synth::Ch4Exp4Demos(1);
+    synth::MotionOptions motion;
+    motion.via_jitter_m = 0.012;
+    for (int i = 0; i < 1000; ++i) {
+      const auto& b = base[i % 3 == 0 ? 0 : i % 3 == 1 ? 1 : 2];  // demos 1, 2, 3: routes A, B, C
+      // Via points of the route: resample the route's first demo at 5 points.
+      std::vector<Eigen::Vector3d> via;
+      for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
+      Rng rng = Rng::Derive(7, static_cast<uint64_t>(i));
+      session::Demonstration d;
+      d.source = "bench";
+      d.index = i;
+      for (const auto& s : synth::HumanMotionSamples(via, 500, motion, rng)) {
+        d.t_s.push_back(s.t_s);
+        d.position_m.push_back(s.position_m);
+      }
+      out.push_back(std::move(d));
+    }
+    return out;
+  }();
+  return demos;
+}
+
+const std::vector<session::Demonstration>& Input(int which) { return which ? Large() : Exp4(); }
+
+void BM_ClusterStage(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  traj::ClusterStageOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::RunClusterStage(o, demos));
+  state.SetLabel(state.range(0) ? "1000x500" : "ch4-exp4");
+}
+
+void BM_DistanceMatrix(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  std::vector<traj::Path3> paths;
+  for (const auto& d : demos) paths.push_back(d.position_m);
+  traj::DistanceOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix(o, paths));
+  state.SetLabel(state.range(0) ? "1000x500 eq. 4.1" : "ch4-exp4 eq. 4.1");
+}
+
+void BM_DtwMatrixExp4(benchmark::State& state) {
+  std::vector<traj::Path3> paths;
+  for (const auto& d : Exp4()) paths.push_back(d.position_m);
+  traj::DistanceOptions o;
+  o.metric = "dtw";
+  for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix(o, paths));
+}
+
+void BM_AverageLink(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  std::vector<traj::Path3> paths;
+  for (const auto& d : demos) paths.push_back(d.position_m);
+  const Eigen::MatrixXd d = traj::DistanceMatrix({}, paths);
+  traj::ClusterOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::AverageLinkCluster(o, d));
+  state.SetLabel(state.range(0) ? "1000 demos" : "12 demos");
+}
+
+void BM_Selection(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  const auto clusters = traj::RunClusterStage({}, demos);
+  traj::SelectionOptions o;
+  o.mode = state.range(1) == 0 ? "thesis" : state.range(1) == 1 ? "discrete" : "continuous";
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        traj::SelectConsistent(o, {}, clusters.equalized, clusters.clustering.labels));
+  }
+  state.SetLabel((state.range(0) ? "1000x500 " : "ch4-exp4 ") + o.mode);
+}
+
+void BM_SpectralSymbols(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  const auto clusters = traj::RunClusterStage({}, demos);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(signal::SpectralSymbols({}, {}, clusters.equalized));
+  }
+}
+
+void BM_Learn(benchmark::State& state) {
+  const auto& demos = Input(static_cast<int>(state.range(0)));
+  traj::LearnOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::RunLearn(o, demos));
+  state.SetLabel(state.range(0) ? "1000x500" : "ch4-exp4");
+}
+
+BENCHMARK(BM_DistanceMatrix)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DtwMatrixExp4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AverageLink)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClusterStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpectralSymbols)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Selection)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Learn)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Learn)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace

@@ -1,0 +1,150 @@
+#include "pbdvr/traj/selection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
+#include "pbdvr/hmm/inference.h"
+#include "pbdvr/signal/spectral_symbols.h"
+#include "pbdvr/synth/ch4_learning.h"
+
+namespace pbdvr::traj {
+namespace {
+
+Eigen::MatrixXd ToMatrix(const session::Demonstration& d) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(d.position_m.size()), 3);
+  for (size_t k = 0; k < d.position_m.size(); ++k) m.row(k) = d.position_m[k].transpose();
+  return m;
+}
+
+std::vector<Eigen::MatrixXd> Exp5(uint64_t seed) {
+  std::vector<Eigen::MatrixXd> demos;
+  for (const auto& d : synth::Ch4Exp5Demos(seed)) demos.push_back(ToMatrix(d));
+  return demos;
+}
+
+TEST(Selection, KeepsTheHighestLogLikelihoodsOfEachCluster) {
+  const auto demos = Exp5(3);
+  // Two clusters: {0, 1, 4} and {2, 3}.
+  const std::vector<int> labels = {1, 1, 2, 2, 1};
+  for (const std::string mode : {"thesis", "discrete", "continuous"}) {
+    SelectionOptions o;
+    o.mode = mode;
+    FeatureOptions f;
+    const SelectionResult r = SelectConsistent(o, f, demos, labels);
+    ASSERT_EQ(r.clusters.size(), 2u);
+    for (const auto& c : r.clusters) {
+      ASSERT_TRUE(c.trained) << mode;
+      ASSERT_EQ(c.loglik.size(), c.members.size());
+      std::set<int> want, got(c.members.begin(), c.members.end());
+      for (size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] == c.cluster) want.insert(static_cast<int>(i));
+      }
+      EXPECT_EQ(got, want);
+      // Exactly n selected, and no unselected demo scores higher than a selected one.
+      EXPECT_EQ(std::count(c.selected.begin(), c.selected.end(), true), 2);
+      double worst_selected = INFINITY, best_rejected = -INFINITY;
+      for (size_t k = 0; k < c.members.size(); ++k) {
+        EXPECT_TRUE(std::isfinite(c.loglik[k]));
+        if (c.selected[k])
+          worst_selected = std::min(worst_selected, c.loglik[k]);
+        else
+          best_rejected = std::max(best_rejected, c.loglik[k]);
+      }
+      EXPECT_GE(worst_selected, best_rejected);
+      EXPECT_TRUE(std::is_sorted(c.loglik.rbegin(), c.loglik.rend()));
+      // Baum-Welch never lowers the total likelihood (figure 4.12 is non-decreasing).
+      ASSERT_GE(c.convergence.size(), 2u);
+      for (size_t k = 1; k < c.convergence.size(); ++k) {
+        EXPECT_GE(c.convergence[k], c.convergence[k - 1] - 1e-6 * std::abs(c.convergence[k]));
+      }
+    }
+  }
+}
+
+TEST(Selection, ScoresAreTheForwardLogLikelihoodOfAnIndependentlyTrainedModel) {
+  // Same features and training options through the signal and hmm APIs directly.
+  const auto demos = Exp5(4);
+  const std::vector<int> labels(demos.size(), 1);
+  SelectionOptions o;
+  FeatureOptions f;
+  const SelectionResult r = SelectConsistent(o, f, demos, labels);
+  const auto sym = signal::SpectralSymbols(f.stft, f.vq, demos);
+  std::vector<Eigen::MatrixXd> seqs;
+  for (const auto& s : sym.symbols) seqs.push_back(s.cast<double>());
+  const auto model = hmm::TrainGmmHmm(f.hmm, seqs).model;
+  const auto& c = r.clusters[0];
+  for (size_t k = 0; k < c.members.size(); ++k) {
+    EXPECT_NEAR(c.loglik[k], hmm::LogLikelihood(model, seqs[c.members[k]]), 1e-9);
+  }
+}
+
+TEST(Selection, SmallClustersAreNotTrained) {
+  const auto demos = Exp5(5);
+  const std::vector<int> labels = {1, 1, 1, 1, 2};  // cluster 2 has one demo (< n = 2)
+  const SelectionResult r = SelectConsistent({}, {}, demos, labels);
+  ASSERT_EQ(r.clusters.size(), 2u);
+  EXPECT_TRUE(r.clusters[0].trained);
+  EXPECT_FALSE(r.clusters[1].trained);
+  EXPECT_EQ(r.clusters[1].members, std::vector<int>{4});
+  EXPECT_EQ(r.clusters[1].selected, std::vector<bool>{true});
+  EXPECT_TRUE(r.clusters[1].loglik.empty());
+}
+
+TEST(Selection, WigglyDemonstrationIsUsuallyRejected) {
+  // Thesis experiment 5 in miniature: the fifth (wiggly) demonstration must be rejected in
+  // most of a few repetitions with different seeds (the report measures the rate).
+  const auto demos = Exp5(1);
+  const std::vector<int> labels(demos.size(), 1);
+  int rejected = 0;
+  const int reps = 10;
+  for (int s = 1; s <= reps; ++s) {
+    FeatureOptions f;
+    f.vq.random_seed = s;
+    f.hmm.random_seed = s;
+    const auto r = SelectConsistent({}, f, demos, labels);
+    const auto& c = r.clusters[0];
+    for (size_t k = 0; k < c.members.size(); ++k) {
+      if (c.members[k] == 4 && !c.selected[k]) ++rejected;
+    }
+  }
+  EXPECT_GE(rejected, 7);
+}
+
+TEST(Selection, IdenticalDemonstrationsGiveEqualFiniteScores) {
+  const auto demos = Exp5(6);
+  const std::vector<Eigen::MatrixXd> same(4, demos[0]);
+  const auto r = SelectConsistent({}, {}, same, {1, 1, 1, 1});
+  const auto& c = r.clusters[0];
+  for (double l : c.loglik) {
+    EXPECT_TRUE(std::isfinite(l));
+    EXPECT_NEAR(l, c.loglik[0], 1e-9 * std::abs(l));
+  }
+  // Ties keep input order.
+  EXPECT_EQ(c.members, (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(Selection, BadInputsAreErrors) {
+  const auto demos = Exp5(7);
+  std::vector<Eigen::MatrixXd> short_demos;
+  for (const auto& d : demos) short_demos.push_back(d.topRows(60));  // 5 frames < 10 states
+  EXPECT_THROW(SelectConsistent({}, {}, short_demos, {1, 1, 1, 1, 1}), Error);
+  EXPECT_THROW(SelectConsistent({}, {}, demos, {1, 1}), Error);
+  EXPECT_THROW(SelectConsistent({}, {}, {}, {}), Error);
+  auto nan = demos;
+  nan[2](7, 1) = std::nan("");
+  EXPECT_THROW(SelectConsistent({}, {}, nan, {1, 1, 1, 1, 1}), Error);
+  SelectionOptions bad;
+  bad.mode = "viterbi";
+  EXPECT_THROW(SelectConsistent(bad, {}, demos, {1, 1, 1, 1, 1}), Error);
+  bad = {};
+  bad.num_selected = 0;
+  EXPECT_FALSE(bad.Check().empty());
+}
+
+}  // namespace
+}  // namespace pbdvr::traj
