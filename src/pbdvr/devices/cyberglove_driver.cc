@@ -110,7 +110,7 @@ bool CyberGloveDriver::StopStreaming(std::string_view form) {
   return port_->Drain(60, 200) == 0;
 }
 
-void CyberGloveDriver::Open() {
+void CyberGloveDriver::Identify() {
   Close();
   if (const std::string problem = options_.Check(); !problem.empty()) Fail(problem);
   port_ = std::make_unique<SerialPort>(port_path_, options_.serial);
@@ -184,6 +184,11 @@ void CyberGloveDriver::Open() {
           "the status-byte switch");
   decoder_.set_format(
       cg::RecordFormat{identity_.sensors, options_.timestamp, options_.status_byte});
+  decoder_.set_byte_time_ns(10'000'000'000LL / options_.serial.baud);
+}
+
+void CyberGloveDriver::StartStreaming() {
+  if (!port_) Fail("port is not open");
   if (options_.stream) {
     port_->Write("S");
   } else {
@@ -219,7 +224,14 @@ void CyberGloveDriver::Read(int timeout_ms, std::vector<cg::Record>* out) {
   }
   uint8_t chunk[1024];
   const size_t n = port_->Read(chunk, sizeof chunk, wait_ms);
-  if (n > 0) decoder_.Feed(chunk, n, MonotonicNs(), out);
+  if (n == 0) return;
+  const size_t first = out->size();
+  decoder_.Feed(chunk, n, MonotonicNs(), out);
+  for (size_t i = first; i < out->size(); ++i) {
+    auto& r = (*out)[i];
+    if (r.t_ns <= last_t_ns_) r.t_ns = last_t_ns_ + 1;
+    last_t_ns_ = r.t_ns;
+  }
 }
 
 void CyberGloveDriver::SetActuator(int actuator, int amplitude) {

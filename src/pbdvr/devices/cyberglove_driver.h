@@ -46,7 +46,13 @@ class CyberGloveDriver {
   // Opens the port, stops any streaming, identifies the glove (?S ?R ?G, then ?K ?V), sets the
   // sample period and switches and starts streaming. Throws pbdvr::Error
   // "glove on PORT: WHY" when the glove does not identify or refuses a setting.
-  void Open();
+  void Open() {
+    Identify();
+    StartStreaming();
+  }
+  // Open() in two steps, so that a capture identifies every device before any streams.
+  void Identify();
+  void StartStreaming();
   void Close();
   bool is_open() const { return port_ != nullptr; }
 
@@ -79,6 +85,7 @@ class CyberGloveDriver {
   GloveIdentity identity_;
   cyberglove::Decoder decoder_{cyberglove::RecordFormat{}};
   int64_t next_poll_ns_ = 0;
+  int64_t last_t_ns_ = 0;  // record times are kept strictly increasing
   bool poll_outstanding_ = false;
 };
 

@@ -82,7 +82,7 @@ void Decoder::Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<R
   size_t begin = 0;
   for (size_t i = 0; i < size; ++i) {
     buffer_.push_back(data[i]);
-    times_.push_back(t_ns);
+    times_.push_back(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_);
     if (data[i] == 0) {
       OnFrame(begin, buffer_.size() - 1, out);
       buffer_.clear();

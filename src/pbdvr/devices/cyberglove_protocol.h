@@ -54,6 +54,9 @@ class Decoder {
  public:
   explicit Decoder(RecordFormat format) : format_(format) {}
   void set_format(RecordFormat format) { format_ = format; }
+  // Transmission time of one byte on the line (10 bits per byte): the bytes of one read are
+  // dated backwards from the time of the read, so records read together get distinct times.
+  void set_byte_time_ns(int64_t ns) { byte_time_ns_ = ns; }
   const RecordFormat& format() const { return format_; }
 
   // Appends bytes received at t_ns and appends every completed record to `out`.
@@ -74,6 +77,7 @@ class Decoder {
  private:
   void OnFrame(size_t begin, size_t end, std::vector<Record>* out);
   RecordFormat format_;
+  int64_t byte_time_ns_ = 86'806;  // 115200 baud
   std::vector<uint8_t> buffer_;
   std::vector<int64_t> times_;  // arrival time of each buffered byte
   Counters counters_;

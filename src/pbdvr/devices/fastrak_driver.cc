@@ -73,7 +73,7 @@ std::string FastrakDriver::Query(std::string_view command, std::string_view pref
   return {};
 }
 
-void FastrakDriver::Open() {
+void FastrakDriver::Identify() {
   Close();
   if (const std::string problem = options_.Check(); !problem.empty()) Fail(problem);
   port_ = std::make_unique<SerialPort>(port_path_, options_.serial);
@@ -113,6 +113,11 @@ void FastrakDriver::Open() {
   }
   if (options_.RecordFormat() == ft::Format::kBinary) port_->Write("f");
   decoder_.Configure(items, options_.RecordFormat());
+  decoder_.set_byte_time_ns(10'000'000'000LL / options_.serial.baud);
+}
+
+void FastrakDriver::StartStreaming() {
+  if (!port_) Fail("port is not open");
   port_->Write("C");
 }
 
@@ -133,8 +138,10 @@ void FastrakDriver::Read(int timeout_ms, std::vector<TrackerPose>* out) {
   if (n == 0) return;
   records_.clear();
   decoder_.Feed(chunk, n, MonotonicNs(), &records_);
-  for (const auto& r : records_) {
+  for (auto& r : records_) {
     if (r.station > options_.stations) continue;
+    if (r.t_ns <= last_t_ns_) r.t_ns = last_t_ns_ + 1;
+    last_t_ns_ = r.t_ns;
     out->push_back(ToPose(r, true));
   }
 }

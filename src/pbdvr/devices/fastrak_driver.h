@@ -48,7 +48,13 @@ class FastrakDriver {
   FastrakDriver(std::string port, FastrakOptions options);
   ~FastrakDriver();
   // Throws pbdvr::Error "tracker on PORT: WHY" when the tracker does not identify.
-  void Open();
+  void Open() {
+    Identify();
+    StartStreaming();
+  }
+  // Open() in two steps, so that a capture identifies every device before any streams.
+  void Identify();
+  void StartStreaming();
   void Close();
   bool is_open() const { return port_ != nullptr; }
   // Waits up to timeout_ms and appends decoded poses. Throws DeviceLost.
@@ -70,6 +76,7 @@ class FastrakDriver {
   TrackerIdentity identity_;
   fastrak::Decoder decoder_{{2, 11, 1}, fastrak::Format::kAscii};
   std::vector<fastrak::Record> records_;
+  int64_t last_t_ns_ = 0;  // record times are kept strictly increasing
 };
 
 }  // namespace pbdvr::devices

@@ -221,7 +221,9 @@ bool Decoder::Parse(size_t pos, Record* r) const {
 
 void Decoder::Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<Record>* out) {
   buffer_.insert(buffer_.end(), data, data + size);
-  times_.insert(times_.end(), size, t_ns);
+  for (size_t i = 0; i < size; ++i) {
+    times_.push_back(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_);
+  }
   const size_t record_size = static_cast<size_t>(RecordSize(items_, format_));
   size_t pos = 0;
   while (pos < buffer_.size()) {

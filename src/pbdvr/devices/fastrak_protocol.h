@@ -63,6 +63,8 @@ class Decoder {
  public:
   Decoder(std::vector<int> items, Format format) : items_(std::move(items)), format_(format) {}
   void Configure(std::vector<int> items, Format format);
+  // Transmission time of one byte (see cyberglove::Decoder::set_byte_time_ns).
+  void set_byte_time_ns(int64_t ns) { byte_time_ns_ = ns; }
   void Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<Record>* out);
   void Reset();
 
@@ -80,6 +82,7 @@ class Decoder {
   bool Parse(size_t pos, Record* record) const;
   std::vector<int> items_;
   Format format_;
+  int64_t byte_time_ns_ = 86'806;  // 115200 baud
   std::vector<uint8_t> buffer_;
   std::vector<int64_t> times_;
   Counters counters_;

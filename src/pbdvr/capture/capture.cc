@@ -1,0 +1,267 @@
+#include "pbdvr/capture/capture.h"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "pbdvr/core/error.h"
+
+namespace pbdvr::capture {
+namespace fs = std::filesystem;
+using devices::MonotonicNs;
+
+std::string CaptureOptions::Check() const {
+  if (glove_port.empty() && tracker_port.empty())
+    return "no device: give a glove and/or a tracker port";
+  if (!glove_port.empty()) {
+    if (std::string p = glove.Check(); !p.empty()) return p;
+  }
+  if (!tracker_port.empty()) {
+    if (std::string p = tracker.Check(); !p.empty()) return p;
+  }
+  if (!(duration_s >= 0 && duration_s < 1e7)) return "duration_s must be >= 0 (0: until stopped)";
+  if (!(watchdog_s >= 0.2 && watchdog_s <= 60)) return "watchdog_s must be in [0.2, 60]";
+  if (!(commit_interval_s > 0 && commit_interval_s <= 1)) {
+    return "commit_interval_s must be in (0, 1]: a crash loses at most this much";
+  }
+  if (!(status_interval_s > 0)) return "status_interval_s must be > 0";
+  return {};
+}
+
+void CaptureOptions::Describe(OptionRegistry& r, std::string_view section) {
+  r.Add(section, "duration_s", &duration_s, "stop after this many seconds (0: until stopped)");
+  r.Add(section, "watchdog_s", &watchdog_s, "reopen a device silent for this long, s");
+  r.Add(section, "commit_interval_s", &commit_interval_s,
+        "longest time between durable commits, s");
+  r.Add(section, "subject", &subject, "subject name stored in the session meta");
+}
+
+std::string CaptureStatus::Line() const {
+  std::string line = fmt::format("{:7.1f} s", elapsed_s);
+  for (const auto& d : devices) {
+    line += fmt::format(" | {} {:6.1f} Hz", d.name, d.rate_hz);
+    if (d.stats.dropped_records) line += fmt::format(" drop {}", d.stats.dropped_records);
+    if (d.stats.in_gap) line += " NO DATA";
+  }
+  line += fmt::format(" | gaps {} | {:.1f} MB", gaps, static_cast<double>(file_bytes) / 1e6);
+  return line;
+}
+
+namespace {
+
+int64_t FileBytes(const std::string& path) {
+  std::error_code ec;
+  int64_t total = 0;
+  for (const char* side : {"", "-wal"}) {
+    const auto n = fs::file_size(path + side, ec);
+    if (!ec) total += static_cast<int64_t>(n);
+  }
+  return total;
+}
+
+}  // namespace
+
+CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setup,
+                         const std::string& path, const std::function<bool()>& should_stop,
+                         const std::function<void(const CaptureStatus&)>& on_status) {
+  if (const std::string problem = options.Check(); !problem.empty()) throw UsageError(problem);
+  if (path.empty()) throw UsageError("no output session path");
+  if (fs::exists(path) && !options.overwrite) {
+    Fail("{}: already exists (use --overwrite to replace it)", path);
+  }
+  WorkerOptions wo;
+  wo.watchdog_s = options.watchdog_s;
+
+  // Identify both devices before anything is written.
+  std::unique_ptr<GloveWorker> glove;
+  std::unique_ptr<TrackerWorker> tracker;
+  devices::cyberglove::Calibration calibration;
+  if (!options.glove_port.empty()) {
+    glove = std::make_unique<GloveWorker>(options.glove_port, options.glove,
+                                          devices::cyberglove::Calibration{}, wo);
+    glove->Open();
+    const auto& id = glove->driver().identity();
+    calibration = setup.calibration.value_or(devices::cyberglove::Calibration::Default(id.sensors));
+    calibration.right_handed = id.right_handed;
+    if (const std::string p = calibration.Check(id.sensors); !p.empty()) {
+      Fail("glove on {}: calibration does not fit this glove: {}", options.glove_port, p);
+    }
+    glove->set_calibration(calibration);
+  }
+  if (!options.tracker_port.empty()) {
+    tracker = std::make_unique<TrackerWorker>(options.tracker_port, options.tracker, wo);
+    tracker->Open();
+  }
+
+  session::WriterOptions wopt;
+  wopt.atomic = false;
+  wopt.overwrite = options.overwrite;
+  wopt.commit_interval_ns = static_cast<int64_t>(options.commit_interval_s * 1e9);
+  auto writer = session::SessionWriter::Create(path, wopt);
+  writer->SetMeta("rig", "CyberGlove + FASTRAK (pbdvr capture)");
+  if (!options.subject.empty()) writer->SetMeta("subject", options.subject);
+  for (const auto& [k, v] : setup.meta) writer->SetMeta(k, v);
+  for (const auto& f : setup.frames) writer->AddFrame(f);
+  for (const auto& o : setup.objects) writer->AddObject(o);
+
+  std::vector<DeviceReport> reports;
+  if (glove) {
+    const auto& id = glove->driver().identity();
+    session::DeviceInfo d;
+    d.kind = "glove";
+    d.model = fmt::format("CyberGlove {}", id.sensors);
+    d.port = options.glove_port;
+    d.rate_hz = options.glove.rate_hz;
+    nlohmann::json cfg = {{"sensors", id.sensors},
+                          {"mask", fmt::format("0x{:06X}", id.mask)},
+                          {"right_handed", id.right_handed},
+                          {"version", id.version},
+                          {"stream", options.glove.stream},
+                          {"timestamp", options.glove.timestamp},
+                          {"status_byte", options.glove.status_byte},
+                          {"angles", "22-sensor order, rad"},
+                          {"distal_coupled", id.sensors == 18},
+                          {"ack_bytes", id.ack_bytes},
+                          {"stop", id.stop_form},
+                          {"baud", options.glove.serial.baud}};
+    d.config_json = cfg.dump();
+    const int64_t device_id = writer->AddDevice(d);
+    if (!id.right_handed)
+      writer->SetMeta("hand", "left");
+    else
+      writer->SetMeta("hand", "right");
+    for (int i = 0; i < id.sensors; ++i) {
+      writer->AddCalibration({device_id, i, calibration.offset[i], calibration.gain[i]});
+    }
+    reports.push_back({"glove", device_id, 0, options.glove.rate_hz, 0, {}});
+  }
+  if (tracker) {
+    const auto& id = tracker->driver().identity();
+    session::DeviceInfo d;
+    d.kind = "tracker";
+    d.model = "FASTRAK";
+    d.port = options.tracker_port;
+    d.rate_hz = 120.0 / options.tracker.stations;
+    nlohmann::json cfg = {{"stations", options.tracker.stations},
+                          {"format", options.tracker.format},
+                          {"angles", options.tracker.angles},
+                          {"units", "cm"},
+                          {"active", id.active},
+                          {"firmware", id.status.firmware},
+                          {"system_id", id.status.system_id},
+                          {"baud", options.tracker.serial.baud}};
+    d.config_json = cfg.dump();
+    reports.push_back({"tracker", writer->AddDevice(d), 0, d.rate_hz, 0, {}});
+  }
+  writer->Commit();
+
+  const int64_t start_ns = MonotonicNs();
+  size_t r = 0;
+  if (glove) glove->Start(reports[r++].device_id, start_ns);
+  if (tracker) tracker->Start(reports[r++].device_id, start_ns);
+
+  CaptureResult result;
+  std::vector<session::Gap> all_gaps;
+  const auto stop_all = [&] {
+    if (glove) glove->Stop();
+    if (tracker) tracker->Stop();
+  };
+  const auto drain = [&] {
+    size_t i = 0;
+    if (glove) {
+      auto samples = glove->TakeSamples();
+      for (const auto& s : samples) writer->AddGloveSample(s);
+      reports[i++].samples += static_cast<int64_t>(samples.size());
+      for (const auto& g : glove->TakeGaps()) {
+        writer->AddGap(g);
+        all_gaps.push_back(g);
+      }
+    }
+    if (tracker) {
+      auto samples = tracker->TakeSamples();
+      for (const auto& s : samples) writer->AddTrackerSample(s);
+      reports[i].samples += static_cast<int64_t>(samples.size());
+      for (const auto& g : tracker->TakeGaps()) {
+        writer->AddGap(g);
+        all_gaps.push_back(g);
+      }
+    }
+  };
+
+  const auto duration_ns = static_cast<int64_t>(options.duration_s * 1e9);
+  const auto status_ns = static_cast<int64_t>(options.status_interval_s * 1e9);
+  int64_t next_status = start_ns + status_ns;
+  std::vector<int64_t> last_counts(reports.size(), 0);
+  int64_t last_status_ns = start_ns;
+  try {
+    while (true) {
+      const int64_t now = MonotonicNs();
+      if (duration_ns > 0 && now - start_ns >= duration_ns) {
+        result.status = CaptureResult::Status::kCompleted;
+        break;
+      }
+      if (should_stop && should_stop()) {
+        result.status = CaptureResult::Status::kStopped;
+        break;
+      }
+      drain();
+      writer->MaybeCommit();
+      if (on_status && now >= next_status) {
+        CaptureStatus st;
+        st.elapsed_s = static_cast<double>(now - start_ns) * 1e-9;
+        st.devices = reports;
+        size_t i = 0;
+        if (glove) st.devices[i++].stats = glove->stats();
+        if (tracker) st.devices[i].stats = tracker->stats();
+        const double dt = static_cast<double>(now - last_status_ns) * 1e-9;
+        for (size_t k = 0; k < reports.size(); ++k) {
+          const double per = reports[k].name == "tracker" ? options.tracker.stations : 1;
+          st.devices[k].rate_hz =
+              static_cast<double>(reports[k].samples - last_counts[k]) / dt / per;
+          last_counts[k] = reports[k].samples;
+          st.gaps += st.devices[k].stats.gaps + (st.devices[k].stats.in_gap ? 1 : 0);
+        }
+        st.file_bytes = FileBytes(path);
+        last_status_ns = now;
+        next_status = now + status_ns;
+        on_status(st);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const int64_t end_ns = MonotonicNs();
+    stop_all();
+    drain();
+    result.duration_s = static_cast<double>(end_ns - start_ns) * 1e-9;
+    writer->SetMeta("duration_s", fmt::format("{:.3f}", result.duration_s));
+    writer->Close();
+  } catch (...) {
+    stop_all();
+    throw;
+  }
+
+  size_t i = 0;
+  if (glove) reports[i++].stats = glove->stats();
+  if (tracker) reports[i].stats = tracker->stats();
+  std::string parts;
+  for (auto& d : reports) {
+    const double per = d.name == "tracker" ? options.tracker.stations : 1;
+    d.rate_hz =
+        result.duration_s > 0 ? static_cast<double>(d.samples) / result.duration_s / per : 0;
+    parts += fmt::format("{}{} {} samples ({:.1f} Hz{}, {} dropped)", parts.empty() ? "" : ", ",
+                         d.name, d.samples, d.rate_hz, d.name == "tracker" ? " per station" : "",
+                         d.stats.dropped_records);
+  }
+  result.devices = reports;
+  result.gaps = all_gaps;
+  result.message =
+      result.status == CaptureResult::Status::kCompleted ? "duration reached" : "stopped";
+  result.summary = fmt::format("captured {:.1f} s ({}): {}; {} gaps -> {}", result.duration_s,
+                               result.message, parts, all_gaps.size(), path);
+  return result;
+}
+
+}  // namespace pbdvr::capture
