@@ -41,12 +41,14 @@ std::string RunCh4Exp1(const GeneratorRequest& request) {
   const Eigen::Vector3d pick(0.34, -0.25, 0.5 * kBoxSideM);
   const Eigen::Vector3d place(0.34, 0.25, 0.5 * kBoxSideM);
   setup.objects = {
-      Object("table", "table", "plane", R"({"x":1.0,"y":0.8})", Eigen::Vector3d::Zero()),
-      Object("box", "graspable", "box", fmt::format(R"({{"x":{0},"y":{0},"z":{0}}})", kBoxSideM),
-             pick),
-      Object("obstacle_box", "obstacle", "box", R"({"x":0.10,"y":0.10,"z":0.18})",
+      Object("table", "table", "plane", R"({"x":1.0,"y":0.8,"colour":"grey"})",
+             Eigen::Vector3d::Zero()),
+      Object("box", "graspable", "box",
+             fmt::format(R"({{"x":{0},"y":{0},"z":{0},"colour":"yellow"}})", kBoxSideM), pick),
+      Object("obstacle_box", "obstacle", "box", R"({"x":0.10,"y":0.10,"z":0.18,"colour":"red"})",
              Eigen::Vector3d(0.45, 0.0, 0.09)),
-      Object("obstacle_cylinder", "obstacle", "cylinder", R"({"radius":0.045,"height":0.22})",
+      Object("obstacle_cylinder", "obstacle", "cylinder",
+             R"({"radius":0.045,"height":0.22,"colour":"blue"})",
              Eigen::Vector3d(0.22, 0.02, 0.11)),
   };
 

@@ -33,12 +33,12 @@ std::string RunReach(const GeneratorRequest& request) {
   table.name = "table";
   table.role = "table";
   table.shape = "plane";
-  table.size_json = R"({"x":1.2,"y":1.0})";
+  table.size_json = R"({"x":1.2,"y":1.0,"colour":"grey"})";
   session::ObjectInfo marker;
   marker.name = "marker";
   marker.role = "graspable";
   marker.shape = "sphere";
-  marker.size_json = fmt::format(R"({{"radius":{}}})", kMarkerRadiusM);
+  marker.size_json = fmt::format(R"({{"radius":{},"colour":"green"}})", kMarkerRadiusM);
 
   MotionOptions motion;
   motion.speed_variation = 0.15;
