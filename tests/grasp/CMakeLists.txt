@@ -1,2 +1,5 @@
-file(GLOB _grasp_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-pbdvr_add_test(grasp_test SOURCES ${_grasp_tests} DEPS pbdvr_grasp)
+pbdvr_add_test(grasp_test
+  SOURCES barrett_test.cc classifier_test.cc evaluation_test.cc heuristics_test.cc postures_test.cc
+  DEPS pbdvr_grasp)
+# The synthetic data set and experiment 5.3.2 (needs the synth module).
+pbdvr_add_test(grasp_synth_test SOURCES ch5_data_test.cc DEPS pbdvr_synth pbdvr_grasp)

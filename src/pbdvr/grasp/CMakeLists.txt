@@ -1,5 +1,6 @@
 # Grasp analysis (thesis chapter 5): taxonomy, classifier with contact heuristics, evaluation,
-# Barrett grasp mapping, pregrasp planning.
+# Barrett grasp mapping, postures from sessions, pregrasp planning.
 pbdvr_add_library(grasp
   SOURCES taxonomy.cc postures.cc heuristics.cc classifier.cc evaluation.cc barrett.cc
-  DEPS pbdvr_core)
+          session_postures.cc pregrasp.cc experiment.cc
+  DEPS pbdvr_core pbdvr_session pbdvr_nurbs pbdvr_traj)

@@ -257,7 +257,8 @@ void GraspClassifyOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.Add(
       s, "heuristics_file", &heuristics_file,
       "JSON file of rules and cones (empty: built-in table 5.1, = datasets/grasp/heuristics.json)");
-  r.Add(s, "test_subject", &subject, "classify only this subject's postures (empty: all)");
+  r.Add(s, "test_subjects", &subjects, "classify only these subjects (comma list; empty: all)");
+  r.Add(s, "exclude_subjects", &exclude_subjects, "never classify these subjects (comma list)");
 }
 
 Classification ClassifyPosture(const GraspModel& model, const Posture& posture,
@@ -300,10 +301,27 @@ GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const 
     config = options.heuristics_file.empty() ? DefaultHeuristics()
                                              : ReadHeuristicsFile(options.heuristics_file);
   }
+  auto split = [](const std::string& list) {
+    std::set<std::string> out;
+    size_t start = 0;
+    while (start < list.size()) {
+      size_t end = list.find(',', start);
+      if (end == std::string::npos) end = list.size();
+      std::string item = list.substr(start, end - start);
+      item.erase(0, item.find_first_not_of(" \t"));
+      item.erase(item.find_last_not_of(" \t") + 1);
+      if (!item.empty()) out.insert(item);
+      start = end + 1;
+    }
+    return out;
+  };
+  const std::set<std::string> only = split(options.subjects),
+                              never = split(options.exclude_subjects);
   GraspClassifyResult result;
   int correct = 0, labelled = 0;
   for (const auto& p : test.postures) {
-    if (!options.subject.empty() && p.subject != options.subject) continue;
+    if (!only.empty() && !only.count(p.subject)) continue;
+    if (never.count(p.subject)) continue;
     Classification c = ClassifyPosture(model, p, options.use_heuristics ? &config : nullptr);
     result.heuristic_changes += c.heuristic.changed;
     result.predictions.push_back({p.subject, p.trial, p.label, c.predicted});
@@ -313,8 +331,10 @@ GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const 
     }
     result.details.push_back(std::move(c));
   }
-  if (result.predictions.empty())
-    Fail("{}: no postures of subject '{}'", test.source, options.subject);
+  if (result.predictions.empty()) {
+    Fail("{}: no postures left to classify (test_subjects '{}', exclude_subjects '{}')",
+         test.source, options.subjects, options.exclude_subjects);
+  }
   result.summary =
       fmt::format("classified {} postures ({} heuristics, {} decisions changed by a rule)",
                   result.predictions.size(), options.use_heuristics ? "with" : "without",

@@ -66,9 +66,10 @@ Json GraspModelToJson(const GraspModel& model);
 GraspModel GraspModelFromJson(const Json& j, const std::string& source);
 
 struct GraspClassifyOptions {
-  bool use_heuristics = true;   // apply the table 5.1 rules after the nearest-neighbour ranking
-  std::string heuristics_file;  // JSON rules and cones (empty: the built-in table 5.1)
-  std::string subject;          // classify only this subject's postures (empty: all)
+  bool use_heuristics = true;    // apply the table 5.1 rules after the nearest-neighbour ranking
+  std::string heuristics_file;   // JSON rules and cones (empty: the built-in table 5.1)
+  std::string subjects;          // classify only these subjects' postures (comma list; empty: all)
+  std::string exclude_subjects;  // and never these (comma list)
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };

@@ -7,8 +7,8 @@
 // label is 1..11 or the grasp's snake_case name; contacts is the number of hand elements
 // touching the object (empty = unknown); part<i>/n<i>* are the hand element and the unit
 // contact normal (pointing out of the object) of contact i, empty for unused slots.
-// Hand frame: x from the wrist toward the middle fingertip, y toward the thumb (radial side),
-// z out of the palm (palmar side, where grasped objects sit).
+// Hand frame = the hand model's palm frame (hand/hand_model.h): x from the wrist toward the
+// middle finger, y toward the thumb, z out of the back of the hand (grasped objects sit at -z).
 
 #include <array>
 #include <string>

@@ -80,9 +80,10 @@ int JointIndex(std::string_view name) {
 
 const std::array<std::string_view, kNumHandParts>& HandParts() {
   static const std::array<std::string_view, kNumHandParts> parts = {
-      "palm",         "thumb_proximal",  "thumb_distal",   "index_proximal", "index_middle",
-      "index_distal", "middle_proximal", "middle_middle",  "middle_distal",  "ring_proximal",
-      "ring_middle",  "ring_distal",     "pinky_proximal", "pinky_middle",   "pinky_distal"};
+      "palm",           "thumb_proximal", "thumb_middle",  "thumb_distal",
+      "index_proximal", "index_middle",   "index_distal",  "middle_proximal",
+      "middle_middle",  "middle_distal",  "ring_proximal", "ring_middle",
+      "ring_distal",    "pinky_proximal", "pinky_middle",  "pinky_distal"};
   return parts;
 }
 

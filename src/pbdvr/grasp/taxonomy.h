@@ -29,9 +29,10 @@ const std::array<std::string_view, kNumJoints>& JointNames();
 // Index of a joint name, -1 when unknown.
 int JointIndex(std::string_view name);
 
-// Hand elements for contacts: palm, thumb_{proximal,distal}, and {index,middle,ring,pinky}_
-// {proximal,middle,distal}: 15 in all.
-inline constexpr int kNumHandParts = 15;
+// Hand elements for contacts, named as the hand model names its segments (hand/hand_model.h):
+// palm and {thumb,index,middle,ring,pinky}_{proximal,middle,distal} (for the thumb: metacarpal,
+// proximal and distal phalanx): 16 in all.
+inline constexpr int kNumHandParts = 16;
 const std::array<std::string_view, kNumHandParts>& HandParts();
 int HandPartIndex(std::string_view name);  // -1 when unknown
 

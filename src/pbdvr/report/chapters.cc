@@ -6,11 +6,13 @@
 namespace pbdvr::report {
 
 // Chapter builders (defined in ch<N>_*.cc).
+Chapter Chapter5Grasp();  // ch5_grasp.cc
 Chapter Ch4LearningChapter();  // ch4_learning.cc
 
 const std::vector<Chapter>& Chapters() {
   static const std::vector<Chapter> chapters = {
       Ch4LearningChapter(),
+      Chapter5Grasp(),
   };
   return chapters;
 }

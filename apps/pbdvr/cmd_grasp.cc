@@ -1,0 +1,275 @@
+// Grasp analysis (thesis chapter 5): postures from sessions, training, classification with the
+// contact heuristics of table 5.1, evaluation tables, Barrett grasp database, pregrasp plans.
+
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_options.h"
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/json.h"
+#include "pbdvr/grasp/barrett.h"
+#include "pbdvr/grasp/classifier.h"
+#include "pbdvr/grasp/evaluation.h"
+#include "pbdvr/grasp/pregrasp.h"
+#include "pbdvr/grasp/session_postures.h"
+#include "pbdvr/report/table.h"
+
+namespace pbdvr::cli {
+namespace {
+
+using namespace pbdvr::grasp;
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A model file (JSON) or training postures (CSV), by content.
+GraspModel LoadModelOrTrain(const std::string& path, const GraspTrainOptions& train) {
+  const std::string text = ReadFile(path);
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') {
+    Json j;
+    try {
+      j = Json::parse(text);
+    } catch (const std::exception& e) {
+      Fail("{}: not valid JSON ({})", path, e.what());
+    }
+    return GraspModelFromJson(j, path);
+  }
+  return TrainGraspModel(train, ReadPosturesCsv(path)).model;
+}
+
+report::Table ConfusionTable(const ConfusionMatrix& m) {
+  report::Table t;
+  t.caption = "Confusion matrix (rows: true grasp, columns: predicted grasp)";
+  t.columns = {"true\\predicted"};
+  for (int c = 1; c <= kNumGrasps; ++c) t.columns.push_back(std::to_string(c));
+  for (int r = 1; r <= kNumGrasps; ++r) {
+    std::vector<std::string> row = {std::to_string(r)};
+    for (int c = 1; c <= kNumGrasps; ++c) row.push_back(std::to_string(m[r - 1][c - 1]));
+    t.AddRow(row);
+  }
+  return t;
+}
+
+report::Table RatesTable(const std::vector<RateRow>& rows) {
+  report::Table t;
+  t.caption = "Recognition rates (correct / trials)";
+  t.columns = {"label", "trials", "correct", "rate"};
+  for (const auto& r : rows) {
+    t.AddRow({r.name, std::to_string(r.trials), std::to_string(r.correct),
+              r.trials ? FormatNumber(r.rate) : report::Empty()});
+  }
+  return t;
+}
+
+}  // namespace
+
+void AddCommands_grasp(CLI::App& app, Context& ctx) {
+  auto* group = GetOrAddGroup(app, "grasp",
+                              "Grasp analysis (thesis ch. 5): classify, evaluate, map to a "
+                              "Barrett hand, plan pregrasps");
+  {
+    auto* cmd = group->add_subcommand(
+        "postures",
+        "Grasp postures CSV from sessions: glove angles, contacts and contact "
+        "normals (hand frame) at each grasp event");
+    cmd->footer("Example:\n  pbdvr grasp postures a.db b.db -o postures.csv");
+    struct State {
+      std::vector<std::string> sessions;
+      std::string out;
+      SessionPostureOptions options;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    cmd->add_option("SESSION", st->sessions, "session file(s)")->required();
+    cmd->add_option("-o,--output", st->out, "postures CSV to write")->required();
+    st->options.Describe(st->registry, "postures");
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st] {
+      st->binding->Resolve();
+      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      std::vector<Posture> all;
+      for (const auto& s : st->sessions) {
+        auto p = PosturesFromSession(st->options, s);
+        all.insert(all.end(), p.begin(), p.end());
+      }
+      WriteFileAtomic(st->out, PosturesToCsv(all));
+      int labelled = 0;
+      for (const auto& p : all) labelled += p.label > 0;
+      fmt::print("wrote {}: {} postures from {} session(s), {} labelled\n", st->out, all.size(),
+                 st->sessions.size(), labelled);
+    });
+  }
+  {
+    auto* cmd = group->add_subcommand(
+        "train",
+        "Grasp model from labelled postures: joint selection by variance analysis "
+        "(figure 5.3) and one pattern per grasp");
+    cmd->footer("Example:\n  pbdvr grasp train training.csv --grasp.train_subject e1 -o e1.json");
+    struct State {
+      std::string in, out;
+      GraspTrainOptions options;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    cmd->add_option("POSTURES", st->in, "labelled postures CSV")->required();
+    cmd->add_option("-o,--output", st->out, "model JSON to write")->required();
+    st->options.Describe(st->registry, "grasp");
+    st->registry.Alias("grasp.features", "features");
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st] {
+      st->binding->Resolve();
+      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      const auto result = TrainGraspModel(st->options, ReadPosturesCsv(st->in));
+      WriteJsonFile(st->out, GraspModelToJson(result.model));
+      fmt::print("wrote {}: {}\n", st->out, result.summary);
+    });
+  }
+  {
+    auto* cmd = group->add_subcommand(
+        "classify",
+        "Classify grasp postures: nearest-neighbour ranking of the grasp patterns, "
+        "then the contact heuristics of table 5.1");
+    cmd->footer(
+        "Examples:\n"
+        "  pbdvr grasp classify --train e1.json --test postures.csv -o predictions.csv\n"
+        "  pbdvr grasp classify --train training.csv --test postures.csv --no-heuristics "
+        "--features all -o p.csv");
+    struct State {
+      std::string train, test, out;
+      bool no_heuristics = false;
+      GraspTrainOptions train_options;
+      GraspClassifyOptions options;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    cmd->add_option("--train", st->train, "model JSON (grasp train) or labelled postures CSV")
+        ->required();
+    cmd->add_option("--test", st->test, "postures CSV to classify (labelled)")->required();
+    cmd->add_option("-o,--output", st->out, "predictions CSV: subject,trial,label,predicted")
+        ->required();
+    cmd->add_flag("--no-heuristics", st->no_heuristics,
+                  "nearest-neighbour ranking only (the thesis's ablation)");
+    st->train_options.Describe(st->registry, "grasp");
+    st->options.Describe(st->registry, "classify");
+    st->registry.Alias("grasp.features", "features");
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st] {
+      st->binding->Resolve();
+      if (st->no_heuristics) st->options.use_heuristics = false;
+      if (auto why = st->train_options.Check(); !why.empty()) throw UsageError(why);
+      const GraspModel model = LoadModelOrTrain(st->train, st->train_options);
+      const auto result = ClassifyPostures(st->options, model, ReadPosturesCsv(st->test));
+      WriteFileAtomic(st->out, PredictionsToCsv(result.predictions));
+      fmt::print("wrote {}: {}\n", st->out, result.summary);
+    });
+  }
+  {
+    auto* cmd = group->add_subcommand(
+        "evaluate",
+        "Confusion matrix and recognition rates (tables 5.2/5.3) of a predictions "
+        "CSV, as CSV, Markdown and LaTeX");
+    cmd->footer("Example:\n  pbdvr grasp evaluate predictions.csv -o eval/");
+    auto in = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    cmd->add_option("PREDICTIONS", *in, "predictions CSV (subject,trial,label,predicted)")
+        ->required();
+    cmd->add_option("-o,--output", *out, "output folder (replaced atomically)")->required();
+    cmd->callback([in, out] {
+      const auto predictions = ReadPredictionsCsv(*in);
+      const auto confusion = Confusion(predictions);
+      const auto rates = Rates(confusion);
+      AtomicDir dir(*out);
+      const report::Table c = ConfusionTable(confusion), r = RatesTable(rates);
+      WriteFileAtomic(dir.Path("confusion.csv"), c.ToCsv());
+      WriteFileAtomic(dir.Path("confusion.md"), c.ToMarkdown());
+      WriteFileAtomic(dir.Path("confusion.tex"), c.ToLatex());
+      WriteFileAtomic(dir.Path("rates.csv"), r.ToCsv());
+      WriteFileAtomic(dir.Path("rates.md"), r.ToMarkdown());
+      WriteFileAtomic(dir.Path("rates.tex"), r.ToLatex());
+      dir.Commit();
+      const RateRow& overall = rates.back();
+      fmt::print("wrote {}: {} predictions, overall {} of {} correct ({:.1f}%)\n", *out,
+                 predictions.size(), overall.correct, overall.trials, 100.0 * overall.rate);
+    });
+  }
+  {
+    auto* cmd = group->add_subcommand(
+        "map",
+        "Per-user Barrett grasp database: each (grouped) grasp label with its 4 Barrett "
+        "joint values from the proportional joint map");
+    cmd->footer(
+        "Example:\n  pbdvr grasp map training.csv -o grasp_db.json --barrett "
+        "datasets/grasp/barrett.json");
+    auto in = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto barrett = std::make_shared<std::string>();
+    cmd->add_option("POSTURES", *in, "labelled postures CSV")->required();
+    cmd->add_option("-o,--output", *out, "grasp database JSON")->required();
+    cmd->add_option("--barrett", *barrett,
+                    "Barrett mapping JSON (default: built-in = "
+                    "datasets/grasp/barrett.json)");
+    cmd->callback([in, out, barrett] {
+      const BarrettConfig config =
+          barrett->empty() ? DefaultBarrettConfig() : ReadBarrettConfig(*barrett);
+      const auto postures = ReadPosturesCsv(*in);
+      const GraspDatabase db = BuildGraspDatabase(config, postures.postures);
+      Json j = GraspDatabaseToJson(db);
+      j["barrett"] = BarrettConfigToJson(config);
+      WriteJsonFile(*out, j);
+      size_t entries = 0;
+      for (const auto& [u, e] : db.users) entries += e.size();
+      fmt::print("wrote {}: {} user(s), {} grasp entries from {} postures\n", *out, db.users.size(),
+                 entries, postures.postures.size());
+    });
+  }
+  {
+    auto* cmd = group->add_subcommand(
+        "pregrasp",
+        "Pregrasp plan from a session: the approach path to a grasp fitted with the "
+        "error-bounded NURBS, hand orientation from the tracker, Barrett preshape at "
+        "90% of the demonstrated flexion (Cartesian; no arm IK)");
+    cmd->footer("Example:\n  pbdvr grasp pregrasp demo.db -o plan.json --fit.tolerance 0.005");
+    struct State {
+      std::string session, out;
+      PregraspOptions options;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    cmd->add_option("SESSION", st->session, "session file")->required();
+    cmd->add_option("-o,--output", st->out,
+                    "plan JSON (a CSV twin of the waypoints is written beside it)")
+        ->required();
+    st->options.Describe(st->registry, "pregrasp");
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st, &ctx] {
+      st->binding->Resolve();
+      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      const PregraspPlan plan = PlanPregrasp(st->options, st->session);
+      std::string csv = st->out;
+      csv = EndsWith(csv, ".json") ? csv.substr(0, csv.size() - 5) + ".csv" : csv + ".csv";
+      AtomicFile json_file(st->out), csv_file(csv);
+      json_file.stream() << PregraspPlanToJson(plan).dump(2) << "\n";
+      csv_file.stream() << PregraspPlanCsv(plan);
+      json_file.Commit();
+      csv_file.Commit();
+      fmt::print("wrote {} and {}: {}\n", st->out, csv, plan.summary);
+      if (plan.status != PregraspPlan::Status::kOk) {
+        fmt::print(stderr, "pbdvr: warning: {}\n", plan.message);
+        ctx.exit_code = 1;
+      }
+    });
+  }
+}
+
+}  // namespace pbdvr::cli
