@@ -115,7 +115,7 @@ int CountDistinctRows(const Eigen::Ref<const Eigen::MatrixXd>& points) {
 }
 
 KMeansResult KMeans(const Eigen::Ref<const Eigen::MatrixXd>& points, int k, int attempts,
-                    int max_iterations, uint64_t seed) {
+                    int max_iterations, uint64_t seed, double epsilon) {
   CheckPoints(points, "k-means");
   if (k < 1) Fail("k-means: k must be >= 1 (got {})", k);
   const Eigen::Index n = points.rows(), dim = points.cols();
@@ -139,7 +139,7 @@ KMeansResult KMeans(const Eigen::Ref<const Eigen::MatrixXd>& points, int k, int 
     cv::Mat labels, cv_centers;
     cv::kmeans(
         data, k, labels,
-        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, max_iterations, 1e-6),
+        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, max_iterations, epsilon),
         attempts, cv::KMEANS_PP_CENTERS, cv_centers);
     // Centres recomputed in double from OpenCV's partition: the same partition then gives
     // bit-identical centres whatever the start, which the canonical order relies on.
@@ -183,7 +183,7 @@ VqResult TrainCodebook(const VqOptions& options, const Eigen::Ref<const Eigen::M
     Warn(result.message);
   }
   KMeansResult km = KMeans(frames, options.codebook_size, options.attempts, options.max_iterations,
-                           options.random_seed);
+                           options.random_seed, options.epsilon);
   result.codebook.codewords = std::move(km.centers);
   result.labels = std::move(km.labels);
   result.distortion = km.distortion;

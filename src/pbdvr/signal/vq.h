@@ -66,7 +66,7 @@ struct KMeansResult {
   double distortion = 0.0;
 };
 KMeansResult KMeans(const Eigen::Ref<const Eigen::MatrixXd>& points, int k, int attempts,
-                    int max_iterations, uint64_t seed);
+                    int max_iterations, uint64_t seed, double epsilon = 1e-6);
 
 // Number of distinct rows (exact comparison).
 int CountDistinctRows(const Eigen::Ref<const Eigen::MatrixXd>& points);
