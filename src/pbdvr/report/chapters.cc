@@ -8,9 +8,11 @@ namespace pbdvr::report {
 // Chapter builders (defined in ch<N>_*.cc).
 Chapter Chapter5Grasp();  // ch5_grasp.cc
 Chapter Ch4LearningChapter();  // ch4_learning.cc
+Chapter Ch4NurbsChapter();  // ch4_nurbs.cc
 
 const std::vector<Chapter>& Chapters() {
   static const std::vector<Chapter> chapters = {
+      Ch4NurbsChapter(),
       Ch4LearningChapter(),
       Chapter5Grasp(),
   };

@@ -12,6 +12,7 @@ std::vector<Generator> Ch5GraspGenerators();  // ch5_grasp.cc
 std::vector<Generator> ReachGenerators();    // generic_reach.cc
 std::vector<Generator> Ch4Exp1Generators();  // generic_ch4_exp1.cc
 std::vector<Generator> Ch4LearningGenerators();  // ch4_learning.cc
+std::vector<Generator> Ch4NurbsGenerators();  // ch4_nurbs.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
@@ -22,6 +23,7 @@ const std::vector<Generator>& Generators() {
     add(ReachGenerators());
     add(Ch4Exp1Generators());
     add(Ch4LearningGenerators());
+    add(Ch4NurbsGenerators());
     return g;
   }();
   return all;

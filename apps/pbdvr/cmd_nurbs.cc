@@ -1,0 +1,330 @@
+// pbdvr nurbs fit | eval | edit | info, and pbdvr trajectory: NURBS curves on their own
+// (thesis 4.3.3, appendix A) and robot-ready trajectories from a fitted curve.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "cli_options.h"
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/nurbs/curve_io.h"
+#include "pbdvr/nurbs/demo_points.h"
+#include "pbdvr/nurbs/fit.h"
+#include "pbdvr/session/demos.h"
+#include "pbdvr/session/session.h"
+#include "pbdvr/traj/trajectory_export.h"
+
+namespace pbdvr::cli {
+namespace {
+
+// The demonstrations of a demonstrations CSV (or session) as point lists.
+std::vector<nurbs::Points> ReadDemoPoints(const std::string& path) {
+  const auto demos = session::LoadDemonstrations({path});
+  if (demos.empty()) Fail("{}: no demonstration in the file", path);
+  std::vector<nurbs::Points> out;
+  for (const auto& d : demos) out.push_back(d.position_m);
+  return out;
+}
+
+// Library errors about the data, prefixed with the file they came from.
+template <class F>
+auto WithSource(const std::string& path, F&& f) {
+  try {
+    return f();
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    if (what.rfind(path, 0) == 0) throw;
+    Fail("{}: {}", path, what);
+  }
+}
+
+struct FitState {
+  OptionRegistry registry;
+  std::unique_ptr<OptionBinding> binding;
+  std::string input, output;
+  std::string method = "lsq";               // lsq | errbound
+  int degree = 3;                           // curve degree
+  int control_points = 0;                   // lsq: number of control points
+  double tolerance_m = 0.0;                 // errbound: E
+  std::string order = "distance";           // distance | arclength
+  std::string parameterization = "chord";   // chord | centripetal
+  int parameter_correction = 0;             // lsq: re-projection passes (0: off)
+  std::string knot_placement = "centered";  // lsq: centered | piegl
+};
+
+void AddFit(CLI::App* group) {
+  auto st = std::make_shared<FitState>();
+  CLI::App* cmd = group->add_subcommand(
+      "fit", "fit a NURBS curve to the points of a demonstrations CSV (demo,t,x,y,z)");
+  auto& r = st->registry;
+  r.AddChoice("nurbs", "method", &st->method, {"lsq", "errbound"},
+              "lsq: least squares with a set number of control points; errbound: global "
+              "approximation within the error bound --tolerance");
+  r.Add("nurbs", "degree", &st->degree, "curve degree p");
+  r.Add("nurbs", "control_points", &st->control_points, "lsq: number of control points");
+  r.Add("nurbs", "tolerance", &st->tolerance_m, "errbound: error bound E (m)");
+  r.AddChoice("nurbs", "order", &st->order, {"distance", "arclength"},
+              "distance: sort all points by distance from the start (thesis 4.3.3); arclength: "
+              "each point at its normalized arc length within its demo");
+  r.AddChoice("nurbs", "parameterization", &st->parameterization, {"chord", "centripetal"},
+              "parameters of the sorted points (order distance)");
+  r.Add("nurbs", "parameter_correction", &st->parameter_correction,
+        "lsq: re-project the points and refit this many times (0: off)");
+  r.AddChoice("nurbs", "knot_placement", &st->knot_placement, {"centered", "piegl"},
+              "lsq: eq. 9.69 centered (reversal-symmetric) or as printed");
+  r.Alias("nurbs.method", "method");
+  r.Alias("nurbs.degree", "degree");
+  r.Alias("nurbs.control_points", "control-points");
+  r.Alias("nurbs.tolerance", "tolerance");
+  r.Alias("nurbs.order", "order");
+  r.Alias("nurbs.parameterization", "parameterization");
+  r.Alias("nurbs.parameter_correction", "parameter-correction");
+  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  cmd->add_option("points", st->input, "demonstrations CSV (demo,t,x,y,z) or session")->required();
+  cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
+  cmd->callback([st] {
+    st->binding->Resolve();
+    const bool lsq = st->method == "lsq";
+    if (lsq && st->control_points <= 0) {
+      throw UsageError("--method lsq needs --control-points N");
+    }
+    if (!lsq && !(st->tolerance_m > 0.0)) {
+      throw UsageError(
+          fmt::format("--method errbound needs --tolerance E > 0 (got {})", st->tolerance_m));
+    }
+    const auto demos = ReadDemoPoints(st->input);
+    nurbs::FitResult result;
+    WithSource(st->input, [&] {
+      const nurbs::OrderedPoints pts = nurbs::OrderDemonstrationPoints(demos, st->order);
+      if (lsq) {
+        nurbs::LeastSquaresOptions o;
+        o.degree = st->degree;
+        o.num_control_points = st->control_points;
+        o.parameterization = st->parameterization;
+        o.parameter_correction_iterations = st->parameter_correction;
+        o.knot_placement = st->knot_placement;
+        if (std::string why = o.Check(); !why.empty()) throw UsageError(why);
+        result = nurbs::FitLeastSquares(o, pts.points, pts.params);
+      } else {
+        nurbs::ErrorBoundOptions o;
+        o.degree = st->degree;
+        o.tolerance_m = st->tolerance_m;
+        o.parameterization = st->parameterization;
+        if (std::string why = o.Check(); !why.empty()) throw UsageError(why);
+        result = nurbs::FitWithinErrorBound(o, pts.points, pts.params);
+      }
+      return 0;
+    });
+    if (result.status != nurbs::FitStatus::kOk) Fail("{}: {}", st->input, result.message);
+    nurbs::WriteCurveJson(st->output, result.curve);
+    fmt::print("{} ({} demos) -> {}\n", result.summary(), demos.size(), st->output);
+  });
+}
+
+void AddEval(CLI::App* group) {
+  struct State {
+    std::string curve, params, output;
+    int samples = 0, derivatives = 0;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = group->add_subcommand("eval", "evaluate a curve (and derivatives) to CSV");
+  cmd->add_option("curve", st->curve, "curve JSON")->required();
+  auto* samples = cmd->add_option("--samples", st->samples,
+                                  "K parameters evenly spaced over the domain, ends included");
+  auto* params = cmd->add_option("--params", st->params, "CSV with a column u");
+  samples->excludes(params);
+  cmd->add_option("--derivatives", st->derivatives,
+                  "also write derivatives up to this order (columns d1x,d1y,d1z,...)")
+      ->check(CLI::Range(0, 10));
+  cmd->add_option("-o,--output", st->output, "points CSV to write")->required();
+  cmd->callback([st] {
+    if (st->params.empty() && st->samples <= 0) {
+      throw UsageError("give --samples K (K >= 2) or --params u.csv");
+    }
+    if (st->params.empty() && st->samples < 2) throw UsageError("--samples must be at least 2");
+    const nurbs::Curve c = nurbs::ReadCurveJson(st->curve);
+    std::vector<double> us;
+    if (!st->params.empty()) {
+      const CsvTable t = ReadCsv(st->params);
+      const int col = t.RequireColumn("u");
+      if (t.num_rows() == 0) Fail("{}: no parameter rows", st->params);
+      for (size_t i = 0; i < t.num_rows(); ++i) {
+        const double u = t.Number(i, col);
+        if (u < c.u_min() || u > c.u_max()) {
+          t.FailAt(i, col,
+                   fmt::format("u = {} is outside the curve's domain [{}, {}]", u, c.u_min(),
+                               c.u_max()));
+        }
+        us.push_back(u);
+      }
+    } else {
+      for (int i = 0; i < st->samples; ++i) {
+        us.push_back(i + 1 == st->samples
+                         ? c.u_max()
+                         : c.u_min() + (c.u_max() - c.u_min()) * i / (st->samples - 1));
+      }
+    }
+    AtomicFile out(st->output);
+    CsvWriter csv(out.stream());
+    std::vector<std::string> header = {"u", "x", "y", "z"};
+    for (int k = 1; k <= st->derivatives; ++k) {
+      for (const char* a : {"x", "y", "z"}) header.push_back(fmt::format("d{}{}", k, a));
+    }
+    csv.Row(header);
+    for (double u : us) {
+      const auto d = c.Derivatives(u, st->derivatives);
+      csv << u;
+      for (const auto& v : d) csv << v.x() << v.y() << v.z();
+      csv.End();
+    }
+    out.Commit();
+    fmt::print("{} points of a degree {} curve -> {}\n", us.size(), c.degree(), st->output);
+  });
+}
+
+void AddEdit(CLI::App* group) {
+  struct State {
+    std::string curve, output;
+    std::vector<std::string> moves;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = group->add_subcommand(
+      "edit", "move control points (local modification, thesis experiment 3)");
+  cmd->add_option("curve", st->curve, "curve JSON")->required();
+  cmd->add_option("--move", st->moves,
+                  "INDEX DX DY DZ: move control point INDEX by (m); repeatable")
+      ->expected(4)
+      ->required();
+  cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
+  cmd->callback([st] {
+    if (st->moves.size() % 4 != 0) throw UsageError("--move takes INDEX DX DY DZ");
+    nurbs::Curve c = nurbs::ReadCurveJson(st->curve);
+    std::string changed;
+    for (size_t i = 0; i < st->moves.size(); i += 4) {
+      int index = 0;
+      Eigen::Vector3d delta;
+      try {
+        size_t used = 0;
+        index = std::stoi(st->moves[i], &used);
+        if (used != st->moves[i].size()) throw std::invalid_argument("index");
+        for (int a = 0; a < 3; ++a) {
+          delta[a] = std::stod(st->moves[i + 1 + a], &used);
+          if (used != st->moves[i + 1 + a].size()) throw std::invalid_argument("delta");
+        }
+      } catch (const std::exception&) {
+        throw UsageError(fmt::format("--move {} {} {} {}: expected an integer and three numbers",
+                                     st->moves[i], st->moves[i + 1], st->moves[i + 2],
+                                     st->moves[i + 3]));
+      }
+      if (!delta.allFinite()) throw UsageError("--move: the displacement must be finite");
+      if (index < 0 || index >= c.num_control_points()) {
+        Fail("{}: control point {} does not exist (the curve has {}, numbered from 0)", st->curve,
+             index, c.num_control_points());
+      }
+      c.MoveControlPoint(index, delta);
+      const auto [a, b] = c.InfluenceInterval(index);
+      changed += fmt::format("{}P{} moved by {:.4g} m (u in [{:.4g}, {:.4g}])",
+                             changed.empty() ? "" : "; ", index, delta.norm(), a, b);
+    }
+    nurbs::WriteCurveJson(st->output, c);
+    fmt::print("{} -> {}\n", changed, st->output);
+  });
+}
+
+void AddInfo(CLI::App* group) {
+  auto curve = std::make_shared<std::string>();
+  CLI::App* cmd = group->add_subcommand("info", "degree, control points, knots, length, curvature");
+  cmd->add_option("curve", *curve, "curve JSON")->required();
+  cmd->callback([curve] {
+    const nurbs::Curve c = nurbs::ReadCurveJson(*curve);
+    std::string knots;
+    for (double u : c.knots()) knots += (knots.empty() ? "" : " ") + FormatNumber(u);
+    fmt::print("{}\n", *curve);
+    fmt::print("degree            {}\n", c.degree());
+    fmt::print("control points    {}{}\n", c.num_control_points(),
+               c.is_rational() ? " (rational)" : "");
+    fmt::print("knots             {} [{}]\n", c.knots().size(), knots);
+    fmt::print("domain            [{}, {}]\n", FormatNumber(c.u_min()), FormatNumber(c.u_max()));
+    fmt::print("length            {:.6g} m\n", c.Length());
+    fmt::print("largest curvature {:.6g} 1/m\n", c.MaxCurvature());
+    fmt::print("bending energy    {:.6g} 1/m (integral of curvature^2 ds)\n", c.BendingEnergy());
+  });
+}
+
+void AddTrajectory(CLI::App& app) {
+  struct State {
+    traj::TrajectoryExportOptions options;
+    OptionRegistry registry;
+    std::unique_ptr<OptionBinding> binding;
+    std::string curve, output, csv, demos, session, curve_frame = "transmitter";
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "trajectory",
+      "robot-ready trajectory from a curve: waypoints at a speed with an acceleration limit "
+      "(JSON + CSV t,x,y,z,vx,vy,vz)");
+  st->options.Describe(st->registry, "trajectory");
+  st->registry.Alias("trajectory.speed", "speed");
+  st->registry.Alias("trajectory.max_accel", "max-accel");
+  st->registry.Alias("trajectory.profile", "profile");
+  st->registry.Alias("trajectory.sample_period", "sample-period");
+  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  cmd->add_option("curve", st->curve, "curve JSON")->required();
+  cmd->add_option("-o,--output", st->output, "trajectory JSON to write")->required();
+  cmd->add_option("--csv", st->csv, "waypoints CSV (default: the output with .csv)");
+  cmd->add_option("--demos", st->demos,
+                  "demonstrations CSV in the curve's frame: report the largest deviation");
+  cmd->add_option("--session", st->session,
+                  "session whose frames take the curve into --trajectory.frame (e.g. "
+                  "world_from_transmitter)");
+  cmd->add_option("--curve-frame", st->curve_frame,
+                  "frame the curve is expressed in (with --session)");
+  cmd->callback([st] {
+    st->binding->Resolve();
+    if (std::string why = st->options.Check(); !why.empty()) throw UsageError(why);
+    const nurbs::Curve c = nurbs::ReadCurveJson(st->curve);
+    nurbs::Points demo_points;
+    if (!st->demos.empty()) {
+      for (const auto& d : ReadDemoPoints(st->demos)) {
+        demo_points.insert(demo_points.end(), d.begin(), d.end());
+      }
+    }
+    std::optional<Eigen::Isometry3d> frame_from_curve;
+    if (!st->session.empty()) {
+      const session::SessionReader s(st->session);
+      frame_from_curve = s.Transform(st->options.frame, st->curve_frame);
+      if (!frame_from_curve) {
+        Fail("{}: no chain of frames links '{}' to '{}'", st->session, st->options.frame,
+             st->curve_frame);
+      }
+    }
+    const traj::RobotTrajectory t = WithSource(st->curve, [&] {
+      return traj::ExportTrajectory(st->options, c, demo_points, frame_from_curve);
+    });
+    traj::WriteTrajectoryFiles(t, st->output, st->csv);
+    fmt::print("{} -> {}\n", t.summary(), st->output);
+  });
+}
+
+}  // namespace
+
+void AddCommands_nurbs(CLI::App& app, Context& ctx) {
+  (void)ctx;
+  CLI::App* group = GetOrAddGroup(app, "nurbs", "NURBS curves: fit, evaluate, edit, inspect");
+  group->require_subcommand(1);
+  AddFit(group);
+  AddEval(group);
+  AddEdit(group);
+  AddInfo(group);
+  AddTrajectory(app);
+}
+
+}  // namespace pbdvr::cli
