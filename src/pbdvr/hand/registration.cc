@@ -7,6 +7,7 @@
 
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
 
 namespace pbdvr::hand {
@@ -86,6 +87,23 @@ std::vector<PointPair> ReadPointPairs(const std::string& path) {
   }
   if (pairs.empty()) Fail("{}: no point pairs", path);
   return pairs;
+}
+
+std::string RegistrationToJsonText(const RegistrationResult& r) {
+  const Json j = {{"format", "pbdvr-registration"},
+                  {"version", 1},
+                  {"world_from_transmitter", PoseToJson(r.world_from_transmitter)},
+                  {"points", r.residuals_m.size()},
+                  {"rms_residual_m", r.rms_residual_m},
+                  {"max_residual_m", r.max_residual_m},
+                  {"residuals_m", r.residuals_m},
+                  {"status", r.status == RegistrationResult::Status::kOk ? "ok" : "poor_fit"}};
+  return j.dump(2) + "\n";
+}
+
+Eigen::Isometry3d ReadRegistration(const std::string& path) {
+  const Json j = ReadJsonFile(path);
+  return PoseFromJson(JsonRequire(j, "world_from_transmitter", path), path);
 }
 
 }  // namespace pbdvr::hand

@@ -49,4 +49,10 @@ RegistrationResult RegisterTransmitter(const RegistrationOptions& options,
 // (metres); errors name the file, line and column.
 std::vector<PointPair> ReadPointPairs(const std::string& path);
 
+// registration.json: {"format": "pbdvr-registration", "world_from_transmitter": pose,
+// "rms_residual_m", "max_residual_m", "residuals_m": [...], "status": "ok" | "poor_fit"}.
+std::string RegistrationToJsonText(const RegistrationResult& result);
+// world_from_transmitter from a registration.json; errors name the file.
+Eigen::Isometry3d ReadRegistration(const std::string& path);
+
 }  // namespace pbdvr::hand

@@ -8,6 +8,7 @@
 namespace pbdvr::synth {
 
 // Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
+std::vector<Generator> Ch3AssemblyGenerators();  // ch3_assembly.cc
 std::vector<Generator> Ch5GraspGenerators();  // ch5_grasp.cc
 std::vector<Generator> ReachGenerators();    // generic_reach.cc
 std::vector<Generator> Ch4Exp1Generators();  // generic_ch4_exp1.cc
@@ -19,6 +20,7 @@ const std::vector<Generator>& Generators() {
     std::vector<Generator> g;
     auto add = [&g](std::vector<Generator> v) { g.insert(g.end(), v.begin(), v.end()); };
     (void)add;
+    add(Ch3AssemblyGenerators());
     add(Ch5GraspGenerators());
     add(ReachGenerators());
     add(Ch4Exp1Generators());

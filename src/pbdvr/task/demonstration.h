@@ -32,6 +32,8 @@ std::vector<scene::HandFrame> SessionHandFrames(const session::SessionReader& re
 struct LoadOptions {
   std::string scene_path;  // scene file instead of the session's objects
   bool recompute = false;  // recompute grasping even when the session has grasp events
+  // Overrides the session's world_from_transmitter (from `pbdvr calibrate registration`).
+  std::optional<Eigen::Isometry3d> world_from_transmitter;
   hand::HandModelOptions hand;
   scene::GraspOptions grasp;
 };

@@ -1,0 +1,50 @@
+// `pbdvr calibrate registration POINTS.csv -o registration.json`: world_from_transmitter from
+// tracker readings at known world positions (thesis 3.1: the Polhemus frame matched with the
+// virtual environment), by least squares, with the residual of every point.
+
+#include <fmt/format.h>
+
+#include "cli_options.h"
+#include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/progress.h"
+#include "pbdvr/hand/registration.h"
+
+namespace pbdvr::cli {
+
+void AddCommands_calibrate_registration(CLI::App& app, Context& ctx) {
+  auto* group =
+      GetOrAddGroup(app, "calibrate", "Calibrations: glove sensors, tracker registration");
+  auto* cmd = group->add_subcommand(
+      "registration",
+      "world_from_transmitter from point pairs (CSV tracker_x,tracker_y,tracker_z,world_x,"
+      "world_y,world_z, metres) by least squares; residuals reported");
+  cmd->footer(
+      "Example:\n  pbdvr calibrate registration points.csv -o registration.json\n"
+      "Exit status 1 also when the RMS residual exceeds registration.max_rms_residual_m "
+      "(the file is written).");
+  struct State {
+    std::string in, out;
+    hand::RegistrationOptions options;
+    OptionRegistry registry;
+    std::unique_ptr<OptionBinding> binding;
+  };
+  auto st = std::make_shared<State>();
+  cmd->add_option("POINTS", st->in, "point pairs CSV")->required();
+  cmd->add_option("-o,--output", st->out, "registration JSON to write")->required();
+  st->options.Describe(st->registry, "registration");
+  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  cmd->callback([st, &ctx] {
+    st->binding->Resolve();
+    if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+    const auto result = hand::RegisterTransmitter(st->options, hand::ReadPointPairs(st->in));
+    WriteFileAtomic(st->out, hand::RegistrationToJsonText(result));
+    if (result.status != hand::RegistrationResult::Status::kOk) {
+      Warn(result.message);
+      ctx.exit_code = 1;
+    }
+    fmt::print("wrote {}: {}\n", st->out, result.summary);
+  });
+}
+
+}  // namespace pbdvr::cli
