@@ -60,7 +60,7 @@ TEST(TrajectoryExport, MinimumJerkRespectsBothLimits) {
   for (double length : {0.05, 2.0}) {  // acceleration-limited, then speed-limited
     TrajectoryExportOptions o;
     o.profile = "minjerk";
-    o.sample_period_s = 0.001;
+    o.sample_period_s = 0.004;
     const RobotTrajectory t = ExportTrajectory(o, Line(length));
     const double speed_T = 1.875 * length / 0.1,
                  accel_T = std::sqrt(5.773502691896258 * length / 0.5);

@@ -41,6 +41,22 @@ struct Profile {
   }
 };
 
+// Arc length over a short interval (one cell of the equal-arc-length table): 8-point
+// Gauss-Legendre on |C'(u)|, exact to round-off on cells this small.
+double LocalArcLength(const nurbs::Curve& c, double a, double b) {
+  static constexpr double kX[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                   0.9602898564975363};
+  static constexpr double kW[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                                   0.1012285362903763};
+  const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+  double sum = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    sum += kW[i] * (c.Derivatives(mid - half * kX[i], 1)[1].norm() +
+                    c.Derivatives(mid + half * kX[i], 1)[1].norm());
+  }
+  return sum * half;
+}
+
 Profile MakeProfile(const TrajectoryExportOptions& o, double length) {
   Profile p;
   p.length = length;
@@ -128,7 +144,8 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
     for (int it = 0; it < 3; ++it) {
       const double speed = c.Derivatives(u, 1)[1].norm();
       if (!(speed > 1e-300)) break;
-      u = std::clamp(u - (c.ArcLength(table[j], u) - (s - s0)) / speed, table[j], table[j + 1]);
+      u = std::clamp(u - (LocalArcLength(c, table[j], u) - (s - s0)) / speed, table[j],
+                     table[j + 1]);
     }
     return u;
   };
