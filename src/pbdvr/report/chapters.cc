@@ -6,6 +6,7 @@
 namespace pbdvr::report {
 
 // Chapter builders (defined in ch<N>_*.cc).
+Chapter Ch6FixturesChapter();  // ch6_fixtures.cc
 Chapter Ch3AssemblyChapter();  // ch3_assembly.cc
 Chapter Chapter5Grasp();  // ch5_grasp.cc
 Chapter Ch4LearningChapter();  // ch4_learning.cc
@@ -17,6 +18,7 @@ const std::vector<Chapter>& Chapters() {
       Ch4NurbsChapter(),
       Ch4LearningChapter(),
       Chapter5Grasp(),
+      Ch6FixturesChapter(),
   };
   return chapters;
 }

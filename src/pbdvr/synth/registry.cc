@@ -8,6 +8,7 @@
 namespace pbdvr::synth {
 
 // Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
+std::vector<Generator> Ch6FixturesGenerators();  // ch6_fixtures.cc
 std::vector<Generator> Ch3AssemblyGenerators();  // ch3_assembly.cc
 std::vector<Generator> Ch5GraspGenerators();  // ch5_grasp.cc
 std::vector<Generator> ReachGenerators();    // generic_reach.cc
@@ -20,6 +21,7 @@ const std::vector<Generator>& Generators() {
     std::vector<Generator> g;
     auto add = [&g](std::vector<Generator> v) { g.insert(g.end(), v.begin(), v.end()); };
     (void)add;
+    add(Ch6FixturesGenerators());
     add(Ch3AssemblyGenerators());
     add(Ch5GraspGenerators());
     add(ReachGenerators());
