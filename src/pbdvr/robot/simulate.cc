@@ -1,0 +1,226 @@
+#include "pbdvr/robot/simulate.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "pbdvr/core/csv.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/options.h"
+#include "pbdvr/scene/geometry.h"
+#include "pbdvr/scene/scene.h"
+
+namespace pbdvr::robot {
+namespace {
+
+// The closest distance between the arm's link capsules at q and the scene's objects; the name
+// of the pair when below `margin`. Link 0 (the fixed base) and the first moving link sit on
+// the robot's pedestal and are not checked against the table.
+std::optional<std::string> FindCollision(const RobotModel& model,
+                                         const Eigen::Isometry3d& world_from_base,
+                                         const Eigen::VectorXd& q, const scene::Scene& scene,
+                                         double margin) {
+  const auto frames = LinkFrames(model, q);
+  for (size_t i = 0; i + 1 < frames.size(); ++i) {
+    const Eigen::Vector3d a = world_from_base * frames[i].translation();
+    const Eigen::Vector3d b = world_from_base * frames[i + 1].translation();
+    const double length = (b - a).norm();
+    const double radius = model.joints[std::min(i, model.joints.size() - 1)].link_radius_m;
+    if (length < 1e-9 || radius <= 0) continue;
+    Eigen::Isometry3d world_from_capsule = Eigen::Isometry3d::Identity();
+    world_from_capsule.translation() = a;
+    world_from_capsule.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), (b - a) / length)
+            .toRotationMatrix();
+    const scene::ConvexPart capsule =
+        scene::MakeCapsule(radius, length, Eigen::Isometry3d::Identity());
+    for (const auto& object : scene.objects) {
+      if (object.role == scene::Role::kTable && i < 2) continue;
+      for (const auto& part : scene::ConvexParts(object)) {
+        if (scene::BoundingDistance(capsule, world_from_capsule, part, object.world_from_object) >
+            margin) {
+          continue;
+        }
+        const double d =
+            scene::Distance(capsule, world_from_capsule, part, object.world_from_object).distance_m;
+        if (d < margin) {
+          return fmt::format("link {} collides with '{}' (distance {:.4f} m)", i + 1, object.name,
+                             d);
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Eigen::Quaterniond ToolDown() {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+}
+
+std::string SimulateOptions::Check() const {
+  for (double v : {base_x_m, base_y_m, base_z_m, base_yaw_deg}) {
+    if (!std::isfinite(v)) return "base pose must be finite";
+  }
+  if (!(collision_margin_m >= 0)) return "collision margin must not be negative";
+  return ik.Check();
+}
+
+void SimulateOptions::Describe(OptionRegistry& r, std::string_view s) {
+  r.Add(s, "base_x_m", &base_x_m, "robot base position in the world, x (m)");
+  r.Add(s, "base_y_m", &base_y_m, "robot base position in the world, y (m)");
+  r.Add(s, "base_z_m", &base_z_m, "robot base position in the world, z (m)");
+  r.Add(s, "base_yaw_deg", &base_yaw_deg, "robot base rotation about world z (deg)");
+  r.Add(s, "check_collisions", &check_collisions, "check arm links against the scene");
+  r.Add(s, "collision_margin_m", &collision_margin_m, "closer than this counts as a collision (m)");
+  ik.Describe(r, "ik");
+}
+
+Eigen::Isometry3d SimulateOptions::WorldFromBase() const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() =
+      Eigen::AngleAxisd(base_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(base_x_m, base_y_m, base_z_m);
+  return t;
+}
+
+SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotModel& model,
+                                    const std::vector<TimedPose>& waypoints,
+                                    const scene::Scene* scene) {
+  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
+  if (waypoints.empty()) Fail("simulate: the trajectory has no waypoints");
+  const Eigen::Isometry3d world_from_base = options.WorldFromBase();
+  const Eigen::Isometry3d base_from_world = world_from_base.inverse();
+  const Eigen::VectorXd vmax = model.MaxVelocity();
+  SimulationResult result;
+  Eigen::VectorXd q = model.Home();
+  for (size_t k = 0; k < waypoints.size(); ++k) {
+    const TimedPose& w = waypoints[k];
+    Eigen::Isometry3d world_from_tool = Eigen::Isometry3d::Identity();
+    world_from_tool.linear() = w.orientation.value_or(ToolDown()).normalized().toRotationMatrix();
+    world_from_tool.translation() = w.position_m;
+    IkOptions ik = options.ik;
+    // Later waypoints start from the previous solution; restarts only for the first one, so
+    // that a trajectory never jumps to another IK branch between neighbouring waypoints.
+    if (k > 0) ik.restarts = 0;
+    const IkResult sol = SolveIk(model, base_from_world * world_from_tool, q, ik);
+    StepVerdict v;
+    v.index = k;
+    v.t_s = w.t_s;
+    v.reachable = sol.converged;
+    result.max_position_error_m = std::max(result.max_position_error_m, sol.position_error_m);
+    if (!sol.converged) {
+      v.problem = fmt::format("unreachable (IK error {:.4f} m, {:.3f} rad)", sol.position_error_m,
+                              sol.orientation_error_rad);
+    }
+    const Eigen::VectorXd& qk = sol.q;
+    for (int i = 0; i < model.dof(); ++i) {
+      if (qk[i] < model.joints[static_cast<size_t>(i)].lower - 1e-9 ||
+          qk[i] > model.joints[static_cast<size_t>(i)].upper + 1e-9) {
+        v.within_limits = false;
+        if (v.problem.empty()) v.problem = fmt::format("joint {} beyond its limits", i + 1);
+      }
+    }
+    if (k > 0) {
+      const double dt = w.t_s - waypoints[k - 1].t_s;
+      if (!(dt > 0)) Fail("simulate: waypoint {} time {} s does not increase", k, w.t_s);
+      const Eigen::VectorXd speed = (qk - q).cwiseAbs() / dt;
+      for (int i = 0; i < model.dof(); ++i) {
+        if (speed[i] > vmax[i]) {
+          v.velocity_ok = false;
+          if (v.problem.empty()) {
+            v.problem = fmt::format("joint {} speed {:.2f} above its limit {:.2f}", i + 1, speed[i],
+                                    vmax[i]);
+          }
+        }
+      }
+    }
+    if (scene && options.check_collisions) {
+      if (const auto hit =
+              FindCollision(model, world_from_base, qk, *scene, options.collision_margin_m)) {
+        v.collision_free = false;
+        if (v.problem.empty()) v.problem = *hit;
+      }
+    }
+    q = qk;
+    result.t_s.push_back(w.t_s);
+    result.q.push_back(qk);
+    if (!v.passed() && result.passed) {
+      result.passed = false;
+      result.failing_step = fmt::format("waypoint {} (t={:.3f} s): {}", k, w.t_s, v.problem);
+    }
+    result.steps.push_back(std::move(v));
+  }
+  size_t failed = 0;
+  for (const auto& s : result.steps) failed += s.passed() ? 0 : 1;
+  result.summary =
+      result.passed
+          ? fmt::format("{}: pass, {} waypoints reachable, within limits and collision-free",
+                        model.name, waypoints.size())
+          : fmt::format("{}: FAIL, {} of {} waypoints fail; first: {}", model.name, failed,
+                        waypoints.size(), result.failing_step);
+  return result;
+}
+
+std::vector<TimedPose> ReadTrajectoryWaypoints(const Json& j, const std::string& source) {
+  if (!j.is_object() || !j.contains("waypoints") || !j["waypoints"].is_array()) {
+    Fail("{}: not a robot-ready trajectory (no 'waypoints' list)", source);
+  }
+  std::vector<TimedPose> out;
+  size_t i = 0;
+  for (const auto& w : j["waypoints"]) {
+    const std::string where = fmt::format("{}: waypoints[{}]", source, i++);
+    TimedPose p;
+    p.t_s = JsonNumber(w, "t", where);
+    p.position_m = Eigen::Vector3d(JsonNumber(w, "x", where), JsonNumber(w, "y", where),
+                                   JsonNumber(w, "z", where));
+    if (w.contains("qw")) {
+      Eigen::Quaterniond q(JsonNumber(w, "qw", where), JsonNumber(w, "qx", where),
+                           JsonNumber(w, "qy", where), JsonNumber(w, "qz", where));
+      if (std::abs(q.norm() - 1.0) > 1e-3) Fail("{}: quaternion is not unit", where);
+      p.orientation = q.normalized();
+    }
+    if (!out.empty() && !(p.t_s > out.back().t_s)) Fail("{}: time does not increase", where);
+    out.push_back(p);
+  }
+  if (out.empty()) Fail("{}: the trajectory has no waypoints", source);
+  return out;
+}
+
+Json SimulationToJson(const SimulationResult& r, const RobotModel& model) {
+  Json names = Json::array();
+  for (const auto& joint : model.joints) names.push_back(joint.name);
+  Json q = Json::array();
+  for (const auto& v : r.q) q.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+  Json problems = Json::array();
+  for (const auto& s : r.steps) {
+    if (!s.passed()) problems.push_back({{"index", s.index}, {"t", s.t_s}, {"problem", s.problem}});
+  }
+  return Json{{"robot", model.name},
+              {"joint_names", names},
+              {"passed", r.passed},
+              {"failing_step", r.failing_step},
+              {"summary", r.summary},
+              {"max_position_error_m", r.max_position_error_m},
+              {"t", r.t_s},
+              {"q", q},
+              {"failed_steps", problems}};
+}
+
+std::string JointsCsv(const SimulationResult& r, const RobotModel& model) {
+  std::ostringstream ss;
+  CsvWriter w(ss);
+  std::vector<std::string> header{"t"};
+  for (const auto& joint : model.joints) header.push_back(joint.name);
+  w.Row(header);
+  for (size_t k = 0; k < r.q.size(); ++k) {
+    w << r.t_s[k];
+    for (int i = 0; i < r.q[k].size(); ++i) w << r.q[k][i];
+    w.End();
+  }
+  return ss.str();
+}
+
+}  // namespace pbdvr::robot

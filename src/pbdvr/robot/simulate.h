@@ -1,0 +1,81 @@
+#pragma once
+// The preview before execution (thesis 3.1.4, 4.4): a robot follows a Cartesian trajectory by
+// inverse kinematics, waypoint by waypoint from the previous solution, and every waypoint is
+// checked for reachability, joint limits, joint velocity and collisions of the arm's links
+// (capsules) with the scene. A verdict per waypoint and an overall pass/fail.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "pbdvr/core/json.h"
+#include "pbdvr/robot/kinematics.h"
+#include "pbdvr/robot/model.h"
+
+namespace pbdvr::scene {
+struct Scene;
+}
+
+namespace pbdvr::robot {
+
+struct TimedPose {
+  double t_s = 0.0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // world frame
+  std::optional<Eigen::Quaterniond> orientation;         // world_from_tool; none: down
+};
+
+struct SimulateOptions {
+  double base_x_m = 0.0;  // world_from_base translation
+  double base_y_m = 0.0;
+  double base_z_m = 0.0;
+  double base_yaw_deg = 0.0;  // world_from_base rotation about z
+  bool check_collisions = true;
+  double collision_margin_m = 0.005;  // links closer than this to an object collide
+  IkOptions ik;
+  std::string Check() const;
+  void Describe(OptionRegistry& r, std::string_view section);
+  Eigen::Isometry3d WorldFromBase() const;
+};
+
+struct StepVerdict {
+  size_t index = 0;
+  double t_s = 0.0;
+  bool reachable = true;
+  bool within_limits = true;
+  bool velocity_ok = true;
+  bool collision_free = true;
+  std::string problem;  // empty when the step passes
+  bool passed() const { return problem.empty(); }
+};
+
+struct SimulationResult {
+  bool passed = true;
+  std::string failing_step;  // first failing waypoint, named with its index and time
+  std::vector<double> t_s;
+  std::vector<Eigen::VectorXd> q;  // one joint vector per waypoint
+  std::vector<StepVerdict> steps;
+  double max_position_error_m = 0.0;
+  std::string summary;  // one line
+};
+
+// The tool orientation used for position-only waypoints: tool z axis pointing down (-z world),
+// tool x along world x.
+Eigen::Quaterniond ToolDown();
+
+SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotModel& model,
+                                    const std::vector<TimedPose>& waypoints,
+                                    const scene::Scene* scene);
+
+// Waypoints of a robot-ready trajectory JSON (traj/trajectory_export.h: "waypoints" with t, x,
+// y, z and optionally qw, qx, qy, qz). Throws naming the file and the waypoint.
+std::vector<TimedPose> ReadTrajectoryWaypoints(const Json& trajectory, const std::string& source);
+
+// {"robot", "joint_names", "passed", "failing_step", "t", "q", "steps": [problems only]}.
+Json SimulationToJson(const SimulationResult& result, const RobotModel& model);
+// CSV t,<joint names...> in rad (m for prismatic joints).
+std::string JointsCsv(const SimulationResult& result, const RobotModel& model);
+
+}  // namespace pbdvr::robot

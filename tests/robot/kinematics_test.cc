@@ -1,0 +1,110 @@
+#include "pbdvr/robot/kinematics.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
+
+namespace pbdvr::robot {
+namespace {
+
+Eigen::VectorXd RandomQ(const RobotModel& m, Rng& rng) {
+  Eigen::VectorXd q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    q[i] =
+        rng.Uniform(m.joints[static_cast<size_t>(i)].lower, m.joints[static_cast<size_t>(i)].upper);
+  }
+  return q;
+}
+
+TEST(Kinematics, Puma560AtZeroMatchesTheHandComputedPose) {
+  // Standard DH at q = 0: the tool is at (a2 + a3, -d3, d4) from the shoulder with the base's
+  // orientation (Corke, "Robotics, Vision and Control", the Puma 560 example).
+  const RobotModel m = LoadRobotModel("puma560");
+  const Eigen::Isometry3d t = ForwardKinematics(m, Eigen::VectorXd::Zero(6));
+  EXPECT_TRUE(t.translation().isApprox(Eigen::Vector3d(0.4521, -0.15005, 0.6718 + 0.4318), 1e-9))
+      << t.translation().transpose();
+  EXPECT_TRUE(t.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)) << t.linear();
+  // Waist at 90 degrees turns the whole arm about z.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[0] = M_PI / 2;
+  EXPECT_TRUE(ForwardKinematics(m, q).translation().isApprox(
+      Eigen::Vector3d(0.15005, 0.4521, 0.6718 + 0.4318), 1e-9));
+}
+
+TEST(Kinematics, JacobianMatchesFiniteDifferences) {
+  for (const char* name : {"puma560", "manus", "spider"}) {
+    const RobotModel m = LoadRobotModel(name);
+    Rng rng(11);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd q = RandomQ(m, rng);
+      const Eigen::MatrixXd jac = Jacobian(m, q);
+      const Eigen::Isometry3d t0 = ForwardKinematics(m, q);
+      const double h = 1e-6;
+      for (int i = 0; i < m.dof(); ++i) {
+        Eigen::VectorXd qh = q;
+        qh[i] += h;
+        const Eigen::Isometry3d t1 = ForwardKinematics(m, qh);
+        const Eigen::Vector3d dp = (t1.translation() - t0.translation()) / h;
+        const Eigen::AngleAxisd aa(t1.linear() * t0.linear().transpose());
+        const Eigen::Vector3d dw = aa.axis() * aa.angle() / h;
+        EXPECT_TRUE(dp.isApprox(jac.col(i).head<3>(), 1e-4) || dp.norm() < 1e-8) << name << i;
+        EXPECT_TRUE(dw.isApprox(jac.col(i).tail<3>(), 1e-4)) << name << i;
+      }
+    }
+  }
+}
+
+TEST(Kinematics, IkRoundTripsForwardKinematicsWithinLimits) {
+  for (const char* name : {"puma560", "manus", "spider"}) {
+    const RobotModel m = LoadRobotModel(name);
+    Rng rng(5);
+    IkOptions o;
+    o.restarts = 20;
+    int solved = 0;
+    const int trials = 20;
+    for (int trial = 0; trial < trials; ++trial) {
+      const Eigen::VectorXd q_true = RandomQ(m, rng);
+      const Eigen::Isometry3d target = ForwardKinematics(m, q_true);
+      const IkResult r = SolveIk(m, target, m.Home(), o);
+      ASSERT_EQ(r.q.size(), m.dof());
+      EXPECT_TRUE((r.q.array() >= m.Lower().array() - 1e-12).all()) << name;
+      EXPECT_TRUE((r.q.array() <= m.Upper().array() + 1e-12).all()) << name;
+      if (r.converged) {
+        ++solved;
+        const Eigen::Isometry3d got = ForwardKinematics(m, r.q);
+        EXPECT_LT((got.translation() - target.translation()).norm(), 1e-4);
+      }
+    }
+    // Every target is reachable by construction; DLS with restarts must find nearly all.
+    EXPECT_GE(solved, trials - 1) << name;
+  }
+}
+
+TEST(Kinematics, UnreachableTargetIsReportedNotFaked) {
+  const RobotModel m = LoadRobotModel("puma560");
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(3, 0, 0.5);
+  IkOptions o;
+  o.restarts = 2;
+  const IkResult r = SolveIk(m, far, m.Home(), o, true);
+  EXPECT_FALSE(r.converged);
+  EXPECT_GT(r.position_error_m, 1.0);
+}
+
+TEST(Model, BadModelsAreClearErrors) {
+  EXPECT_THROW(LoadRobotModel("no-such-robot"), UsageError);
+  const std::string path = "/tmp/pbdvr-bad-robot.json";
+  std::ofstream(path)
+      << R"({"joints": [{"a": 0, "alpha_deg": 0, "d": 0, "lower": 10, "upper": -10}]})";
+  EXPECT_THROW(LoadRobotModel(path), Error);
+  std::ofstream(path) << R"({"joints": []})";
+  EXPECT_THROW(LoadRobotModel(path), Error);
+  std::ofstream(path) << "{not json";
+  EXPECT_THROW(LoadRobotModel(path), Error);
+}
+
+}  // namespace
+}  // namespace pbdvr::robot
