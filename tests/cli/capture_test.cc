@@ -1,0 +1,263 @@
+// End-to-end: pbdvr emulate, capture and calibrate glove as separate processes talking over
+// pseudo-terminals, including a capture killed with SIGKILL and one that runs out of space.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <regex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "cli_util.h"
+
+namespace pbdvr::testing {
+namespace {
+
+// A pbdvr child running in the background (stdin /dev/null, output to files in `dir`).
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
+        rlim_t file_size_limit = 0)
+      : out_(dir + "/" + name + ".out"), err_(dir + "/" + name + ".err") {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (file_size_limit) {
+        rlimit lim{file_size_limit, file_size_limit};
+        ::setrlimit(RLIMIT_FSIZE, &lim);
+      }
+      const int in = ::open("/dev/null", O_RDONLY);
+      const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(in, 0);
+      ::dup2(out, 1);
+      ::dup2(err, 2);
+      std::vector<std::string> copy = args;
+      std::string bin = PBDVR_BINARY;
+      std::vector<char*> argv{bin.data()};
+      for (auto& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(bin.c_str(), argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !done_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  void Signal(int sig) { ::kill(pid_, sig); }
+  // Exit code (128 + signal when killed).
+  int Wait() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    done_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string out() const { return ReadText(out_); }
+  std::string err() const { return ReadText(err_); }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+  std::string out_, err_;
+};
+
+bool WaitForPath(const std::string& path, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (::access(path.c_str(), F_OK) == 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+double InfoDuration(const std::string& session) {
+  const RunResult info = RunPbdvr({"info", session});
+  std::smatch m;
+  static const std::regex re("duration +([0-9.]+) s");
+  if (!std::regex_search(info.out, m, re)) return -1;
+  return std::stod(m[1]);
+}
+
+class CaptureCli : public ::testing::Test {
+ protected:
+  void StartEmulators(std::vector<std::string> glove_extra = {},
+                      std::vector<std::string> tracker_extra = {}) {
+    std::vector<std::string> g = {"emulate", "cyberglove", "--link", dir_.Path("glove")};
+    g.insert(g.end(), glove_extra.begin(), glove_extra.end());
+    std::vector<std::string> t = {"emulate", "fastrak", "--link", dir_.Path("tracker")};
+    t.insert(t.end(), tracker_extra.begin(), tracker_extra.end());
+    glove_ = std::make_unique<Child>(g, dir_.dir(), "glove-emu");
+    tracker_ = std::make_unique<Child>(t, dir_.dir(), "tracker-emu");
+    ASSERT_TRUE(WaitForPath(dir_.Path("glove"), 10)) << glove_->err();
+    ASSERT_TRUE(WaitForPath(dir_.Path("tracker"), 10)) << tracker_->err();
+  }
+  std::vector<std::string> CaptureArgs(const std::string& out) {
+    return {"capture", "--glove", dir_.Path("glove"), "--tracker", dir_.Path("tracker"), "-o", out};
+  }
+  TempDir dir_;
+  std::unique_ptr<Child> glove_, tracker_;
+};
+
+TEST_F(CaptureCli, EmulateCaptureValidate) {
+  StartEmulators({"--sensors", "18", "--variant", "ack3", "--variant", "caret-stop"},
+                 {"--stations", "2"});
+  auto args = CaptureArgs(dir_.Path("s.db"));
+  args.insert(args.end(), {"--stations", "2", "--glove-sensors", "18", "--duration", "1",
+                           "--subject", "anna", "--tracker.format", "binary"});
+  const RunResult r = RunPbdvr(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("captured"), std::string::npos);
+  EXPECT_NE(r.out.find("glove"), std::string::npos);
+  const RunResult v = RunPbdvr({"validate", dir_.Path("s.db")});
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  const RunResult info = RunPbdvr({"info", dir_.Path("s.db")});
+  EXPECT_NE(info.out.find("CyberGlove 18"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("station 2"), std::string::npos) << info.out;
+  glove_->Signal(SIGTERM);
+  tracker_->Signal(SIGTERM);
+  EXPECT_EQ(glove_->Wait(), 0);
+  EXPECT_EQ(tracker_->Wait(), 0);
+  EXPECT_NE(tracker_->out().find("sent"), std::string::npos);
+  EXPECT_EQ(tracker_->out().find("forbidden"), std::string::npos);  // never W or Ctrl-K
+  EXPECT_FALSE(Exists(dir_.Path("glove")));                         // the emulator removes its link
+
+  // The session replays through a new emulator and records again.
+  Child replay(
+      {"emulate", "cyberglove", "--link", dir_.Path("replay"), "--replay", dir_.Path("s.db")},
+      dir_.dir(), "replay");
+  ASSERT_TRUE(WaitForPath(dir_.Path("replay"), 10));
+  const RunResult again = RunPbdvr({"capture", "--glove", dir_.Path("replay"), "--duration", "0.5",
+                                    "--glove-sensors", "18", "-o", dir_.Path("r.db")});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+}
+
+TEST_F(CaptureCli, RefusesWithOneLineAndLeavesNothing) {
+  StartEmulators({"--glove-unplugged"});
+  WriteText(dir_.Path("old.db"), "precious");
+  RunResult r = RunPbdvr(CaptureArgs(dir_.Path("old.db")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadText(dir_.Path("old.db")), "precious");
+
+  r = RunPbdvr(CaptureArgs(dir_.Path("s.db")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("glove on " + dir_.Path("glove")), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not connected"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(Exists(dir_.Path("s.db")));
+
+  r = RunPbdvr({"capture", "--glove", dir_.Path("nothing"), "-o", dir_.Path("s.db")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cannot open serial port"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(dir_.Path("s.db")));
+
+  r = RunPbdvr(
+      {"capture", "--tracker", dir_.Path("tracker"), "--stations", "2", "-o", dir_.Path("s.db")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("station 2 is not active"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(dir_.Path("s.db")));
+
+  // Usage errors exit 2.
+  EXPECT_EQ(RunPbdvr({"capture", "-o", dir_.Path("s.db")}).exit_code, 2);
+  EXPECT_EQ(RunPbdvr({"capture", "--tracker", dir_.Path("tracker"), "--stations", "9", "-o",
+                      dir_.Path("s.db")})
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      RunPbdvr({"emulate", "cyberglove", "--link", dir_.Path("x"), "--sensors", "20"}).exit_code,
+      2);
+  EXPECT_EQ(
+      RunPbdvr({"emulate", "cyberglove", "--link", dir_.Path("x"), "--variant", "odd"}).exit_code,
+      2);
+  // A bad calibration file names the file and the field.
+  WriteText(
+      dir_.Path("c.json"),
+      R"({"format":"pbdvr-glove-calibration","version":1,"sensors":22,"offset":[1],"gain":[1]})");
+  r = RunPbdvr({"capture", "--glove", dir_.Path("glove"), "--calibration", dir_.Path("c.json"),
+                "-o", dir_.Path("s.db")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("c.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("offset"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(dir_.Path("s.db")));
+  for (const auto& name : ListDir(dir_.dir())) {
+    EXPECT_NE(name.rfind("s.db", 0), 0u) << name;  // no session, WAL or temporary left
+  }
+}
+
+TEST_F(CaptureCli, KilledWithSigkillLeavesAValidFile) {
+  StartEmulators();
+  Child capture(CaptureArgs(dir_.Path("s.db")), dir_.dir(), "capture");
+  ASSERT_TRUE(WaitForPath(dir_.Path("s.db"), 15)) << capture.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  capture.Signal(SIGKILL);
+  EXPECT_EQ(capture.Wait(), 128 + SIGKILL);
+  const RunResult v = RunPbdvr({"validate", dir_.Path("s.db")});
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  // Samples up to the last commit (at most 100 ms before the kill) are there: of the 2 s
+  // recorded, well over one second survives even on a slow machine.
+  EXPECT_GT(InfoDuration(dir_.Path("s.db")), 1.0);
+}
+
+TEST_F(CaptureCli, StopsOnSigtermAndRecordsAnUnpluggedDevice) {
+  StartEmulators({}, {"--unplug-at", "1.0"});
+  auto args = CaptureArgs(dir_.Path("s.db"));
+  args.insert(args.end(), {"--capture.watchdog_s", "0.5"});
+  Child capture(args, dir_.dir(), "capture");
+  ASSERT_TRUE(WaitForPath(dir_.Path("s.db"), 15)) << capture.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  capture.Signal(SIGTERM);
+  EXPECT_EQ(capture.Wait(), 0) << capture.err();
+  EXPECT_NE(capture.out().find("1 gaps"), std::string::npos) << capture.out();
+  const RunResult info = RunPbdvr({"info", dir_.Path("s.db")});
+  EXPECT_NE(info.out.find("disconnect"), std::string::npos) << info.out;
+  EXPECT_EQ(RunPbdvr({"validate", dir_.Path("s.db")}).exit_code, 0);
+}
+
+TEST_F(CaptureCli, DiskFullGivesAClearMessageAndAValidFile) {
+  // RLIMIT_FSIZE stands in for a full disk: writes past 256 KiB fail (EFBIG), as on a full
+  // file system, without needing a small tmpfs or a loop device.
+  StartEmulators();
+  auto args = CaptureArgs(dir_.Path("s.db"));
+  args.insert(args.end(), {"--duration", "30"});
+  Child capture(args, dir_.dir(), "capture", 256 * 1024);
+  const int code = capture.Wait();
+  EXPECT_EQ(code, 1) << capture.err();
+  const std::string err = capture.err();
+  EXPECT_TRUE(err.find("disk full") != std::string::npos ||
+              err.find("I/O error") != std::string::npos)
+      << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  const RunResult v = RunPbdvr({"validate", dir_.Path("s.db")});
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  EXPECT_GT(InfoDuration(dir_.Path("s.db")), 0.1);
+}
+
+TEST_F(CaptureCli, CalibrateGlove) {
+  StartEmulators();
+  RunResult r = RunPbdvr({"calibrate", "glove", "--glove", dir_.Path("glove"), "-o",
+                          dir_.Path("c.json"), "--calibrate.settle_s", "0.05", "--calibrate.hold_s",
+                          "0.2", "--calibrate.min_raw_range", "0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("fitted 22 sensors from 6 postures"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("posture 1/6 'flat'"), std::string::npos) << r.err;
+  const std::string json = ReadText(dir_.Path("c.json"));
+  EXPECT_NE(json.find("pbdvr-glove-calibration"), std::string::npos);
+  // The file is accepted by capture.
+  r = RunPbdvr({"capture", "--glove", dir_.Path("glove"), "--calibration", dir_.Path("c.json"),
+                "--duration", "0.3", "-o", dir_.Path("s.db")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Existing output without --overwrite.
+  r = RunPbdvr({"calibrate", "glove", "--glove", dir_.Path("glove"), "-o", dir_.Path("c.json")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pbdvr::testing
