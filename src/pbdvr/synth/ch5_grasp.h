@@ -43,11 +43,11 @@ struct GraspSkill {
 };
 
 struct Ch5GraspModel {
-  GraspSkill experienced{0.05, 0.04, 0.02, 0.03, 0.02, 0.02, 6.0};
-  GraspSkill inexperienced{0.20, 0.08, 0.05, 0.05, 0.06, 0.06, 12.0};
+  GraspSkill experienced{0.15, 0.08, 0.02, 0.05, 0.02, 0.02, 6.0};
+  GraspSkill inexperienced{0.30, 0.12, 0.05, 0.05, 0.06, 0.06, 12.0};
   double similarity_scale_rad = 0.2;  // neighbour choice: weight exp(-distance / this)
-  double contact_lambda_on = 0.6;     // contacts start to follow the neighbour grasp
-  double contact_lambda_full = 0.9;   // contacts are the neighbour grasp's
+  double contact_lambda_on = 0.8;     // contacts start to follow the neighbour grasp
+  double contact_lambda_full = 1.0;   // contacts are the neighbour grasp's
   int trials_per_grasp = 4;
   int training_repetitions = 10;
 };
