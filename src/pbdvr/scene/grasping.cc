@@ -150,6 +150,9 @@ GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scen
   ContactOptions contact_options;
   contact_options.collision_epsilon_m = options.release_epsilon_m;
   std::string held;
+  // A released object cannot be grasped again until the fingers have left it: the snap
+  // fixture moves it under the opening hand, which must not count as a new grasp.
+  std::string released_last;
   Eigen::Isometry3d receiver_from_object = Eigen::Isometry3d::Identity();
   std::deque<std::pair<int64_t, Eigen::Vector3d>> recent;  // receiver positions for the speed
   int64_t last_t = std::numeric_limits<int64_t>::min();
@@ -195,14 +198,20 @@ GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scen
       poses[held] = released;
       result.poses.push_back({f.t_ns, held, released});
       result.events.push_back({f.t_ns, "release", held, data.dump()});
+      released_last = held;
       held.clear();
       continue;
+    }
+    if (!released_last.empty() &&
+        std::none_of(contacts.begin(), contacts.end(),
+                     [&](const HandContact& c) { return c.object == released_last; })) {
+      released_last.clear();
     }
     // Not holding: the object whose contacts pass the grasp test with the most fingers.
     std::string best;
     GraspCheck best_check;
     for (const auto& o : scene.objects) {
-      if (!o.movable()) continue;
+      if (!o.movable() || o.name == released_last) continue;
       GraspCheck g = EvaluateGrasp(contacts, o.name, options, options.grasp_epsilon_m);
       if (g.grasped && g.parts.size() > best_check.parts.size()) best = o.name, best_check = g;
     }
