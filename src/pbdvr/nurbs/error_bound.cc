@@ -291,6 +291,29 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
                start_params);
     if (polyline.max_error < best.max_error) best = std::move(polyline);
   }
+  // P&T 9.4.4 also describe the opposite strategy: start from few control points and add until
+  // within E. Knot removal is greedy and can keep far more control points than needed (then the
+  // curve wobbles between demonstrations), so the smallest least-squares fit (knots by eq. 9.69)
+  // that is within E wins when it uses fewer control points.
+  {
+    const std::vector<double> start_params =
+        given_params.empty() ? ParameterizePoints(points, options.parameterization) : given_params;
+    const int limit = std::min<int>(
+        best.curve.empty() ? static_cast<int>(points.size()) : best.curve.num_control_points(),
+        static_cast<int>(points.size()));
+    for (int count = p_final + 1; count < limit && count <= p_final + 64; ++count) {
+      try {
+        const auto knots_c = CenteredLeastSquaresKnots(start_params, p_final, count);
+        Checked c = Verify(internal::SolveLeastSquares(points, start_params, p_final, knots_c),
+                           points, start_params);
+        if (c.max_error <= tol) {
+          best = std::move(c);
+          break;
+        }
+      } catch (const Error&) {
+      }
+    }
+  }
   FitResult result;
   result.curve = best.curve;
   result.params = best.params;

@@ -29,7 +29,7 @@ namespace {
 constexpr int kExp1ControlPoints = 12;
 constexpr int kSparseControlPoints = 6;
 constexpr int kDenseControlPoints = 16;
-constexpr double kDenseTolerance = 0.03;  // E for the error-bounded fit of the dense set (m)
+constexpr double kDenseTolerance = 0.05;  // E for the error-bounded fit of the dense set (m)
 constexpr int kExp3ControlPoints = 9;
 constexpr double kClearance = 0.02;  // wanted clearance above the obstacle after editing (m)
 
