@@ -1,0 +1,96 @@
+// Speed of NURBS fitting and evaluation at 1e2..1e5 points (README "Benchmarks: NURBS").
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "pbdvr/core/random.h"
+#include "pbdvr/nurbs/fit.h"
+
+namespace {
+
+using pbdvr::nurbs::Points;
+
+Points NoisyPath(int count) {
+  pbdvr::Rng rng(1);
+  Points pts;
+  pts.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    const double t = static_cast<double>(i) / (count - 1);
+    pts.emplace_back(0.5 * t + rng.Normal(0, 0.002), 0.2 * std::sin(6.0 * t) + rng.Normal(0, 0.002),
+                     0.1 * std::cos(4.0 * t) + rng.Normal(0, 0.002));
+  }
+  return pts;
+}
+
+// Least squares with 50 control points (clamped ends, knots by eq. 9.69, banded LDLT).
+void BM_FitLeastSquares(benchmark::State& state) {
+  const Points pts = NoisyPath(static_cast<int>(state.range(0)));
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  for (auto _ : state) benchmark::DoNotOptimize(pbdvr::nurbs::FitLeastSquares(o, pts));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_FitLeastSquares)
+    ->RangeMultiplier(10)
+    ->Range(100, 100000)
+    ->Unit(benchmark::kMillisecond);
+
+// Least squares where the control points grow with the data (one per 10 points, up to 10,000).
+void BM_FitLeastSquaresManyControlPoints(benchmark::State& state) {
+  const Points pts = NoisyPath(static_cast<int>(state.range(0)));
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = static_cast<int>(state.range(0) / 10);
+  for (auto _ : state) benchmark::DoNotOptimize(pbdvr::nurbs::FitLeastSquares(o, pts));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_FitLeastSquaresManyControlPoints)
+    ->RangeMultiplier(10)
+    ->Range(100, 100000)
+    ->Unit(benchmark::kMillisecond);
+
+// Error-bounded global approximation (E = 5 mm).
+void BM_FitErrorBound(benchmark::State& state) {
+  const Points pts = NoisyPath(static_cast<int>(state.range(0)));
+  pbdvr::nurbs::ErrorBoundOptions o;
+  o.tolerance_m = 0.005;
+  for (auto _ : state) benchmark::DoNotOptimize(pbdvr::nurbs::FitWithinErrorBound(o, pts));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_FitErrorBound)->RangeMultiplier(10)->Range(100, 10000)->Unit(benchmark::kMillisecond);
+
+// Point evaluation of a 50-control-point cubic at N parameters.
+void BM_Evaluate(benchmark::State& state) {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const int n = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += curve.Evaluate(static_cast<double>(i) / (n - 1)).x();
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_Evaluate)->RangeMultiplier(10)->Range(100, 100000)->Unit(benchmark::kMillisecond);
+
+// Evaluation with first and second derivatives.
+void BM_EvaluateDerivatives(benchmark::State& state) {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const int n = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+      sum += curve.Derivatives(static_cast<double>(i) / (n - 1), 2)[2].x();
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_EvaluateDerivatives)
+    ->RangeMultiplier(10)
+    ->Range(100, 100000)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
