@@ -6,19 +6,16 @@
 namespace pbdvr::report {
 
 // Chapter builders (defined in ch<N>_*.cc).
-Chapter Ch6FixturesChapter();  // ch6_fixtures.cc
 Chapter Ch3AssemblyChapter();  // ch3_assembly.cc
-Chapter Chapter5Grasp();  // ch5_grasp.cc
+Chapter Ch4NurbsChapter();     // ch4_nurbs.cc
 Chapter Ch4LearningChapter();  // ch4_learning.cc
-Chapter Ch4NurbsChapter();  // ch4_nurbs.cc
+Chapter Chapter5Grasp();       // ch5_grasp.cc
+Chapter Ch6FixturesChapter();  // ch6_fixtures.cc
 
 const std::vector<Chapter>& Chapters() {
   static const std::vector<Chapter> chapters = {
-      Ch3AssemblyChapter(),
-      Ch4NurbsChapter(),
-      Ch4LearningChapter(),
-      Chapter5Grasp(),
-      Ch6FixturesChapter(),
+      Ch3AssemblyChapter(), Ch4NurbsChapter(),    Ch4LearningChapter(),
+      Chapter5Grasp(),      Ch6FixturesChapter(),
   };
   return chapters;
 }

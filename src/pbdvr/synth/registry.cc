@@ -7,27 +7,26 @@
 
 namespace pbdvr::synth {
 
-// Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc).
-std::vector<Generator> Ch6FixturesGenerators();  // ch6_fixtures.cc
+// Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc), in thesis order.
+std::vector<Generator> ReachGenerators();        // generic_reach.cc
 std::vector<Generator> Ch3AssemblyGenerators();  // ch3_assembly.cc
-std::vector<Generator> Ch5GraspGenerators();  // ch5_grasp.cc
-std::vector<Generator> ReachGenerators();    // generic_reach.cc
-std::vector<Generator> Ch4Exp1Generators();  // generic_ch4_exp1.cc
+std::vector<Generator> Ch4Exp1Generators();      // generic_ch4_exp1.cc
+std::vector<Generator> Ch4NurbsGenerators();     // ch4_nurbs.cc
 std::vector<Generator> Ch4LearningGenerators();  // ch4_learning.cc
-std::vector<Generator> Ch4NurbsGenerators();  // ch4_nurbs.cc
+std::vector<Generator> Ch5GraspGenerators();     // ch5_grasp.cc
+std::vector<Generator> Ch6FixturesGenerators();  // ch6_fixtures.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
     std::vector<Generator> g;
     auto add = [&g](std::vector<Generator> v) { g.insert(g.end(), v.begin(), v.end()); };
-    (void)add;
-    add(Ch6FixturesGenerators());
-    add(Ch3AssemblyGenerators());
-    add(Ch5GraspGenerators());
     add(ReachGenerators());
+    add(Ch3AssemblyGenerators());
     add(Ch4Exp1Generators());
-    add(Ch4LearningGenerators());
     add(Ch4NurbsGenerators());
+    add(Ch4LearningGenerators());
+    add(Ch5GraspGenerators());
+    add(Ch6FixturesGenerators());
     return g;
   }();
   return all;
