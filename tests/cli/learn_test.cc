@@ -1,6 +1,7 @@
 // End-to-end tests of `pbdvr demos`, `pbdvr cluster` and `pbdvr learn`.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
