@@ -14,7 +14,8 @@ void ExpectOneLineError(const RunResult& r, int code, const std::string& needle)
   EXPECT_EQ(r.exit_code, code) << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
-  EXPECT_EQ(r.err.find("nan"), std::string::npos);
+  // The message may quote a bad input value ('nan'); it must not print a computed NaN.
+  EXPECT_EQ(r.err.find(" = nan"), std::string::npos);
 }
 
 TEST(FixturesCli, FittsFromThesisMeansGivesTable68) {

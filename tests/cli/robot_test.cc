@@ -49,7 +49,7 @@ TEST(RobotCli, BadInputs) {
   EXPECT_NE(r.err.find("unknown robot 'r2d2'"), std::string::npos) << r.err;
   r = RunPbdvr({"simulate", d.Path("bad.json"), "-o", d.Path("o")});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("missing key 'y'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("waypoints[0]: missing key"), std::string::npos) << r.err;
   r = RunPbdvr({"simulate", d.Path("junk.json"), "-o", d.Path("o")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("not valid JSON"), std::string::npos) << r.err;

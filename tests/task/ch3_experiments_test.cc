@@ -95,10 +95,17 @@ TEST(Ch3Scenes, ShippedScenesAreTheGeneratorsScenes) {
                               {"ch3-exp2.json", 2, false},
                               {"ch3-exp3.json", 3, false},
                               {"ch3-exp3-sim.json", 3, true}}) {
-    const scene::Scene shipped = scene::ReadScene(dir + file);
-    EXPECT_EQ(scene::SceneToJson(shipped)["objects"],
-              scene::SceneToJson(synth::Ch3Scene(e, sim))["objects"])
-        << file;
+    scene::Scene shipped = scene::ReadScene(dir + file);
+    // Same objects; poses compared to 1e-12 (a JSON round trip may change the last bit).
+    const scene::Scene made = synth::Ch3Scene(e, sim);
+    ASSERT_EQ(shipped.objects.size(), made.objects.size()) << file;
+    for (size_t i = 0; i < made.objects.size(); ++i) {
+      EXPECT_TRUE(shipped.objects[i].world_from_object.matrix().isApprox(
+          made.objects[i].world_from_object.matrix(), 1e-12))
+          << file << " " << made.objects[i].name;
+      shipped.objects[i].world_from_object = made.objects[i].world_from_object;
+    }
+    EXPECT_EQ(scene::SceneToJson(shipped)["objects"], scene::SceneToJson(made)["objects"]) << file;
   }
 }
 

@@ -81,7 +81,10 @@ LoadedDemonstration LoadDemonstration(const std::string& path, const LoadOptions
     out.demo.poses = reader.ObjectPoses();
     return out;
   }
-  const auto frames = SessionHandFrames(reader, SessionWorldFromTransmitter(reader), options.hand);
+  const Eigen::Isometry3d world_from_transmitter = options.world_from_transmitter
+                                                       ? *options.world_from_transmitter
+                                                       : SessionWorldFromTransmitter(reader);
+  const auto frames = SessionHandFrames(reader, world_from_transmitter, options.hand);
   const hand::HandModel model(options.hand);
   out.grasping = scene::RunVirtualGrasping(options.grasp, out.demo.scene, model, frames);
   out.recomputed = true;
