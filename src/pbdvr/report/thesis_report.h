@@ -17,12 +17,12 @@ class AtomicDir;
 namespace pbdvr::report {
 
 struct ReportOptions {
-  uint64_t random_seed = 1;        // seed of every synthetic experiment in the report
-  bool quick = false;              // smaller repetition counts (for tests); the report says so
+  uint64_t random_seed = 1;  // seed of every synthetic experiment in the report
+  bool quick = false;        // smaller repetition counts (for tests); the report says so
   // Interpreter for the figure scripts: Debian's (which has python3-matplotlib), not whatever
   // python3 comes first on PATH (a pyenv build without matplotlib, say).
   std::string python = "/usr/bin/python3";
-  std::string scripts_dir;         // folder of the figure scripts (default: the source tree's)
+  std::string scripts_dir;  // folder of the figure scripts (default: the source tree's)
 };
 
 // An item of the thesis (a table or a figure) and what the report has for it.
