@@ -40,9 +40,19 @@ class OptionRegistry;
 namespace pbdvr::traj {
 
 struct FitStageOptions {
-  std::string method = "bound";    // lsq (least squares, eq. 4.9) | bound (error-bounded)
-  std::string order = "distance";  // distance (thesis: sort by distance to Q0) | arclength
-  nurbs::LeastSquaresOptions lsq;
+  // lsq (least squares, eq. 4.9; default) | bound (error-bounded). The bound fit interpolates
+  // the union of several selected demos and can overshoot between samples; least squares with
+  // a fixed number of control points averages them into one smooth path.
+  std::string method = "lsq";
+  // arclength (default: each point at its normalized arc length within its own demo) |
+  // distance (the thesis: all points sorted by distance to Q0, which zig-zags between two
+  // selected demos of one route and fails on paths that come back).
+  std::string order = "arclength";
+  nurbs::LeastSquaresOptions lsq = [] {
+    nurbs::LeastSquaresOptions o;
+    o.num_control_points = 12;  // enough for a route around two obstacles, few enough to be smooth
+    return o;
+  }();
   nurbs::ErrorBoundOptions bound;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
