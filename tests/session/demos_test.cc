@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_path.h"
+
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/plain_text.h"
 
@@ -12,11 +14,7 @@ namespace pbdvr::session {
 namespace {
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("pbdvr-demos-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::SuiteTempPath("demos", name); }
 
 std::string Write(const std::string& name, const std::string& text) {
   const std::string p = TempPath(name);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_path.h"
+
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/session.h"
 
@@ -12,11 +14,7 @@ namespace pbdvr::session {
 namespace {
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("pbdvr-session-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::SuiteTempPath("session", name); }
 
 Eigen::Isometry3d Pose(double x, double y, double z, double angle) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();

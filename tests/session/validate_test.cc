@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_path.h"
+
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"
 
@@ -12,11 +14,7 @@ namespace pbdvr::session {
 namespace {
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("pbdvr-validate-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::SuiteTempPath("validate", name); }
 
 // A clean two-device session; `defect` names one flaw to seed.
 std::string MakeSession(const std::string& defect) {
