@@ -50,7 +50,6 @@ function(pbdvr_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PBDVR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     PBDVR_BINARY="$<TARGET_FILE:pbdvr>")
   set(labels unit)
   if(ARG_LABELS)
@@ -78,7 +77,6 @@ function(pbdvr_add_bench name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main)
-  target_compile_definitions(${name} PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             PBDVR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_compile_definitions(${name} PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()

@@ -57,8 +57,8 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
     cmd->footer(
         "Examples:\n"
         "  pbdvr import demos.csv -o demos.db\n"
-        "  pbdvr import ../shared/datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db\n"
-        "  pbdvr import ../shared/datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o 2d.db\n"
+        "  pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db\n"
+        "  pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o 2d.db\n"
         "  pbdvr import tracker.csv glove.csv events.csv -o session.db");
     auto files = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();

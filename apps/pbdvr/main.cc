@@ -10,6 +10,7 @@
 
 #include "cli_options.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/version.h"
 
 namespace pbdvr::cli {
@@ -31,6 +32,15 @@ int main(int argc, char** argv) {
       "Example:\n"
       "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db && pbdvr info /tmp/a.db\n"
       "Exit status: 0 success, 1 bad input or problems found, 2 usage error.");
+  // Global, and accepted after the command too (fallthrough): `pbdvr learn ... --threads 2`.
+  // Applied as soon as it is parsed, before any command's callback runs.
+  app.add_option_function<int>(
+         "--threads", [](int n) { SetDefaultThreads(n); },
+         "worker threads for the parallel stages (default 0: every core); results are "
+         "byte-identical for any count")
+      ->check(CLI::NonNegativeNumber)
+      ->trigger_on_parse();
+  app.fallthrough();
   cli::Context ctx;
   for (int i = 0; i < argc; ++i) ctx.argv_line += (i ? " " : "") + std::string(argv[i]);
 #define PBDVR_GROUP(g) cli::AddCommands_##g(app, ctx);

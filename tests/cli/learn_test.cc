@@ -192,8 +192,8 @@ TEST_F(LearnCli, DegenerateInputsGiveDocumentedResults) {
 TEST_F(LearnCli, RealPlanarDemonstrationsNeedPlanar) {
   // Real planar data: demo,x,y,vx,vy with no z column.
   const std::string real =
-      std::string(PBDVR_SHARED_DIR) + "/datasets/kinesthetic-3d/2D_multi-behavior.csv";
-  if (!Exists(real)) GTEST_SKIP() << "no " << real;
+      std::string(PBDVR_SOURCE_DIR) + "/datasets/kinesthetic-3d/2D_multi-behavior.csv";
+  ASSERT_TRUE(Exists(real)) << real;
   TempDir t;
   const auto refused = RunPbdvr({"demos", real, "-o", t.Path("d.csv")});
   EXPECT_EQ(refused.exit_code, 1);
@@ -212,8 +212,8 @@ TEST_F(LearnCli, RealPlanarDemonstrationsNeedPlanar) {
 TEST_F(LearnCli, RealKinestheticDemonstrations) {
   // Real data: unequal lengths (484-663 samples), ~100 Hz, no t column, extra vx,vy,vz.
   const std::string real =
-      std::string(PBDVR_SHARED_DIR) + "/datasets/kinesthetic-3d/3D-pick-box.csv";
-  if (!Exists(real)) GTEST_SKIP() << "no " << real;
+      std::string(PBDVR_SOURCE_DIR) + "/datasets/kinesthetic-3d/3D-pick-box.csv";
+  ASSERT_TRUE(Exists(real)) << real;
   TempDir t;
   const auto r = RunPbdvr({"learn", real, "--rate-hz", "97", "-o", t.Path("real")});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -1,5 +1,5 @@
 #pragma once
-// CyberGlove / CyberTouch serial protocol (../shared/devices/PROTOCOLS.md): record layout,
+// CyberGlove / CyberTouch serial protocol (docs/protocols.md): record layout,
 // encoder (used by the emulator) and a resynchronising stream decoder (used by the driver),
 // plus the raw-to-angle calibration and the distal coupling of 18-sensor gloves.
 

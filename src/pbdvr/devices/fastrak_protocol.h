@@ -1,5 +1,5 @@
 #pragma once
-// Polhemus FASTRAK serial protocol (../shared/devices/PROTOCOLS.md): output-list records in
+// Polhemus FASTRAK serial protocol (docs/protocols.md): output-list records in
 // ASCII (fixed 7-character fields, which may touch) and binary (little-endian float32), the
 // status record, Euler conversion, and a decoder that resynchronises on the record header.
 

@@ -1,0 +1,23 @@
+#pragma once
+// Data-parallel loops over the cores the user allows (`pbdvr --threads N`, default all).
+// Why a small std::thread loop and not OpenMP or oneTBB: every parallel stage here is "n
+// independent items, each written to its own slot", which needs no scheduler, keeps results
+// byte-identical for any thread count (no reductions in thread order), and adds no dependency
+// the sanitizer builds would have to match.
+
+#include <cstddef>
+#include <functional>
+
+namespace pbdvr {
+
+// The thread count ParallelFor uses when given 0. 0 here means every hardware thread.
+void SetDefaultThreads(int threads);
+int DefaultThreads();  // always >= 1
+
+// Runs fn(i) once for every i in [0, n), on up to `threads` threads (0: DefaultThreads()).
+// fn must write only to slots of its own index, so the outcome never depends on the thread
+// count or order. A ParallelFor inside a worker runs serially (no oversubscription). If any
+// call throws, the exception of the lowest failing index is rethrown after all workers stop.
+void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int threads = 0);
+
+}  // namespace pbdvr
