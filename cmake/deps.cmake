@@ -56,3 +56,13 @@ add_library(pbdvr_urdfdom INTERFACE)
 target_include_directories(pbdvr_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(pbdvr_urdfdom INTERFACE ${urdfdom_LIBRARIES})
 add_library(pbdvr::urdfdom ALIAS pbdvr_urdfdom)
+
+# Compression and checksums of the MCAP export (module export): zstd and lz4 chunks, CRC-32.
+pbdvr_require(ZLIB DEBIAN zlib1g-dev)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(zstd IMPORTED_TARGET libzstd)
+pkg_check_modules(lz4 IMPORTED_TARGET liblz4)
+if(NOT zstd_FOUND OR NOT lz4_FOUND)
+  message(FATAL_ERROR "pbdvr: missing dependency zstd or lz4: install the Debian packages "
+                      "'libzstd-dev liblz4-dev' (or run scripts/install-deps.sh)")
+endif()

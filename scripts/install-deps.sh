@@ -13,10 +13,13 @@ PACKAGES=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libboost-program-options-dev libode-dev
   # storage, CLI, config, formatting
+  libzstd-dev liblz4-dev zlib1g-dev
   libsqlite3-dev sqlite3 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libspdlog-dev
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+  # independent readers in the export tests: PyYAML; Node.js runs the MCAP reader (npm ci)
+  python3-yaml
 )
 
 missing=()
@@ -25,6 +28,12 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+
+# Node.js and npm: the machine's own when present (any recent version), else Debian's.
+if ! command -v node > /dev/null 2>&1 || ! command -v npm > /dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+  missing+=(nodejs npm)
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"

@@ -20,6 +20,9 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPBDVR_STRICT_SOURCES=ON > build
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
 
+stamp "test readers (npm ci)"
+npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
+
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 

@@ -13,6 +13,7 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/export/controller_programs.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
@@ -262,6 +263,41 @@ void AddInfo(CLI::App* group) {
   });
 }
 
+// Controller programs of a simulated joint trajectory, all checked before any is written.
+void WriteControllerPrograms(const std::vector<std::string>& formats,
+                             const exporter::ControllerExportOptions& options,
+                             const robot::RobotModel& model, const robot::SimulationResult& sim,
+                             const std::string& output) {
+  if (formats.empty()) return;
+  if (!sim.passed) {
+    Fail("{} cannot follow the trajectory ({}): no controller program written", model.name,
+         sim.failing_step);
+  }
+  exporter::JointTrajectoryData jt;
+  for (const auto& j : model.joints) jt.joint_names.push_back(j.name);
+  jt.t_s = sim.t_s;
+  for (const auto& q : sim.q) jt.q.emplace_back(q.data(), q.data() + q.size());
+  const auto check = exporter::CheckJointTrajectory(options, model, jt);
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  for (const auto& name : formats) {
+    const auto f = exporter::ControllerFormatFromString(name);
+    files.push_back(std::make_unique<AtomicFile>(exporter::ControllerProgramPath(output, f)));
+    switch (f) {
+      case exporter::ControllerFormat::kRos2Yaml:
+        files.back()->stream() << exporter::Ros2JointTrajectoryYaml(options, jt);
+        break;
+      case exporter::ControllerFormat::kUrScript:
+        files.back()->stream() << exporter::UrScriptProgram(options, model.name, jt);
+        break;
+      case exporter::ControllerFormat::kCsvJoints:
+        files.back()->stream() << exporter::JointsCsv(jt);
+        break;
+    }
+  }
+  for (auto& f : files) f->Commit();
+  fmt::print("{}\n", check.summary);
+}
+
 void AddTrajectory(CLI::App& app, Context& ctx) {
   struct State {
     traj::TrajectoryExportOptions options;
@@ -270,6 +306,8 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
     std::string curve, output, csv, demos, session, curve_frame = "transmitter";
     std::string robot, scene;
     robot::SimulateOptions simulate;
+    std::vector<std::string> exports;
+    exporter::ControllerExportOptions controller;
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -282,6 +320,7 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
   st->registry.Alias("trajectory.profile", "profile");
   st->registry.Alias("trajectory.sample_period", "sample-period");
   st->simulate.Describe(st->registry, "simulate");
+  st->controller.Describe(st->registry, "controller");
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
   cmd->add_option("curve", st->curve, "curve JSON")->required();
   cmd->add_option("-o,--output", st->output, "trajectory JSON to write")->required();
@@ -299,10 +338,18 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
                   "verdict; the joints go to <output>_joints.csv");
   cmd->add_option("--scene", st->scene, "scene JSON for the robot's collision checks")
       ->needs("--robot");
+  cmd->add_option("--export", st->exports,
+                  "controller programs of the joint trajectory (repeatable): ros2-yaml "
+                  "(<output>_ros2.yaml), urscript (<output>.script), csv-joints "
+                  "(<output>_joints.csv); checked against the robot's joint limits, speeds and "
+                  "accelerations first, and written only when the robot follows the trajectory")
+      ->needs("--robot")
+      ->check(CLI::IsMember({"ros2-yaml", "urscript", "csv-joints"}));
   cmd->footer(
       "Examples:\n"
       "  pbdvr trajectory curve.json --speed 0.1 --max-accel 0.5 -o traj.json\n"
       "  pbdvr trajectory curve.json --robot puma560 --simulate.base_x_m -0.5 -o traj.json\n"
+      "  pbdvr trajectory curve.json --robot ur5e --export urscript --export ros2-yaml -o t.json\n"
       "With --robot the JSON gains \"robot\" (joint names, t, q, verdict) as `pbdvr simulate`\n"
       "writes it; a trajectory the robot cannot follow is still written, with a warning and\n"
       "exit status 1 so that scripts notice.");
@@ -347,6 +394,7 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
     }
     const robot::SimulationResult sim =
         robot::SimulateTrajectory(st->simulate, model, poses, scene ? &*scene : nullptr);
+    WriteControllerPrograms(st->exports, st->controller, model, sim, st->output);
     AtomicFile joints(traj::TwinPath(st->output, "_joints.csv"));
     joints.stream() << robot::JointsCsv(sim, model);
     traj::WriteTrajectoryFiles(t, st->output, st->csv,

@@ -99,24 +99,7 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
     if (robot::IsTaskProgram(input)) {
       if (st->repair) throw UsageError("--repair applies to trajectories, not to task programs");
       const robot::TaskProgram program = robot::ReadTaskProgram(input, st->input);
-      // `pbdvr tasks` without --workspace resolves the program against the session's own
-      // objects; its workspace is then "<session> (objects)".
-      const std::string kSessionSuffix = " (objects)";
-      const std::string session_path =
-          program.workspace.ends_with(kSessionSuffix)
-              ? program.workspace.substr(0, program.workspace.size() - kSessionSuffix.size())
-              : "";
-      if (!scene && !session_path.empty() && session::IsSessionFile(session_path)) {
-        scene = task::SessionScene(session::SessionReader(session_path), "");
-      }
-      if (!scene) {
-        const std::string path = robot::WorkspaceScenePath(program.workspace);
-        if (path.empty()) {
-          Fail("{}: workspace '{}' has no scene file (datasets/scenes/{}.json): pass --scene",
-               st->input, program.workspace, program.workspace);
-        }
-        scene = scene::ReadScene(path);
-      }
+      if (!scene) scene = robot::ProgramScene(program, "");
       const auto result = robot::SimulateProgram(st->program, st->options, model, program, *scene);
       AtomicDir dir(st->out);
       WriteJoints(dir, result.motion, result.model);

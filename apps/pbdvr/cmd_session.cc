@@ -1,4 +1,4 @@
-// Session files: info, validate, import, export.
+// Session files: info, validate, import (export is in cmd_export.cc).
 
 #include <fmt/format.h>
 
@@ -76,25 +76,6 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
       const session::SessionReader r(*out);
       fmt::print("wrote {}: {} tracker samples, {} glove samples, {} events\n", *out,
                  r.CountTrackerSamples(), r.CountGloveSamples(), r.Events().size());
-    });
-  }
-  {
-    auto* cmd = app.add_subcommand("export", "Write one kind of a session's data as CSV");
-    cmd->footer(
-        "Formats: demos demo,t,x,y,z (grasped object between grasp and release); tracker\n"
-        "device_id,station,t,x,y,z,qw,qx,qy,qz; glove device_id,t,a0..; events "
-        "t,kind,object,data_json\n"
-        "Example:\n  pbdvr export /tmp/a.db --what demos -o /tmp/a.csv");
-    auto path = std::make_shared<std::string>();
-    auto what = std::make_shared<std::string>("demos");
-    auto out = std::make_shared<std::string>();
-    cmd->add_option("SESSION", *path, "session file")->required();
-    cmd->add_option("--what", *what, "demos|tracker|glove|events")->required();
-    cmd->add_option("-o,--output", *out, "CSV file to write")->required();
-    cmd->callback([path, what, out] {
-      const auto kind = session::ParsePlainTextKind(*what);
-      const size_t rows = session::ExportCsv(*path, kind, *out);
-      fmt::print("wrote {}: {} rows of {}\n", *out, rows, *what);
     });
   }
 }

@@ -72,7 +72,9 @@ RobotModel DhModelFromJson(const Json& j, const std::string& path) {
     joint.lower = ModelNumber(jj, "lower", where, 0, true) * unit;
     joint.upper = ModelNumber(jj, "upper", where, 0, true) * unit;
     joint.max_velocity = ModelNumber(jj, "max_velocity", where, 1, false) * unit;
+    joint.max_acceleration = ModelNumber(jj, "max_acceleration", where, 0, false) * unit;
     joint.link_radius_m = ModelNumber(jj, "link_radius", where, 0.04, false);
+    if (joint.max_acceleration < 0) Fail("{}: max_acceleration must not be negative", where);
     if (!(joint.lower < joint.upper)) Fail("{}: lower limit must be below upper", where);
     if (!(joint.max_velocity > 0)) Fail("{}: max_velocity must be positive", where);
     if (joint.link_radius_m < 0) Fail("{}: link_radius must not be negative", where);

@@ -13,6 +13,9 @@
 #include "pbdvr/core/options.h"
 #include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
+#include "pbdvr/session/demos.h"
+#include "pbdvr/session/session.h"
+#include "pbdvr/task/demonstration.h"
 
 namespace pbdvr::robot {
 namespace {
@@ -144,6 +147,24 @@ std::string WorkspaceScenePath(const std::string& workspace) {
       std::string(PBDVR_SOURCE_DIR) + "/datasets/scenes/" + workspace + ".json";
   if (workspace.empty() || workspace.find('/') != std::string::npos) return {};
   return fs::is_regular_file(path, ec) ? path : std::string();
+}
+
+scene::Scene ProgramScene(const TaskProgram& program, const std::string& scene_path) {
+  if (!scene_path.empty()) return scene::ReadScene(scene_path);
+  const std::string kSessionSuffix = " (objects)";
+  if (program.workspace.ends_with(kSessionSuffix)) {
+    const std::string session_path =
+        program.workspace.substr(0, program.workspace.size() - kSessionSuffix.size());
+    if (session::IsSessionFile(session_path)) {
+      return task::SessionScene(session::SessionReader(session_path), "");
+    }
+  }
+  const std::string path = WorkspaceScenePath(program.workspace);
+  if (path.empty()) {
+    Fail("{}: workspace '{}' has no scene file (datasets/scenes/{}.json): pass --scene",
+         program.source, program.workspace, program.workspace);
+  }
+  return scene::ReadScene(path);
 }
 
 bool IsTaskProgram(const Json& j) {

@@ -69,6 +69,12 @@ struct TaskProgram {
 // existing .json file; empty when neither exists.
 std::string WorkspaceScenePath(const std::string& workspace);
 
+// The scene a program runs in: `scene_path` when given; for a program `pbdvr tasks` resolved
+// against a session's own objects (workspace "<session> (objects)"), that session's scene;
+// otherwise its workspace's scene file. Throws a pbdvr::Error saying to pass a scene when none
+// is found.
+scene::Scene ProgramScene(const TaskProgram& program, const std::string& scene_path);
+
 // True when `j` says "format": "pbdvr-task-program".
 bool IsTaskProgram(const Json& j);
 // Throws pbdvr::Error naming the source and the field ("p.json: tasks[1].basic_tasks[4]: ...").

@@ -1,0 +1,5 @@
+pbdvr_add_test(bridge_test SOURCES server_test.cc DEPS pbdvr_bridge)
+pbdvr_add_test(bridge_cli_test SOURCES execute_test.cc DEPS pbdvr_bridge LABELS cli)
+if(TARGET bridge_cli_test)
+  add_dependencies(bridge_cli_test pbdvr)
+endif()
