@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
          "--threads", [](int n) { SetDefaultThreads(n); },
          "worker threads for the parallel stages (default 0: every core); results are "
          "byte-identical for any count")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 1024))
       ->trigger_on_parse();
   app.fallthrough();
   cli::Context ctx;
