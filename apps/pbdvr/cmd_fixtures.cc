@@ -1,8 +1,10 @@
 // Virtual-fixture evaluation (thesis chapter 6): peg-in-hole trials from sessions, completion
 // times, error rates, ANOVA and the best fixture per subject, Fitts' law regressions.
 
+#include <map>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -55,8 +57,22 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
       int tasks = 0, aborted = 0;
       {
         Progress progress("fixtures trials", st->sessions.size());
+        // A task (experiment, subject, I_D, fixture) comes from one session: two sessions of
+        // one subject with the same tasks would number their attempts twice.
+        std::map<std::tuple<int, std::string, double, std::string>, std::string> task_source;
         for (const auto& s : st->sessions) {
           auto r = TrialsFromSession(st->options, s);
+          for (const Trial& t : r.trials) {
+            const auto [it, fresh] =
+                task_source.emplace(std::make_tuple(t.experiment, t.subject, t.id, t.fixture), s);
+            if (!fresh && it->second != s) {
+              Fail(
+                  "{} and {} both hold subject '{}' in experiment {} (I_D {}, fixture {}): "
+                  "sessions of different subjects need different subject names (the "
+                  "session's meta 'subject')",
+                  it->second, s, t.subject, t.experiment, t.id, t.fixture);
+            }
+          }
           all.insert(all.end(), r.trials.begin(), r.trials.end());
           tasks += r.tasks;
           aborted += r.aborted_tasks;

@@ -39,7 +39,8 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
   auto* cmd = group->add_subcommand(
       "plan",
       "Plan Algorithm 2 of thesis 3.2: the base follows a NURBS through the via points (equal "
-      "arc-length samples, constant speed, OMPL Dubins replanning where it collides) to a pose "
+      "arc-length samples, constant speed, OMPL Reeds-Shepp replanning where it collides) to a "
+      "pose "
       "at the table edge facing the object; the arm folds out, reaches the object by IK, "
       "grasps, folds in; then the same towards the release table. Exit 0 on pass, 1 naming the "
       "failing step");

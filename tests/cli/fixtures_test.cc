@@ -73,6 +73,21 @@ TEST(FixturesCli, TrialsFromSynthSession) {
   EXPECT_EQ(ReadText(tmp.Path("a/completion_times_exp1.md")).find("nan"), std::string::npos);
 }
 
+TEST(FixturesCli, TwoSessionsOfOneSubjectNameTheSessions) {
+  TempDir tmp;
+  for (const char* seed : {"1", "2"}) {
+    const auto r = RunPbdvr({"synth", "ch6-session", "--seed", seed, "-o",
+                             tmp.Path(std::string("s") + seed + ".db")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto r = RunPbdvr(
+      {"fixtures", "trials", tmp.Path("s1.db"), tmp.Path("s2.db"), "-o", tmp.Path("t.csv")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("s1.db and "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("s2.db both hold subject 'e1s01'"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(tmp.Path("t.csv")));
+}
+
 TEST(FixturesCli, BadInputOneLineNoOutput) {
   TempDir tmp;
   struct Case {
