@@ -1,10 +1,13 @@
 // `pbdvr run experiments/NAME.toml -o OUTDIR`: runs the steps an experiment file names, each a
 // pbdvr command line, into one output folder written atomically.
 
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -51,10 +54,18 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
-int RunSelf(const std::vector<std::string>& args) {
+// Runs `pbdvr ARGS` as a child. Its output passes through line by line with the temporary
+// output folder's path replaced by the final one, so that messages name paths that exist
+// after the run.
+int RunSelf(const std::vector<std::string>& args, const std::string& temp_dir,
+            const std::string& final_dir) {
+  int out_pipe[2], err_pipe[2];
+  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) Fail("cannot start a step: pipe failed");
   const pid_t pid = ::fork();
   if (pid < 0) Fail("cannot start a step: fork failed");
   if (pid == 0) {
+    ::dup2(out_pipe[1], 1), ::dup2(err_pipe[1], 2);
+    ::close(out_pipe[0]), ::close(err_pipe[0]), ::close(out_pipe[1]), ::close(err_pipe[1]);
     std::vector<char*> argv;
     std::string self = "/proc/self/exe";
     argv.push_back(self.data());
@@ -63,6 +74,42 @@ int RunSelf(const std::vector<std::string>& args) {
     argv.push_back(nullptr);
     ::execv("/proc/self/exe", argv.data());
     ::_exit(127);
+  }
+  ::close(out_pipe[1]), ::close(err_pipe[1]);
+  struct Stream {
+    int fd;
+    FILE* to;
+    std::string pending;
+  };
+  std::vector<Stream> streams = {{out_pipe[0], stdout, {}}, {err_pipe[0], stderr, {}}};
+  auto flush = [&](Stream& st, bool all) {
+    std::size_t nl;
+    while ((nl = st.pending.find('\n')) != std::string::npos || (all && !st.pending.empty())) {
+      const std::size_t n = nl == std::string::npos ? st.pending.size() : nl + 1;
+      const std::string line = Replace(st.pending.substr(0, n), temp_dir, final_dir);
+      std::fwrite(line.data(), 1, line.size(), st.to);
+      st.pending.erase(0, n);
+    }
+    std::fflush(st.to);
+  };
+  for (int open = 2; open > 0;) {
+    std::vector<pollfd> fds;
+    for (auto& st : streams) fds.push_back({st.fd, POLLIN, 0});
+    if (::poll(fds.data(), fds.size(), -1) < 0 && errno != EINTR) break;
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+      if (streams[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char buf[4096];
+      const ssize_t n = ::read(streams[i].fd, buf, sizeof buf);
+      if (n > 0) {
+        streams[i].pending.append(buf, static_cast<std::size_t>(n));
+        flush(streams[i], false);
+      } else if (n == 0 || errno != EINTR) {
+        flush(streams[i], true);
+        ::close(streams[i].fd);
+        streams[i].fd = -1;
+        --open;
+      }
+    }
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -113,7 +160,7 @@ void AddCommands_run(CLI::App& app, Context& ctx) {
       if (args.empty()) Fail("{}: [experiment] steps[{}] is empty", *config, i);
       progress.Set(i, args[0]);
       const auto t0 = std::chrono::steady_clock::now();
-      const int rc = RunSelf(args);
+      const int rc = RunSelf(args, dir.temp_dir(), *out);
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       record["steps"].push_back({{"command", Replace(text->get(), "{config}", *config)},
