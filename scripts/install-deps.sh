@@ -17,6 +17,8 @@ PACKAGES=(
   libspdlog-dev
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+  # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import; Octave and h5py write the test files
+  libmatio-dev libzip-dev octave python3-h5py
 )
 
 missing=()

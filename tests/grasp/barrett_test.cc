@@ -27,7 +27,7 @@ TEST(GraspBarrett, DefaultsEqualTheConfigFile) {
 
 TEST(GraspBarrett, ProportionalMapInsideTheLimits) {
   const BarrettConfig c = DefaultBarrettConfig();
-  std::array<double, kNumJoints> a{};
+  JointAngles a{};
   a[2] = 0.6;  // thumb_ip
   a[5] = 0.9;  // index_pip
   a[8] = 1.0;  // middle_pip
@@ -45,7 +45,7 @@ TEST(GraspBarrett, MappingRespectsJointLimits) {
   const BarrettConfig c = DefaultBarrettConfig();
   Rng rng(4);
   for (int i = 0; i < 2000; ++i) {
-    std::array<double, kNumJoints> a{};
+    JointAngles a{};
     for (auto& v : a) v = rng.Uniform(-3.0, 3.0);
     const auto b = MapToBarrett(c, a);
     for (int k = 0; k < kBarrettDofs; ++k) {
@@ -59,7 +59,7 @@ TEST(GraspBarrett, MappingRespectsJointLimits) {
       EXPECT_LE(d, c.distal_max_rad);
     }
   }
-  std::array<double, kNumJoints> bad{};
+  JointAngles bad{};
   bad[5] = std::nan("");
   EXPECT_THROW(MapToBarrett(c, bad), Error);
 }

@@ -126,15 +126,15 @@ TEST(GraspClassifier, FeatureListSelectsNamedJoints) {
   EXPECT_THROW(TrainGraspModel({.features = "thumb_ip,elbow"}, train), Error);
 }
 
-TEST(GraspClassifier, ClassWithoutTrainingPostureIsAnError) {
+TEST(GraspClassifier, ClassWithoutTrainingPostureIsNotTrained) {
   PostureSet train = RandomSet(1, 2, 0.1, "a");
   std::erase_if(train.postures, [](const Posture& p) { return p.label == 9; });
-  try {
-    TrainGraspModel({}, train);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("9 thumb_3_finger"), std::string::npos) << e.what();
-  }
+  const GraspModel m = TrainGraspModel({}, train).model;
+  EXPECT_EQ(m.classes, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 10, 11}));
+  for (const auto& p : m.patterns) EXPECT_NE(p.label, 9);
+  // Its test postures are classified as some trained class.
+  const auto r = ClassifyPostures({.use_heuristics = false}, m, RandomSet(2, 2, 0.1, "b"));
+  for (const auto& p : r.predictions) EXPECT_NE(p.predicted, 9);
   EXPECT_THROW(TrainGraspModel({.subject = "nobody"}, RandomSet(1, 2, 0.1, "a")), Error);
 }
 

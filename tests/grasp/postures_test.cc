@@ -10,7 +10,7 @@ namespace {
 
 std::string Header() {
   std::string h = "subject,trial,label";
-  for (auto n : JointNames()) h += "," + std::string(n);
+  for (int j = 0; j < kNumJoints; ++j) h += "," + std::string(JointNames()[j]);
   return h;
 }
 

@@ -8,13 +8,14 @@
 
 namespace pbdvr::grasp::testing {
 
-// A posture whose joints are `base` + `offset` on every joint.
+// A posture of the 22-sensor layout with `value` on every joint (index_abduction 0).
 inline Posture MakePosture(const std::string& subject, int trial, int label, double value) {
   Posture p;
   p.subject = subject;
   p.trial = trial;
   p.label = label;
   p.angles_rad.fill(value);
+  p.angles_rad[kNumJoints] = 0.0;
   return p;
 }
 
@@ -28,7 +29,7 @@ inline PostureSet RandomSet(uint64_t seed, int per_class, double noise,
   for (int c = 1; c <= kNumGrasps; ++c) {
     for (int k = 0; k < per_class; ++k) {
       Posture p = MakePosture(subject, ++trial, c, 0.0);
-      for (auto& a : p.angles_rad) a = 0.1 * c + rng.Normal(0.0, noise);
+      for (int j = 0; j < kNumJoints; ++j) p.angles_rad[j] = 0.1 * c + rng.Normal(0.0, noise);
       set.postures.push_back(p);
     }
   }

@@ -1,3 +1,3 @@
 pbdvr_add_test(session_test
-  SOURCES session_roundtrip_test.cc demos_test.cc validate_test.cc
-  DEPS pbdvr_session SQLite::SQLite3)
+  SOURCES session_roundtrip_test.cc demos_test.cc validate_test.cc array_import_test.cc
+  DEPS pbdvr_session SQLite::SQLite3 PkgConfig::PBDVR_MATIO PkgConfig::PBDVR_LIBZIP)

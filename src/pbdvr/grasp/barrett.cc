@@ -120,7 +120,7 @@ std::array<double, 3> BarrettDistal(const BarrettConfig& c,
   return d;
 }
 
-BarrettPosture MapToBarrett(const BarrettConfig& c, const std::array<double, kNumJoints>& glove) {
+BarrettPosture MapToBarrett(const BarrettConfig& c, const JointAngles& glove) {
   BarrettPosture b;
   for (size_t k = 0; k < kBarrettDofs; ++k) {
     const double theta = glove[static_cast<size_t>(c.source_joints[k])];

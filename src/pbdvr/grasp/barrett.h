@@ -46,8 +46,7 @@ struct BarrettPosture {
   std::array<double, 3> distal_rad{};
 };
 
-BarrettPosture MapToBarrett(const BarrettConfig& config,
-                            const std::array<double, kNumJoints>& glove_angles_rad);
+BarrettPosture MapToBarrett(const BarrettConfig& config, const JointAngles& glove_angles_rad);
 // Distal joints for given flexions (the coupling), for preshapes.
 std::array<double, 3> BarrettDistal(const BarrettConfig& config,
                                     const std::array<double, kBarrettDofs>& joints_rad);

@@ -11,18 +11,20 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/progress.h"
+#include "pbdvr/grasp/taxonomy_file.h"
 
 namespace pbdvr::grasp {
 
-std::array<double, kNumJoints> MeanJointVariance(const std::vector<Posture>& postures) {
+JointAngles MeanJointVariance(const std::vector<Posture>& postures) {
   std::map<std::string, std::vector<const Posture*>> by_subject;
   for (const auto& p : postures) by_subject[p.subject].push_back(&p);
-  std::array<double, kNumJoints> mean{};
+  JointAngles mean{};
   int subjects = 0;
   for (const auto& [subject, list] : by_subject) {
     if (list.size() < 2) continue;  // a variance needs two samples
     ++subjects;
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = 0; j < kNumJointSlots; ++j) {
       double m = 0.0;
       for (const Posture* p : list) m += p->angles_rad[static_cast<size_t>(j)];
       m /= static_cast<double>(list.size());
@@ -53,18 +55,22 @@ void GraspTrainOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.AddChoice(s, "patterns", &patterns, {"mean", "all"},
               "one mean pattern per grasp, or every training posture");
   r.Add(s, "train_subject", &subject, "train on this subject's postures only (empty: all)");
+  r.Add(s, "taxonomy", &taxonomy_file,
+        "grasp taxonomy JSON (datasets/taxonomies/; empty: the thesis's eleven grasps)");
 }
 
 namespace {
 
-std::vector<int> SelectJoints(const GraspTrainOptions& o,
-                              const std::array<double, kNumJoints>& variance) {
+std::vector<int> SelectJoints(const GraspTrainOptions& o, const JointAngles& variance,
+                              JointMask available, const std::string& source) {
   std::vector<int> joints;
   if (o.features == "all") {
-    joints.resize(kNumJoints);
-    std::iota(joints.begin(), joints.end(), 0);
+    for (int j = 0; j < kNumJointSlots; ++j) {
+      if (HasJoint(available, j)) joints.push_back(j);
+    }
   } else if (o.features == "auto") {
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = 0; j < kNumJointSlots; ++j) {
+      if (!HasJoint(available, j)) continue;
       if (std::sqrt(variance[static_cast<size_t>(j)]) >= o.min_joint_sd_rad) joints.push_back(j);
     }
     if (joints.empty()) Fail("variance analysis dropped every joint (min_joint_sd_rad too high)");
@@ -80,6 +86,9 @@ std::vector<int> SelectJoints(const GraspTrainOptions& o,
       const int j = JointIndex(name);
       if (j < 0)
         Fail("features: unknown joint '{}' (joint names as in the postures CSV header)", name);
+      if (!HasJoint(available, j)) {
+        Fail("features: {} has no joint '{}' ({} glove data)", source, name, LayoutName(available));
+      }
       chosen.insert(j);
       start = end + 1;
     }
@@ -104,24 +113,19 @@ GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const Posture
     if (options.subject.empty() || p.subject == options.subject) used.push_back(p);
   }
   if (used.empty()) Fail("{}: no postures of subject '{}'", training.source, options.subject);
-  std::array<int, kNumGrasps + 1> count{};
+  std::map<int, int> count;  // label -> training postures
   for (const auto& p : used) {
-    if (p.label < 1 || p.label > kNumGrasps) {
-      FailAt(training.source, p.source_line, "label", "training postures need a grasp label");
+    if (!training.taxonomy.Find(p.label)) {
+      FailAt(training.source, p.source_line, "label",
+             "training postures need a grasp label of the taxonomy");
     }
-    ++count[static_cast<size_t>(p.label)];
-  }
-  std::string missing;
-  for (int c = 1; c <= kNumGrasps; ++c) {
-    if (count[static_cast<size_t>(c)] == 0) {
-      missing += (missing.empty() ? "" : ", ") + fmt::format("{} {}", c, Grasp(c).name);
-    }
-  }
-  if (!missing.empty()) {
-    Fail("{}: no training posture for grasp class(es) {}", training.source, missing);
+    ++count[p.label];
   }
   GraspTrainResult result;
   GraspModel& m = result.model;
+  m.taxonomy = training.taxonomy;
+  m.available = training.joints;
+  for (const auto& [label, n] : count) m.classes.push_back(label);
   const bool need_variance = options.features == "auto";
   if (need_variance || used.size() >= 2) {
     try {
@@ -130,7 +134,7 @@ GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const Posture
       if (need_variance) throw;
     }
   }
-  m.joints = SelectJoints(options, m.joint_variance_rad2);
+  m.joints = SelectJoints(options, m.joint_variance_rad2, m.available, training.source);
   m.patterns_kind = options.patterns;
   m.training_postures = static_cast<int>(used.size());
   std::set<std::string> subjects;
@@ -139,19 +143,20 @@ GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const Posture
   if (options.patterns == "all") {
     for (const auto& p : used) m.patterns.push_back({p.label, Project(m.joints, p)});
   } else {
-    for (int c = 1; c <= kNumGrasps; ++c) {
+    for (int c : m.classes) {
       GraspPattern pat{c, std::vector<double>(m.joints.size(), 0.0)};
       for (const auto& p : used) {
         if (p.label != c) continue;
         const auto f = Project(m.joints, p);
         for (size_t i = 0; i < f.size(); ++i) pat.features_rad[i] += f[i];
       }
-      for (double& v : pat.features_rad) v /= count[static_cast<size_t>(c)];
+      for (double& v : pat.features_rad) v /= count[c];
       m.patterns.push_back(std::move(pat));
     }
   }
   std::vector<std::string> dropped;
-  for (int j = 0; j < kNumJoints; ++j) {
+  for (int j = 0; j < kNumJointSlots; ++j) {
+    if (!HasJoint(m.available, j)) continue;
     if (!std::binary_search(m.joints.begin(), m.joints.end(), j)) {
       dropped.emplace_back(JointNames()[static_cast<size_t>(j)]);
     }
@@ -162,6 +167,10 @@ GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const Posture
   result.summary = fmt::format(
       "trained {} patterns from {} postures of {} subject(s), {} joints ({})", m.patterns.size(),
       used.size(), m.subjects.size(), m.joints.size(), result.message);
+  if (m.classes.size() != m.taxonomy.classes.size() || !m.taxonomy.IsThesis()) {
+    result.summary += fmt::format("; {} of the {} classes of taxonomy '{}'", m.classes.size(),
+                                  m.taxonomy.classes.size(), m.taxonomy.name);
+  }
   return result;
 }
 
@@ -169,11 +178,14 @@ Json GraspModelToJson(const GraspModel& m) {
   Json j;
   j["format"] = "pbdvr grasp model";
   j["version"] = 1;
+  if (!m.taxonomy.IsThesis()) j["taxonomy"] = TaxonomyClassesToJson(m.taxonomy);
+  j["classes"] = m.classes;
   j["joints"] = Json::array();
   for (int idx : m.joints)
     j["joints"].push_back(std::string(JointNames()[static_cast<size_t>(idx)]));
   j["joint_variance_rad2"] = Json::object();
-  for (int idx = 0; idx < kNumJoints; ++idx) {
+  for (int idx = 0; idx < kNumJointSlots; ++idx) {
+    if (!HasJoint(m.available, idx)) continue;
     j["joint_variance_rad2"][std::string(JointNames()[static_cast<size_t>(idx)])] =
         m.joint_variance_rad2[static_cast<size_t>(idx)];
   }
@@ -183,16 +195,51 @@ Json GraspModelToJson(const GraspModel& m) {
   j["patterns"] = Json::array();
   for (const auto& p : m.patterns) {
     j["patterns"].push_back({{"label", p.label},
-                             {"name", std::string(Grasp(p.label).name)},
+                             {"name", m.taxonomy.Get(p.label).name},
                              {"angles_rad", p.features_rad}});
   }
   return j;
 }
 
+namespace {
+
+std::vector<int> ModelClassesFromJson(const Json& j, const GraspModel& m,
+                                      const std::string& source) {
+  std::set<int> from_patterns;
+  for (const auto& p : m.patterns) from_patterns.insert(p.label);
+  if (!j.contains("classes")) return {from_patterns.begin(), from_patterns.end()};
+  const Json& classes = j["classes"];
+  if (!classes.is_array() || classes.empty()) {
+    Fail("{}: 'classes' must be a non-empty array of labels", source);
+  }
+  std::set<int> listed;
+  for (const auto& c : classes) {
+    if (!c.is_number_integer() || !m.taxonomy.Find(c.get<int>())) {
+      Fail("{}: 'classes': {} is not a label of taxonomy '{}'", source, c.dump(), m.taxonomy.name);
+    }
+    listed.insert(c.get<int>());
+  }
+  for (int c : listed) {
+    if (!from_patterns.count(c)) {
+      Fail("{}: no pattern for grasp class {} {}", source, c, m.taxonomy.Get(c).name);
+    }
+  }
+  for (int c : from_patterns) {
+    if (!listed.count(c)) Fail("{}: pattern of class {} not listed in 'classes'", source, c);
+  }
+  return {listed.begin(), listed.end()};
+}
+
+}  // namespace
+
 GraspModel GraspModelFromJson(const Json& j, const std::string& source) {
   GraspModel m;
   if (!j.is_object() || j.value("format", "") != "pbdvr grasp model") {
     Fail("{}: not a pbdvr grasp model (expected \"format\": \"pbdvr grasp model\")", source);
+  }
+  if (j.contains("taxonomy")) {
+    m.taxonomy = TaxonomyClassesFromJson(j["taxonomy"], source + ": 'taxonomy'");
+    m.taxonomy.source = source;
   }
   const Json& joints = JsonRequire(j, "joints", source);
   if (!joints.is_array() || joints.empty()) Fail("{}: 'joints' must be a non-empty array", source);
@@ -205,11 +252,15 @@ GraspModel GraspModelFromJson(const Json& j, const std::string& source) {
       std::adjacent_find(m.joints.begin(), m.joints.end()) != m.joints.end()) {
     Fail("{}: 'joints' must be in sensor order without repeats", source);
   }
+  m.available = 0;
+  for (int idx : m.joints) m.available |= JointMask{1} << idx;
   if (j.contains("joint_variance_rad2") && j["joint_variance_rad2"].is_object()) {
     for (const auto& [name, v] : j["joint_variance_rad2"].items()) {
       const int idx = JointIndex(name);
-      if (idx >= 0 && v.is_number())
+      if (idx >= 0 && v.is_number()) {
         m.joint_variance_rad2[static_cast<size_t>(idx)] = v.get<double>();
+        m.available |= JointMask{1} << idx;
+      }
     }
   }
   m.patterns_kind = j.value("patterns_kind", "mean");
@@ -220,14 +271,16 @@ GraspModel GraspModelFromJson(const Json& j, const std::string& source) {
   }
   m.training_postures = j.value("training_postures", 0);
   const Json& patterns = JsonRequire(j, "patterns", source);
-  if (!patterns.is_array()) Fail("{}: 'patterns' must be an array", source);
-  std::set<int> have;
+  if (!patterns.is_array() || patterns.empty()) {
+    Fail("{}: 'patterns' must be a non-empty array", source);
+  }
   for (size_t i = 0; i < patterns.size(); ++i) {
     const std::string where = fmt::format("{}: 'patterns[{}]'", source, i);
     const Json& p = patterns[i];
     const Json& label = JsonRequire(p, "label", where);
-    if (!label.is_number_integer() || label.get<int>() < 1 || label.get<int>() > kNumGrasps) {
-      Fail("{}: 'label' must be 1..11", where);
+    if (!label.is_number_integer() || !m.taxonomy.Find(label.get<int>())) {
+      Fail("{}: 'label' must be a label of taxonomy '{}' ({})", where, m.taxonomy.name,
+           m.taxonomy.List(4));
     }
     GraspPattern pat;
     pat.label = label.get<int>();
@@ -241,12 +294,9 @@ GraspModel GraspModelFromJson(const Json& j, const std::string& source) {
       }
       pat.features_rad.push_back(v.get<double>());
     }
-    have.insert(pat.label);
     m.patterns.push_back(std::move(pat));
   }
-  for (int c = 1; c <= kNumGrasps; ++c) {
-    if (!have.count(c)) Fail("{}: no pattern for grasp class {} {}", source, c, Grasp(c).name);
-  }
+  m.classes = ModelClassesFromJson(j, m, source);
   return m;
 }
 
@@ -263,8 +313,7 @@ void GraspClassifyOptions::Describe(OptionRegistry& r, std::string_view s) {
 
 Classification ClassifyPosture(const GraspModel& model, const Posture& posture,
                                const HeuristicConfig* heuristics) {
-  std::array<double, kNumGrasps + 1> best;
-  best.fill(std::numeric_limits<double>::infinity());
+  std::map<int, double> best;  // label -> squared distance to its nearest pattern
   for (const auto& pat : model.patterns) {
     double d2 = 0.0;
     for (size_t i = 0; i < model.joints.size(); ++i) {
@@ -272,18 +321,15 @@ Classification ClassifyPosture(const GraspModel& model, const Posture& posture,
           posture.angles_rad[static_cast<size_t>(model.joints[i])] - pat.features_rad[i];
       d2 += d * d;
     }
-    double& b = best[static_cast<size_t>(pat.label)];
-    b = std::min(b, d2);
+    auto [it, fresh] = best.emplace(pat.label, d2);
+    if (!fresh) it->second = std::min(it->second, d2);
   }
   Classification c;
-  for (int label = 1; label <= kNumGrasps; ++label) {
-    if (std::isfinite(best[static_cast<size_t>(label)])) c.ranking.push_back(label);
-  }
+  for (const auto& [label, d2] : best) c.ranking.push_back(label);  // ascending labels
   // Ties go to the lower label so that the result never depends on pattern order.
-  std::stable_sort(c.ranking.begin(), c.ranking.end(), [&](int a, int b) {
-    return best[static_cast<size_t>(a)] < best[static_cast<size_t>(b)];
-  });
-  for (int label : c.ranking) c.distances.push_back(std::sqrt(best[static_cast<size_t>(label)]));
+  std::stable_sort(c.ranking.begin(), c.ranking.end(),
+                   [&](int a, int b) { return best.at(a) < best.at(b); });
+  for (int label : c.ranking) c.distances.push_back(std::sqrt(best.at(label)));
   c.nearest = c.ranking.front();
   c.predicted = c.nearest;
   if (heuristics) {
@@ -293,13 +339,65 @@ Classification ClassifyPosture(const GraspModel& model, const Posture& posture,
   return c;
 }
 
+namespace {
+
+// The rules that need data no test posture has: skipped, with one warning per kind.
+void WarnAboutUnusableRules(const HeuristicConfig& config, const PostureSet& test) {
+  bool counts = false, normals = false;
+  for (const auto& p : test.postures) {
+    counts |= p.contacts >= 0;
+    normals |= !p.normals.empty();
+  }
+  std::string no_counts, no_normals;
+  for (const auto& r : config.rules) {
+    const bool is_count = r.kind == HeuristicRule::Kind::kContactCount;
+    if (is_count ? counts : normals) continue;
+    std::string& list = is_count ? no_counts : no_normals;
+    list += fmt::format("{}{}-{}", list.empty() ? "" : ", ", r.first, r.second);
+  }
+  if (!no_counts.empty()) {
+    Warn(fmt::format("{}: no contact counts known: heuristic rule(s) {} skipped", test.source,
+                     no_counts));
+  }
+  if (!no_normals.empty()) {
+    Warn(fmt::format("{}: no contact normals known: heuristic rule(s) {} skipped", test.source,
+                     no_normals));
+  }
+}
+
+void CheckTestSet(const GraspModel& model, const PostureSet& test) {
+  JointMask need = 0;
+  for (int j : model.joints) need |= JointMask{1} << j;
+  if ((test.joints & need) != need) {
+    Fail("{}: the model needs joint(s) {} that the data lack ({} glove data)", test.source,
+         JointList(need & ~test.joints), LayoutName(test.joints));
+  }
+  if (!test.taxonomy.SameClasses(model.taxonomy)) {
+    Fail(
+        "{}: labels of taxonomy '{}' but the model's are of taxonomy '{}' (give the model's "
+        "--grasp.taxonomy)",
+        test.source, test.taxonomy.name, model.taxonomy.name);
+  }
+}
+
+}  // namespace
+
 GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const GraspModel& model,
-                                     const PostureSet& test) {
+                                     const PostureSet& test,
+                                     const HeuristicConfig* taxonomy_rules) {
   if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  CheckTestSet(model, test);
   HeuristicConfig config;
+  config.rules.clear();
   if (options.use_heuristics) {
-    config = options.heuristics_file.empty() ? DefaultHeuristics()
-                                             : ReadHeuristicsFile(options.heuristics_file);
+    if (!options.heuristics_file.empty()) {
+      config = ReadHeuristicsFile(options.heuristics_file, model.taxonomy);
+    } else if (taxonomy_rules) {
+      config = *taxonomy_rules;
+    } else if (model.taxonomy.IsThesis()) {
+      config = DefaultHeuristics();
+    }
+    WarnAboutUnusableRules(config, test);
   }
   auto split = [](const std::string& list) {
     std::set<std::string> out;

@@ -19,8 +19,8 @@ class OptionRegistry;
 namespace pbdvr::grasp {
 
 // Figure 5.3: for each subject, the variance of every joint over all of that subject's
-// postures (all grasps pooled); then the mean over subjects. rad^2.
-std::array<double, kNumJoints> MeanJointVariance(const std::vector<Posture>& postures);
+// postures (all grasps pooled); then the mean over subjects. rad^2, by joint slot.
+JointAngles MeanJointVariance(const std::vector<Posture>& postures);
 
 struct GraspTrainOptions {
   // Joints used: "auto" (variance analysis), "all", or a comma list of joint names.
@@ -32,6 +32,9 @@ struct GraspTrainOptions {
   // "all": every training posture is a pattern (the ranking uses each class's nearest one).
   std::string patterns = "mean";
   std::string subject;  // train on this subject's postures only (empty: all)
+  // Taxonomy JSON file of the labels (empty: the thesis's eleven grasps). Read by the CLI into
+  // PostureSet::taxonomy; training uses the taxonomy of the set it is given.
+  std::string taxonomy_file;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };
@@ -42,8 +45,11 @@ struct GraspPattern {
 };
 
 struct GraspModel {
-  std::vector<int> joints;                               // selected joint indices, ascending
-  std::array<double, kNumJoints> joint_variance_rad2{};  // figure 5.3 values of the training data
+  Taxonomy taxonomy = ThesisTaxonomy();  // what the labels mean
+  std::vector<int> classes;              // the labels trained (ascending): predictions are these
+  JointMask available = kJoints22;       // joints the training data held
+  std::vector<int> joints;               // selected joint slots, ascending
+  JointAngles joint_variance_rad2{};     // figure 5.3 values of the training data
   std::vector<GraspPattern> patterns;
   std::string patterns_kind = "mean";
   std::vector<std::string> subjects;  // whose postures trained it
@@ -58,8 +64,9 @@ struct GraspTrainResult {
   std::string summary;  // one line
 };
 
-// Throws pbdvr::Error when a grasp class has no training posture, a feature name is unknown,
-// or no posture matches the subject filter.
+// Trains the classes that have training postures (any subset of the taxonomy). Throws
+// pbdvr::Error when a feature name is unknown or missing from the data, or no posture matches
+// the subject filter.
 GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const PostureSet& training);
 
 Json GraspModelToJson(const GraspModel& model);
@@ -82,7 +89,8 @@ struct Classification {
   HeuristicDecision heuristic;    // which rule fired, if any
 };
 
-// Ranks the model's classes for one posture and applies the heuristics (when given).
+// Ranks the model's classes for one posture and applies the heuristics (when given). The
+// posture must hold the model's joints (ClassifyPostures checks the set).
 Classification ClassifyPosture(const GraspModel& model, const Posture& posture,
                                const HeuristicConfig* heuristics);
 
@@ -103,7 +111,12 @@ struct GraspClassifyResult {
   std::string summary;
 };
 
+// The rules: options.heuristics_file, else `taxonomy_rules` (a taxonomy file's), else table
+// 5.1 for the thesis taxonomy (none for another). Rules that need contact counts or normals
+// are skipped with a warning when no test posture has them. Throws when the test set lacks a
+// joint the model needs (naming it) or uses another taxonomy.
 GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const GraspModel& model,
-                                     const PostureSet& test);
+                                     const PostureSet& test,
+                                     const HeuristicConfig* taxonomy_rules = nullptr);
 
 }  // namespace pbdvr::grasp

@@ -12,13 +12,22 @@
 
 namespace pbdvr::grasp {
 
-// counts[true - 1][predicted - 1]
+// The thesis's eleven classes: counts[true - 1][predicted - 1]
 using ConfusionMatrix = std::array<std::array<int, kNumGrasps>, kNumGrasps>;
 
 ConfusionMatrix Confusion(const std::vector<Prediction>& predictions);
 
+// Any taxonomy: the classes present (true or predicted, ascending) and counts[row][column]
+// indexed like `labels` (rows: true class, columns: predicted class).
+struct ClassConfusion {
+  std::vector<int> labels;
+  std::vector<std::vector<int>> counts;
+};
+
+ClassConfusion ConfusionOfPresent(const std::vector<Prediction>& predictions);
+
 struct RateRow {
-  std::string name;  // "1".."11", "power", "precision", "overall"
+  std::string name;  // "1".."11" (the label), "power", "precision", "intermediate", "overall"
   int trials = 0;
   int correct = 0;
   double rate = 0.0;  // correct / trials (0 when no trials)
@@ -27,9 +36,12 @@ struct RateRow {
 // One row per grasp with trials (in label order), then power, precision and overall rows
 // (pooled over trials: correct / trials of that side).
 std::vector<RateRow> Rates(const ConfusionMatrix& confusion);
+// The same for any taxonomy: an intermediate row only when intermediate classes have trials.
+std::vector<RateRow> Rates(const ClassConfusion& confusion, const Taxonomy& taxonomy);
 
-// predictions CSV: subject,trial,label,predicted (labels 1..11 or names).
-std::vector<Prediction> ReadPredictionsCsv(const std::string& path);
+// predictions CSV: subject,trial,label,predicted (labels or names of the taxonomy).
+std::vector<Prediction> ReadPredictionsCsv(const std::string& path,
+                                           const Taxonomy& taxonomy = ThesisTaxonomy());
 std::string PredictionsToCsv(const std::vector<Prediction>& predictions);
 
 }  // namespace pbdvr::grasp

@@ -34,22 +34,29 @@ bool Inside(const Cone& cone, const Eigen::Vector3d& n) {
   return std::acos(cosine) <= cone.half_angle_rad;
 }
 
-int LabelFrom(const Json& v, const std::string& where) {
-  if (!v.is_number_integer()) Fail("{}: a grasp label 1..11", where);
+int LabelFrom(const Json& v, const std::string& where, const Taxonomy& taxonomy) {
+  if (!v.is_number_integer())
+    Fail("{}: a grasp label of the taxonomy ({})", where, taxonomy.List(4));
   const int label = v.get<int>();
-  if (label < 1 || label > kNumGrasps) Fail("{}: grasp label {} is not 1..11", where, label);
+  if (!taxonomy.Find(label)) {
+    Fail("{}: grasp label {} is not in taxonomy '{}' ({})", where, label, taxonomy.name,
+         taxonomy.List(4));
+  }
   return label;
 }
 
 }  // namespace
 
-std::string HeuristicConfig::Check() const {
-  if (rank_window < 2 || rank_window > kNumGrasps) return "rank_window must be 2..11";
+std::string HeuristicConfig::Check(const Taxonomy& taxonomy) const {
+  const int classes = static_cast<int>(taxonomy.classes.size());
+  if (rank_window < 2 || rank_window > std::max(2, classes)) {
+    return fmt::format("rank_window must be 2..{}", std::max(2, classes));
+  }
   for (size_t i = 0; i < rules.size(); ++i) {
     const auto& r = rules[i];
-    if (r.first < 1 || r.first > kNumGrasps || r.second < 1 || r.second > kNumGrasps ||
-        r.first == r.second) {
-      return fmt::format("rule {}: the pair must be two different labels 1..11", i + 1);
+    if (!taxonomy.Find(r.first) || !taxonomy.Find(r.second) || r.first == r.second) {
+      return fmt::format("rule {}: the pair must be two different labels of taxonomy '{}'", i + 1,
+                         taxonomy.name);
     }
     if (r.kind == HeuristicRule::Kind::kContactCount && r.min_contacts_exclusive < 0) {
       return fmt::format("rule {}: threshold must be >= 0", i + 1);
@@ -99,7 +106,8 @@ HeuristicConfig DefaultHeuristics() {
   return c;
 }
 
-HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source) {
+HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source,
+                                   const Taxonomy& taxonomy) {
   HeuristicConfig c;
   if (!j.is_object()) Fail("{}: heuristics must be a JSON object", source);
   if (j.contains("rank_window")) {
@@ -115,8 +123,8 @@ HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source) {
     HeuristicRule rule;
     const Json& pair = JsonRequire(r, "pair", where);
     if (!pair.is_array() || pair.size() != 2) Fail("{}: 'pair' must be [first, second]", where);
-    rule.first = LabelFrom(pair[0], where + " pair");
-    rule.second = LabelFrom(pair[1], where + " pair");
+    rule.first = LabelFrom(pair[0], where + " pair", taxonomy);
+    rule.second = LabelFrom(pair[1], where + " pair", taxonomy);
     const Json& test = JsonRequire(r, "test", where);
     const std::string t = test.is_string() ? test.get<std::string>() : "";
     if (t == "contacts_greater_than") {
@@ -137,7 +145,7 @@ HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source) {
     const Json& cones = j["cones"];
     if (!cones.is_object()) Fail("{}: 'cones' must be an object keyed by grasp label", source);
     for (const auto& [key, list] : cones.items()) {
-      const int label = ParseGraspLabel(key);
+      const int label = taxonomy.Parse(key);
       const std::string where = fmt::format("{}: 'cones.{}'", source, key);
       if (label == 0) Fail("{}: unknown grasp label", where);
       if (!list.is_array()) Fail("{}: must be an array of cones", where);
@@ -162,12 +170,12 @@ HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source) {
       c.cones[label] = std::move(out);
     }
   }
-  if (const std::string why = c.Check(); !why.empty()) Fail("{}: {}", source, why);
+  if (const std::string why = c.Check(taxonomy); !why.empty()) Fail("{}: {}", source, why);
   return c;
 }
 
-HeuristicConfig ReadHeuristicsFile(const std::string& path) {
-  return HeuristicsFromJson(ReadJsonFile(path), path);
+HeuristicConfig ReadHeuristicsFile(const std::string& path, const Taxonomy& taxonomy) {
+  return HeuristicsFromJson(ReadJsonFile(path), path, taxonomy);
 }
 
 Json HeuristicsToJson(const HeuristicConfig& config) {

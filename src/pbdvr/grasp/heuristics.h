@@ -45,13 +45,16 @@ struct HeuristicConfig {
   int rank_window = 2;  // a rule fires when its pair is the nearest class and one of the next
   std::vector<HeuristicRule> rules;
   std::map<int, std::vector<Cone>> cones;  // grasp label -> cones of acceptance
-  std::string Check() const;               // empty when valid
+  // Empty when valid; labels must be classes of `taxonomy`.
+  std::string Check(const Taxonomy& taxonomy = ThesisTaxonomy()) const;
 };
 
 // Table 5.1 with this project's cones (datasets/grasp/heuristics.json documents them).
 HeuristicConfig DefaultHeuristics();
-HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source);
-HeuristicConfig ReadHeuristicsFile(const std::string& path);
+HeuristicConfig HeuristicsFromJson(const Json& j, const std::string& source,
+                                   const Taxonomy& taxonomy = ThesisTaxonomy());
+HeuristicConfig ReadHeuristicsFile(const std::string& path,
+                                   const Taxonomy& taxonomy = ThesisTaxonomy());
 Json HeuristicsToJson(const HeuristicConfig& config);
 
 // Score in [0, 1] of `normals` against grasp `label`'s cones (0 without normals or cones).

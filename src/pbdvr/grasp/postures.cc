@@ -2,36 +2,53 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/grasp/glove_plausibility.h"
 
 namespace pbdvr::grasp {
 namespace {
 
-PostureSet FromTable(const CsvTable& t, bool require_labels) {
+// The joint columns present, as a mask of a known layout: the 18 core joints are required,
+// the four DIP joints come all or none (18- or 22-sensor glove), index_abduction is optional.
+JointMask JointColumns(const CsvTable& t, std::array<int, kNumJointSlots>& col) {
+  JointMask have = 0;
+  for (int j = 0; j < kNumJointSlots; ++j) {
+    col[static_cast<size_t>(j)] = t.Column(JointNames()[static_cast<size_t>(j)]);
+    if (col[static_cast<size_t>(j)] >= 0) have |= JointMask{1} << j;
+  }
+  const bool any_dip = (have & kDipJoints) != 0;
+  const JointMask need = any_dip ? kJoints22 : kJoints18;
+  if ((have & need) != need) {
+    Fail(
+        "{}: missing joint column(s): {} (a postures CSV holds the joints of an 18-sensor "
+        "(no DIP), 22-sensor or 23-angle CyberGlove, by column name)",
+        t.source, JointList(need & ~have));
+  }
+  return have;
+}
+
+PostureSet FromTable(const CsvTable& t, const PostureReadOptions& o) {
+  const bool require_labels = o.require_labels;
+  const Taxonomy& taxonomy = o.taxonomy ? *o.taxonomy : ThesisTaxonomy();
+  if (o.angle_units != "rad" && o.angle_units != "deg") {
+    throw UsageError("angle units must be rad or deg, not '" + o.angle_units + "'");
+  }
+  const double to_rad = o.angle_units == "deg" ? std::numbers::pi / 180.0 : 1.0;
   PostureSet set;
   set.source = t.source;
+  set.taxonomy = taxonomy;
   if (t.num_rows() == 0) Fail("{}: no posture rows", t.source);
   const int c_subject = t.RequireColumn("subject");
   const int c_trial = t.RequireColumn("trial");
   const int c_label = require_labels ? t.RequireColumn("label") : t.Column("label");
-  std::array<int, kNumJoints> c_joint{};
-  std::vector<std::string> missing;
-  for (int j = 0; j < kNumJoints; ++j) {
-    c_joint[static_cast<size_t>(j)] = t.Column(JointNames()[static_cast<size_t>(j)]);
-    if (c_joint[static_cast<size_t>(j)] < 0) {
-      missing.emplace_back(JointNames()[static_cast<size_t>(j)]);
-    }
-  }
-  if (!missing.empty()) {
-    std::string list;
-    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    Fail("{}: missing joint column(s): {} (a postures CSV needs all 22 joints)", t.source, list);
-  }
+  std::array<int, kNumJointSlots> c_joint{};
+  set.joints = JointColumns(t, c_joint);
   const int c_contacts = t.Column("contacts");
   struct Slot {
     int part, x, y, z;
@@ -57,16 +74,16 @@ PostureSet FromTable(const CsvTable& t, bool require_labels) {
     p.trial = static_cast<int>(trial);
     if (c_label >= 0) {
       const std::string& text = t.Text(r, c_label);
-      p.label = ParseGraspLabel(text);
+      p.label = taxonomy.Parse(text);
       if (p.label == 0 && (require_labels || !text.empty())) {
         t.FailAt(r, c_label,
-                 fmt::format("unknown grasp label '{}' (1..11 or a name such as "
-                             "medium_wrap)",
-                             text));
+                 fmt::format("unknown grasp label '{}' (taxonomy '{}': {})", text, taxonomy.name,
+                             taxonomy.List(4)));
       }
     }
-    for (int j = 0; j < kNumJoints; ++j) {
-      p.angles_rad[static_cast<size_t>(j)] = t.Number(r, c_joint[static_cast<size_t>(j)]);
+    for (int j = 0; j < kNumJointSlots; ++j) {
+      if (!HasJoint(set.joints, j)) continue;
+      p.angles_rad[static_cast<size_t>(j)] = to_rad * t.Number(r, c_joint[static_cast<size_t>(j)]);
     }
     if (c_contacts >= 0 && !t.Text(r, c_contacts).empty()) {
       const int64_t n = t.Integer(r, c_contacts);
@@ -92,21 +109,35 @@ PostureSet FromTable(const CsvTable& t, bool require_labels) {
     }
     set.postures.push_back(std::move(p));
   }
+  if (o.plausibility_check) CheckGloveAnglesPlausible(set);
   return set;
 }
 
 }  // namespace
 
+PostureSet ReadPosturesCsv(const std::string& path, const PostureReadOptions& options) {
+  return FromTable(ReadCsv(path), options);
+}
+
+PostureSet ParsePosturesCsv(const std::string& text, const std::string& source,
+                            const PostureReadOptions& options) {
+  return FromTable(ParseCsv(text, source), options);
+}
+
 PostureSet ReadPosturesCsv(const std::string& path, bool require_labels) {
-  return FromTable(ReadCsv(path), require_labels);
+  PostureReadOptions o;
+  o.require_labels = require_labels;
+  return ReadPosturesCsv(path, o);
 }
 
 PostureSet ParsePosturesCsv(const std::string& text, const std::string& source,
                             bool require_labels) {
-  return FromTable(ParseCsv(text, source), require_labels);
+  PostureReadOptions o;
+  o.require_labels = require_labels;
+  return ParsePosturesCsv(text, source, o);
 }
 
-std::string PosturesToCsv(const std::vector<Posture>& postures) {
+std::string PosturesToCsv(const std::vector<Posture>& postures, JointMask joints) {
   size_t slots = 0;
   bool any_contacts = false;
   for (const auto& p : postures) {
@@ -116,7 +147,9 @@ std::string PosturesToCsv(const std::vector<Posture>& postures) {
   std::ostringstream out;
   CsvWriter w(out);
   std::vector<std::string> header = {"subject", "trial", "label"};
-  for (auto n : JointNames()) header.emplace_back(n);
+  for (int j = 0; j < kNumJointSlots; ++j) {
+    if (HasJoint(joints, j)) header.emplace_back(JointNames()[static_cast<size_t>(j)]);
+  }
   if (any_contacts || slots > 0) header.emplace_back("contacts");
   for (size_t i = 1; i <= slots; ++i) {
     header.push_back(fmt::format("part{}", i));
@@ -127,7 +160,9 @@ std::string PosturesToCsv(const std::vector<Posture>& postures) {
   w.Row(header);
   for (const auto& p : postures) {
     w << p.subject << p.trial << (p.label > 0 ? std::to_string(p.label) : std::string());
-    for (double a : p.angles_rad) w << a;
+    for (int j = 0; j < kNumJointSlots; ++j) {
+      if (HasJoint(joints, j)) w << p.angles_rad[static_cast<size_t>(j)];
+    }
     if (any_contacts || slots > 0) {
       w << (p.contacts >= 0 ? std::to_string(p.contacts) : std::string());
     }

@@ -32,8 +32,8 @@ void SessionPostureOptions::Describe(OptionRegistry& r, std::string_view s) {
 
 namespace {
 
-std::array<double, kNumJoints> GloveAngles(const std::vector<double>& a, const std::string& where) {
-  std::array<double, kNumJoints> out{};
+JointAngles GloveAngles(const std::vector<double>& a, const std::string& where) {
+  JointAngles out{};
   if (a.size() == kNumJoints) {
     std::copy(a.begin(), a.end(), out.begin());
   } else if (a.size() == 18) {

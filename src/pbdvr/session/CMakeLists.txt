@@ -1,3 +1,8 @@
+# MATLAB (.mat v5/v7/v7.3) and NumPy .npz readers: Debian's libmatio-dev and libzip-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PBDVR_MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
+pkg_check_modules(PBDVR_LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 pbdvr_add_library(session
-  SOURCES demos.cc inspect.cc plain_text.cc session.cc sqlite_db.cc
-  DEPS pbdvr_core SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  SOURCES array_import.cc demos.cc inspect.cc plain_text.cc session.cc sqlite_db.cc
+  DEPS pbdvr_core SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::PBDVR_MATIO
+       PkgConfig::PBDVR_LIBZIP)
