@@ -16,6 +16,7 @@
 #include "pbdvr/grasp/evaluation.h"
 #include "pbdvr/grasp/pregrasp.h"
 #include "pbdvr/grasp/session_postures.h"
+#include "pbdvr/grasp/taxonomy_file.h"
 #include "pbdvr/report/table.h"
 
 namespace pbdvr::cli {
@@ -28,8 +29,30 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A model file (JSON) or training postures (CSV), by content.
-GraspModel LoadModelOrTrain(const std::string& path, const GraspTrainOptions& train) {
+// How postures CSV are read: --angle-units and --no-plausibility-check (glove_plausibility.h).
+struct AngleFlags {
+  std::string units = "rad";
+  bool no_check = false;
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--angle-units", units, "joint angles of the postures CSV: rad or deg")
+        ->check(CLI::IsMember({"rad", "deg"}));
+    cmd->add_flag("--no-plausibility-check", no_check,
+                  "accept glove angles that cannot be radians of a hand (|a| > 3.5 rad, a "
+                  "spread over a full turn)");
+  }
+  PostureReadOptions Read(const Taxonomy* taxonomy) const {
+    PostureReadOptions o;
+    o.taxonomy = taxonomy;
+    o.angle_units = units;
+    o.plausibility_check = !no_check;
+    return o;
+  }
+};
+
+// A model file (JSON) or training postures (CSV), by content. A JSON model brings its own
+// taxonomy; a --grasp.taxonomy given beside it must be the same.
+GraspModel LoadModelOrTrain(const std::string& path, const GraspTrainOptions& train,
+                            const TaxonomyFile& taxonomy, const AngleFlags& angles) {
   const std::string text = ReadFile(path);
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text[first] == '{') {
@@ -39,19 +62,25 @@ GraspModel LoadModelOrTrain(const std::string& path, const GraspTrainOptions& tr
     } catch (const std::exception& e) {
       Fail("{}: not valid JSON ({})", path, e.what());
     }
-    return GraspModelFromJson(j, path);
+    GraspModel m = GraspModelFromJson(j, path);
+    if (!train.taxonomy_file.empty() && !m.taxonomy.SameClasses(taxonomy.taxonomy)) {
+      Fail("{}: the model's taxonomy '{}' is not {} ('{}')", path, m.taxonomy.name,
+           train.taxonomy_file, taxonomy.taxonomy.name);
+    }
+    return m;
   }
-  return TrainGraspModel(train, ReadPosturesCsv(path)).model;
+  return TrainGraspModel(train, ReadPosturesCsv(path, angles.Read(&taxonomy.taxonomy))).model;
 }
 
-report::Table ConfusionTable(const ConfusionMatrix& m) {
+// The classes present (true or predicted), in label order.
+report::Table ConfusionTable(const ClassConfusion& m) {
   report::Table t;
   t.caption = "Confusion matrix (rows: true grasp, columns: predicted grasp)";
   t.columns = {"true\\predicted"};
-  for (int c = 1; c <= kNumGrasps; ++c) t.columns.push_back(std::to_string(c));
-  for (int r = 1; r <= kNumGrasps; ++r) {
-    std::vector<std::string> row = {std::to_string(r)};
-    for (int c = 1; c <= kNumGrasps; ++c) row.push_back(std::to_string(m[r - 1][c - 1]));
+  for (int c : m.labels) t.columns.push_back(std::to_string(c));
+  for (size_t r = 0; r < m.labels.size(); ++r) {
+    std::vector<std::string> row = {std::to_string(m.labels[r])};
+    for (int n : m.counts[r]) row.push_back(std::to_string(n));
     t.AddRow(row);
   }
   return t;
@@ -107,19 +136,26 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "train",
         "Grasp model from labelled postures: joint selection by variance analysis "
         "(figure 5.3) and one pattern per grasp");
-    cmd->footer("Example:\n  pbdvr grasp train training.csv --grasp.train_subject e1 -o e1.json");
+    cmd->footer(
+        "Examples:\n  pbdvr grasp train training.csv --grasp.train_subject e1 -o e1.json\n"
+        "  pbdvr grasp train datasets/taxonomies/example_postures.csv --grasp.taxonomy "
+        "datasets/taxonomies/cutkosky16.json --grasp.features all -o /tmp/c16.json");
     struct State : StageFlags<GraspTrainOptions> {
       std::string in, out;
+      AngleFlags angles;
     };
     auto st = std::make_shared<State>();
     cmd->add_option("POSTURES", st->in, "labelled postures CSV")->required();
     cmd->add_option("-o,--output", st->out, "model JSON to write")->required();
+    st->angles.Add(cmd);
     st->options.Describe(st->registry, "grasp");
     st->registry.Alias("grasp.features", "features");
     st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
     cmd->callback([st] {
       st->Resolve();
-      const auto result = TrainGraspModel(st->options, ReadPosturesCsv(st->in));
+      const TaxonomyFile taxonomy = LoadTaxonomy(st->options.taxonomy_file);
+      const auto result = TrainGraspModel(
+          st->options, ReadPosturesCsv(st->in, st->angles.Read(&taxonomy.taxonomy)));
       WriteJsonFile(st->out, GraspModelToJson(result.model));
       fmt::print("wrote {}: {}\n", st->out, result.summary);
     });
@@ -133,11 +169,15 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "Examples:\n"
         "  pbdvr grasp classify --train e1.json --test postures.csv -o predictions.csv\n"
         "  pbdvr grasp classify --train training.csv --test postures.csv --no-heuristics "
-        "--features all -o p.csv");
+        "--features all -o p.csv\n"
+        "  pbdvr grasp classify --train datasets/taxonomies/example_postures.csv --test "
+        "datasets/taxonomies/example_postures.csv --grasp.taxonomy "
+        "datasets/taxonomies/cutkosky16.json --features all --grasp.patterns all -o /tmp/p.csv");
     struct State : StageFlags<GraspClassifyOptions> {
       std::string train, test, out;
       bool no_heuristics = false;
       GraspTrainOptions train_options;
+      AngleFlags angles;
     };
     auto st = std::make_shared<State>();
     cmd->add_option("--train", st->train, "model JSON (grasp train) or labelled postures CSV")
@@ -147,6 +187,7 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         ->required();
     cmd->add_flag("--no-heuristics", st->no_heuristics,
                   "nearest-neighbour ranking only (the thesis's ablation)");
+    st->angles.Add(cmd);
     st->train_options.Describe(st->registry, "grasp");
     st->options.Describe(st->registry, "classify");
     st->registry.Alias("grasp.features", "features");
@@ -155,8 +196,13 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
       st->binding->Resolve();
       if (st->no_heuristics) st->options.use_heuristics = false;
       if (auto why = st->train_options.Check(); !why.empty()) throw UsageError(why);
-      const GraspModel model = LoadModelOrTrain(st->train, st->train_options);
-      const auto result = ClassifyPostures(st->options, model, ReadPosturesCsv(st->test));
+      const TaxonomyFile taxonomy = LoadTaxonomy(st->train_options.taxonomy_file);
+      const GraspModel model = LoadModelOrTrain(st->train, st->train_options, taxonomy, st->angles);
+      const PostureSet test = ReadPosturesCsv(st->test, st->angles.Read(&model.taxonomy));
+      const bool own_rules =
+          taxonomy.has_heuristics && taxonomy.taxonomy.SameClasses(model.taxonomy);
+      const auto result =
+          ClassifyPostures(st->options, model, test, own_rules ? &taxonomy.heuristics : nullptr);
       WriteFileAtomic(st->out, PredictionsToCsv(result.predictions));
       fmt::print("wrote {}: {}\n", st->out, result.summary);
     });
@@ -166,16 +212,23 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "evaluate",
         "Confusion matrix and recognition rates (tables 5.2/5.3) of a predictions "
         "CSV, as CSV, Markdown and LaTeX");
-    cmd->footer("Example:\n  pbdvr grasp evaluate predictions.csv -o eval/");
+    cmd->footer(
+        "Examples:\n  pbdvr grasp evaluate predictions.csv -o eval/\n"
+        "  pbdvr grasp evaluate /tmp/p.csv --grasp.taxonomy datasets/taxonomies/cutkosky16.json "
+        "-o /tmp/eval   (after the second example of grasp classify)");
     auto in = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
+    auto taxonomy_file = std::make_shared<std::string>();
     cmd->add_option("PREDICTIONS", *in, "predictions CSV (subject,trial,label,predicted)")
         ->required();
     cmd->add_option("-o,--output", *out, "output folder (replaced atomically)")->required();
-    cmd->callback([in, out] {
-      const auto predictions = ReadPredictionsCsv(*in);
-      const auto confusion = Confusion(predictions);
-      const auto rates = Rates(confusion);
+    cmd->add_option("--grasp.taxonomy", *taxonomy_file,
+                    "grasp taxonomy JSON of the labels (empty: the thesis's eleven grasps)");
+    cmd->callback([in, out, taxonomy_file] {
+      const TaxonomyFile taxonomy = LoadTaxonomy(*taxonomy_file);
+      const auto predictions = ReadPredictionsCsv(*in, taxonomy.taxonomy);
+      const auto confusion = ConfusionOfPresent(predictions);
+      const auto rates = Rates(confusion, taxonomy.taxonomy);
       AtomicDir dir(*out);
       const report::Table c = ConfusionTable(confusion), r = RatesTable(rates);
       WriteFileAtomic(dir.Path("confusion.csv"), c.ToCsv());
@@ -201,15 +254,17 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
     auto in = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto barrett = std::make_shared<std::string>();
+    auto angles = std::make_shared<AngleFlags>();
     cmd->add_option("POSTURES", *in, "labelled postures CSV")->required();
+    angles->Add(cmd);
     cmd->add_option("-o,--output", *out, "grasp database JSON")->required();
     cmd->add_option("--barrett", *barrett,
                     "Barrett mapping JSON (default: built-in = "
                     "datasets/grasp/barrett.json)");
-    cmd->callback([in, out, barrett] {
+    cmd->callback([in, out, barrett, angles] {
       const BarrettConfig config =
           barrett->empty() ? DefaultBarrettConfig() : ReadBarrettConfig(*barrett);
-      const auto postures = ReadPosturesCsv(*in);
+      const auto postures = ReadPosturesCsv(*in, angles->Read(nullptr));
       const GraspDatabase db = BuildGraspDatabase(config, postures.postures);
       Json j = GraspDatabaseToJson(db);
       j["barrett"] = BarrettConfigToJson(config);

@@ -4,6 +4,8 @@
 
 #include "cli_options.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/session/array_import.h"
+#include "pbdvr/session/demos.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/plain_text.h"
 #include "pbdvr/session/session.h"
@@ -53,26 +55,40 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand(
         "import",
         "Build a session from plain-text CSV: demonstrations (demo,t,x,y,z; t optional), "
-        "or tracker / glove / events CSV as written by export");
+        "or tracker / glove / events CSV as written by export; or demonstrations from one "
+        "MATLAB (.mat) or NumPy (.npy, .npz) file");
     cmd->footer(
         "Examples:\n"
         "  pbdvr import demos.csv -o demos.db\n"
         "  pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db\n"
         "  pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o 2d.db\n"
-        "  pbdvr import tracker.csv glove.csv events.csv -o session.db");
+        "  pbdvr import tracker.csv glove.csv events.csv -o session.db\n"
+        "  pbdvr import datasets/arrays/example_demos.mat --import.units mm -o /tmp/arr.db\n"
+        "    (MATLAB .mat v5/v7/v7.3, NumPy .npy/.npz: layouts in datasets/README.md)");
     auto files = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();
     auto options = std::make_shared<session::ImportOptions>();
-    cmd->add_option("FILE", *files, "CSV file(s)")->required();
+    cmd->add_option("FILE", *files, "CSV file(s), or one .mat/.npy/.npz file")->required();
     cmd->add_option("-o,--output", *out, "session file to write")->required();
     cmd->add_option("--rate-hz", options->rate_hz,
                     "sample rate for demonstrations CSV without a t column (default 100)");
     cmd->add_flag("--planar", options->planar,
                   "demonstrations CSV with x,y and no z column (planar data): z = 0");
     cmd->add_flag("--overwrite", options->overwrite, "replace an existing session file");
-    cmd->callback([files, out, options] {
+    // MATLAB / NumPy arrays (session/array_import.h): their own --import.* options.
+    auto arrays = std::make_shared<StageFlags<session::ArrayImportOptions>>();
+    arrays->Bind(cmd, "import");
+    cmd->callback([files, out, options, arrays] {
+      arrays->Resolve();
       if (!(options->rate_hz > 0)) throw UsageError("--rate-hz must be positive");
-      session::ImportCsv(*files, *out, *options);
+      if (files->size() == 1 && session::IsArrayFile(files->front())) {
+        arrays->options.rate_hz = options->rate_hz;
+        session::WriteDemonstrationsSession(
+            *out, session::ReadArrayDemonstrations(files->front(), arrays->options),
+            options->overwrite);
+      } else {
+        session::ImportCsv(*files, *out, *options);
+      }
       const session::SessionReader r(*out);
       fmt::print("wrote {}: {} tracker samples, {} glove samples, {} events\n", *out,
                  r.CountTrackerSamples(), r.CountGloveSamples(), r.Events().size());

@@ -134,10 +134,10 @@ TEST_F(GraspCli, BadInputIsOneLineAndNoOutput) {
   WriteText(t.Path("missing.csv"), h + row + "\n");
   ExpectFailure({"grasp", "train", t.Path("missing.csv"), "-o", t.Path("m.json")}, 1,
                 t.Path("m.json"), "missing joint column(s): wrist_yaw");
-  // A class with no training sample.
-  WriteText(t.Path("few.csv"), Header() + Row("3") + Row("4", "0.9"));
+  // Angles that only degrees explain (a training set may hold any subset of the classes).
+  WriteText(t.Path("few.csv"), Header() + Row("3") + Row("4", "45"));
   ExpectFailure({"grasp", "train", t.Path("few.csv"), "-o", t.Path("m.json")}, 1, t.Path("m.json"),
-                "no training posture for grasp class(es) 1 hook");
+                "few.csv:3: field 'thumb_rotation': 45 is no joint angle");
   WriteText(t.Path("empty.csv"), "");
   ExpectFailure({"grasp", "train", t.Path("empty.csv"), "-o", t.Path("m.json")}, 1,
                 t.Path("m.json"), "empty.csv");
