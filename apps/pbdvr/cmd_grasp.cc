@@ -214,8 +214,9 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "CSV, as CSV, Markdown and LaTeX");
     cmd->footer(
         "Examples:\n  pbdvr grasp evaluate predictions.csv -o eval/\n"
+        "  after the second example of grasp classify (a custom taxonomy):\n"
         "  pbdvr grasp evaluate /tmp/p.csv --grasp.taxonomy datasets/taxonomies/cutkosky16.json "
-        "-o /tmp/eval   (after the second example of grasp classify)");
+        "-o /tmp/eval");
     auto in = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto taxonomy_file = std::make_shared<std::string>();
