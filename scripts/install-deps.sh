@@ -20,6 +20,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
   # independent readers in the export tests: PyYAML; Node.js runs the MCAP reader (npm ci)
   python3-yaml
+  # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import; Octave and h5py write the test files
+  libmatio-dev libzip-dev octave python3-h5py
 )
 
 missing=()
