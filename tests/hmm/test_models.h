@@ -39,6 +39,33 @@ inline GaussianMixtureHmm RandomGmm(int q, int m, int d, uint64_t seed) {
   return model;
 }
 
+// A Bakis model as in issue 14, shaped like a demonstrated motion: state j's components sit
+// around a point that moves on by about one unit per state (so states are identifiable but
+// neighbours overlap), components N(0, 1) off that point, variances in [0.3, 1.3] per
+// dimension; start in state 0, stay probabilities in [0.7, 0.9] (mean durations 3-10 frames),
+// the last state absorbing.
+inline GaussianMixtureHmm RandomLeftRightGmm(int q, int m, int d, uint64_t seed) {
+  GaussianMixtureHmm model = RandomGmm(q, m, d, seed);
+  Rng rng(seed ^ 0x5eedu);
+  model.prior = Eigen::VectorXd::Zero(q);
+  model.prior(0) = 1.0;
+  model.transmat = Eigen::MatrixXd::Zero(q, q);
+  Eigen::RowVectorXd step(d);
+  for (int k = 0; k < d; ++k) step(k) = rng.Normal();
+  step /= step.norm();
+  for (int i = 0; i < q; ++i) {
+    for (int c = 0; c < m; ++c) {
+      for (int k = 0; k < d; ++k) model.means[i](c, k) = i * step(k) + rng.Normal();
+    }
+    if (i + 1 < q) {
+      model.transmat(i, i) = rng.Uniform(0.7, 0.9);
+      model.transmat(i, i + 1) = 1.0 - model.transmat(i, i);
+    }
+  }
+  model.transmat(q - 1, q - 1) = 1.0;
+  return model;
+}
+
 inline DiscreteHmm RandomDiscrete(int q, std::vector<int> symbols, uint64_t seed) {
   Rng rng(seed);
   DiscreteHmm model;

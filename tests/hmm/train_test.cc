@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/hmm/inference.h"
+#include "pbdvr/hmm/init.h"
 #include "pbdvr/hmm/sample.h"
 #include "test_models.h"
 
@@ -191,6 +193,117 @@ TEST(Topology, InitialMatrices) {
   EXPECT_GT(e.minCoeff(), 0.0);
   EXPECT_EQ(ParseTopology("ergodic"), Topology::kErgodic);
   EXPECT_THROW(ParseTopology("x"), Error);
+}
+
+// Issue 14 data: 12 sequences of 40 to 400 frames drawn from a known Q = 10, M = 2, D = 3
+// left-right model (long sequences spend most frames in the absorbing last state, which an
+// even split of every sequence over the states badly misplaces).
+std::vector<Eigen::MatrixXd> DrawSet(const GaussianMixtureHmm& truth, int count, Rng& rng) {
+  std::vector<Eigen::MatrixXd> seqs;
+  for (int k = 0; k < count; ++k) {
+    seqs.push_back(SampleGmmHmm(truth, static_cast<int>(rng.UniformInt(40, 400)), rng).obs);
+  }
+  return seqs;
+}
+
+double PerFrame(const GaussianMixtureHmm& model, const std::vector<Eigen::MatrixXd>& seqs) {
+  double ll = 0.0, frames = 0.0;
+  for (const auto& s : seqs) {
+    ll += LogLikelihood(model, s);
+    frames += static_cast<double>(s.rows());
+  }
+  return ll / frames;
+}
+
+TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
+  // Issue 14 part 2, seeds 1 to 10 (default options: thesis Q = 10, M = 2, 4 starts). The goal
+  // is 2% of the generating model's held-out log-likelihood per frame; measured here: mean gap
+  // 2.0%, worst 3.3% (seed 3); the single even start of before: mean 3.1%, worst 5.1%. With 12
+  // training sequences part of the gap is overfitting: on the training data the kept model
+  // scores at or above the generating one for most seeds.
+  double total_gap = 0.0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const GaussianMixtureHmm truth = testing::RandomLeftRightGmm(10, 2, 3, seed);
+    Rng rng(100 + seed);
+    const auto train = DrawSet(truth, 12, rng), held_out = DrawSet(truth, 12, rng);
+    HmmTrainOptions opt;
+    opt.random_seed = seed;
+    const GmmTrainResult r = TrainGmmHmm(opt, train);
+    ExpectNonDecreasing(r.loglik_history);
+    const double ours = PerFrame(r.model, held_out), best = PerFrame(truth, held_out);
+    const double gap = (best - ours) / std::abs(best);
+    total_gap += gap;
+    EXPECT_LT(gap, 0.035) << "seed " << seed << ": " << ours << " vs " << best;
+    // The kept run is the best of the starts and not below the segmental k-means start.
+    EXPECT_GE(r.loglik_history.back(), r.start_loglik) << "seed " << seed;
+    ASSERT_EQ(r.final_loglik_per_start.size(), static_cast<size_t>(opt.restarts));
+    for (double f : r.final_loglik_per_start) EXPECT_LE(f, r.loglik_history.back());
+  }
+  EXPECT_LT(total_gap / 10.0, 0.0215);
+}
+
+TEST(BaumWelch, StartsGiveTheSameBytesForAnyThreadCount) {
+  const GaussianMixtureHmm truth = testing::RandomLeftRightGmm(6, 2, 3, 4);
+  Rng rng(9);
+  const auto seqs = DrawSet(truth, 6, rng);
+  HmmTrainOptions opt;
+  opt.num_states = 6;
+  opt.restarts = 3;
+  opt.random_seed = 11;
+  std::vector<GmmTrainResult> runs;
+  for (int threads : {1, 2, 3}) {
+    SetDefaultThreads(threads);
+    runs.push_back(TrainGmmHmm(opt, seqs));
+  }
+  SetDefaultThreads(0);
+  for (size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_EQ(runs[k].loglik_history, runs[0].loglik_history);
+    EXPECT_EQ(runs[k].final_loglik_per_start, runs[0].final_loglik_per_start);
+    EXPECT_EQ(runs[k].model.transmat, runs[0].model.transmat);
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_EQ(runs[k].model.means[j], runs[0].model.means[j]);
+      EXPECT_EQ(runs[k].model.variances[j], runs[0].model.variances[j]);
+    }
+  }
+  // Start 0 does not depend on how many other starts there are.
+  opt.restarts = 1;
+  const GmmTrainResult one = TrainGmmHmm(opt, seqs);
+  EXPECT_EQ(one.loglik_history.back(), runs[0].final_loglik_per_start[0]);
+  EXPECT_GE(runs[0].loglik_history.back(), one.loglik_history.back());
+}
+
+TEST(Init, SegmentTransmatCountsDurations) {
+  // Two sequences over 3 states: state 0 for 4 then 2 frames, state 1 for 2 and 6, state 2 for
+  // 2 and 0. Counts: 0->0: 3 + 1, 0->1: 2, 1->1: 1 + 5, 1->2: 1, 2->2: 1.
+  const internal::Segmentation seg = {{0, 0, 0, 0, 1, 1, 2, 2}, {0, 0, 1, 1, 1, 1, 1, 1}};
+  const Eigen::MatrixXd a = internal::SegmentTransmat(Topology::kLeftRight, 3, 1, seg);
+  // Plus one pseudo-transition spread as InitialTransmat with d = 16 / 2 / 3 frames.
+  const Eigen::MatrixXd p = InitialTransmat(Topology::kLeftRight, 3, 1, 16.0 / 6.0);
+  EXPECT_NEAR(a(0, 0), (4.0 + p(0, 0)) / 7.0, 1e-12);
+  EXPECT_NEAR(a(0, 1), (2.0 + p(0, 1)) / 7.0, 1e-12);
+  EXPECT_NEAR(a(1, 1), (6.0 + p(1, 1)) / 8.0, 1e-12);
+  EXPECT_NEAR(a(1, 2), (1.0 + p(1, 2)) / 8.0, 1e-12);
+  EXPECT_EQ(a(2, 2), 1.0);
+  EXPECT_EQ(a(0, 2), 0.0);
+  EXPECT_EQ(a(1, 0), 0.0);
+}
+
+TEST(Init, RandomSegmentationsVisitEveryStateInOrder) {
+  std::vector<Eigen::MatrixXd> seqs = {Eigen::MatrixXd::Zero(10, 1), Eigen::MatrixXd::Zero(57, 1)};
+  Rng rng(3);
+  for (int rep = 0; rep < 20; ++rep) {
+    const internal::Segmentation seg = internal::RandomSegmentation(seqs, 10, rng);
+    ASSERT_EQ(seg.size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+      ASSERT_EQ(seg[k].size(), static_cast<size_t>(seqs[k].rows()));
+      EXPECT_EQ(seg[k].front(), 0);
+      EXPECT_EQ(seg[k].back(), 9);
+      for (size_t t = 1; t < seg[k].size(); ++t) {
+        const int step = seg[k][t] - seg[k][t - 1];
+        EXPECT_TRUE(step == 0 || step == 1);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -3,14 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/hmm/inference.h"
-#include "pbdvr/signal/vq.h"
+#include "pbdvr/hmm/init.h"
 
 namespace pbdvr::hmm {
 namespace {
@@ -150,67 +152,6 @@ void GmmMStep(const GmmStats& st, size_t num_sequences, const Eigen::RowVectorXd
   }
 }
 
-GaussianMixtureHmm InitGmm(const HmmTrainOptions& options,
-                           const std::vector<Eigen::MatrixXd>& sequences,
-                           const Eigen::RowVectorXd& floor) {
-  const int q = options.num_states, m = options.num_mixtures;
-  const int d = static_cast<int>(sequences[0].cols());
-  const Topology topology = ParseTopology(options.topology);
-  GaussianMixtureHmm model;
-  model.num_states = q;
-  model.num_mixtures = m;
-  model.dim = d;
-  double total_frames = 0.0;
-  std::vector<std::vector<Eigen::RowVectorXd>> frames(static_cast<size_t>(q));
-  for (const auto& s : sequences) {
-    total_frames += static_cast<double>(s.rows());
-    for (Eigen::Index t = 0; t < s.rows(); ++t) {
-      frames[static_cast<size_t>(SegmentState(t, s.rows(), q))].push_back(s.row(t));
-    }
-  }
-  model.prior = InitialPrior(topology, q);
-  model.transmat = InitialTransmat(topology, q, options.max_jump,
-                                   total_frames / static_cast<double>(sequences.size()) / q);
-  model.weights = Eigen::MatrixXd::Zero(q, m);
-  for (int j = 0; j < q; ++j) {
-    const auto& fj = frames[static_cast<size_t>(j)];
-    Eigen::MatrixXd pts(static_cast<Eigen::Index>(fj.size()), d);
-    for (size_t i = 0; i < fj.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = fj[i];
-    const Eigen::RowVectorXd state_mean = pts.colwise().mean();
-    const Eigen::RowVectorXd state_var =
-        ((pts.rowwise() - state_mean).array().square().colwise().sum() /
-         static_cast<double>(pts.rows()))
-            .matrix()
-            .cwiseMax(floor);
-    const signal::KMeansResult km = signal::KMeans(pts, m, options.kmeans_attempts, 100,
-                                                   Rng::Derive(options.random_seed, j).NextU64());
-    const int groups = static_cast<int>(km.centers.rows());
-    Eigen::MatrixXd mu(m, d), var(m, d);
-    Eigen::VectorXd count = Eigen::VectorXd::Zero(groups);
-    Eigen::MatrixXd sq = Eigen::MatrixXd::Zero(groups, d);
-    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
-      const int l = km.labels[static_cast<size_t>(i)];
-      count(l) += 1.0;
-      sq.row(l) += (pts.row(i) - km.centers.row(l)).array().square().matrix();
-    }
-    for (int c = 0; c < m; ++c) {
-      // Fewer distinct frames than components: the extra components repeat a group (they
-      // then stay identical; the mixture is effectively smaller).
-      const int l = c % groups;
-      mu.row(c) = km.centers.row(l);
-      var.row(c) =
-          count(l) > 1.0 ? Eigen::RowVectorXd((sq.row(l) / count(l)).cwiseMax(floor)) : state_var;
-      int copies = 0;
-      for (int c2 = 0; c2 < m; ++c2) copies += (c2 % groups) == l;
-      model.weights(j, c) = count(l) / static_cast<double>(pts.rows()) / copies;
-    }
-    model.weights.row(j) /= model.weights.row(j).sum();
-    model.means.push_back(std::move(mu));
-    model.variances.push_back(std::move(var));
-  }
-  return model;
-}
-
 std::string Summary(const char* kind, int q, const std::string& topology, size_t sequences,
                     int iterations, TrainStatus status, double loglik) {
   return fmt::format(
@@ -298,6 +239,7 @@ std::string HmmTrainOptions::Check() const {
     return "probability_floor must be in [0, 1)";
   }
   if (kmeans_attempts < 1) return "kmeans_attempts must be >= 1";
+  if (restarts < 1) return "restarts must be >= 1";
   return {};
 }
 
@@ -319,7 +261,11 @@ void HmmTrainOptions::Describe(OptionRegistry& registry, std::string_view sectio
                "discrete models: lower bound on emission probabilities (0 = plain ML)");
   registry.Add(section, "kmeans_attempts", &kmeans_attempts,
                "k-means restarts in the mixture initialisation");
-  registry.Add(section, "random_seed", &random_seed, "seed of the k-means initialisation");
+  registry.Add(section, "restarts", &restarts,
+               "Gaussian mixtures: Baum-Welch runs from different segmentations and seeds, the "
+               "best training likelihood kept (1 = the even segmental k-means start only)");
+  registry.Add(section, "random_seed", &random_seed,
+               "seed of the starts (random segmentations and k-means)");
 }
 
 namespace {
@@ -328,17 +274,19 @@ namespace {
 // gain in log-likelihood falls below the tolerance or the iterations run out.
 template <typename Result, typename Model, typename EStep, typename MStep>
 Result IterateBaumWelch(const HmmTrainOptions& options, Model model, const EStep& e_step,
-                        const MStep& m_step) {
+                        const MStep& m_step, bool show_progress = true) {
   Result result;
   auto st = e_step(model);
   result.loglik_history.push_back(st.loglik);
-  Progress progress("Baum-Welch", static_cast<size_t>(options.max_iterations));
+  // Progress is one terminal line: only for a run on the calling thread, not inside workers.
+  std::optional<Progress> progress;
+  if (show_progress) progress.emplace("Baum-Welch", static_cast<size_t>(options.max_iterations));
   for (int it = 1; it <= options.max_iterations; ++it) {
     m_step(st, &model);
     st = e_step(model);
     result.loglik_history.push_back(st.loglik);
     result.iterations = it;
-    progress.Tick();
+    if (progress) progress->Tick();
     if (Converged(result.loglik_history[static_cast<size_t>(it - 1)], st.loglik,
                   options.tolerance)) {
       result.status = TrainStatus::kConverged;
@@ -379,7 +327,47 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
   if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
   CheckSequences(sequences, options.num_states, "HMM training");
   const Eigen::RowVectorXd floor = VarianceFloor(options, sequences);
-  return RefineGmmHmm(options, InitGmm(options, sequences, floor), sequences);
+  const auto starts = static_cast<size_t>(options.restarts);
+  std::vector<internal::Start> start(starts);
+  std::vector<GmmTrainResult> runs(starts);
+  ParallelFor(starts, [&](size_t r) {
+    // Each start has its own stream, so it is the same whatever thread runs it.
+    Rng rng = Rng::Derive(options.random_seed, r);
+    internal::Segmentation seg =
+        r == 0 ? internal::EvenSegmentation(sequences, options.num_states)
+               : internal::RandomSegmentation(sequences, options.num_states, rng);
+    start[r] = internal::SegmentalKMeans(options, sequences, std::move(seg), floor, rng.NextU64());
+    runs[r] = IterateBaumWelch<GmmTrainResult>(
+        options, start[r].model,
+        [&](const GaussianMixtureHmm& m) { return GmmEStep(m, sequences); },
+        [&](const GmmStats& st, GaussianMixtureHmm* m) {
+          GmmMStep(st, sequences.size(), floor, m);
+        },
+        /*show_progress=*/false);
+  });
+  size_t best = 0;
+  for (size_t r = 1; r < starts; ++r) {
+    if (runs[r].loglik_history.back() > runs[best].loglik_history.back()) best = r;
+  }
+  std::vector<double> finals;
+  for (const auto& r : runs) finals.push_back(r.loglik_history.back());
+  GmmTrainResult result = std::move(runs[best]);
+  result.start = static_cast<int>(best);
+  result.start_loglik = start[0].loglik;
+  result.final_loglik_per_start = std::move(finals);
+  // Baum-Welch never lowers the likelihood in exact arithmetic; should rounding (or the
+  // variance floor) still leave every run below the segmental k-means start, return that.
+  if (!(result.loglik_history.back() >= start[0].loglik)) {
+    result.model = start[0].model;
+    result.loglik_history = {start[0].loglik};
+    result.iterations = 0;
+    result.start = 0;
+  }
+  result.summary =
+      Summary("Gaussian-mixture", result.model.num_states, options.topology, sequences.size(),
+              result.iterations, result.status, result.loglik_history.back()) +
+      (starts > 1 ? fmt::format(" (best of {} starts: start {})", starts, result.start) : "");
+  return result;
 }
 
 DiscreteTrainResult RefineDiscreteHmm(const HmmTrainOptions& options, DiscreteHmm model,

@@ -4,12 +4,16 @@
 // summed before normalising, each sequence's posteriors already being divided by its own
 // P(O_k | lambda)).
 //
-// Initialisation (segmental): each sequence is split evenly over the Q states (frame t of a
-// T-frame sequence goes to state floor(t Q / T)); state j's frames initialise its mixture by
-// k-means into M groups (pbdvr::signal::KMeans, seeded), weights = group sizes, variances =
-// group variances; the transition matrix starts at the duration implied by the split
-// (InitialTransmat with d = mean T / Q). Discrete models start from the per-state symbol
-// counts of the split.
+// Initialisation (several starts, init.h): start 0 segments each sequence evenly over the Q
+// states (frame t of a T-frame sequence goes to state floor(t Q / T)), starts 1 .. restarts-1
+// cut each sequence into Q runs of random lengths; each start is refined by segmental k-means
+// (k-means mixtures per state, duration-informed transitions from the segment counts, Viterbi
+// re-segmentation until it settles) and then trained by Baum-Welch. The run with the highest
+// final training likelihood is kept (ties: the lowest start), and never one below the training
+// likelihood of the segmental k-means start of start 0 (that start itself is returned then).
+// Starts run in parallel (pbdvr::ParallelFor); each has its own seed, so the result does not
+// depend on the thread count. Discrete models start from the per-state symbol counts of the
+// even split.
 //
 // Variance floor: every re-estimated variance of dimension d is at least
 //   max(variance_floor, relative_variance_floor * pooled variance of dimension d),
@@ -46,7 +50,8 @@ struct HmmTrainOptions {
   double relative_variance_floor = 1e-3;  // floor as a fraction of the pooled variance
   double probability_floor = 1e-5;        // discrete models: floor on emission probabilities
   int kmeans_attempts = 3;                // k-means restarts of the mixture initialisation
-  uint64_t random_seed = 1;               // k-means initialisation
+  int restarts = 4;          // Gaussian mixtures: Baum-Welch runs from different starts
+  uint64_t random_seed = 1;  // segmentations and k-means of the starts
 
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
@@ -64,6 +69,9 @@ struct GmmTrainResult {
   TrainStatus status = TrainStatus::kMaxIterations;
   std::string message;
   std::string summary;
+  int start = 0;              // the start whose run was kept (0 .. restarts - 1)
+  double start_loglik = 0.0;  // training log-likelihood of the segmental k-means start 0
+  std::vector<double> final_loglik_per_start;  // after Baum-Welch, per start (train only)
 };
 
 struct DiscreteTrainResult {

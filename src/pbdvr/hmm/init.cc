@@ -1,0 +1,197 @@
+#include "pbdvr/hmm/init.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pbdvr/hmm/inference.h"
+#include "pbdvr/signal/vq.h"
+
+namespace pbdvr::hmm::internal {
+namespace {
+
+// Segmental k-means converges in a handful of rounds; the cap only guards against a
+// segmentation that keeps flipping between two equally good ones.
+constexpr int kMaxSegmentalRounds = 10;
+
+// The frames of every state under a segmentation.
+std::vector<Eigen::MatrixXd> FramesPerState(const std::vector<Eigen::MatrixXd>& sequences,
+                                            const Segmentation& seg, int q) {
+  std::vector<Eigen::Index> count(static_cast<size_t>(q), 0);
+  for (const auto& s : seg) {
+    for (int j : s) ++count[static_cast<size_t>(j)];
+  }
+  const Eigen::Index d = sequences[0].cols();
+  std::vector<Eigen::MatrixXd> frames;
+  for (int j = 0; j < q; ++j) frames.emplace_back(count[static_cast<size_t>(j)], d);
+  std::fill(count.begin(), count.end(), 0);
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    for (size_t t = 0; t < seg[k].size(); ++t) {
+      const auto j = static_cast<size_t>(seg[k][t]);
+      frames[j].row(count[j]++) = sequences[k].row(static_cast<Eigen::Index>(t));
+    }
+  }
+  return frames;
+}
+
+// State j's mixture from its frames by k-means (weights = group sizes, variances = group
+// variances). Fewer distinct frames than components: the extra components repeat a group (they
+// then stay identical; the mixture is effectively smaller).
+void FitState(int j, const Eigen::MatrixXd& pts, const HmmTrainOptions& options,
+              const Eigen::RowVectorXd& floor, uint64_t seed, GaussianMixtureHmm* model) {
+  const int m = model->num_mixtures, d = model->dim;
+  const Eigen::RowVectorXd state_mean = pts.colwise().mean();
+  const Eigen::RowVectorXd state_var =
+      ((pts.rowwise() - state_mean).array().square().colwise().sum() /
+       static_cast<double>(pts.rows()))
+          .matrix()
+          .cwiseMax(floor);
+  const signal::KMeansResult km =
+      signal::KMeans(pts, m, options.kmeans_attempts, 100, Rng::Derive(seed, j).NextU64());
+  const int groups = static_cast<int>(km.centers.rows());
+  Eigen::MatrixXd mu(m, d), var(m, d);
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(groups);
+  Eigen::MatrixXd sq = Eigen::MatrixXd::Zero(groups, d);
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+    const int l = km.labels[static_cast<size_t>(i)];
+    count(l) += 1.0;
+    sq.row(l) += (pts.row(i) - km.centers.row(l)).array().square().matrix();
+  }
+  for (int c = 0; c < m; ++c) {
+    const int l = c % groups;
+    mu.row(c) = km.centers.row(l);
+    var.row(c) =
+        count(l) > 1.0 ? Eigen::RowVectorXd((sq.row(l) / count(l)).cwiseMax(floor)) : state_var;
+    int copies = 0;
+    for (int c2 = 0; c2 < m; ++c2) copies += (c2 % groups) == l;
+    model->weights(j, c) = count(l) / static_cast<double>(pts.rows()) / copies;
+  }
+  model->weights.row(j) /= model->weights.row(j).sum();
+  model->means[static_cast<size_t>(j)] = std::move(mu);
+  model->variances[static_cast<size_t>(j)] = std::move(var);
+}
+
+// Model fitted to a segmentation; states without frames keep their values in `model`.
+void FitToSegments(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
+                   const Segmentation& seg, const Eigen::RowVectorXd& floor, uint64_t seed,
+                   GaussianMixtureHmm* model) {
+  const int q = model->num_states;
+  const Topology topology = ParseTopology(options.topology);
+  model->prior = SegmentPrior(topology, q, seg);
+  model->transmat = SegmentTransmat(topology, q, options.max_jump, seg);
+  const std::vector<Eigen::MatrixXd> frames = FramesPerState(sequences, seg, q);
+  for (int j = 0; j < q; ++j) {
+    if (frames[static_cast<size_t>(j)].rows() > 0) {
+      FitState(j, frames[static_cast<size_t>(j)], options, floor, seed, model);
+    }
+  }
+}
+
+double TotalLogLikelihood(const GaussianMixtureHmm& model,
+                          const std::vector<Eigen::MatrixXd>& sequences) {
+  double ll = 0.0;
+  for (const auto& s : sequences) ll += LogLikelihood(model, s);
+  return ll;
+}
+
+}  // namespace
+
+Segmentation EvenSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states) {
+  Segmentation seg;
+  for (const auto& s : sequences) {
+    const Eigen::Index n = s.rows();
+    std::vector<int> states(static_cast<size_t>(n));
+    for (Eigen::Index t = 0; t < n; ++t) {
+      states[static_cast<size_t>(t)] = static_cast<int>((t * num_states) / n);
+    }
+    seg.push_back(std::move(states));
+  }
+  return seg;
+}
+
+Segmentation RandomSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states,
+                                Rng& rng) {
+  const int q = num_states;
+  Eigen::Index shortest = sequences[0].rows();
+  for (const auto& s : sequences) shortest = std::min(shortest, s.rows());
+  // One draw for all sequences: how far durations follow the sequence length (0) or are the
+  // same number of frames in every sequence, the remainder going to the last state (1), and a
+  // relative length per state.
+  const double absolute = rng.Uniform();
+  std::vector<double> weight(static_cast<size_t>(q));
+  double total = 0.0;
+  for (double& w : weight) total += (w = rng.Uniform(0.25, 1.75));
+  Segmentation seg;
+  for (const auto& s : sequences) {
+    const auto n = static_cast<double>(s.rows());
+    const double span = (1.0 - absolute) * n + absolute * static_cast<double>(shortest);
+    std::vector<int> states(static_cast<size_t>(s.rows()), q - 1);
+    double edge = 0.0;
+    Eigen::Index t = 0;
+    for (int j = 0; j + 1 < q; ++j) {
+      edge += span * weight[static_cast<size_t>(j)] / total;
+      // At least one frame per state, and room left for the states after j.
+      const Eigen::Index end = std::clamp<Eigen::Index>(
+          static_cast<Eigen::Index>(std::lround(edge)), t + 1, s.rows() - (q - 1 - j));
+      for (; t < end; ++t) states[static_cast<size_t>(t)] = j;
+    }
+    seg.push_back(std::move(states));
+  }
+  return seg;
+}
+
+Eigen::MatrixXd SegmentTransmat(Topology topology, int num_states, int max_jump,
+                                const Segmentation& segmentation) {
+  const int q = num_states;
+  Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(q, q);
+  double frames = 0.0;
+  for (const auto& s : segmentation) {
+    frames += static_cast<double>(s.size());
+    for (size_t t = 1; t < s.size(); ++t) counts(s[t - 1], s[t]) += 1.0;
+  }
+  const double mean_duration = frames / static_cast<double>(segmentation.size()) / q;
+  Eigen::MatrixXd a = counts + InitialTransmat(topology, q, max_jump, mean_duration);
+  // Transitions the topology forbids (a Viterbi path never takes them) stay exactly zero.
+  const Eigen::MatrixXd allowed = InitialTransmat(topology, q, max_jump, 2.0);
+  for (Eigen::Index i = 0; i < q; ++i) {
+    for (Eigen::Index j = 0; j < q; ++j) {
+      if (allowed(i, j) == 0.0) a(i, j) = 0.0;
+    }
+    a.row(i) /= a.row(i).sum();
+  }
+  return a;
+}
+
+Eigen::VectorXd SegmentPrior(Topology topology, int num_states, const Segmentation& segmentation) {
+  Eigen::VectorXd p = InitialPrior(topology, num_states);
+  if (topology == Topology::kLeftRight) return p;
+  for (const auto& s : segmentation) p(s[0]) += 1.0;  // one pseudo-count spread evenly
+  return p / p.sum();
+}
+
+Start SegmentalKMeans(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
+                      Segmentation segmentation, const Eigen::RowVectorXd& floor, uint64_t seed) {
+  const int q = options.num_states, m = options.num_mixtures;
+  const int d = static_cast<int>(sequences[0].cols());
+  GaussianMixtureHmm model;
+  model.num_states = q;
+  model.num_mixtures = m;
+  model.dim = d;
+  model.weights = Eigen::MatrixXd::Zero(q, m);
+  model.means.assign(static_cast<size_t>(q), Eigen::MatrixXd::Zero(m, d));
+  model.variances.assign(static_cast<size_t>(q), Eigen::MatrixXd::Ones(m, d));
+  FitToSegments(options, sequences, segmentation, floor, seed, &model);
+  Start best{model, TotalLogLikelihood(model, sequences)};
+  for (int round = 0; round < kMaxSegmentalRounds; ++round) {
+    Segmentation next;
+    for (const auto& s : sequences) next.push_back(Viterbi(model, s).states);
+    if (next == segmentation) break;
+    segmentation = std::move(next);
+    FitToSegments(options, sequences, segmentation, floor, seed, &model);
+    const double ll = TotalLogLikelihood(model, sequences);
+    if (ll > best.loglik) best = {model, ll};
+  }
+  return best;
+}
+
+}  // namespace pbdvr::hmm::internal
