@@ -29,10 +29,11 @@ std::vector<Eigen::Vector3d> RouteVia(int route) {
           scene.goal_m};
 }
 
-session::Demonstration Demo(const std::string& source, int id, int route, int samples,
+session::Demonstration Demo(const std::string& source, int id,
+                            const std::vector<Eigen::Vector3d>& via, int samples,
                             const MotionOptions& motion, uint64_t seed) {
   Rng rng = Rng::Derive(seed, static_cast<uint64_t>(id));
-  const std::vector<MotionSample> truth = HumanMotionSamples(RouteVia(route), samples, motion, rng);
+  const std::vector<MotionSample> truth = HumanMotionSamples(via, samples, motion, rng);
   const FastrakModel fastrak;
   session::Demonstration d;
   d.source = source;
@@ -82,23 +83,53 @@ std::vector<session::Demonstration> Ch4Exp4Demos(uint64_t seed) {
   std::vector<session::Demonstration> demos;
   const MotionOptions motion = BaseMotion();
   for (int id = 1; id <= 12; ++id) {
-    demos.push_back(Demo("ch4-exp4", id, Ch4Exp4Routes()[id - 1], 159, motion, seed));
+    demos.push_back(Demo("ch4-exp4", id, RouteVia(Ch4Exp4Routes()[id - 1]), 159, motion, seed));
   }
   return demos;
 }
 
 std::vector<session::Demonstration> Ch4Exp5Demos(uint64_t seed) {
-  std::vector<session::Demonstration> demos;
-  for (int id = 1; id <= 5; ++id) {
-    MotionOptions motion = BaseMotion();
-    if (id == 5) {
-      motion.wiggle_rate_hz = 1.5;
-      motion.wiggle_amplitude_m = 0.025;
-      motion.wiggle_frequency_hz = 3.0;
-    }
-    demos.push_back(Demo("ch4-exp5", id, 1, 200, motion, seed));
+  return Ch4Exp5DemosOnRoute(seed, RouteVia(1));
+}
+
+MotionOptions Exp5Motion(int id) {
+  MotionOptions motion = BaseMotion();
+  if (id == 5) {
+    motion.wiggle_rate_hz = 1.5;
+    motion.wiggle_amplitude_m = 0.025;
+    motion.wiggle_frequency_hz = 3.0;
   }
+  return motion;
+}
+
+std::vector<session::Demonstration> Ch4Exp5DemosOnRoute(uint64_t seed,
+                                                        const std::vector<Eigen::Vector3d>& via) {
+  std::vector<session::Demonstration> demos;
+  for (int id = 1; id <= 5; ++id)
+    demos.push_back(Demo("ch4-exp5", id, via, 200, Exp5Motion(id), seed));
   return demos;
+}
+
+int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via) {
+  Rng rng = Rng::Derive(seed, 5);  // the stream Demo gives demo 5
+  return static_cast<int>(MotionPath(via, Exp5Motion(5), rng).wiggle_starts_s().size());
+}
+
+std::vector<Eigen::Vector3d> Ch4RouteShape(int shape) {
+  if (shape >= 0 && shape < 3) return RouteVia(shape);
+  Rng rng = Rng::Derive(0x726f757465, static_cast<uint64_t>(shape));
+  const Eigen::Vector3d start(0.0, rng.Uniform(-0.1, 0.3), 0.03);
+  const Eigen::Vector3d goal(rng.Uniform(0.45, 0.7), rng.Uniform(-0.15, 0.35), 0.03);
+  const Eigen::Vector3d along = goal - start;
+  const Eigen::Vector3d side = Eigen::Vector3d(-along.y(), along.x(), 0.0).normalized();
+  std::vector<Eigen::Vector3d> via = {start};
+  for (double f : {0.25, 0.5, 0.75}) {
+    Eigen::Vector3d p = start + f * along + rng.Normal(0.0, 0.08) * side;
+    p.z() = rng.Uniform(0.08, 0.18);
+    via.push_back(p);
+  }
+  via.push_back(goal);
+  return via;
 }
 
 std::vector<Generator> Ch4LearningGenerators() {

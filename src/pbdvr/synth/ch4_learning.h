@@ -37,6 +37,17 @@ struct Ch4Scene {
 // Demo ids 1..12 (ch4-exp4) and 1..5 (ch4-exp5); deterministic given the seed.
 std::vector<session::Demonstration> Ch4Exp4Demos(uint64_t seed);
 std::vector<session::Demonstration> Ch4Exp5Demos(uint64_t seed);
+// The ch4-exp5 demonstrations on any route (Ch4Exp5Demos is route B): five demos of 200
+// samples through `via`, the fifth with the strong wiggles.
+std::vector<session::Demonstration> Ch4Exp5DemosOnRoute(uint64_t seed,
+                                                        const std::vector<Eigen::Vector3d>& via);
+// How many wiggles demo 5 of Ch4Exp5DemosOnRoute(seed, via) drew (a Poisson process: a few
+// seeds draw none or one, and that demonstration is then hardly wiggly).
+int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via);
+// Via points of route shapes for robustness checks: 0, 1, 2 = routes A, B, C; any other
+// number a random route over the table (start near x = 0, goal at x = 0.45-0.7 m, three inner
+// via points 8 cm (SD) to the side of the straight line and 8-18 cm high), fixed by the number.
+std::vector<Eigen::Vector3d> Ch4RouteShape(int shape);
 // The route (0 = A, 1 = B, 2 = C) of each ch4-exp4 demo, indexed by id - 1.
 const std::vector<int>& Ch4Exp4Routes();
 
