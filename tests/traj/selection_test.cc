@@ -11,6 +11,7 @@
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/signal/spectral_symbols.h"
 #include "pbdvr/synth/ch4_learning.h"
+#include "pbdvr/traj/learn.h"
 
 namespace pbdvr::traj {
 namespace {
@@ -74,8 +75,26 @@ TEST(Selection, ScoresAreTheForwardLogLikelihoodOfAnIndependentlyTrainedModel) {
   FeatureOptions f;
   const SelectionResult r = SelectConsistent(o, f, demos, labels);
   const auto sym = signal::SpectralSymbols(f.stft, f.vq, demos);
+  // Thesis mode: each axis's code words renumbered by the energy of their non-DC bins.
+  std::vector<std::vector<int>> index(3);
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::MatrixXd& w = sym.codebooks[a].codewords;
+    std::vector<std::pair<double, int>> by_energy;
+    for (int l = 0; l < w.rows(); ++l) {
+      by_energy.push_back({w.row(l).tail(w.cols() - 1).squaredNorm(), l});
+    }
+    std::sort(by_energy.begin(), by_energy.end());  // ties: lower canonical index first
+    index[a].resize(by_energy.size());
+    for (size_t r = 0; r < by_energy.size(); ++r) index[a][by_energy[r].second] = r;
+  }
   std::vector<Eigen::MatrixXd> seqs;
-  for (const auto& s : sym.symbols) seqs.push_back(s.cast<double>());
+  for (const auto& s : sym.symbols) {
+    Eigen::MatrixXd o(s.rows(), 3);
+    for (int t = 0; t < s.rows(); ++t) {
+      for (int a = 0; a < 3; ++a) o(t, a) = index[a][s(t, a)];
+    }
+    seqs.push_back(o);
+  }
   const auto model = hmm::TrainGmmHmm(f.hmm, seqs).model;
   const auto& c = r.clusters[0];
   for (size_t k = 0; k < c.members.size(); ++k) {
@@ -144,6 +163,34 @@ TEST(Selection, BadInputsAreErrors) {
   bad = {};
   bad.num_selected = 0;
   EXPECT_FALSE(bad.Check().empty());
+}
+
+TEST(Selection, ThesisModeRejectsTheWigglyDemoOnVariedRoutes) {
+  // Issue 14 part 3 in miniature (the report runs 12 routes x 25 seeds): routes A, B, C and
+  // three random routes x data seeds 1..10, keeping the runs whose demo 5 drew at least three
+  // wiggles (a Poisson process: some seeds draw 0-2 and that demo is then hardly wiggly).
+  // Goal: rejected at least as often as the thesis's 94%. (With the code words in norm order,
+  // this was 29 of 33.)
+  int runs = 0, rejected = 0;
+  for (int shape = 0; shape < 6; ++shape) {
+    const auto via = synth::Ch4RouteShape(shape);
+    for (int seed = 1; seed <= 10; ++seed) {
+      if (synth::Ch4Exp5Wiggles(seed, via) < 3) continue;
+      ClusterStageOptions co;
+      co.seed = seed;
+      co.ApplySeed();
+      const auto demos = RunClusterStage(co, synth::Ch4Exp5DemosOnRoute(seed, via)).equalized;
+      FeatureOptions f;
+      f.vq.random_seed = seed;
+      f.hmm.random_seed = seed;
+      const SelectionResult r = SelectConsistent({}, f, demos, std::vector<int>(5, 1));
+      const auto& c = r.clusters[0];
+      ++runs;
+      for (size_t k = 0; k < c.members.size(); ++k) rejected += c.members[k] == 4 && !c.selected[k];
+    }
+  }
+  ASSERT_GE(runs, 30);
+  EXPECT_GE(rejected, 0.94 * runs) << rejected << " of " << runs;
 }
 
 }  // namespace

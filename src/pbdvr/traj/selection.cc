@@ -13,6 +13,48 @@
 #include "pbdvr/traj/cluster.h"
 
 namespace pbdvr::traj {
+namespace {
+
+// The thesis mode's Gaussians measure distances between code-word indices, so the index order
+// must mean something about the spectra (the thesis leaves it to MATLAB's k-means labels). The
+// codebook's canonical order (increasing norm) is dominated by the DC bin, i.e. by the mean
+// position in the window: the index then tracks where the hand is (which the timing of each
+// demonstration shifts), and on an axis the route hardly moves along it spreads near-identical
+// spectra over the whole index range. Ordered by the energy of the non-DC bins instead (ties:
+// the canonical order), the index measures how much the axis moves and shakes within the
+// window, which is what sets a wiggly demonstration apart (the DC bin still leaks into bins 1-2
+// through the Hamming window, so position is not ignored altogether).
+std::vector<int> AcEnergyRank(const signal::Codebook& codebook) {
+  const int l = codebook.size();
+  const Eigen::MatrixXd& w = codebook.codewords;
+  Eigen::VectorXd energy = Eigen::VectorXd::Zero(l);
+  if (w.cols() > 1) energy = w.rightCols(w.cols() - 1).rowwise().squaredNorm();
+  std::vector<int> order(static_cast<size_t>(l));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return energy(a) < energy(b); });
+  std::vector<int> rank(static_cast<size_t>(l));
+  for (int r = 0; r < l; ++r) rank[static_cast<size_t>(order[static_cast<size_t>(r)])] = r;
+  return rank;
+}
+
+// Symbols of every demo as real-valued observations, relabelled by AcEnergyRank per axis.
+std::vector<Eigen::MatrixXd> ThesisObservations(const signal::SpectralSymbolsResult& symbols) {
+  std::vector<std::vector<int>> rank;
+  for (const auto& c : symbols.codebooks) rank.push_back(AcEnergyRank(c));
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& s : symbols.symbols) {
+    Eigen::MatrixXd o(s.rows(), s.cols());
+    for (Eigen::Index t = 0; t < s.rows(); ++t) {
+      for (Eigen::Index a = 0; a < s.cols(); ++a) {
+        o(t, a) = rank[static_cast<size_t>(a)][static_cast<size_t>(s(t, a))];
+      }
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string SelectionOptions::Check() const {
   if (mode != "thesis" && mode != "discrete" && mode != "continuous") {
@@ -67,6 +109,8 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   result.codebook_capped = symbols.capped;
   std::vector<int> alphabet;
   for (const auto& c : symbols.codebooks) alphabet.push_back(c.size());
+  const std::vector<Eigen::MatrixXd> thesis_obs =
+      options.mode == "thesis" ? ThesisObservations(symbols) : std::vector<Eigen::MatrixXd>{};
 
   int trained = 0, skipped = 0;
   for (size_t c = 0; c < members.size(); ++c) {
@@ -95,8 +139,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
     } else {
       std::vector<Eigen::MatrixXd> seqs;
       for (int i : idx) {
-        seqs.push_back(options.mode == "thesis" ? Eigen::MatrixXd(symbols.symbols[i].cast<double>())
-                                                : symbols.spectra[i]);
+        seqs.push_back(options.mode == "thesis" ? thesis_obs[i] : symbols.spectra[i]);
       }
       const hmm::GmmTrainResult fit = hmm::TrainGmmHmm(features.hmm, seqs);
       for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);

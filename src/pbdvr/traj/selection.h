@@ -8,8 +8,10 @@
 //
 // Modes (what the HMM observes at each STFT frame):
 //   thesis      the 3-vector of code-word indices (one per axis) as real numbers, Gaussian
-//               mixture emissions (thesis eq. 4.5-4.6). Code words are in canonical order
-//               (increasing norm), so nearby indices mean spectra of similar energy.
+//               mixture emissions (thesis eq. 4.5-4.6). The indices are those of the code
+//               words ranked by the energy of their non-DC bins (selection.cc says why), so
+//               nearby indices mean windows of similar motion energy; the discrete mode keeps
+//               the codebook's own symbols (the order does not matter to it).
 //   discrete    the same symbols, one categorical emission per axis, product over the axes.
 //   continuous  the magnitude spectra themselves (3 x bins values), Gaussian mixtures.
 
@@ -39,7 +41,15 @@ struct SelectionOptions {
 struct FeatureOptions {
   signal::StftOptions stft;
   signal::VqOptions vq;
-  hmm::HmmTrainOptions hmm;
+  // One Baum-Welch start (the thesis's): the HMM is trained on every demonstration of the
+  // cluster, the inconsistent one included, and better optima of that training likelihood fit
+  // the inconsistent one too. Measured on ch4-exp5 (seed 1, 10 seeds of k-means/Baum-Welch):
+  // the wiggly demonstration is rejected 7+ times with 1 start, 6 with 2, 2 with 8.
+  hmm::HmmTrainOptions hmm = [] {
+    hmm::HmmTrainOptions o;
+    o.restarts = 1;
+    return o;
+  }();
 };
 
 struct ClusterSelection {
