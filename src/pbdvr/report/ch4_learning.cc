@@ -9,7 +9,8 @@
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
-#include "pbdvr/core/progress.h"
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/synth/ch4_learning.h"
@@ -163,11 +164,30 @@ void Experiment4(ThesisReport& report, std::string& page) {
       Source("ch4-exp4", seed), r.clusters.summary, r.selection.summary, iterations, fits);
 }
 
-// Share of repetitions in which demo 5 (the wiggly one) is not among the n selected.
+// Whether demo `wiggly` is among the rejected (not selected) demonstrations of a selection.
+bool Rejected(const traj::SelectionResult& r, int wiggly) {
+  for (const auto& c : r.clusters) {
+    for (size_t k = 0; k < c.members.size(); ++k) {
+      if (c.members[k] == wiggly && !c.selected[k]) return true;
+    }
+  }
+  return false;
+}
+
+int WigglyIndex(const traj::ClusterStageResult& clusters) {
+  for (size_t i = 0; i < clusters.demo_names.size(); ++i) {
+    if (clusters.demo_names[i] == "5") return static_cast<int>(i);
+  }
+  Fail("ch4-exp5: no demonstration 5");
+}
+
+// Share of repetitions in which demo 5 (the wiggly one) is not among the n selected. The
+// repetitions run in parallel, each into its own slot (same counts for any --threads).
 struct Rejection {
   std::string mode;
-  int repetitions = 0, rejected = 0, one_cluster = 0;
-  double seconds = 0.0;
+  int repetitions = 0, rejected = 0;
+  int strong_runs = 0, strong_rejected = 0;  // route study: runs whose demo 5 drew >= 3 wiggles
+  double seconds = 0.0;                      // wall time, for the untracked timing file only
 };
 
 Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResult& clusters,
@@ -178,23 +198,116 @@ Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResul
   const auto t0 = std::chrono::steady_clock::now();
   traj::SelectionOptions select;
   select.mode = mode;
-  Progress progress("ch4-exp5 " + mode, static_cast<size_t>(repetitions));
-  for (int rep = 0; rep < repetitions; ++rep) {
+  const int wiggly = WigglyIndex(clusters);
+  std::vector<char> rejected(static_cast<size_t>(repetitions), 0);
+  ParallelFor(rejected.size(), [&](size_t rep) {
     traj::FeatureOptions f;
-    const uint64_t s = Rng::Derive(seed, static_cast<uint64_t>(rep)).NextU64();
+    const uint64_t s = Rng::Derive(seed, rep).NextU64();
     f.vq.random_seed = s;
     f.hmm.random_seed = s;
-    const auto r =
-        traj::SelectConsistent(select, f, clusters.equalized, clusters.clustering.labels);
-    for (const auto& c : r.clusters) {
-      for (size_t k = 0; k < c.members.size(); ++k) {
-        if (clusters.demo_names[c.members[k]] == "5" && !c.selected[k]) ++out.rejected;
-      }
+    rejected[rep] = Rejected(
+        traj::SelectConsistent(select, f, clusters.equalized, clusters.clustering.labels), wiggly);
+  });
+  for (char r : rejected) out.rejected += r;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+// The same question over route shapes the generator was not designed on (ch4-exp5 is route B):
+// routes A, B, C and random routes, each with several data seeds; one selection per (route,
+// seed), all five demos in one cluster (as in the thesis's run), seeds of k-means and
+// Baum-Welch = the data seed.
+struct RouteStudy {
+  int shapes = 0, seeds = 0;
+  std::vector<std::vector<traj::ClusterStageResult>> data;  // [shape][seed - 1]
+  std::vector<std::vector<int>> wiggles;                    // of demo 5, [shape][seed - 1]
+};
+
+RouteStudy MakeRouteStudy(int shapes, int seeds) {
+  RouteStudy study;
+  study.shapes = shapes;
+  study.seeds = seeds;
+  study.data.resize(static_cast<size_t>(shapes));
+  study.wiggles.resize(static_cast<size_t>(shapes));
+  for (int shape = 0; shape < shapes; ++shape) {
+    for (int seed = 1; seed <= seeds; ++seed) {
+      study.wiggles[static_cast<size_t>(shape)].push_back(
+          synth::Ch4Exp5Wiggles(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape)));
+      traj::ClusterStageOptions co;
+      co.seed = static_cast<uint64_t>(seed);
+      co.ApplySeed();
+      study.data[static_cast<size_t>(shape)].push_back(traj::RunClusterStage(
+          co,
+          synth::Ch4Exp5DemosOnRoute(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape))));
     }
-    progress.Tick();
+  }
+  return study;
+}
+
+Rejection RouteRejection(const std::string& mode, const RouteStudy& study) {
+  Rejection out;
+  out.mode = mode;
+  out.repetitions = study.shapes * study.seeds;
+  const auto t0 = std::chrono::steady_clock::now();
+  traj::SelectionOptions select;
+  select.mode = mode;
+  std::vector<char> rejected(static_cast<size_t>(out.repetitions), 0);
+  ParallelFor(rejected.size(), [&](size_t i) {
+    const auto& clusters =
+        study.data[i / static_cast<size_t>(study.seeds)][i % static_cast<size_t>(study.seeds)];
+    const uint64_t seed = i % static_cast<size_t>(study.seeds) + 1;
+    traj::FeatureOptions f;
+    f.vq.random_seed = seed;
+    f.hmm.random_seed = seed;
+    const std::vector<int> one_cluster(clusters.equalized.size(), 1);
+    rejected[i] = Rejected(traj::SelectConsistent(select, f, clusters.equalized, one_cluster),
+                           WigglyIndex(clusters));
+  });
+  for (size_t i = 0; i < rejected.size(); ++i) {
+    out.rejected += rejected[i];
+    if (study.wiggles[i / static_cast<size_t>(study.seeds)][i % static_cast<size_t>(study.seeds)] >=
+        3) {
+      ++out.strong_runs;
+      out.strong_rejected += rejected[i];
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+constexpr const char* kModes[] = {"thesis", "discrete", "continuous"};
+
+std::string RejectionTable(ThesisReport& report, const std::string& stem,
+                           const std::string& caption, const std::vector<Rejection>& rows,
+                           const std::string& note, std::string* rates) {
+  Table t;
+  t.caption = caption;
+  const bool strong = !rows.empty() && rows[0].strong_runs > 0;
+  t.columns = {"HMM mode", "runs", "rejected", "rejection rate"};
+  if (strong) {
+    t.columns.insert(t.columns.end(), {"runs, demo 5 with >= 3 wiggles", "rejected", "rate"});
+  }
+  t.columns.push_back("thesis");
+  for (const Rejection& rej : rows) {
+    const double rate = static_cast<double>(rej.rejected) / rej.repetitions;
+    std::vector<std::string> cells = {rej.mode, std::to_string(rej.repetitions),
+                                      std::to_string(rej.rejected), Percent(rate)};
+    if (strong) {
+      cells.insert(cells.end(),
+                   {std::to_string(rej.strong_runs), std::to_string(rej.strong_rejected),
+                    Percent(static_cast<double>(rej.strong_rejected) / rej.strong_runs)});
+    }
+    cells.push_back(rej.mode == "thesis" ? Percent(kThesisExp5RejectionRate, 0) + " of 1000"
+                                         : Empty());
+    t.AddRow(cells);
+    *rates += fmt::format("{}{} {}", rates->empty() ? "" : ", ", rej.mode, Percent(rate));
+    if (strong) {
+      *rates += fmt::format(" ({} with >= 3 wiggles)",
+                            Percent(static_cast<double>(rej.strong_rejected) / rej.strong_runs));
+    }
+  }
+  t.note = note;
+  return report.WriteTable(stem, t);
 }
 
 void Experiment5(ThesisReport& report, std::string& page) {
@@ -225,29 +338,52 @@ void Experiment5(ThesisReport& report, std::string& page) {
                  fmt::format("{} cluster(s) (thesis: 1); selected demos {}",
                              r.clusters.clustering.num_clusters, selected)});
 
-  const int reps = report.options().quick ? 20 : kThesisExp5Repetitions;
-  Table t;
-  t.caption = "Experiment 5: how often the wiggly demonstration is rejected";
-  t.columns = {"HMM mode", "repetitions", "rejected", "rejection rate", "thesis", "run time (s)"};
-  std::string rates;
-  for (const std::string mode : {"thesis", "discrete", "continuous"}) {
-    const Rejection rej = RepeatSelection(mode, r.clusters, seed, reps);
-    const double rate = static_cast<double>(rej.rejected) / rej.repetitions;
-    t.AddRow({mode, std::to_string(rej.repetitions), std::to_string(rej.rejected), Percent(rate),
-              mode == "thesis" ? Percent(kThesisExp5RejectionRate, 0) + " of 1000" : Empty(),
-              Fixed(rej.seconds, 2)});
-    rates += fmt::format("{}{} {}", rates.empty() ? "" : ", ", mode, Percent(rate));
+  const bool quick = report.options().quick;
+  const int reps = quick ? 20 : kThesisExp5Repetitions;
+  std::vector<Rejection> same_data, routes;
+  for (const std::string mode : kModes) {
+    same_data.push_back(RepeatSelection(mode, r.clusters, seed, reps));
   }
-  t.note = fmt::format(
-      "Ours: {}; {} clusters; each repetition re-runs STFT, k-means (L = 64 per axis) and "
-      "Baum-Welch (Q = 10, M = 2) with a different seed on the same demonstrations and keeps "
-      "the n = 2 best. Thesis: 94% over 1000 repetitions with the setting of experiment 4 (its "
-      "mode is our 'thesis' mode).{}",
-      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters,
-      report.options().quick ? " Quick mode: reduced repetitions." : "");
-  const std::string md = report.WriteTable(dir + "exp5_rejection", t);
+  const RouteStudy study = MakeRouteStudy(quick ? 3 : 12, quick ? 2 : 25);
+  for (const std::string mode : kModes) routes.push_back(RouteRejection(mode, study));
+
+  std::string rates, route_rates;
+  const std::string md = RejectionTable(
+      report, dir + "exp5_rejection",
+      "Experiment 5: how often the wiggly demonstration is rejected", same_data,
+      fmt::format(
+          "Ours: {}; {} clusters; each repetition re-runs STFT, k-means (L = 64 per axis) and "
+          "Baum-Welch (Q = 10, M = 2) with a different seed on the same demonstrations and "
+          "keeps the n = 2 best. Thesis: 94% over 1000 repetitions with the setting of "
+          "experiment 4 (its mode is our 'thesis' mode).{}",
+          Source("ch4-exp5", seed), r.clusters.clustering.num_clusters,
+          quick ? " Quick mode: reduced repetitions." : ""),
+      &rates);
+  const std::string routes_md = RejectionTable(
+      report, dir + "exp5_routes",
+      "Experiment 5 on varied routes: how often the wiggly demonstration is rejected", routes,
+      fmt::format("Ours: pbdvr's ch4-exp5 generator on {} route shapes (A, B, C and {} random "
+                  "routes, synth::Ch4RouteShape) x data seeds 1..{}; one selection per route "
+                  "and seed with all five demos in one cluster, k-means and Baum-Welch seeded "
+                  "with the data seed; thesis parameters (L = 64, Q = 10, M = 2, n = 2). Demo "
+                  "5's wiggles are a Poisson process (1.5 per second): runs where it drew "
+                  "fewer than 3 are hardly wiggly, so the rate over the others is shown too.{}",
+                  study.shapes, study.shapes - 3, study.seeds,
+                  quick ? " Quick mode: reduced counts." : ""),
+      &route_rates);
+  // Run times vary from run to run: they go to an untracked file, not into the tables.
+  std::string timing = "mode,table,runs,seconds\n";
+  for (const auto& rej : same_data) {
+    timing += fmt::format("{},exp5_rejection,{},{:.2f}\n", rej.mode, rej.repetitions, rej.seconds);
+  }
+  for (const auto& rej : routes) {
+    timing += fmt::format("{},exp5_routes,{},{:.2f}\n", rej.mode, rej.repetitions, rej.seconds);
+  }
+  WriteFileAtomic(report.Path(dir + "exp5_timing.csv"), timing);
+
   report.Record({"ch4-exp5 rejection", "Rejection of the wiggly demonstration per HMM mode", true,
-                 md, Source("ch4-exp5", seed), rates + " (thesis 94%)"});
+                 md, Source("ch4-exp5", seed),
+                 rates + " (thesis 94%); varied routes: " + route_rates});
   page += fmt::format(
       "## Experiment 5: robustness of the selection\n\n"
       "Five synthetic demonstrations of 200 samples on one route, the fifth with strong "
@@ -255,8 +391,10 @@ void Experiment5(ThesisReport& report, std::string& page) {
       "- Figure 4.15: ![paths](figure_4_15.png) (data: figure_4_15_points.csv, "
       "figure_4_15_curves.csv)\n"
       "- [Rejection statistics per HMM mode](exp5_rejection.md): {} over {} repetitions each "
-      "(thesis: 94% of 1000).\n",
-      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps);
+      "(thesis: 94% of 1000).\n"
+      "- [The same on varied routes](exp5_routes.md): {} over {} routes x {} seeds.\n",
+      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps,
+      route_rates, study.shapes, study.seeds);
 }
 
 }  // namespace
