@@ -169,8 +169,8 @@ TEST(Selection, ThesisModeRejectsTheWigglyDemoOnVariedRoutes) {
   // Issue 14 part 3 in miniature (the report runs 12 routes x 25 seeds): routes A, B, C and
   // three random routes x data seeds 1..10, keeping the runs whose demo 5 drew at least three
   // wiggles (a Poisson process: some seeds draw 0-2 and that demo is then hardly wiggly).
-  // Goal: rejected at least as often as the thesis's 94%. (With the code words in norm order,
-  // this was 29 of 33.)
+  // Goal: rejected at least as often as the thesis's 94%. (Measured with 4 Baum-Welch starts:
+  // 29 of 33 with the code words in norm order, 32 in non-DC-energy order.)
   int runs = 0, rejected = 0;
   for (int shape = 0; shape < 6; ++shape) {
     const auto via = synth::Ch4RouteShape(shape);
