@@ -1,7 +1,9 @@
 #include "pbdvr/core/parallel.h"
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -12,7 +14,8 @@ namespace {
 TEST(ParallelFor, EveryIndexRunsExactlyOnceForAnyThreadCount) {
   for (int threads : {1, 2, 3, 8}) {
     std::vector<int> hits(1000, 0);
-    ParallelFor(hits.size(), [&](std::size_t i) { hits[i] += 1; }, threads);
+    ParallelFor(
+        hits.size(), [&](std::size_t i) { hits[i] += 1; }, threads);
     for (int h : hits) ASSERT_EQ(h, 1) << threads << " threads";
   }
 }
@@ -20,8 +23,8 @@ TEST(ParallelFor, EveryIndexRunsExactlyOnceForAnyThreadCount) {
 TEST(ParallelFor, SameSlotsSameValuesAsSerial) {
   auto run = [](int threads) {
     std::vector<double> out(257);
-    ParallelFor(out.size(), [&](std::size_t i) { out[i] = static_cast<double>(i * i) / 7.0; },
-                threads);
+    ParallelFor(
+        out.size(), [&](std::size_t i) { out[i] = static_cast<double>(i * i) / 7.0; }, threads);
     return out;
   };
   EXPECT_EQ(run(1), run(4));
@@ -41,11 +44,58 @@ TEST(ParallelFor, RethrowsTheLowestFailingIndex) {
   }
 }
 
-TEST(ParallelFor, NestedLoopsRunSeriallyInsideWorkers) {
+TEST(ParallelFor, NestedLoopsRunEveryItemOnce) {
   std::atomic<int> total{0};
   ParallelFor(
-      4, [&](std::size_t) { ParallelFor(10, [&](std::size_t) { total += 1; }, 4); }, 2);
+      4,
+      [&](std::size_t) {
+        ParallelFor(
+            10, [&](std::size_t) { total += 1; }, 4);
+      },
+      2);
   EXPECT_EQ(total.load(), 40);
+}
+
+// Waits until `count` threads have arrived (false after 20 s: they never will).
+bool MeetAt(std::atomic<int>& arrived, int count) {
+  ++arrived;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (arrived.load() < count) {
+    if (std::chrono::steady_clock::now() > give_up) return false;
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+TEST(ParallelFor, NestedLoopUsesAThreadTheOuterLoopLeavesIdle) {
+  SetDefaultThreads(2);
+  // The outer loop has one item, so one of the two allowed threads is idle: the inner loop
+  // gets it, and its two items can meet.
+  std::atomic<int> arrived{0};
+  std::atomic<int> met{0};
+  ParallelFor(1, [&](std::size_t) {
+    ParallelFor(2, [&](std::size_t) { met += MeetAt(arrived, 2) ? 1 : 0; });
+  });
+  SetDefaultThreads(0);
+  EXPECT_EQ(met.load(), 2);
+}
+
+TEST(ParallelFor, NeverMoreThreadsThanTheBudget) {
+  SetDefaultThreads(3);
+  std::atomic<int> now{0}, peak{0};
+  ParallelFor(6, [&](std::size_t) {
+    ParallelFor(40, [&](std::size_t) {
+      const int n = ++now;
+      int p = peak.load();
+      while (n > p && !peak.compare_exchange_weak(p, n)) {
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      --now;
+    });
+  });
+  SetDefaultThreads(0);
+  EXPECT_LE(peak.load(), 3);
+  EXPECT_GE(peak.load(), 1);
 }
 
 TEST(ParallelFor, DefaultThreadsIsAtLeastOne) {
