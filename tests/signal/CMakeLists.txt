@@ -1,3 +1,3 @@
 pbdvr_add_test(signal_test
-  SOURCES distance_filter_test.cc equalize_test.cc stft_test.cc vq_test.cc
+  SOURCES distance_filter_test.cc equalize_test.cc kmeans_test.cc stft_test.cc vq_test.cc
   DEPS pbdvr_signal)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 
 namespace pbdvr::signal {
@@ -15,9 +16,6 @@ SpectralSymbolsResult SpectralSymbols(const StftOptions& stft, const VqOptions& 
   const Eigen::Index axes = demos[0].cols();
   if (axes == 0) Fail("spectral symbols: demos have no column");
   const int bins = stft.NumBins();
-  // spectrograms[d][a]: frames x bins.
-  std::vector<std::vector<Eigen::MatrixXd>> spectrograms;
-  int total = 0;
   for (size_t d = 0; d < demos.size(); ++d) {
     if (demos[d].cols() != axes) {
       Fail("spectral symbols: demo {} has {} columns, demo 0 has {}", d, demos[d].cols(), axes);
@@ -27,9 +25,12 @@ SpectralSymbolsResult SpectralSymbols(const StftOptions& stft, const VqOptions& 
            demos[d].rows(), stft.window_samples);
     }
     if (!demos[d].allFinite()) Fail("spectral symbols: demo {} holds a non-finite value", d);
-    spectrograms.push_back(StftPerAxis(stft, demos[d]));
-    total += static_cast<int>(spectrograms.back()[0].rows());
   }
+  // spectrograms[d][a]: frames x bins; one demo per task.
+  std::vector<std::vector<Eigen::MatrixXd>> spectrograms(demos.size());
+  ParallelFor(demos.size(), [&](size_t d) { spectrograms[d] = StftPerAxis(stft, demos[d]); });
+  int total = 0;
+  for (const auto& s : spectrograms) total += static_cast<int>(s[0].rows());
   SpectralSymbolsResult result;
   result.num_frames_total = total;
   for (size_t d = 0; d < demos.size(); ++d) {
@@ -40,18 +41,24 @@ SpectralSymbolsResult SpectralSymbols(const StftOptions& stft, const VqOptions& 
       spectra.middleCols(a * bins, bins) = spectrograms[d][static_cast<size_t>(a)];
     result.spectra.push_back(std::move(spectra));
   }
+  // One codebook per axis over the frames of every demo, the axes trained together.
+  std::vector<Eigen::MatrixXd> pooled(static_cast<size_t>(axes));
+  std::vector<uint64_t> seeds;
   for (Eigen::Index a = 0; a < axes; ++a) {
-    Eigen::MatrixXd pooled(total, bins);
+    Eigen::MatrixXd& p = pooled[static_cast<size_t>(a)];
+    p.resize(total, bins);
     Eigen::Index row = 0;
     for (const auto& s : spectrograms) {
-      pooled.middleRows(row, s[static_cast<size_t>(a)].rows()) = s[static_cast<size_t>(a)];
+      p.middleRows(row, s[static_cast<size_t>(a)].rows()) = s[static_cast<size_t>(a)];
       row += s[static_cast<size_t>(a)].rows();
     }
-    VqOptions axis_vq = vq;
-    axis_vq.random_seed = Rng::Derive(vq.random_seed, static_cast<uint64_t>(a)).NextU64();
-    VqResult vr = TrainCodebook(axis_vq, pooled);
+    seeds.push_back(Rng::Derive(vq.random_seed, static_cast<uint64_t>(a)).NextU64());
+  }
+  std::vector<VqResult> codebooks = TrainCodebooks(vq, pooled, seeds);
+  for (Eigen::Index a = 0; a < axes; ++a) {
+    VqResult& vr = codebooks[static_cast<size_t>(a)];
     result.capped = result.capped || vr.status == VqStatus::kCapped;
-    row = 0;
+    Eigen::Index row = 0;
     for (size_t d = 0; d < demos.size(); ++d) {
       for (Eigen::Index f = 0; f < result.symbols[d].rows(); ++f) {
         result.symbols[d](f, a) = vr.labels[static_cast<size_t>(row++)];

@@ -5,11 +5,12 @@
 #include <numeric>
 
 #include <fmt/format.h>
-#include <opencv2/core.hpp>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/signal/kmeans.h"
 
 namespace pbdvr::signal {
 namespace {
@@ -19,10 +20,6 @@ bool RowLess(const Eigen::MatrixXd& m, Eigen::Index a, Eigen::Index b) {
     if (m(a, c) != m(b, c)) return m(a, c) < m(b, c);
   }
   return false;
-}
-
-bool RowEqual(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index a, Eigen::Index b) {
-  return (m.row(a).array() == m.row(b).array()).all();
 }
 
 // Rows sorted by increasing norm, ties by lexicographic order: the canonical code-word order.
@@ -40,32 +37,43 @@ Eigen::MatrixXd CanonicalOrder(const Eigen::MatrixXd& centers) {
   return out;
 }
 
+// One representative (the first in sorted order) of each distinct row, in lexicographic order.
 std::vector<Eigen::Index> DistinctRowIndices(const Eigen::Ref<const Eigen::MatrixXd>& points) {
-  const Eigen::MatrixXd m = points;
+  // Row-major, so that comparing two rows reads two contiguous runs.
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m = points;
+  const Eigen::Index dim = m.cols();
+  auto row = [&](Eigen::Index i) { return m.data() + i * dim; };
   std::vector<Eigen::Index> order(static_cast<size_t>(m.rows()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::sort(order.begin(), order.end(),
-            [&](Eigen::Index a, Eigen::Index b) { return RowLess(m, a, b); });
+  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return std::lexicographical_compare(row(a), row(a) + dim, row(b), row(b) + dim);
+  });
   std::vector<Eigen::Index> distinct;
   for (Eigen::Index i : order) {
-    if (distinct.empty() || !RowEqual(points, distinct.back(), i)) distinct.push_back(i);
+    if (distinct.empty() || !std::equal(row(i), row(i) + dim, row(distinct.back())))
+      distinct.push_back(i);
   }
   return distinct;
 }
 
-int Nearest(const Eigen::MatrixXd& centers, const Eigen::Ref<const Eigen::RowVectorXd>& x,
-            double* sq_distance) {
-  int best = 0;
-  double best_d = (centers.row(0) - x).squaredNorm();
-  for (Eigen::Index l = 1; l < centers.rows(); ++l) {
-    const double d = (centers.row(l) - x).squaredNorm();
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int>(l);
-    }
+// Nearest centre of every row of `points` (ties to the lower index) and the sum of the
+// squared distances, through the same distance formula as the k-means loop.
+std::vector<int> NearestRows(const Eigen::MatrixXd& centers,
+                             const Eigen::Ref<const Eigen::MatrixXd>& points, double* distortion) {
+  const int k = static_cast<int>(centers.rows()), dim = static_cast<int>(centers.cols());
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = points;
+  const double* ct = centers.data();  // column-major k x dim: (j, c) at c * k + j
+  std::vector<double> d(static_cast<size_t>(k));
+  std::vector<int> labels(static_cast<size_t>(rows.rows()));
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    DistancesToCenters(rows.row(i).data(), ct, k, dim, d.data());
+    const int best = ArgMin(d.data(), k);
+    labels[static_cast<size_t>(i)] = best;
+    sum += d[static_cast<size_t>(best)];
   }
-  if (sq_distance) *sq_distance = best_d;
-  return best;
+  if (distortion) *distortion = sum;
+  return labels;
 }
 
 void CheckPoints(const Eigen::Ref<const Eigen::MatrixXd>& points, const char* what) {
@@ -99,98 +107,173 @@ int Codebook::Quantize(const Eigen::Ref<const Eigen::VectorXd>& frame) const {
   if (frame.size() != codewords.cols()) {
     Fail("quantize: frame has {} values, code words have {}", frame.size(), codewords.cols());
   }
-  return Nearest(codewords, frame.transpose(), nullptr);
+  return NearestRows(codewords, frame.transpose(), nullptr)[0];
 }
 
 std::vector<int> Codebook::QuantizeRows(const Eigen::Ref<const Eigen::MatrixXd>& frames) const {
-  std::vector<int> out(static_cast<size_t>(frames.rows()));
-  for (Eigen::Index i = 0; i < frames.rows(); ++i) {
-    out[static_cast<size_t>(i)] = Quantize(Eigen::VectorXd(frames.row(i).transpose()));
+  if (codewords.rows() == 0) Fail("quantize: empty codebook");
+  if (frames.cols() != codewords.cols()) {
+    Fail("quantize: frames have {} values, code words have {}", frames.cols(), codewords.cols());
   }
-  return out;
+  return NearestRows(codewords, frames, nullptr);
 }
 
 int CountDistinctRows(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   return static_cast<int>(DistinctRowIndices(points).size());
 }
 
+namespace {
+
+struct Attempt {
+  std::vector<int> labels;
+  double compactness = 0.0;  // J of eq. 4.4 for the partition and its means
+};
+
+// Means of each label's points (rows of empty labels stay 0) and the label counts.
+Eigen::MatrixXd LabelMeans(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                           const std::vector<int>& labels, int k, std::vector<int>* counts) {
+  Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, points.cols());
+  counts->assign(static_cast<size_t>(k), 0);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const int l = labels[static_cast<size_t>(i)];
+    sums.row(l) += points.row(i);
+    ++(*counts)[static_cast<size_t>(l)];
+  }
+  for (int l = 0; l < k; ++l) {
+    if ((*counts)[static_cast<size_t>(l)] > 0) sums.row(l) /= (*counts)[static_cast<size_t>(l)];
+  }
+  return sums;
+}
+
+// The means of a partition's non-empty groups (k' x dim, in label order).
+Eigen::MatrixXd GroupMeans(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                           const std::vector<int>& labels, int k) {
+  std::vector<int> counts;
+  const Eigen::MatrixXd means = LabelMeans(points, labels, k, &counts);
+  Eigen::MatrixXd centers(std::count_if(counts.begin(), counts.end(), [](int c) { return c > 0; }),
+                          points.cols());
+  for (int l = 0, r = 0; l < k; ++l) {
+    if (counts[static_cast<size_t>(l)] > 0) centers.row(r++) = means.row(l);
+  }
+  return centers;
+}
+
+// One k-means++ start and Lloyd's loop; judged by J of eq. 4.4 with the partition's means.
+Attempt RunAttempt(const Eigen::MatrixXd& points, int k, int max_iterations, double epsilon,
+                   uint64_t seed) {
+  Attempt a;
+  a.labels = Lloyd(points, KMeansPlusPlus(points, k, seed), max_iterations, epsilon).labels;
+  std::vector<int> counts;
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> means = LabelMeans(
+                                                                                   points, a.labels,
+                                                                                   k, &counts),
+                                                                               rows = points;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    a.compactness +=
+        SquaredDistance(rows.row(i).data(), means.row(a.labels[static_cast<size_t>(i)]).data(),
+                        static_cast<int>(rows.cols()));
+  }
+  return a;
+}
+
+}  // namespace
+
+std::vector<KMeansResult> KMeansBatch(const std::vector<Eigen::MatrixXd>& sets, int k, int attempts,
+                                      int max_iterations, const std::vector<uint64_t>& seeds,
+                                      double epsilon) {
+  if (k < 1) Fail("k-means: k must be >= 1 (got {})", k);
+  if (attempts < 1) Fail("k-means: attempts must be >= 1 (got {})", attempts);
+  if (seeds.size() != sets.size())
+    Fail("k-means: {} seeds for {} point sets", seeds.size(), sets.size());
+  const size_t m = sets.size();
+  std::vector<std::vector<Eigen::Index>> distinct(m);
+  double work = 0.0;  // distance terms of one full pass over every attempt
+  for (size_t s = 0; s < m; ++s) {
+    CheckPoints(sets[s], "k-means");
+    distinct[s] = DistinctRowIndices(sets[s]);
+    work += static_cast<double>(sets[s].size()) * k * attempts;
+  }
+  // Every (set, attempt) pair is independent; small problems (HMM mixture starts) stay on
+  // the calling thread, where starting threads would cost more than the work.
+  const int threads = work < 2e5 ? 1 : 0;
+  std::vector<Attempt> runs(m * static_cast<size_t>(attempts));
+  ParallelFor(
+      runs.size(),
+      [&](size_t r) {
+        const size_t s = r / static_cast<size_t>(attempts);
+        if (static_cast<int>(distinct[s].size()) <= k) return;
+        const uint64_t stream = Rng::Derive(seeds[s], 0x6b6d65616e73).NextU64();
+        runs[r] = RunAttempt(sets[s], k, max_iterations, epsilon,
+                             Rng::Derive(stream, r % static_cast<size_t>(attempts)).NextU64());
+      },
+      threads);
+  std::vector<KMeansResult> results(m);
+  ParallelFor(
+      m,
+      [&](size_t s) {
+        const Eigen::MatrixXd& points = sets[s];
+        Eigen::MatrixXd centers;
+        if (static_cast<int>(distinct[s].size()) <= k) {
+          // No more groups than distinct points: the exact optimum is the points themselves.
+          centers.resize(static_cast<Eigen::Index>(distinct[s].size()), points.cols());
+          for (size_t i = 0; i < distinct[s].size(); ++i) {
+            centers.row(static_cast<Eigen::Index>(i)) = points.row(distinct[s][i]);
+          }
+        } else {
+          // The most compact attempt (the first on ties); its centres recomputed from the
+          // partition, so that the same partition gives the same bits whatever the start.
+          size_t best = s * static_cast<size_t>(attempts);
+          for (size_t r = best + 1; r < (s + 1) * static_cast<size_t>(attempts); ++r) {
+            if (runs[r].compactness < runs[best].compactness) best = r;
+          }
+          centers = GroupMeans(points, runs[best].labels, k);
+        }
+        results[s].centers = CanonicalOrder(centers);
+        results[s].labels = NearestRows(results[s].centers, points, &results[s].distortion);
+      },
+      threads);
+  return results;
+}
+
 KMeansResult KMeans(const Eigen::Ref<const Eigen::MatrixXd>& points, int k, int attempts,
                     int max_iterations, uint64_t seed, double epsilon) {
-  CheckPoints(points, "k-means");
-  if (k < 1) Fail("k-means: k must be >= 1 (got {})", k);
-  const Eigen::Index n = points.rows(), dim = points.cols();
-  const std::vector<Eigen::Index> distinct = DistinctRowIndices(points);
-  Eigen::MatrixXd centers;
-  if (static_cast<int>(distinct.size()) <= k) {
-    // No more groups than distinct points: the exact optimum is the points themselves.
-    centers.resize(static_cast<Eigen::Index>(distinct.size()), dim);
-    for (size_t i = 0; i < distinct.size(); ++i) {
-      centers.row(static_cast<Eigen::Index>(i)) = points.row(distinct[i]);
+  return std::move(
+      KMeansBatch({Eigen::MatrixXd(points)}, k, attempts, max_iterations, {seed}, epsilon)[0]);
+}
+
+std::vector<VqResult> TrainCodebooks(const VqOptions& options,
+                                     const std::vector<Eigen::MatrixXd>& frame_sets,
+                                     const std::vector<uint64_t>& seeds) {
+  if (std::string why = options.Check(); !why.empty()) Fail("vector quantization: {}", why);
+  for (const auto& frames : frame_sets) CheckPoints(frames, "vector quantization");
+  std::vector<KMeansResult> km = KMeansBatch(frame_sets, options.codebook_size, options.attempts,
+                                             options.max_iterations, seeds, options.epsilon);
+  std::vector<VqResult> out(frame_sets.size());
+  for (size_t s = 0; s < frame_sets.size(); ++s) {
+    VqResult& result = out[s];
+    result.requested_size = options.codebook_size;
+    result.codebook.codewords = std::move(km[s].centers);
+    result.labels = std::move(km[s].labels);
+    result.distortion = km[s].distortion;
+    // Fewer distinct frames than requested code words: k-means gave them back exactly.
+    if (result.codebook.size() < options.codebook_size &&
+        CountDistinctRows(frame_sets[s]) < options.codebook_size) {
+      const int distinct = result.codebook.size();
+      result.status = VqStatus::kCapped;
+      result.message =
+          fmt::format("codebook capped from {} to {} code words: only {} distinct frames",
+                      options.codebook_size, distinct, distinct);
+      Warn(result.message);
     }
-  } else {
-    cv::Mat data(static_cast<int>(n), static_cast<int>(dim), CV_32F);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index c = 0; c < dim; ++c) {
-        data.at<float>(static_cast<int>(i), static_cast<int>(c)) = static_cast<float>(points(i, c));
-      }
-    }
-    // cv::RNG's multiply-with-carry state must be non-zero.
-    cv::theRNG().state = Rng::Derive(seed, 0x6b6d65616e73).NextU64() | 1u;
-    cv::Mat labels, cv_centers;
-    cv::kmeans(
-        data, k, labels,
-        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, max_iterations, epsilon),
-        attempts, cv::KMEANS_PP_CENTERS, cv_centers);
-    // Centres recomputed in double from OpenCV's partition: the same partition then gives
-    // bit-identical centres whatever the start, which the canonical order relies on.
-    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, dim);
-    std::vector<int> counts(static_cast<size_t>(k), 0);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const int l = labels.at<int>(static_cast<int>(i));
-      sums.row(l) += points.row(i);
-      ++counts[static_cast<size_t>(l)];
-    }
-    int used = 0;
-    for (int l = 0; l < k; ++l) used += counts[static_cast<size_t>(l)] > 0;
-    centers.resize(used, dim);
-    for (int l = 0, r = 0; l < k; ++l) {
-      if (counts[static_cast<size_t>(l)] > 0)
-        centers.row(r++) = sums.row(l) / counts[static_cast<size_t>(l)];
-    }
+    result.summary = fmt::format(
+        "codebook of {} code words (dim {}) from {} frames, distortion {:.6g}",
+        result.codebook.size(), result.codebook.dim(), frame_sets[s].rows(), result.distortion);
   }
-  KMeansResult result;
-  result.centers = CanonicalOrder(centers);
-  result.labels.resize(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double d = 0.0;
-    result.labels[static_cast<size_t>(i)] = Nearest(result.centers, points.row(i), &d);
-    result.distortion += d;
-  }
-  return result;
+  return out;
 }
 
 VqResult TrainCodebook(const VqOptions& options, const Eigen::Ref<const Eigen::MatrixXd>& frames) {
-  if (std::string why = options.Check(); !why.empty()) Fail("vector quantization: {}", why);
-  CheckPoints(frames, "vector quantization");
-  VqResult result;
-  result.requested_size = options.codebook_size;
-  const int distinct = CountDistinctRows(frames);
-  if (distinct < options.codebook_size) {
-    result.status = VqStatus::kCapped;
-    result.message =
-        fmt::format("codebook capped from {} to {} code words: only {} distinct frames",
-                    options.codebook_size, distinct, distinct);
-    Warn(result.message);
-  }
-  KMeansResult km = KMeans(frames, options.codebook_size, options.attempts, options.max_iterations,
-                           options.random_seed, options.epsilon);
-  result.codebook.codewords = std::move(km.centers);
-  result.labels = std::move(km.labels);
-  result.distortion = km.distortion;
-  result.summary =
-      fmt::format("codebook of {} code words (dim {}) from {} frames, distortion {:.6g}",
-                  result.codebook.size(), result.codebook.dim(), frames.rows(), result.distortion);
-  return result;
+  return std::move(TrainCodebooks(options, {Eigen::MatrixXd(frames)}, {options.random_seed})[0]);
 }
 
 }  // namespace pbdvr::signal

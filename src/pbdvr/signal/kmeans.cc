@@ -1,0 +1,257 @@
+#include "pbdvr/signal/kmeans.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
+
+namespace pbdvr::signal {
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+typedef double V8d __attribute__((vector_size(64)));
+
+// A bound proves that the assigned centre stays nearest only when it wins by this relative
+// margin: rounding in the bounds is ~1e-13 after hundreds of updates, far below it.
+constexpr double kMargin = 1e-9;
+
+bool ProvablyNearest(double upper, double lower) {
+  return std::isinf(lower) || lower - upper > kMargin * (lower + upper);
+}
+
+// d2[i] = min(d2[i], SquaredDistance(point i, c)) over column-major points (n x dim):
+// vectorised across points, each point's sum still in coordinate order.
+__attribute__((target_clones("default", "avx2", "avx512f"), optimize("fp-contract=off"))) void
+UpdateNearest(const double* x, Eigen::Index n, int dim, const double* c, double* d2) {
+  constexpr Eigen::Index kChunk = 256;
+  double acc[kChunk];
+  for (Eigen::Index first = 0; first < n; first += kChunk) {
+    const Eigen::Index len = std::min(kChunk, n - first);
+    for (Eigen::Index i = 0; i < len; ++i) acc[i] = 0.0;
+    for (int col = 0; col < dim; ++col) {
+      const double* xc = x + col * n + first;
+      const double cc = c[col];
+      for (Eigen::Index i = 0; i < len; ++i) {
+        const double diff = xc[i] - cc;
+        acc[i] += diff * diff;
+      }
+    }
+    for (Eigen::Index i = 0; i < len; ++i) d2[first + i] = std::min(d2[first + i], acc[i]);
+  }
+}
+
+void Transpose(const RowMatrix& centers, std::vector<double>* ct) {
+  const Eigen::Index k = centers.rows(), dim = centers.cols();
+  ct->resize(static_cast<size_t>(k * dim));
+  for (Eigen::Index j = 0; j < k; ++j) {
+    for (Eigen::Index c = 0; c < dim; ++c) (*ct)[static_cast<size_t>(c * k + j)] = centers(j, c);
+  }
+}
+
+// Means of the points of each label; a centre without points keeps its previous place.
+RowMatrix Means(const RowMatrix& x, const std::vector<int>& labels, const RowMatrix& previous) {
+  const Eigen::Index dim = x.cols();
+  RowMatrix sums = RowMatrix::Zero(previous.rows(), dim);
+  std::vector<int> counts(static_cast<size_t>(previous.rows()), 0);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    const int l = labels[static_cast<size_t>(i)];
+    double* sum = sums.data() + l * dim;
+    const double* xi = x.data() + i * dim;
+    for (Eigen::Index c = 0; c < dim; ++c) sum[c] += xi[c];
+    ++counts[static_cast<size_t>(l)];
+  }
+  for (Eigen::Index j = 0; j < sums.rows(); ++j) {
+    const int count = counts[static_cast<size_t>(j)];
+    if (count > 0) {
+      sums.row(j) /= static_cast<double>(count);
+    } else {
+      sums.row(j) = previous.row(j);
+    }
+  }
+  return sums;
+}
+
+// Half the distance from each centre to its nearest other centre: a point closer than that
+// to its own centre cannot be nearer to any other.
+std::vector<double> HalfSeparations(const RowMatrix& c) {
+  const int k = static_cast<int>(c.rows()), dim = static_cast<int>(c.cols());
+  std::vector<double> s(static_cast<size_t>(k), kInf);
+  for (int a = 0; a < k; ++a) {
+    for (int b = a + 1; b < k; ++b) {
+      const double d = 0.5 * std::sqrt(SquaredDistance(c.row(a).data(), c.row(b).data(), dim));
+      s[static_cast<size_t>(a)] = std::min(s[static_cast<size_t>(a)], d);
+      s[static_cast<size_t>(b)] = std::min(s[static_cast<size_t>(b)], d);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+double SquaredDistance(const double* a, const double* b, int dim) {
+  double sum = 0.0;
+  for (int c = 0; c < dim; ++c) {
+    const double diff = a[c] - b[c];
+    sum += diff * diff;
+  }
+  return sum;
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f"), optimize("fp-contract=off"))) void
+DistancesToCenters(const double* x, const double* ct, int k, int dim, double* out) {
+  // Eight centres at a time, their sums held in one vector (GCC's generic vectors: one
+  // AVX-512 register, or two or four narrower ones in the other clones).
+  int j = 0;
+  for (; j + 8 <= k; j += 8) {
+    V8d acc = {};
+    for (int c = 0; c < dim; ++c) {
+      V8d row;
+      std::memcpy(&row, ct + static_cast<ptrdiff_t>(c) * k + j, sizeof row);
+      const V8d diff = x[c] - row;
+      acc += diff * diff;
+    }
+    std::memcpy(out + j, &acc, sizeof acc);
+  }
+  for (; j < k; ++j) {
+    double sum = 0.0;
+    for (int c = 0; c < dim; ++c) {
+      const double diff = x[c] - ct[static_cast<ptrdiff_t>(c) * k + j];
+      sum += diff * diff;
+    }
+    out[j] = sum;
+  }
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f"))) int ArgMin(const double* values, int k,
+                                                                        double* second) {
+  // The smallest value by eight running minima (min is exact in any order), its first index,
+  // then the smallest of the others the same way.
+  V8d lanes = kInf - V8d{};
+  int j = 0;
+  for (; j + 8 <= k; j += 8) {
+    V8d v;
+    std::memcpy(&v, values + j, sizeof v);
+    lanes = v < lanes ? v : lanes;
+  }
+  double best_v = kInf;
+  for (; j < k; ++j) best_v = std::min(best_v, values[j]);
+  for (int l = 0; l < 8; ++l) best_v = std::min(best_v, lanes[l]);
+  int best = 0;
+  while (best + 1 < k && !(values[best] <= best_v)) ++best;
+  if (second) {
+    double second_v = kInf;
+    for (int i = 0; i < k; ++i) {
+      if (i != best) second_v = std::min(second_v, values[i]);
+    }
+    *second = second_v;
+  }
+  return best;
+}
+
+Eigen::MatrixXd KMeansPlusPlus(const Eigen::Ref<const Eigen::MatrixXd>& points, int k,
+                               uint64_t seed) {
+  const Eigen::MatrixXd x = points;  // column-major, contiguous
+  const Eigen::Index n = x.rows();
+  const int dim = static_cast<int>(x.cols());
+  if (k < 1 || n < k) Fail("k-means++: cannot choose {} centres among {} points", k, n);
+  Rng rng(seed);
+  Eigen::MatrixXd centers(k, dim);
+  std::vector<double> d2(static_cast<size_t>(n), kInf);
+  Eigen::RowVectorXd c = x.row(rng.UniformInt(0, n - 1));
+  for (int j = 0;; ++j) {
+    centers.row(j) = c;
+    if (j + 1 == k) break;
+    UpdateNearest(x.data(), n, dim, c.data(), d2.data());
+    double total = 0.0;
+    for (double v : d2) total += v;
+    if (!(total > 0.0)) Fail("k-means++: fewer distinct points than the {} centres", k);
+    const double target = rng.Uniform() * total;
+    Eigen::Index pick = -1;
+    double cumulative = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (d2[static_cast<size_t>(i)] <= 0.0) continue;
+      pick = i;  // the last candidate catches a target lost to rounding
+      cumulative += d2[static_cast<size_t>(i)];
+      if (cumulative > target) break;
+    }
+    c = x.row(pick);
+  }
+  return centers;
+}
+
+LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::MatrixXd& initial,
+                  int max_iterations, double epsilon) {
+  const RowMatrix x = points;
+  const Eigen::Index n = x.rows();
+  const int k = static_cast<int>(initial.rows()), dim = static_cast<int>(x.cols());
+  if (k < 1 || initial.cols() != dim) Fail("k-means: {} initial centres of dim {}", k, dim);
+  RowMatrix centers = initial;
+  std::vector<double> ct, dist(static_cast<size_t>(k));
+  std::vector<int> labels(static_cast<size_t>(n));
+  std::vector<double> upper(static_cast<size_t>(n)), lower(static_cast<size_t>(n));
+  // Full comparison of point i with every centre; returns its new label.
+  auto scan = [&](Eigen::Index i) {
+    DistancesToCenters(x.row(i).data(), ct.data(), k, dim, dist.data());
+    double second = kInf;
+    const int best = ArgMin(dist.data(), k, &second);
+    upper[static_cast<size_t>(i)] = std::sqrt(dist[static_cast<size_t>(best)]);
+    lower[static_cast<size_t>(i)] = std::sqrt(second);
+    return best;
+  };
+  Transpose(centers, &ct);
+  for (Eigen::Index i = 0; i < n; ++i) labels[static_cast<size_t>(i)] = scan(i);
+  LloydResult result;
+  for (int it = 1; it <= max_iterations; ++it) {
+    const RowMatrix next = Means(x, labels, centers);
+    std::vector<double> move(static_cast<size_t>(k));
+    int far = 0;  // the centre that moved most; second_move: the largest move of the others
+    double second_move = 0.0;
+    for (int j = 0; j < k; ++j) {
+      move[static_cast<size_t>(j)] =
+          std::sqrt(SquaredDistance(centers.row(j).data(), next.row(j).data(), dim));
+      if (move[static_cast<size_t>(j)] > move[static_cast<size_t>(far)]) far = j;
+    }
+    for (int j = 0; j < k; ++j) {
+      if (j != far) second_move = std::max(second_move, move[static_cast<size_t>(j)]);
+    }
+    const double max_move = move[static_cast<size_t>(far)];
+    result.iterations = it;
+    if (max_move == 0.0) {
+      result.converged = true;
+      break;
+    }
+    centers = next;
+    Transpose(centers, &ct);
+    const std::vector<double> half = HalfSeparations(centers);
+    int changed = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const size_t si = static_cast<size_t>(i);
+      const int a = labels[si];
+      upper[si] += move[static_cast<size_t>(a)];
+      lower[si] -= a == far ? second_move : max_move;
+      const double bound = std::max(half[static_cast<size_t>(a)], lower[si]);
+      if (ProvablyNearest(upper[si], bound)) continue;
+      upper[si] = std::sqrt(SquaredDistance(x.row(i).data(), centers.row(a).data(), dim));
+      if (ProvablyNearest(upper[si], bound)) continue;
+      const int b = scan(i);
+      if (b != a) {
+        labels[si] = b;
+        ++changed;
+      }
+    }
+    if (changed == 0) {
+      result.converged = true;
+      break;
+    }
+    if (max_move <= epsilon) break;
+  }
+  result.centers = centers;
+  result.labels = std::move(labels);
+  return result;
+}
+
+}  // namespace pbdvr::signal
