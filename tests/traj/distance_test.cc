@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/traj/distance_kernels.h"
 
 namespace pbdvr::traj {
 namespace {
@@ -96,6 +98,60 @@ TEST(DistanceMatrix, SymmetricWithZeroDiagonal) {
   bad.metric = "cosine";
   EXPECT_FALSE(bad.Check().empty());
   EXPECT_THROW(DistanceMatrix(bad, paths), Error);
+}
+
+TEST(DistanceMatrix, FastEq41EqualsThePlainPairLoopBitForBit) {
+  // 37 paths: blocks of 8 lanes and tiles of 4 rows both end part-way.
+  Rng rng(9);
+  std::vector<Path3> paths;
+  for (int i = 0; i < 37; ++i) paths.push_back(RandomPath(rng, 23));
+  paths.push_back(paths[5]);  // an exact duplicate: distance 0
+  const int m = static_cast<int>(paths.size());
+  const Eigen::MatrixXd d = DistanceMatrix({}, paths);
+  for (int i = 0; i < m; ++i) {
+    EXPECT_EQ(d(i, i), 0.0);
+    for (int j = i + 1; j < m; ++j) {
+      EXPECT_EQ(d(i, j), MeanPointDistance(paths[i], paths[j])) << i << "," << j;
+      EXPECT_EQ(d(j, i), d(i, j));
+    }
+  }
+  EXPECT_EQ(d(5, m - 1), 0.0);
+  // Every instruction-set variant this CPU runs gives the same bits.
+  const PackedPaths packed = PackPaths(paths);
+  for (const auto& [name, kernel] : AvailableMeanRowKernels()) {
+    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m, m);
+    for (int first = 0; first < m; first += static_cast<int>(kRowTile)) {
+      double* out[kRowTile] = {};
+      for (int r = 0; r < static_cast<int>(kRowTile) && first + r < m; ++r) {
+        out[r] = k.col(first + r).data();
+      }
+      kernel(packed, static_cast<size_t>(first), out);
+    }
+    for (int i = 0; i < m; ++i) {
+      for (int j = i + 1; j < m; ++j) ASSERT_EQ(k(j, i), d(i, j)) << name << " " << i << "," << j;
+    }
+  }
+}
+
+TEST(DistanceMatrix, SameBitsForAnyThreadCount) {
+  Rng rng(10);
+  std::vector<Path3> paths, short_paths;
+  for (int i = 0; i < 41; ++i) paths.push_back(RandomPath(rng, 30));
+  for (int i = 0; i < 12; ++i) short_paths.push_back(RandomPath(rng, 3 + i % 5));
+  DistanceOptions dtw;
+  dtw.metric = "dtw";
+  SetDefaultThreads(1);
+  const Eigen::MatrixXd mean1 = DistanceMatrix({}, paths), dtw1 = DistanceMatrix(dtw, short_paths);
+  SetDefaultThreads(3);
+  const Eigen::MatrixXd mean3 = DistanceMatrix({}, paths), dtw3 = DistanceMatrix(dtw, short_paths);
+  SetDefaultThreads(0);
+  EXPECT_EQ(mean1, mean3);
+  EXPECT_EQ(dtw1, dtw3);
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < 12; ++j) {
+      EXPECT_EQ(dtw1(i, j), i == j ? 0.0 : DtwDistance(short_paths[i], short_paths[j]));
+    }
+  }
 }
 
 }  // namespace

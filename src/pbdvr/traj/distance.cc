@@ -5,6 +5,8 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
+#include "pbdvr/traj/distance_kernels.h"
 
 namespace pbdvr::traj {
 
@@ -53,26 +55,74 @@ double PathDistance(const DistanceOptions& options, const Path3& a, const Path3&
   return options.metric == "dtw" ? DtwDistance(a, b) : MeanPointDistance(a, b);
 }
 
-Eigen::MatrixXd DistanceMatrix(const DistanceOptions& options, const std::vector<Path3>& paths) {
-  if (const std::string problem = options.Check(); !problem.empty()) Fail("{}", problem);
-  const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
-  if (options.metric == "mean") {
-    for (Eigen::Index i = 1; i < m; ++i) {
-      if (paths[i].size() != paths[0].size()) {
-        Fail(
-            "eq. 4.1 needs trajectories of equal length: trajectory {} has {} samples, "
-            "trajectory 0 has {} (equalize them or use the dtw metric)",
-            i, paths[i].size(), paths[0].size());
-      }
+namespace {
+
+void CheckEqualLengths(const std::vector<Path3>& paths) {
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].empty()) Fail("mean point distance: trajectory {} is empty", i);
+    if (paths[i].size() != paths[0].size()) {
+      Fail(
+          "eq. 4.1 needs trajectories of equal length: trajectory {} has {} samples, "
+          "trajectory 0 has {} (equalize them or use the dtw metric)",
+          i, paths[i].size(), paths[0].size());
     }
   }
+}
+
+// Eq. 4.1 for every pair: kRowTile rows at a time against all later trajectories, the tiles
+// spread over the cores. Each tile writes only its own entries (i, j > i) and their mirrors,
+// so the matrix does not depend on the thread count.
+Eigen::MatrixXd MeanDistanceMatrix(const std::vector<Path3>& paths) {
+  CheckEqualLengths(paths);
+  const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    for (Eigen::Index j = i + 1; j < m; ++j) {
-      d(i, j) = d(j, i) = PathDistance(options, paths[i], paths[j]);
+  if (m < 2) return d;
+  const PackedPaths packed = PackPaths(paths);
+  const MeanRowKernel kernel = BestMeanRowKernel();
+  const size_t tiles = (static_cast<size_t>(m) - 1 + kRowTile - 1) / kRowTile;
+  ParallelFor(tiles, [&](size_t tile) {
+    const Eigen::Index first = static_cast<Eigen::Index>(tile * kRowTile);
+    // Column i below the diagonal is contiguous: the kernel fills it, then row i mirrors it.
+    double* out[kRowTile] = {};
+    for (Eigen::Index r = 0; r < static_cast<Eigen::Index>(kRowTile) && first + r < m; ++r) {
+      out[r] = d.col(first + r).data();
     }
+    kernel(packed, static_cast<size_t>(first), out);
+    for (Eigen::Index i = first; i < std::min<Eigen::Index>(first + kRowTile, m); ++i) {
+      for (Eigen::Index j = i + 1; j < m; ++j) d(i, j) = d(j, i);
+    }
+  });
+  return d;
+}
+
+Eigen::MatrixXd DtwDistanceMatrix(const std::vector<Path3>& paths) {
+  const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].empty()) Fail("DTW distance: trajectory {} is empty", i);
+  }
+  // One task per pair (not per row): DTW rows are long and few, so pairs balance better.
+  const size_t pairs = static_cast<size_t>(m) * static_cast<size_t>(m - 1) / 2;
+  std::vector<double> values(pairs);
+  std::vector<std::pair<int, int>> index;
+  index.reserve(pairs);
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) index.emplace_back(i, j);
+  }
+  ParallelFor(pairs, [&](size_t k) {
+    values[k] = DtwDistance(paths[index[k].first], paths[index[k].second]);
+  });
+  for (size_t k = 0; k < pairs; ++k) {
+    d(index[k].first, index[k].second) = d(index[k].second, index[k].first) = values[k];
   }
   return d;
+}
+
+}  // namespace
+
+Eigen::MatrixXd DistanceMatrix(const DistanceOptions& options, const std::vector<Path3>& paths) {
+  if (const std::string problem = options.Check(); !problem.empty()) Fail("{}", problem);
+  return options.metric == "mean" ? MeanDistanceMatrix(paths) : DtwDistanceMatrix(paths);
 }
 
 }  // namespace pbdvr::traj
