@@ -82,6 +82,85 @@ std::set<std::set<int>> Partition(const std::vector<int>& labels) {
   return out;
 }
 
+// The linkage loop as it was before it was tuned for speed (row reads, eq. 4.2 on both
+// halves), kept as the reference the tuned one must equal bit for bit, ties included.
+std::vector<LinkageRow> ReferenceLinkage(const Eigen::MatrixXd& distances) {
+  const int m = static_cast<int>(distances.rows());
+  std::vector<LinkageRow> linkage;
+  Eigen::MatrixXd d = distances;
+  std::vector<int> size(m, 1), id(m);
+  for (int i = 0; i < m; ++i) id[i] = i;
+  std::vector<bool> active(m, true);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<int> nn(m, -1);
+  std::vector<double> nn_d(m, inf);
+  auto refresh = [&](int i) {
+    nn[i] = -1;
+    nn_d[i] = inf;
+    for (int j = i + 1; j < m; ++j) {
+      if (active[j] && d(i, j) < nn_d[i]) {
+        nn_d[i] = d(i, j);
+        nn[i] = j;
+      }
+    }
+  };
+  for (int i = 0; i < m; ++i) refresh(i);
+  for (int step = 0; step + 1 < m; ++step) {
+    int i = -1;
+    for (int s = 0; s < m; ++s) {
+      if (active[s] && nn[s] >= 0 && (i < 0 || nn_d[s] < nn_d[i])) i = s;
+    }
+    const int j = nn[i];
+    linkage.push_back({std::min(id[i], id[j]), std::max(id[i], id[j]), d(i, j), size[i] + size[j]});
+    for (int s = 0; s < m; ++s) {
+      if (!active[s] || s == i || s == j) continue;
+      d(i, s) = d(s, i) = (size[i] * d(i, s) + size[j] * d(j, s)) / (size[i] + size[j]);
+    }
+    size[i] += size[j];
+    id[i] = m + step;
+    active[j] = false;
+    refresh(i);
+    for (int s = 0; s < i; ++s) {
+      if (!active[s]) continue;
+      if (nn[s] == i || nn[s] == j) {
+        refresh(s);
+      } else if (d(s, i) < nn_d[s] || (d(s, i) == nn_d[s] && i < nn[s])) {
+        nn_d[s] = d(s, i);
+        nn[s] = i;
+      }
+    }
+    for (int s = i + 1; s < m; ++s) {
+      if (active[s] && nn[s] == j) refresh(s);
+    }
+  }
+  return linkage;
+}
+
+void ExpectSameLinkage(const std::vector<LinkageRow>& a, const std::vector<LinkageRow>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].left, b[k].left) << k;
+    EXPECT_EQ(a[k].right, b[k].right) << k;
+    EXPECT_EQ(a[k].distance, b[k].distance) << k;
+    EXPECT_EQ(a[k].size, b[k].size) << k;
+  }
+}
+
+TEST(AverageLink, TunedLoopEqualsTheReferenceLoopExactly) {
+  Rng rng(21);
+  ClusterOptions o;
+  o.num_clusters = 1;
+  for (int m : {2, 3, 17, 300}) {
+    const Eigen::MatrixXd d = RandomDistances(rng, m);
+    ExpectSameLinkage(AverageLinkCluster(o, d).linkage, ReferenceLinkage(d));
+  }
+  // Many exact ties: points on a few integer positions of a line.
+  std::vector<double> x;
+  for (int i = 0; i < 120; ++i) x.push_back(static_cast<double>(rng.UniformInt(0, 9)));
+  const Eigen::MatrixXd ties = LineDistances(x);
+  ExpectSameLinkage(AverageLinkCluster(o, ties).linkage, ReferenceLinkage(ties));
+}
+
 TEST(AverageLink, LinkageMatchesHandComputedScipyExample) {
   // scipy.cluster.hierarchy.linkage(pdist([[0],[1],[3],[7]]), 'average') =
   //   [[0, 1, 1, 2], [2, 4, 2.5, 3], [3, 5, 17/3, 4]]
@@ -206,6 +285,22 @@ TEST(AverageLink, DegenerateInputs) {
   asym(0, 1) = 1.0;
   EXPECT_THROW(AverageLinkCluster(o, asym), Error);
   EXPECT_THROW(AverageLinkCluster(o, Eigen::MatrixXd::Zero(2, 3)), Error);
+  // The message names the first bad entry in row-major order, past the 64 x 64 check tiles.
+  auto message = [&](const Eigen::MatrixXd& d) {
+    try {
+      AverageLinkCluster(o, d);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Eigen::MatrixXd big = Eigen::MatrixXd::Ones(90, 90);
+  big.diagonal().setZero();
+  big(80, 3) = 2.0;
+  EXPECT_NE(message(big).find("not symmetric at (3, 80)"), std::string::npos) << message(big);
+  big(80, 3) = 1.0;
+  big(70, 75) = big(75, 70) = -1.0;
+  EXPECT_NE(message(big).find("entry (70, 75)"), std::string::npos) << message(big);
   o.threshold_m = -1.0;
   EXPECT_FALSE(o.Check().empty());
 }

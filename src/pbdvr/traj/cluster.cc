@@ -1,5 +1,6 @@
 #include "pbdvr/traj/cluster.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -31,8 +32,9 @@ void ClusterOptions::Describe(OptionRegistry& registry, std::string_view section
 
 namespace {
 
-void CheckDistances(const Eigen::MatrixXd& d) {
-  if (d.rows() != d.cols()) Fail("distance matrix is {} x {}, not square", d.rows(), d.cols());
+// The entry-by-entry scan, in row-major order, names the first bad entry; it runs only when
+// the vectorised test below has found one (a 1,500 x 1,500 matrix is read once, by columns).
+void FailAtFirstBadEntry(const Eigen::MatrixXd& d) {
   for (Eigen::Index i = 0; i < d.rows(); ++i) {
     for (Eigen::Index j = 0; j < d.cols(); ++j) {
       if (!std::isfinite(d(i, j)) || d(i, j) < 0.0) {
@@ -43,9 +45,93 @@ void CheckDistances(const Eigen::MatrixXd& d) {
   }
 }
 
+void CheckDistances(const Eigen::MatrixXd& d) {
+  if (d.rows() != d.cols()) Fail("distance matrix is {} x {}, not square", d.rows(), d.cols());
+  // NaN fails both >= 0 and the finiteness test; symmetry compared tile by tile so that the
+  // transposed reads stay in cache.
+  bool ok = d.allFinite() && (d.array() >= 0.0).all();
+  constexpr Eigen::Index kTile = 64;
+  for (Eigen::Index j0 = 0; ok && j0 < d.cols(); j0 += kTile) {
+    for (Eigen::Index i0 = j0; ok && i0 < d.rows(); i0 += kTile) {
+      const Eigen::Index rows = std::min(kTile, d.rows() - i0),
+                         cols = std::min(kTile, d.cols() - j0);
+      ok = (d.block(i0, j0, rows, cols).array() == d.block(j0, i0, cols, rows).transpose().array())
+               .all();
+    }
+  }
+  if (!ok) FailAtFirstBadEntry(d);
+}
+
 int Find(std::vector<int>& parent, int x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
+}
+
+// All m - 1 merges of average link (eq. 4.2). Every read goes down a column of the working
+// copy (kept symmetric), which is contiguous in Eigen's column-major storage.
+std::vector<LinkageRow> AverageLinkMerges(const Eigen::MatrixXd& distances) {
+  const int m = static_cast<int>(distances.rows());
+  Eigen::MatrixXd work = distances;
+  double* const d = work.data();
+  auto at = [&](int row, int col) -> double& { return d[row + static_cast<ptrdiff_t>(col) * m]; };
+  std::vector<LinkageRow> linkage;
+  linkage.reserve(static_cast<size_t>(std::max(0, m - 1)));
+  std::vector<int> size(m, 1), id(m);
+  std::iota(id.begin(), id.end(), 0);
+  std::vector<char> active(m, 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  // Nearest active neighbour of each slot among the later slots (first one on ties): the
+  // global closest pair is then the first row with the smallest cached distance.
+  std::vector<int> nn(m, -1);
+  std::vector<double> nn_d(m, inf);
+  auto refresh = [&](int i) {
+    int best = -1;
+    double best_d = inf;
+    const double* col = d + static_cast<ptrdiff_t>(i) * m;  // (j, i) = (i, j)
+    for (int j = i + 1; j < m; ++j) {
+      if (active[j] && col[j] < best_d) {
+        best_d = col[j];
+        best = j;
+      }
+    }
+    nn[i] = best;
+    nn_d[i] = best_d;
+  };
+  for (int i = 0; i < m; ++i) refresh(i);
+  for (int step = 0; step + 1 < m; ++step) {
+    int i = -1;
+    for (int s = 0; s < m; ++s) {
+      if (active[s] && nn[s] >= 0 && (i < 0 || nn_d[s] < nn_d[i])) i = s;
+    }
+    const int j = nn[i];  // i < j: the merged cluster keeps slot i (its smallest member)
+    const double dij = at(i, j);
+    linkage.push_back({std::min(id[i], id[j]), std::max(id[i], id[j]), dij, size[i] + size[j]});
+    // Eq. 4.2 (Lance-Williams update for average link).
+    double* col_i = d + static_cast<ptrdiff_t>(i) * m;
+    const double* col_j = d + static_cast<ptrdiff_t>(j) * m;
+    for (int s = 0; s < m; ++s) {
+      if (!active[s] || s == i || s == j) continue;
+      col_i[s] = (size[i] * col_i[s] + size[j] * col_j[s]) / (size[i] + size[j]);
+      at(i, s) = col_i[s];
+    }
+    size[i] += size[j];
+    id[i] = m + step;
+    active[j] = 0;
+    refresh(i);
+    for (int s = 0; s < i; ++s) {
+      if (!active[s]) continue;
+      if (nn[s] == i || nn[s] == j) {
+        refresh(s);
+      } else if (col_i[s] < nn_d[s] || (col_i[s] == nn_d[s] && i < nn[s])) {
+        nn_d[s] = col_i[s];
+        nn[s] = i;
+      }
+    }
+    for (int s = i + 1; s < m; ++s) {
+      if (active[s] && nn[s] == j) refresh(s);
+    }
+  }
+  return linkage;
 }
 
 }  // namespace
@@ -97,57 +183,7 @@ ClusterResult AverageLinkCluster(const ClusterOptions& options, const Eigen::Mat
     Fail("cannot cut {} trajectories into {} clusters", m, options.num_clusters);
   }
   ClusterResult result;
-  Eigen::MatrixXd d = distances;
-  std::vector<int> size(m, 1), id(m);
-  std::iota(id.begin(), id.end(), 0);
-  std::vector<bool> active(m, true);
-  const double inf = std::numeric_limits<double>::infinity();
-  // Nearest active neighbour of each slot among the later slots (first one on ties): the
-  // global closest pair is then the first row with the smallest cached distance.
-  std::vector<int> nn(m, -1);
-  std::vector<double> nn_d(m, inf);
-  auto refresh = [&](int i) {
-    nn[i] = -1;
-    nn_d[i] = inf;
-    for (int j = i + 1; j < m; ++j) {
-      if (active[j] && d(i, j) < nn_d[i]) {
-        nn_d[i] = d(i, j);
-        nn[i] = j;
-      }
-    }
-  };
-  for (int i = 0; i < m; ++i) refresh(i);
-  for (int step = 0; step + 1 < m; ++step) {
-    int i = -1;
-    for (int s = 0; s < m; ++s) {
-      if (active[s] && nn[s] >= 0 && (i < 0 || nn_d[s] < nn_d[i])) i = s;
-    }
-    const int j = nn[i];  // i < j: the merged cluster keeps slot i (its smallest member)
-    const double dij = d(i, j);
-    result.linkage.push_back(
-        {std::min(id[i], id[j]), std::max(id[i], id[j]), dij, size[i] + size[j]});
-    // Eq. 4.2 (Lance-Williams update for average link).
-    for (int s = 0; s < m; ++s) {
-      if (!active[s] || s == i || s == j) continue;
-      d(i, s) = d(s, i) = (size[i] * d(i, s) + size[j] * d(j, s)) / (size[i] + size[j]);
-    }
-    size[i] += size[j];
-    id[i] = m + step;
-    active[j] = false;
-    refresh(i);
-    for (int s = 0; s < i; ++s) {
-      if (!active[s]) continue;
-      if (nn[s] == i || nn[s] == j) {
-        refresh(s);
-      } else if (d(s, i) < nn_d[s] || (d(s, i) == nn_d[s] && i < nn[s])) {
-        nn_d[s] = d(s, i);
-        nn[s] = i;
-      }
-    }
-    for (int s = i + 1; s < m; ++s) {
-      if (active[s] && nn[s] == j) refresh(s);
-    }
-  }
+  result.linkage = AverageLinkMerges(distances);
   result.labels = CutLinkage(result.linkage, m, options.threshold_m, options.num_clusters);
   result.num_clusters = *std::max_element(result.labels.begin(), result.labels.end());
   std::string sizes;
