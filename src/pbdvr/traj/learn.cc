@@ -12,6 +12,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/version.h"
@@ -209,9 +210,12 @@ LearnResult RunLearn(const LearnOptions& options,
                                  r.clusters.clustering.labels);
   progress.Set(2, "NURBS fit");
   if (options.fit_trajectories) {
-    for (const auto& sel : r.selection.clusters) {
-      r.trajectories.push_back(FitCluster(options, r.clusters, sel));
-    }
+    // One independent fit per cluster, each into its own slot (the first failing cluster's
+    // error is the one reported, as in a serial loop).
+    r.trajectories.resize(r.selection.clusters.size());
+    ParallelFor(r.selection.clusters.size(), [&](size_t c) {
+      r.trajectories[c] = FitCluster(options, r.clusters, r.selection.clusters[c]);
+    });
   }
   progress.Set(3);
   int selected = 0;
