@@ -17,6 +17,8 @@ PACKAGES=(
   libspdlog-dev
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+  # the Python side-by-side of the learning pipeline (scripts/bench_python_pipeline.py)
+  python3-scipy python3-sklearn
 )
 
 missing=()

@@ -3,6 +3,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <string>
+
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/signal/spectral_symbols.h"
 #include "pbdvr/synth/ch4_learning.h"
@@ -93,33 +96,46 @@ void BM_Selection(benchmark::State& state) {
   state.SetLabel((state.range(0) ? "1000x500 " : "ch4-exp4 ") + o.mode);
 }
 
+// STFT + k-means VQ (three codebooks of L = 64); range(1): threads (1, or 0 = every core).
 void BM_SpectralSymbols(benchmark::State& state) {
   const auto& demos = Input(static_cast<int>(state.range(0)));
   const auto clusters = traj::RunClusterStage({}, demos);
+  SetDefaultThreads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
     benchmark::DoNotOptimize(signal::SpectralSymbols({}, {}, clusters.equalized));
   }
+  SetDefaultThreads(0);
+  state.SetLabel(std::string(state.range(0) ? "1000x500" : "ch4-exp4") +
+                 (state.range(1) == 1 ? ", 1 thread" : ", all threads"));
 }
 
 void BM_Learn(benchmark::State& state) {
   const auto& demos = Input(static_cast<int>(state.range(0)));
   traj::LearnOptions o;
+  SetDefaultThreads(static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(traj::RunLearn(o, demos));
-  state.SetLabel(state.range(0) ? "1000x500" : "ch4-exp4");
+  SetDefaultThreads(0);
+  state.SetLabel(std::string(state.range(0) ? "1000x500" : "ch4-exp4") +
+                 (state.range(1) == 1 ? ", 1 thread" : ", all threads"));
 }
 
 BENCHMARK(BM_DistanceMatrix)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DtwMatrixExp4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AverageLink)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SpectralSymbols)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SpectralSymbols)
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Selection)
     ->Args({0, 0})
     ->Args({0, 1})
     ->Args({0, 2})
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Learn)->Arg(0)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Learn)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Learn)->Args({0, 1})->Args({0, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Learn)->Args({1, 0})->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace

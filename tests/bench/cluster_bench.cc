@@ -1,0 +1,94 @@
+// Clustering at the scale of issue 14: 1,500 demonstrations of 200 samples on the three
+// routes of ch4-exp4. Each stage alone and the whole cluster stage; the second argument is
+// the thread count (1 = one core, 0 = every core).
+
+#include <benchmark/benchmark.h>
+
+#include "pbdvr/core/parallel.h"
+#include "pbdvr/core/random.h"
+#include "pbdvr/synth/ch4_learning.h"
+#include "pbdvr/synth/motion.h"
+#include "pbdvr/traj/learn.h"
+
+namespace {
+
+using namespace pbdvr;
+
+// `count` demonstrations of `samples` samples, routes A, B, C in turn.
+std::vector<session::Demonstration> Routes(int count, int samples) {
+  std::vector<session::Demonstration> out;
+  const auto base = synth::Ch4Exp4Demos(1);
+  synth::MotionOptions motion;
+  motion.via_jitter_m = 0.012;
+  for (int i = 0; i < count; ++i) {
+    const auto& b = base[static_cast<size_t>(i % 3)];
+    std::vector<Eigen::Vector3d> via;
+    for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
+    Rng rng = Rng::Derive(11, static_cast<uint64_t>(i));
+    session::Demonstration d;
+    d.source = "bench";
+    d.index = i;
+    for (const auto& s : synth::HumanMotionSamples(via, samples, motion, rng)) {
+      d.t_s.push_back(s.t_s);
+      d.position_m.push_back(s.position_m);
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+const std::vector<session::Demonstration>& Demos1500() {
+  static const auto demos = Routes(1500, 200);
+  return demos;
+}
+
+const std::vector<traj::Path3>& Paths1500() {
+  static const auto paths = [] {
+    std::vector<traj::Path3> p;
+    for (const auto& d : Demos1500()) p.push_back(d.position_m);
+    return p;
+  }();
+  return paths;
+}
+
+void Threads(benchmark::State& state) {
+  SetDefaultThreads(static_cast<int>(state.range(0)));
+  state.SetLabel(state.range(0) == 1 ? "1 thread" : "all threads");
+}
+
+void BM_Eq41Matrix1500x200(benchmark::State& state) {
+  Threads(state);
+  for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix({}, Paths1500()));
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(1500.0 * 1499 / 2, benchmark::Counter::kIsIterationInvariantRate);
+  SetDefaultThreads(0);
+}
+
+void BM_AverageLink1500(benchmark::State& state) {
+  const Eigen::MatrixXd d = traj::DistanceMatrix({}, Paths1500());
+  traj::ClusterOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::AverageLinkCluster(o, d));
+}
+
+void BM_ClusterStage1500x200(benchmark::State& state) {
+  Threads(state);
+  traj::ClusterStageOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(traj::RunClusterStage(o, Demos1500()));
+  SetDefaultThreads(0);
+}
+
+void BM_DtwMatrix150x200(benchmark::State& state) {
+  Threads(state);
+  std::vector<traj::Path3> paths(Paths1500().begin(), Paths1500().begin() + 150);
+  traj::DistanceOptions o;
+  o.metric = "dtw";
+  for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix(o, paths));
+  SetDefaultThreads(0);
+}
+
+BENCHMARK(BM_Eq41Matrix1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AverageLink1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClusterStage1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DtwMatrix150x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+}  // namespace
