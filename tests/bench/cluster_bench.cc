@@ -52,6 +52,7 @@ const std::vector<traj::Path3>& Paths1500() {
 }
 
 void Threads(benchmark::State& state) {
+  Paths1500();  // made before the timed loop
   SetDefaultThreads(static_cast<int>(state.range(0)));
   state.SetLabel(state.range(0) == 1 ? "1 thread" : "all threads");
 }
@@ -65,6 +66,7 @@ void BM_Eq41Matrix1500x200(benchmark::State& state) {
 }
 
 void BM_AverageLink1500(benchmark::State& state) {
+  Paths1500();
   const Eigen::MatrixXd d = traj::DistanceMatrix({}, Paths1500());
   traj::ClusterOptions o;
   for (auto _ : state) benchmark::DoNotOptimize(traj::AverageLinkCluster(o, d));

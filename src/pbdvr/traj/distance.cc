@@ -70,26 +70,37 @@ void CheckEqualLengths(const std::vector<Path3>& paths) {
 }
 
 // Eq. 4.1 for every pair: kRowTile rows at a time against all later trajectories, the tiles
-// spread over the cores. Each tile writes only its own entries (i, j > i) and their mirrors,
-// so the matrix does not depend on the thread count.
+// spread over the cores; each tile writes only its own entries (j > i of column i), so the
+// matrix does not depend on the thread count. The upper triangle is then mirrored block by
+// block (row-wise writes one at a time would miss the cache on every entry).
 Eigen::MatrixXd MeanDistanceMatrix(const std::vector<Path3>& paths) {
   CheckEqualLengths(paths);
   const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd d(m, m);  // every entry is written below
+  d.diagonal().setZero();
   if (m < 2) return d;
   const PackedPaths packed = PackPaths(paths);
   const MeanRowKernel kernel = BestMeanRowKernel();
   const size_t tiles = (static_cast<size_t>(m) - 1 + kRowTile - 1) / kRowTile;
   ParallelFor(tiles, [&](size_t tile) {
     const Eigen::Index first = static_cast<Eigen::Index>(tile * kRowTile);
-    // Column i below the diagonal is contiguous: the kernel fills it, then row i mirrors it.
     double* out[kRowTile] = {};
     for (Eigen::Index r = 0; r < static_cast<Eigen::Index>(kRowTile) && first + r < m; ++r) {
       out[r] = d.col(first + r).data();
     }
     kernel(packed, static_cast<size_t>(first), out);
-    for (Eigen::Index i = first; i < std::min<Eigen::Index>(first + kRowTile, m); ++i) {
-      for (Eigen::Index j = i + 1; j < m; ++j) d(i, j) = d(j, i);
+  });
+  constexpr Eigen::Index kBlock = 64;
+  const size_t blocks = static_cast<size_t>((m + kBlock - 1) / kBlock);
+  ParallelFor(blocks, [&](size_t b) {
+    // Column block b of the upper triangle from row block b of the lower one.
+    const Eigen::Index j0 = static_cast<Eigen::Index>(b) * kBlock;
+    const Eigen::Index cols = std::min(kBlock, m - j0);
+    for (Eigen::Index i0 = 0; i0 <= j0; i0 += kBlock) {
+      const Eigen::Index rows = std::min(kBlock, m - i0);
+      for (Eigen::Index j = j0; j < j0 + cols; ++j) {
+        for (Eigen::Index i = i0; i < std::min(i0 + rows, j); ++i) d(i, j) = d(j, i);
+      }
     }
   });
   return d;
