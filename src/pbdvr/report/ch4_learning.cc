@@ -3,12 +3,14 @@
 // synthetic (pbdvr synth ch4-exp4 / ch4-exp5, documented in src/pbdvr/synth/ch4_learning.h).
 
 #include <chrono>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/thesis_report.h"
@@ -179,7 +181,10 @@ Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResul
   traj::SelectionOptions select;
   select.mode = mode;
   Progress progress("ch4-exp5 " + mode, static_cast<size_t>(repetitions));
-  for (int rep = 0; rep < repetitions; ++rep) {
+  std::mutex progress_mutex;
+  // Independent repetitions on every allowed core, each counting into its own slot.
+  std::vector<int> rejected(static_cast<size_t>(repetitions), 0);
+  ParallelFor(rejected.size(), [&](size_t rep) {
     traj::FeatureOptions f;
     const uint64_t s = Rng::Derive(seed, static_cast<uint64_t>(rep)).NextU64();
     f.vq.random_seed = s;
@@ -188,11 +193,13 @@ Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResul
         traj::SelectConsistent(select, f, clusters.equalized, clusters.clustering.labels);
     for (const auto& c : r.clusters) {
       for (size_t k = 0; k < c.members.size(); ++k) {
-        if (clusters.demo_names[c.members[k]] == "5" && !c.selected[k]) ++out.rejected;
+        if (clusters.demo_names[c.members[k]] == "5" && !c.selected[k]) ++rejected[rep];
       }
     }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
     progress.Tick();
-  }
+  });
+  for (int n : rejected) out.rejected += n;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

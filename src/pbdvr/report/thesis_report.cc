@@ -2,11 +2,13 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/version.h"
 
@@ -108,6 +110,12 @@ void ThesisReport::Record(Item item) {
   items_.push_back(std::move(item));
 }
 
+void ThesisReport::Absorb(const ThesisReport& part) {
+  for (const auto& item : part.items_) Record(item);
+  figure_failures_.insert(figure_failures_.end(), part.figure_failures_.begin(),
+                          part.figure_failures_.end());
+}
+
 std::string ThesisReport::IndexMarkdown() const {
   std::string out = fmt::format(
       "# Robot Programming by Demonstration in Virtual Reality: regenerated results\n\n"
@@ -163,11 +171,14 @@ std::string BuildThesisReport(const std::string& out_dir, const ReportOptions& o
   const auto& chapters = Chapters();
   {
     Progress progress("report", chapters.size());
-    for (const auto& chapter : chapters) {
-      progress.Set(progress.Enabled() ? 0 : 0, chapter.name);
-      chapter.build(report);
+    std::mutex progress_mutex;
+    std::vector<ThesisReport> parts(chapters.size(), ThesisReport(dir, options));
+    ParallelFor(chapters.size(), [&](size_t c) {
+      chapters[c].build(parts[c]);
+      const std::lock_guard<std::mutex> lock(progress_mutex);
       progress.Tick();
-    }
+    });
+    for (const auto& part : parts) report.Absorb(part);
   }
   WriteFileAtomic(dir.Path("README.md"), report.IndexMarkdown());
   dir.Commit();

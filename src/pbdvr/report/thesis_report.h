@@ -54,6 +54,9 @@ class ThesisReport {
   // Marks an item of the thesis as regenerated (or attempted) with a link to its page/file.
   void Record(Item item);
   const std::vector<Item>& items() const { return items_; }
+  // Takes over the items and figure failures of `part` (a chapter built on its own), as if
+  // they had been recorded here, in their order.
+  void Absorb(const ThesisReport& part);
   // The index: every expected item, regenerated ones linked, the others "not yet".
   std::string IndexMarkdown() const;
 
@@ -75,6 +78,9 @@ struct Chapter {
 const std::vector<Chapter>& Chapters();
 
 // Builds the whole report into `out_dir` (atomically replaced). Returns a one-line summary.
+// The chapters are built side by side on the cores `--threads` allows, each into its own
+// ThesisReport (chapters write distinct files), then absorbed in chapter order: the report
+// does not depend on the thread count.
 std::string BuildThesisReport(const std::string& out_dir, const ReportOptions& options);
 
 }  // namespace pbdvr::report
