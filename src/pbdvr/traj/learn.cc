@@ -141,14 +141,15 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
     }
     r.filtered.push_back(std::move(f));
   }
-  const signal::EqualizeResult eq = signal::Equalize(options.equalize, r.filtered);
-  r.equalized = eq.demos;
+  signal::EqualizeResult eq = signal::Equalize(options.equalize, r.filtered);
+  r.equalized = std::move(eq.demos);
   r.equalized_length = eq.length;
   // DTW compares the filtered demonstrations as recorded; eq. 4.1 needs the equalized ones.
   const auto& for_distance = options.distance.metric == "dtw" ? r.filtered : r.equalized;
   std::vector<Path3> paths;
   for (const auto& m : for_distance) {
     Path3 p;
+    p.reserve(static_cast<size_t>(m.rows()));
     for (Eigen::Index k = 0; k < m.rows(); ++k) p.emplace_back(m.row(k).transpose());
     paths.push_back(std::move(p));
   }
