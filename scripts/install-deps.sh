@@ -22,6 +22,8 @@ PACKAGES=(
   python3-yaml
   # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import; Octave and h5py write the test files
   libmatio-dev libzip-dev octave python3-h5py
+  # the Python side-by-side of the learning pipeline (scripts/bench_python_pipeline.py)
+  python3-scipy python3-sklearn
 )
 
 missing=()

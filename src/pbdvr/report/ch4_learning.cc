@@ -3,6 +3,7 @@
 // synthetic (pbdvr synth ch4-exp4 / ch4-exp5, documented in src/pbdvr/synth/ch4_learning.h).
 
 #include <chrono>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/parallel.h"
+#include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/synth/ch4_learning.h"

@@ -5,6 +5,8 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
+#include "pbdvr/traj/distance_kernels.h"
 
 namespace pbdvr::traj {
 
@@ -53,26 +55,85 @@ double PathDistance(const DistanceOptions& options, const Path3& a, const Path3&
   return options.metric == "dtw" ? DtwDistance(a, b) : MeanPointDistance(a, b);
 }
 
-Eigen::MatrixXd DistanceMatrix(const DistanceOptions& options, const std::vector<Path3>& paths) {
-  if (const std::string problem = options.Check(); !problem.empty()) Fail("{}", problem);
+namespace {
+
+void CheckEqualLengths(const std::vector<Path3>& paths) {
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].empty()) Fail("mean point distance: trajectory {} is empty", i);
+    if (paths[i].size() != paths[0].size()) {
+      Fail(
+          "eq. 4.1 needs trajectories of equal length: trajectory {} has {} samples, "
+          "trajectory 0 has {} (equalize them or use the dtw metric)",
+          i, paths[i].size(), paths[0].size());
+    }
+  }
+}
+
+// Eq. 4.1 for every pair: kRowTile rows at a time against all later trajectories, the tiles
+// spread over the cores; each tile writes only its own entries (j > i of column i), so the
+// matrix does not depend on the thread count. The upper triangle is then mirrored block by
+// block (row-wise writes one at a time would miss the cache on every entry).
+Eigen::MatrixXd MeanDistanceMatrix(const std::vector<Path3>& paths) {
+  CheckEqualLengths(paths);
   const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
-  if (options.metric == "mean") {
-    for (Eigen::Index i = 1; i < m; ++i) {
-      if (paths[i].size() != paths[0].size()) {
-        Fail(
-            "eq. 4.1 needs trajectories of equal length: trajectory {} has {} samples, "
-            "trajectory 0 has {} (equalize them or use the dtw metric)",
-            i, paths[i].size(), paths[0].size());
+  Eigen::MatrixXd d(m, m);  // every entry is written below
+  d.diagonal().setZero();
+  if (m < 2) return d;
+  const PackedPaths packed = PackPaths(paths);
+  const MeanRowKernel kernel = BestMeanRowKernel();
+  const size_t tiles = (static_cast<size_t>(m) - 1 + kRowTile - 1) / kRowTile;
+  ParallelFor(tiles, [&](size_t tile) {
+    const Eigen::Index first = static_cast<Eigen::Index>(tile * kRowTile);
+    double* out[kRowTile] = {};
+    for (Eigen::Index r = 0; r < static_cast<Eigen::Index>(kRowTile) && first + r < m; ++r) {
+      out[r] = d.col(first + r).data();
+    }
+    kernel(packed, static_cast<size_t>(first), out);
+  });
+  constexpr Eigen::Index kBlock = 64;
+  const size_t blocks = static_cast<size_t>((m + kBlock - 1) / kBlock);
+  ParallelFor(blocks, [&](size_t b) {
+    // Column block b of the upper triangle from row block b of the lower one.
+    const Eigen::Index j0 = static_cast<Eigen::Index>(b) * kBlock;
+    const Eigen::Index cols = std::min(kBlock, m - j0);
+    for (Eigen::Index i0 = 0; i0 <= j0; i0 += kBlock) {
+      const Eigen::Index rows = std::min(kBlock, m - i0);
+      for (Eigen::Index j = j0; j < j0 + cols; ++j) {
+        for (Eigen::Index i = i0; i < std::min(i0 + rows, j); ++i) d(i, j) = d(j, i);
       }
     }
-  }
+  });
+  return d;
+}
+
+Eigen::MatrixXd DtwDistanceMatrix(const std::vector<Path3>& paths) {
+  const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    for (Eigen::Index j = i + 1; j < m; ++j) {
-      d(i, j) = d(j, i) = PathDistance(options, paths[i], paths[j]);
-    }
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].empty()) Fail("DTW distance: trajectory {} is empty", i);
+  }
+  // One task per pair (not per row): DTW rows are long and few, so pairs balance better.
+  const size_t pairs = static_cast<size_t>(m) * static_cast<size_t>(m - 1) / 2;
+  std::vector<double> values(pairs);
+  std::vector<std::pair<int, int>> index;
+  index.reserve(pairs);
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) index.emplace_back(i, j);
+  }
+  ParallelFor(pairs, [&](size_t k) {
+    values[k] = DtwDistance(paths[index[k].first], paths[index[k].second]);
+  });
+  for (size_t k = 0; k < pairs; ++k) {
+    d(index[k].first, index[k].second) = d(index[k].second, index[k].first) = values[k];
   }
   return d;
+}
+
+}  // namespace
+
+Eigen::MatrixXd DistanceMatrix(const DistanceOptions& options, const std::vector<Path3>& paths) {
+  if (const std::string problem = options.Check(); !problem.empty()) Fail("{}", problem);
+  return options.metric == "mean" ? MeanDistanceMatrix(paths) : DtwDistanceMatrix(paths);
 }
 
 }  // namespace pbdvr::traj

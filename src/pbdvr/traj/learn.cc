@@ -12,6 +12,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/version.h"
@@ -140,14 +141,15 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
     }
     r.filtered.push_back(std::move(f));
   }
-  const signal::EqualizeResult eq = signal::Equalize(options.equalize, r.filtered);
-  r.equalized = eq.demos;
+  signal::EqualizeResult eq = signal::Equalize(options.equalize, r.filtered);
+  r.equalized = std::move(eq.demos);
   r.equalized_length = eq.length;
   // DTW compares the filtered demonstrations as recorded; eq. 4.1 needs the equalized ones.
   const auto& for_distance = options.distance.metric == "dtw" ? r.filtered : r.equalized;
   std::vector<Path3> paths;
   for (const auto& m : for_distance) {
     Path3 p;
+    p.reserve(static_cast<size_t>(m.rows()));
     for (Eigen::Index k = 0; k < m.rows(); ++k) p.emplace_back(m.row(k).transpose());
     paths.push_back(std::move(p));
   }
@@ -209,9 +211,12 @@ LearnResult RunLearn(const LearnOptions& options,
                                  r.clusters.clustering.labels);
   progress.Set(2, "NURBS fit");
   if (options.fit_trajectories) {
-    for (const auto& sel : r.selection.clusters) {
-      r.trajectories.push_back(FitCluster(options, r.clusters, sel));
-    }
+    // One independent fit per cluster, each into its own slot (the first failing cluster's
+    // error is the one reported, as in a serial loop).
+    r.trajectories.resize(r.selection.clusters.size());
+    ParallelFor(r.selection.clusters.size(), [&](size_t c) {
+      r.trajectories[c] = FitCluster(options, r.clusters, r.selection.clusters[c]);
+    });
   }
   progress.Set(3);
   int selected = 0;
