@@ -1,6 +1,7 @@
 #include "pbdvr/core/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -45,6 +46,7 @@ void RemoveQuietly(const std::string& path) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw UsageError("empty output path");
+  if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
   temp_path_ = TempSibling(path_, "tmp");
   out_.open(temp_path_, std::ios::binary | std::ios::trunc);
@@ -77,6 +79,7 @@ void WriteFileAtomic(const std::string& path, std::string_view contents) {
 
 AtomicPath::AtomicPath(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw UsageError("empty output path");
+  if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
   temp_path_ = TempSibling(path_, "tmp");
   for (const char* side : {"", "-wal", "-shm", "-journal"}) RemoveQuietly(temp_path_ + side);
@@ -100,7 +103,12 @@ AtomicDir::AtomicDir(std::string dir) : dir_(std::move(dir)) {
   if (dir_.empty()) throw UsageError("empty output folder");
   while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
   EnsureParent(dir_);
-  if (fs::exists(dir_) && !fs::is_directory(dir_)) Fail("{}: exists and is not a folder", dir_);
+  if (fs::exists(dir_) && !fs::is_directory(dir_)) {
+    Fail(
+        "{} is a file: expected a folder to write the outputs in (give a new or existing "
+        "folder)",
+        dir_);
+  }
   temp_dir_ = TempSibling(dir_, "tmpdir");
   std::error_code ec;
   fs::remove_all(temp_dir_, ec);
@@ -139,13 +147,75 @@ void AtomicDir::Commit() {
   committed_ = true;
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail("{}: cannot open for reading", path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) Fail("{}: read error", path);
-  return ss.str();
+std::string ReadFile(const std::string& path) { return ReadRegularFile(path); }
+
+namespace {
+
+// What a non-regular file is, for the message; empty for a regular file.
+std::string KindOf(mode_t mode) {
+  if (S_ISREG(mode)) return "";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a named pipe (FIFO)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+[[noreturn]] void FailKind(const std::string& path, const std::string& kind,
+                           std::string_view expected) {
+  if (kind == "a folder") {
+    Fail(
+        "{} is a folder: expected {} (only commands that read sessions or demonstrations "
+        "take folders)",
+        path, expected);
+  }
+  Fail(
+      "{} is {}, not a regular file: expected {} (refused: reading it could block or never "
+      "end)",
+      path, kind, expected);
+}
+
+}  // namespace
+
+void RequireRegularFile(const std::string& path, std::string_view expected) {
+  if (path.empty()) throw UsageError("empty input path");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) Fail("{}: no such file", path);
+    Fail("{}: cannot open for reading: {}", path, std::strerror(errno));
+  }
+  if (const std::string kind = KindOf(st.st_mode); !kind.empty()) FailKind(path, kind, expected);
+}
+
+std::string ReadRegularFile(const std::string& path, std::string_view expected) {
+  RequireRegularFile(path, expected);
+  // O_NONBLOCK: should the path have been swapped for a FIFO since the check, open() returns at
+  // once instead of waiting for a writer; fstat then refuses it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) Fail("{}: cannot open for reading: {}", path, std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !KindOf(st.st_mode).empty()) {
+    const std::string kind = KindOf(st.st_mode);
+    ::close(fd);
+    FailKind(path, kind.empty() ? "not a regular file" : kind, expected);
+  }
+  std::string data;
+  data.reserve(static_cast<size_t>(st.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      Fail("{}: read error: {}", path, std::strerror(err));
+    }
+    data.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return data;
 }
 
 }  // namespace pbdvr

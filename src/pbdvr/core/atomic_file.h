@@ -69,4 +69,14 @@ class AtomicDir {
 // Reads a whole file; throws pbdvr::Error naming it when it cannot be read.
 std::string ReadFile(const std::string& path);
 
+// Inputs are regular files: throws pbdvr::Error (one line, naming `path` and what it is) when
+// `path` is missing, a folder ("walks.csv is a folder: expected a CSV file"), a FIFO, a
+// character or block device or a socket. Checked before opening, because opening a FIFO for
+// reading waits for a writer and a device such as /dev/zero never ends. `expected` completes
+// "expected ..." in the message, e.g. "a CSV file" or "a session file".
+void RequireRegularFile(const std::string& path, std::string_view expected = "a file");
+
+// Reads a whole regular file (RequireRegularFile first, then the bytes). `expected` as above.
+std::string ReadRegularFile(const std::string& path, std::string_view expected = "a file");
+
 }  // namespace pbdvr

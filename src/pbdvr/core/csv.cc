@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 
 namespace pbdvr {
@@ -160,12 +161,7 @@ CsvTable ParseCsv(std::string_view text, std::string source) {
 }
 
 CsvTable ReadCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail("{}: cannot open for reading", path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) Fail("{}: read error", path);
-  return ParseCsv(ss.str(), path);
+  return ParseCsv(ReadRegularFile(path, "a CSV file"), path);
 }
 
 std::string FormatNumber(double value) {

@@ -362,8 +362,9 @@ struct SessionReader::Impl {
 SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   std::error_code ec;
-  if (!fs::exists(path, ec)) Fail("{}: no such session file", path);
-  if (fs::is_directory(path, ec)) Fail("{}: is a folder, not a session file", path);
+  // One place decides what may be opened: no folders, FIFOs or devices (SQLite would block on
+  // a FIFO or read /dev/zero forever).
+  RequireRegularFile(path, "a session file (.db)");
   if (fs::file_size(path, ec) == 0) Fail("{}: empty file, not a session", path);
   // Read-write when allowed, so that SQLite can recover a WAL left by a crashed capture.
   const bool writable = ::access(path.c_str(), W_OK) == 0 &&
