@@ -1,3 +1,4 @@
 pbdvr_add_test(session_test
-  SOURCES session_roundtrip_test.cc demos_test.cc validate_test.cc
+  SOURCES session_roundtrip_test.cc demos_test.cc validate_test.cc inputs_test.cc
+          positions_test.cc
   DEPS pbdvr_session SQLite::SQLite3)

@@ -1,8 +1,10 @@
 #include "pbdvr/session/demos.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -109,7 +111,9 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
   if (!(options.rate_hz > 0) || !std::isfinite(options.rate_hz)) {
     throw UsageError(fmt::format("rate must be a positive number of Hz, got {}", options.rate_hz));
   }
-  const CsvTable t = ReadCsv(path);
+  if (std::string why = options.input.Check(); !why.empty()) throw UsageError(why);
+  CsvTable t = ReadCsv(path);
+  ApplyColumnMap(t, options.input);
   const int c_demo = t.RequireColumn("demo");
   const int c_x = t.RequireColumn("x");
   const int c_y = t.RequireColumn("y");
@@ -146,20 +150,46 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
                            time, id, d.t_s.back()));
     }
     d.t_s.push_back(time);
-    d.position_m.emplace_back(t.Number(r, c_x), t.Number(r, c_y),
-                              c_z >= 0 ? t.Number(r, c_z) : 0.0);
+    d.position_m.push_back(ToMetres(
+        Eigen::Vector3d(t.Number(r, c_x), t.Number(r, c_y), c_z >= 0 ? t.Number(r, c_z) : 0.0),
+        options.input));
   }
+  CheckPlausibleDemonstrations(demos, path, options.input, c_t < 0, false);
   return demos;
 }
 
-void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstration>& demos) {
+void CheckPlausibleDemonstrations(const std::vector<Demonstration>& demos,
+                                  const std::string& source, const PositionInputOptions& options,
+                                  bool times_assumed, bool from_session) {
+  if (!options.plausibility_check) return;
+  std::vector<std::string> names;
+  names.reserve(demos.size());
+  for (const auto& d : demos) names.push_back(fmt::format("demo {}", d.index));
+  std::vector<PositionTrack> tracks;
+  for (size_t i = 0; i < demos.size(); ++i) {
+    tracks.push_back({names[i], &demos[i].t_s, &demos[i].position_m});
+  }
+  CheckPlausiblePositions(tracks, source, options, times_assumed, from_session);
+}
+
+void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstration>& demos,
+                            const std::vector<std::string>& label_names) {
+  std::set<int> ids;
+  for (const auto& d : demos) ids.insert(d.index);
+  const bool renumber = ids.size() != demos.size();
   AtomicFile f(path);
   CsvWriter w(f.stream());
-  w.Row({"demo", "t", "x", "y", "z"});
-  for (const auto& d : demos) {
+  std::vector<std::string> header = {"demo", "t", "x", "y", "z"};
+  if (renumber) header.push_back("source");
+  header.insert(header.end(), label_names.begin(), label_names.end());
+  w.Row(header);
+  for (size_t k = 0; k < demos.size(); ++k) {
+    const Demonstration& d = demos[k];
     for (size_t i = 0; i < d.position_m.size(); ++i) {
-      w << d.index << (i < d.t_s.size() ? d.t_s[i] : 0.0) << d.position_m[i].x()
-        << d.position_m[i].y() << d.position_m[i].z();
+      w << (renumber ? static_cast<int>(k) : d.index) << (i < d.t_s.size() ? d.t_s[i] : 0.0)
+        << d.position_m[i].x() << d.position_m[i].y() << d.position_m[i].z();
+      if (renumber) w << d.source;
+      for (const auto& name : label_names) w << InputList::Label(d.labels, name);
       w.End();
     }
   }
@@ -167,6 +197,9 @@ void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstra
 }
 
 bool IsSessionFile(const std::string& path) {
+  // Never open a FIFO or device to peek at it (that can block): the reader refuses it later.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   char header[16] = {};
   in.read(header, 16);
@@ -176,11 +209,28 @@ bool IsSessionFile(const std::string& path) {
 std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& inputs,
                                               const DemoCsvOptions& options) {
   if (inputs.empty()) throw UsageError("no input given (sessions or demonstrations CSV)");
+  InputList list;
+  for (const auto& in : inputs) list.inputs.push_back({in, {}});
+  return LoadDemonstrations(list, options);
+}
+
+std::vector<Demonstration> LoadDemonstrations(const InputList& inputs,
+                                              const DemoCsvOptions& options) {
+  if (inputs.inputs.empty()) throw UsageError("no input given (sessions or demonstrations CSV)");
   std::vector<Demonstration> all;
-  for (const auto& in : inputs) {
-    std::vector<Demonstration> some = IsSessionFile(in) ? ExtractDemonstrations(SessionReader(in))
-                                                        : ReadDemonstrationsCsv(in, options);
-    for (auto& d : some) all.push_back(std::move(d));
+  for (const auto& in : inputs.inputs) {
+    RequireRegularFile(in.path, "a session or demonstrations CSV file");
+    std::vector<Demonstration> some;
+    if (IsSessionFile(in.path)) {
+      some = ExtractDemonstrations(SessionReader(in.path));
+      CheckPlausibleDemonstrations(some, in.path, options.input, false, true);
+    } else {
+      some = ReadDemonstrationsCsv(in.path, options);
+    }
+    for (auto& d : some) {
+      d.labels = in.labels;
+      all.push_back(std::move(d));
+    }
   }
   return all;
 }

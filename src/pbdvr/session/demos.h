@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/session/inputs.h"
+#include "pbdvr/session/positions.h"
 #include "pbdvr/session/session.h"
 
 namespace pbdvr::session {
@@ -18,6 +20,7 @@ struct Demonstration {
   std::string object;       // grasped object ("" for CSV input)
   std::vector<double> t_s;  // seconds from the demonstration's start
   std::vector<Eigen::Vector3d> position_m;  // object centre in the world frame
+  Labels labels;  // manifest columns of the input it came from (subject, condition, ...)
 };
 
 // One demonstration per grasp/release pair, in time order. Object positions come from the
@@ -33,19 +36,35 @@ struct DemoCsvOptions {
   // Planar data (demo,[t,]x,y without a z column) is read with z = 0. Explicit, so that a
   // misnamed z column in 3D data stays an error.
   bool planar = false;
+  PositionInputOptions input;  // units, column names, plausibility check
 };
 
-// Reads `demo,t,x,y,z` (or `demo,t,x,y` with options.planar). Demos are ordered by first
-// appearance; within a demo, rows keep file order and t must increase strictly (unsorted or
-// duplicate times are errors naming the row).
+// Reads `demo,t,x,y,z` (or `demo,t,x,y` with options.planar), the columns renamed by
+// options.input.columns, positions converted from options.input.units to metres and checked
+// for plausibility (positions.h). Demos are ordered by first appearance; within a demo, rows
+// keep file order and t must increase strictly (unsorted or duplicate times are errors naming
+// the row).
 std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
                                                  const DemoCsvOptions& options = {});
-void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstration>& demos);
+// Writes `demo,t,x,y,z` plus one column per label name (manifest columns). When demo ids repeat
+// (several inputs), demos are renumbered 0.. in order and a `source` column names each one's
+// file, so that the file reads back as the same demonstrations.
+void WriteDemonstrationsCsv(const std::string& path, const std::vector<Demonstration>& demos,
+                            const std::vector<std::string>& label_names = {});
 
 // Sessions or demonstrations CSVs, by content (SQLite header) rather than by file name.
 bool IsSessionFile(const std::string& path);
+// Sessions are metres by definition (options.input.units applies to CSV only), but their
+// demonstrations are checked for plausibility too.
 std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& inputs,
                                               const DemoCsvOptions& options = {});
+// The same over expanded inputs (inputs.h): each demonstration carries its input's labels.
+std::vector<Demonstration> LoadDemonstrations(const InputList& inputs,
+                                              const DemoCsvOptions& options = {});
+// The plausibility check of positions.h over demonstrations of one file.
+void CheckPlausibleDemonstrations(const std::vector<Demonstration>& demos,
+                                  const std::string& source, const PositionInputOptions& options,
+                                  bool times_assumed, bool from_session);
 
 // Writes demonstrations as a session (import): one tracker whose receiver carries the object,
 // object poses, and a grasp/release pair around each demo, demos one second apart.

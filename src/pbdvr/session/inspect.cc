@@ -143,6 +143,34 @@ std::string SessionSummary(const SessionReader& s) {
   return out;
 }
 
+void SessionCounts::Add(const SessionCounts& o) {
+  duration_s += o.duration_s;
+  devices += o.devices;
+  tracker_samples += o.tracker_samples;
+  glove_samples += o.glove_samples;
+  events += o.events;
+  grasps += o.grasps;
+}
+
+SessionCounts CountSession(const SessionReader& s) {
+  SessionCounts c;
+  const auto [t0, t1] = s.TimeSpan();
+  c.duration_s = (t1 - t0) * 1e-9;
+  c.devices = static_cast<int64_t>(s.Devices().size());
+  c.tracker_samples = s.CountTrackerSamples();
+  c.glove_samples = s.CountGloveSamples();
+  const auto events = s.Events();
+  c.events = static_cast<int64_t>(events.size());
+  for (const auto& e : events) c.grasps += e.kind == "grasp";
+  return c;
+}
+
+std::string OneLine(const SessionCounts& c) {
+  return fmt::format("{:.3f} s, {} devices, {} tracker + {} glove samples, {} events ({} grasps)",
+                     c.duration_s, c.devices, c.tracker_samples, c.glove_samples, c.events,
+                     c.grasps);
+}
+
 std::string ValidateOptions::Check() const {
   if (!(max_gap_s > 0)) return "max_gap_s must be positive";
   if (max_reports < 1) return "max_reports must be at least 1";

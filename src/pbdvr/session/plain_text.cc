@@ -32,6 +32,25 @@ void CheckIncreasing(std::map<Key, int64_t>& last, const Key& key, int64_t t, co
   last[key] = t;
 }
 
+struct Track {
+  std::vector<double> t_s;
+  std::vector<Eigen::Vector3d> position_m;
+};
+
+void CheckTrackerStreams(const std::map<std::pair<int64_t, int64_t>, Track>& streams,
+                         const std::string& source, const PositionInputOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& [key, track] : streams) {
+    names.push_back(fmt::format("device {} station {}", key.first, key.second));
+  }
+  std::vector<PositionTrack> tracks;
+  size_t i = 0;
+  for (const auto& [key, track] : streams) {
+    tracks.push_back({names[i++], &track.t_s, &track.position_m});
+  }
+  CheckPlausiblePositions(tracks, source, options, false);
+}
+
 }  // namespace
 
 PlainTextKind ParsePlainTextKind(const std::string& name) {
@@ -106,16 +125,25 @@ size_t ExportCsv(const std::string& session_path, PlainTextKind kind, const std:
 void ImportCsv(const std::vector<std::string>& files, const std::string& session_path,
                const ImportOptions& options) {
   if (files.empty()) throw UsageError("import: no CSV file given");
+  if (std::string why = options.input.Check(); !why.empty()) throw UsageError(why);
   std::vector<CsvTable> tables;
   bool demos = false, other = false;
+  std::set<std::string> mapped;
   for (const auto& f : files) {
     if (IsSessionFile(f)) Fail("{}: is a session file, not a CSV (use it directly)", f);
     tables.push_back(ReadCsv(f));
+    for (const auto& k : ApplyColumnMap(tables.back(), options.input, false)) mapped.insert(k);
     const CsvTable& t = tables.back();
     const bool is_demos = t.Column("demo") >= 0;
     demos |= is_demos;
     other |= !is_demos;
     if (t.num_rows() == 0) Fail("{}: no rows (header only)", f);
+  }
+  for (const auto& [ours, theirs] : ParseColumnMap(options.input.columns)) {
+    if (!mapped.count(ours)) {
+      Fail("{}: --columns maps {}={} but no file has a column '{}'", files.front(), ours, theirs,
+           theirs);
+    }
   }
   if (demos) {
     if (other || files.size() > 1) {
@@ -124,6 +152,7 @@ void ImportCsv(const std::vector<std::string>& files, const std::string& session
     DemoCsvOptions o;
     o.rate_hz = options.rate_hz;
     o.planar = options.planar;
+    o.input = options.input;
     WriteDemonstrationsSession(session_path, ReadDemonstrationsCsv(files[0], o), options.overwrite);
     return;
   }
@@ -149,6 +178,7 @@ void ImportCsv(const std::vector<std::string>& files, const std::string& session
     if (t.Column("station") >= 0 || t.Column("qw") >= 0) {
       t.RequireColumns({"device_id", "station", "t", "x", "y", "z", "qw", "qx", "qy", "qz"});
       std::map<std::pair<int64_t, int64_t>, int64_t> last;
+      std::map<std::pair<int64_t, int64_t>, Track> streams;  // for the plausibility check
       const int c_t = t.Column("t");
       for (size_t r = 0; r < t.num_rows(); ++r) {
         TrackerSample s;
@@ -160,8 +190,13 @@ void ImportCsv(const std::vector<std::string>& files, const std::string& session
         s.t_ns = ToNs(t, r, c_t);
         CheckIncreasing(last, std::make_pair(dev, static_cast<int64_t>(s.station)), s.t_ns, t, r,
                         c_t);
-        s.position_m = Eigen::Vector3d(t.Number(r, t.Column("x")), t.Number(r, t.Column("y")),
-                                       t.Number(r, t.Column("z")));
+        s.position_m =
+            ToMetres(Eigen::Vector3d(t.Number(r, t.Column("x")), t.Number(r, t.Column("y")),
+                                     t.Number(r, t.Column("z"))),
+                     options.input);
+        Track& track = streams[{dev, s.station}];
+        track.t_s.push_back(s.t_ns * 1e-9);
+        track.position_m.push_back(s.position_m);
         s.orientation =
             Eigen::Quaterniond(t.Number(r, t.Column("qw")), t.Number(r, t.Column("qx")),
                                t.Number(r, t.Column("qy")), t.Number(r, t.Column("qz")));
@@ -171,6 +206,7 @@ void ImportCsv(const std::vector<std::string>& files, const std::string& session
         }
         w->AddTrackerSample(s);
       }
+      CheckTrackerStreams(streams, t.source, options.input);
     } else if (t.Column("a0") >= 0) {
       t.RequireColumns({"device_id", "t"});
       std::vector<int> angle_cols;

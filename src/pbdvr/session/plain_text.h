@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "pbdvr/session/positions.h"
+
 namespace pbdvr::session {
 
 enum class PlainTextKind { kDemos, kTracker, kGlove, kEvents };
@@ -22,6 +24,9 @@ struct ImportOptions {
   double rate_hz = 100.0;  // for demonstrations CSV without a t column
   bool planar = false;     // demonstrations CSV with x,y only: z = 0
   bool overwrite = false;
+  // Units, column names and plausibility of demonstrations and tracker positions (each
+  // mapping of `columns` must match a column of at least one file).
+  PositionInputOptions input;
 };
 
 // Builds one session from CSV files of any of the kinds above, told apart by their header
