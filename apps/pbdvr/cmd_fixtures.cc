@@ -6,14 +6,17 @@
 
 #include <fmt/format.h>
 
+#include "cli_inputs.h"
 #include "cli_options.h"
 #include "pbdvr/core/atomic_file.h"
+#include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/fixtures/analysis.h"
 #include "pbdvr/fixtures/fitts.h"
 #include "pbdvr/fixtures/session_trials.h"
 #include "pbdvr/report/table.h"
+#include "pbdvr/session/inputs.h"
 
 namespace pbdvr::cli {
 namespace {
@@ -29,6 +32,29 @@ report::Table ToReportTable(const TextTable& t) {
   return r;
 }
 
+// The trials CSV with the manifest's label columns appended (readers ignore extra columns):
+// row k + 1 belongs to the input origin[k]. Trials rows are one line each (no quoted newlines).
+std::string WithLabelColumns(const std::string& csv, const session::InputList& inputs,
+                             const std::vector<size_t>& origin) {
+  if (inputs.label_names.empty()) return csv;
+  std::istringstream in(csv);
+  std::ostringstream out;
+  std::string line;
+  for (size_t row = 0; std::getline(in, line); ++row) {
+    out << line;
+    const std::vector<std::string> labels =
+        row == 0 ? inputs.label_names : inputs.Row(inputs.inputs[origin.at(row - 1)].labels);
+    for (const auto& v : labels) {
+      out << ',';
+      std::ostringstream field;
+      CsvWriter(field) << v;
+      out << field.str();
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
 }  // namespace
 
 void AddCommands_fixtures(CLI::App& app, Context& ctx) {
@@ -40,24 +66,32 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
         "trials",
         "Peg-in-hole trials CSV from sessions: attempts from grasp to release of the peg, "
         "success from the peg and container poses, condition from trial_start/fixture_on");
-    cmd->footer("Example:\n  pbdvr fixtures trials s01.db s02.db -o trials.csv");
+    cmd->footer(
+        "Examples:\n  pbdvr fixtures trials s01.db s02.db -o trials.csv\n"
+        "  pbdvr synth ch6-session --seed 1 -o /tmp/f/s1.db && pbdvr fixtures trials /tmp/f -o "
+        "/tmp/trials.csv");
     struct State : StageFlags<SessionTrialsOptions> {
+      InputArgs inputs;
       std::vector<std::string> sessions;
       std::string out;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("SESSION", st->sessions, "session file(s)")->required();
+    st->inputs.Add(cmd, "SESSION", "session file(s)");
     cmd->add_option("-o,--output", st->out, "trials CSV to write")->required();
     st->Bind(cmd, "trials");
     cmd->callback([st] {
       st->Resolve();
+      const session::InputList inputs = st->inputs.Expand({".db"});
+      for (const auto& input : inputs.inputs) st->sessions.push_back(input.path);
       std::vector<Trial> all;
+      std::vector<size_t> origin;  // input of each trial, for its manifest labels
       int tasks = 0, aborted = 0;
       {
         Progress progress("fixtures trials", st->sessions.size());
-        for (const auto& s : st->sessions) {
-          auto r = TrialsFromSession(st->options, s);
+        for (size_t i = 0; i < st->sessions.size(); ++i) {
+          auto r = TrialsFromSession(st->options, st->sessions[i]);
           all.insert(all.end(), r.trials.begin(), r.trials.end());
+          origin.insert(origin.end(), r.trials.size(), i);
           tasks += r.tasks;
           aborted += r.aborted_tasks;
           progress.Tick();
@@ -69,7 +103,7 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
       std::ostringstream csv;
       WriteTrialsCsv(csv, all);
       ParseTrialsCsv(csv.str(), st->out);
-      WriteFileAtomic(st->out, csv.str());
+      WriteFileAtomic(st->out, WithLabelColumns(csv.str(), inputs, origin));
       fmt::print("wrote {}: {} attempts in {} tasks ({} aborted) from {} session(s)\n", st->out,
                  all.size(), tasks, aborted, st->sessions.size());
     });

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_inputs.h"
 #include "cli_options.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
@@ -21,16 +22,6 @@ void ExcludeThresholdAndCount(CLI::App* cmd) {
   if (threshold && count) threshold->excludes(count);
 }
 
-// --rate-hz and --planar: how demonstrations CSVs are read, the same in every command.
-void AddDemoCsvOptions(CLI::App* cmd, session::DemoCsvOptions* csv) {
-  cmd->add_option("--rate-hz", csv->rate_hz,
-                  "sample rate assumed for CSV input without a t column (Hz)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_flag("--planar", csv->planar,
-                "demonstrations CSV with x,y and no z column (planar data): read with z = 0");
-}
-
 }  // namespace
 
 void AddCommands_learn(CLI::App& app, Context& ctx) {
@@ -39,24 +30,37 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "demos",
         "Demonstrations (the grasped object's path between each grasp and release, eq. 2.3) "
         "from sessions or demonstrations CSVs, as one demo,t,x,y,z CSV");
-    cmd->footer("Example:\n  pbdvr demos a.db b.db -o demos.csv");
+    cmd->footer(
+        "Examples:\n  pbdvr demos a.db b.db -o demos.csv\n"
+        "  pbdvr demos datasets/manifests/kinesthetic-3d.csv --rate-hz 97 -o /tmp/k.csv\n"
+        "  pbdvr demos datasets/examples/pick-box-mm.csv --units mm "
+        "--columns demo=trial,t=time,x=px,y=py,z=pz -o /tmp/box.csv\n"
+        "Output columns: demo,t,x,y,z (m, s), source when demo ids repeat across inputs, then "
+        "the manifest's label columns.");
     struct State {
-      std::vector<std::string> inputs;
+      InputArgs inputs;
       std::string out;
-      session::DemoCsvOptions csv;
+      PositionArgs positions;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("INPUT", st->inputs, "session file(s) or demonstrations CSV(s)")->required();
+    st->inputs.Add(cmd, "INPUT", "session file(s) or demonstrations CSV(s)");
     cmd->add_option("-o,--output", st->out, "demonstrations CSV to write")->required();
-    AddDemoCsvOptions(cmd, &st->csv);
+    st->positions.AddFlags(cmd);
+    st->positions.Describe(st->registry);
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
     cmd->callback([st] {
-      const auto demos = session::LoadDemonstrations(st->inputs, st->csv);
-      if (demos.empty()) Fail("no demonstrations in {}", fmt::join(st->inputs, ", "));
-      session::WriteDemonstrationsCsv(st->out, demos);
+      st->binding->Resolve();
+      st->positions.Resolve();
+      const auto inputs = st->inputs.Expand();
+      const auto demos = session::LoadDemonstrations(inputs, st->positions.csv);
+      if (demos.empty()) Fail("no demonstrations in {}", fmt::join(st->inputs.args, ", "));
+      session::WriteDemonstrationsCsv(st->out, demos, inputs.label_names);
       size_t samples = 0;
       for (const auto& d : demos) samples += d.position_m.size();
       fmt::print("wrote {}: {} demonstrations ({} samples) from {} input(s)\n", st->out,
-                 demos.size(), samples, st->inputs.size());
+                 demos.size(), samples, inputs.inputs.size());
     });
   }
   {
@@ -70,26 +74,28 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "clusters.csv: demo,cluster (clusters numbered 1.. by their first demo). Z.csv: SciPy\n"
         "linkage matrix left,right,distance,size (0-based ids, merged clusters m, m+1, ...).");
     struct State {
-      std::vector<std::string> inputs;
+      InputArgs inputs;
       std::string out, linkage;
       traj::ClusterStageOptions options;
-      session::DemoCsvOptions csv;
+      PositionArgs positions;
       OptionRegistry registry;
       std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("INPUT", st->inputs, "demonstrations CSV(s) or session file(s)")->required();
+    st->inputs.Add(cmd, "INPUT", "demonstrations CSV(s) or session file(s)");
     cmd->add_option("-o,--output", st->out, "clusters CSV to write (demo,cluster)")->required();
     cmd->add_option("--linkage", st->linkage, "also write the SciPy-style linkage matrix here");
-    AddDemoCsvOptions(cmd, &st->csv);
+    st->positions.AddFlags(cmd);
     st->options.Describe(st->registry);
+    st->positions.Describe(st->registry);
     st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
     ExcludeThresholdAndCount(cmd);
     cmd->callback([st] {
       st->binding->Resolve();
+      st->positions.Resolve();
       st->options.ApplySeed();
       if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
-      const auto demos = session::LoadDemonstrations(st->inputs, st->csv);
+      const auto demos = session::LoadDemonstrations(st->inputs.Expand(), st->positions.csv);
       const traj::ClusterStageResult r = traj::RunClusterStage(st->options, demos);
       AtomicFile clusters(st->out);
       traj::WriteClustersCsv(clusters.stream(), r);
@@ -112,30 +118,35 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
     cmd->footer(
         "Example:\n  pbdvr synth ch4-exp4 --seed 1 -o /tmp/d.csv\n"
         "  pbdvr learn /tmp/d.csv --config experiments/ch4-exp4.toml -o /tmp/learn\n"
+        "  pbdvr learn datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o /tmp/box\n"
         "Writes clusters.csv, linkage.csv, selection.csv (table 4.1), convergence.csv (figure "
-        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml and summary.json.");
+        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml and summary.json. A manifest's "
+        "label columns\n(subject, condition, ...) end every row of clusters.csv and "
+        "selection.csv.");
     struct State {
-      std::vector<std::string> inputs;
+      InputArgs inputs;
       std::string out;
       traj::LearnOptions options;
-      session::DemoCsvOptions csv;
+      PositionArgs positions;
       OptionRegistry registry;
       std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("INPUT", st->inputs, "demonstrations CSV(s) or session file(s)")->required();
+    st->inputs.Add(cmd, "INPUT", "demonstrations CSV(s) or session file(s)");
     cmd->add_option("-o,--output", st->out, "output folder (replaced atomically)")->required();
-    AddDemoCsvOptions(cmd, &st->csv);
+    st->positions.AddFlags(cmd);
     st->options.Describe(st->registry);
+    st->positions.Describe(st->registry);
     st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
     ExcludeThresholdAndCount(cmd);
     cmd->callback([st, &ctx] {
       st->binding->Resolve();
+      st->positions.Resolve();
       st->options.ApplySeed();
       if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
-      const auto demos = session::LoadDemonstrations(st->inputs, st->csv);
+      const auto demos = session::LoadDemonstrations(st->inputs.Expand(), st->positions.csv);
+      AtomicDir dir(st->out);  // before the run: a file in the way fails now, not minutes later
       const traj::LearnResult r = traj::RunLearn(st->options, demos);
-      AtomicDir dir(st->out);
       traj::WriteLearnOutputs(dir, r);
       WriteFileAtomic(dir.Path("config.toml"),
                       ResolvedConfig(st->registry, ctx, st->options.clustering.seed));

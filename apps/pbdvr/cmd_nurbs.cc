@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "cli_inputs.h"
 #include "cli_options.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
@@ -26,10 +27,11 @@
 namespace pbdvr::cli {
 namespace {
 
-// The demonstrations of a demonstrations CSV (or session) as point lists.
-std::vector<nurbs::Points> ReadDemoPoints(const std::string& path) {
-  const auto demos = session::LoadDemonstrations({path});
-  if (demos.empty()) Fail("{}: no demonstration in the file", path);
+// The demonstrations of demonstrations CSVs or sessions (files, folders, manifests) as point
+// lists, positions read as `positions` says.
+std::vector<nurbs::Points> ReadDemoPoints(const InputArgs& inputs, const PositionArgs& positions) {
+  const auto demos = session::LoadDemonstrations(inputs.Expand(), positions.csv);
+  if (demos.empty()) Fail("{}: no demonstration in the file", fmt::join(inputs.args, ", "));
   std::vector<nurbs::Points> out;
   for (const auto& d : demos) out.push_back(d.position_m);
   return out;
@@ -52,7 +54,9 @@ auto WithSource(const std::string& path, F&& f) {
 struct FitState {
   OptionRegistry registry;
   std::unique_ptr<OptionBinding> binding;
-  std::string input, output;
+  InputArgs inputs;
+  PositionArgs positions;
+  std::string input, output;                // input: the inputs as given, for messages
   std::string method = "lsq";               // lsq | errbound
   int degree = 3;                           // curve degree
   int control_points = 0;                   // lsq: number of control points
@@ -90,11 +94,22 @@ void AddFit(CLI::App* group) {
   r.Alias("nurbs.order", "order");
   r.Alias("nurbs.parameterization", "parameterization");
   r.Alias("nurbs.parameter_correction", "parameter-correction");
+  st->positions.Describe(st->registry);
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
-  cmd->add_option("points", st->input, "demonstrations CSV (demo,t,x,y,z) or session")->required();
+  st->inputs.Add(cmd, "points", "demonstrations CSV(s) (demo,t,x,y,z) or session(s)");
+  st->positions.AddFlags(cmd);
   cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
+  cmd->footer(
+      "Examples:\n"
+      "  pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --method errbound --tolerance "
+      "0.01 -o /tmp/box.json\n"
+      "  pbdvr nurbs fit datasets/examples/pick-box-mm.csv --units mm "
+      "--columns demo=trial,t=time,x=px,y=py,z=pz --method lsq --control-points 12 -o "
+      "/tmp/mm.json");
   cmd->callback([st] {
     st->binding->Resolve();
+    st->positions.Resolve();
+    st->input = fmt::format("{}", fmt::join(st->inputs.args, ", "));
     const bool lsq = st->method == "lsq";
     if (lsq && st->control_points <= 0) {
       throw UsageError("--method lsq needs --control-points N");
@@ -103,7 +118,7 @@ void AddFit(CLI::App* group) {
       throw UsageError(
           fmt::format("--method errbound needs --tolerance E > 0 (got {})", st->tolerance_m));
     }
-    const auto demos = ReadDemoPoints(st->input);
+    const auto demos = ReadDemoPoints(st->inputs, st->positions);
     nurbs::FitResult result;
     WithSource(st->input, [&] {
       const nurbs::OrderedPoints pts = nurbs::OrderDemonstrationPoints(demos, st->order);
@@ -270,6 +285,7 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
     std::string curve, output, csv, demos, session, curve_frame = "transmitter";
     std::string robot, scene;
     robot::SimulateOptions simulate;
+    PositionArgs positions;  // how --demos is read
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -282,7 +298,9 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
   st->registry.Alias("trajectory.profile", "profile");
   st->registry.Alias("trajectory.sample_period", "sample-period");
   st->simulate.Describe(st->registry, "simulate");
+  st->positions.Describe(st->registry);
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->positions.AddFlags(cmd);
   cmd->add_option("curve", st->curve, "curve JSON")->required();
   cmd->add_option("-o,--output", st->output, "trajectory JSON to write")->required();
   cmd->add_option("--csv", st->csv, "waypoints CSV (default: the output with .csv)");
@@ -310,10 +328,13 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
     st->binding->Resolve();
     if (std::string why = st->options.Check(); !why.empty()) throw UsageError(why);
     if (std::string why = st->simulate.Check(); !why.empty()) throw UsageError(why);
+    st->positions.Resolve();
     const nurbs::Curve c = nurbs::ReadCurveJson(st->curve);
     nurbs::Points demo_points;
     if (!st->demos.empty()) {
-      for (const auto& d : ReadDemoPoints(st->demos)) {
+      InputArgs demos;
+      demos.args = {st->demos};
+      for (const auto& d : ReadDemoPoints(demos, st->positions)) {
         demo_points.insert(demo_points.end(), d.begin(), d.end());
       }
     }

@@ -2,49 +2,120 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
+#include "cli_inputs.h"
 #include "cli_options.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/session/inputs.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/plain_text.h"
 #include "pbdvr/session/session.h"
 
 namespace pbdvr::cli {
+namespace {
+
+// One argument naming a file (not a folder, pattern or manifest): the detailed one-file output.
+bool SingleFile(const std::vector<std::string>& args) {
+  if (args.size() != 1) return false;
+  std::error_code ec;
+  if (std::filesystem::is_directory(args[0], ec)) return false;
+  if (!std::filesystem::exists(args[0], ec))
+    return args[0].find_first_of("*?[") == std::string::npos;
+  return std::filesystem::path(args[0]).extension() != ".csv" || !session::IsManifestCsv(args[0]);
+}
+
+// " [subject=s01, condition=vr]" for an input from a manifest, "" otherwise.
+std::string LabelText(const session::Labels& labels) {
+  if (labels.empty()) return {};
+  std::string out;
+  for (const auto& [k, v] : labels) out += fmt::format("{}{}={}", out.empty() ? "" : ", ", k, v);
+  return " [" + out + "]";
+}
+
+}  // namespace
 
 void AddCommands_session(CLI::App& app, Context& ctx) {
   {
-    auto* cmd = app.add_subcommand("info", "One-screen summary of a session file");
-    cmd->footer("Example:\n  pbdvr info /tmp/a.db");
-    auto path = std::make_shared<std::string>();
-    cmd->add_option("SESSION", *path, "session file (.db)")->required();
-    cmd->callback(
-        [path] { fmt::print("{}", session::SessionSummary(session::SessionReader(*path))); });
+    auto* cmd = app.add_subcommand(
+        "info",
+        "One-screen summary of a session file; with several files, a folder or a manifest, one "
+        "line per file and a total");
+    cmd->footer(
+        "Examples:\n  pbdvr synth ch4-exp1 --seed 1 -o /tmp/s/a.db && pbdvr info /tmp/s/a.db\n"
+        "  pbdvr synth ch4-exp1 --seed 2 -o /tmp/s/b.db && pbdvr info /tmp/s");
+    auto in = std::make_shared<InputArgs>();
+    in->Add(cmd, "SESSION", "session file(s) (.db)");
+    cmd->callback([in] {
+      if (SingleFile(in->args)) {
+        fmt::print("{}", session::SessionSummary(session::SessionReader(in->args[0])));
+        return;
+      }
+      const auto list = in->Expand({".db"});
+      session::SessionCounts total;
+      for (const auto& input : list.inputs) {
+        const session::SessionCounts c = session::CountSession(session::SessionReader(input.path));
+        fmt::print("{}{}: {}\n", input.path, LabelText(input.labels), session::OneLine(c));
+        total.Add(c);
+      }
+      fmt::print("total: {} sessions, {}\n", list.inputs.size(), session::OneLine(total));
+    });
   }
   {
     auto* cmd = app.add_subcommand(
         "validate",
-        "Check a session: schema, monotonic time per device, finite values, unit "
-        "quaternions, gaps, event pairing. Exit 0 when clean, 1 with one line per "
-        "problem otherwise");
-    cmd->footer("Example:\n  pbdvr validate /tmp/a.db --validate.max_gap_s 0.1");
+        "Check sessions: schema, monotonic time per device, finite values, unit "
+        "quaternions, gaps, event pairing. Exit 0 when clean, 1 otherwise. One file: one "
+        "line per problem; several files, a folder or a manifest: one line per file and a "
+        "total");
+    cmd->footer(
+        "Examples:\n  pbdvr synth ch4-exp1 --seed 1 -o /tmp/s/a.db\n"
+        "  pbdvr validate /tmp/s/a.db --validate.max_gap_s 0.1\n"
+        "  pbdvr validate /tmp/s --recursive");
     struct State {
-      std::string path;
+      InputArgs inputs;
       session::ValidateOptions options;
       OptionRegistry registry;
       std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("SESSION", st->path, "session file")->required();
+    st->inputs.Add(cmd, "SESSION", "session file(s)");
     st->options.Describe(st->registry, "validate");
     st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
     cmd->callback([st, &ctx] {
       st->binding->Resolve();
       if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
-      const auto problems = session::ValidateSession(st->path, st->options);
-      for (const auto& p : problems) fmt::print("{}\n", p);
-      if (problems.empty()) {
-        fmt::print("{}: ok\n", st->path);
-      } else {
-        fmt::print(stderr, "pbdvr: {}: {} problem line(s)\n", st->path, problems.size());
+      if (SingleFile(st->inputs.args)) {
+        const std::string& path = st->inputs.args[0];
+        const auto problems = session::ValidateSession(path, st->options);
+        for (const auto& p : problems) fmt::print("{}\n", p);
+        if (problems.empty()) {
+          fmt::print("{}: ok\n", path);
+        } else {
+          fmt::print(stderr, "pbdvr: {}: {} problem line(s)\n", path, problems.size());
+          ctx.exit_code = 1;
+        }
+        return;
+      }
+      const auto list = st->inputs.Expand({".db"});
+      size_t failed = 0;
+      for (const auto& input : list.inputs) {
+        const auto problems = session::ValidateSession(input.path, st->options);
+        const std::string where = input.path + LabelText(input.labels);
+        if (problems.empty()) {
+          fmt::print("{}: ok\n", where);
+          continue;
+        }
+        ++failed;
+        // The first problem without its repeated file name; `validate FILE` lists them all.
+        std::string first = problems.front();
+        if (first.rfind(input.path + ": ", 0) == 0) first.erase(0, input.path.size() + 2);
+        fmt::print("{}: {} problem line(s), first: {}\n", where, problems.size(), first);
+      }
+      fmt::print("total: {} sessions, {} ok, {} with problems\n", list.inputs.size(),
+                 list.inputs.size() - failed, failed);
+      if (failed) {
+        fmt::print(stderr, "pbdvr: {} of {} sessions have problems\n", failed, list.inputs.size());
         ctx.exit_code = 1;
       }
     });
@@ -56,25 +127,43 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
         "or tracker / glove / events CSV as written by export");
     cmd->footer(
         "Examples:\n"
-        "  pbdvr import demos.csv -o demos.db\n"
-        "  pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db\n"
-        "  pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o 2d.db\n"
-        "  pbdvr import tracker.csv glove.csv events.csv -o session.db");
-    auto files = std::make_shared<std::vector<std::string>>();
-    auto out = std::make_shared<std::string>();
-    auto options = std::make_shared<session::ImportOptions>();
-    cmd->add_option("FILE", *files, "CSV file(s)")->required();
-    cmd->add_option("-o,--output", *out, "session file to write")->required();
-    cmd->add_option("--rate-hz", options->rate_hz,
-                    "sample rate for demonstrations CSV without a t column (default 100)");
-    cmd->add_flag("--planar", options->planar,
-                  "demonstrations CSV with x,y and no z column (planar data): z = 0");
-    cmd->add_flag("--overwrite", options->overwrite, "replace an existing session file");
-    cmd->callback([files, out, options] {
-      if (!(options->rate_hz > 0)) throw UsageError("--rate-hz must be positive");
-      session::ImportCsv(*files, *out, *options);
-      const session::SessionReader r(*out);
-      fmt::print("wrote {}: {} tracker samples, {} glove samples, {} events\n", *out,
+        "  pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o /tmp/box.db\n"
+        "  pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o /tmp/2d.db\n"
+        "  pbdvr import datasets/examples/pick-box-mm.csv --units mm "
+        "--columns demo=trial,t=time,x=px,y=py,z=pz -o /tmp/mm.db\n"
+        "  pbdvr export /tmp/box.db --what tracker -o /tmp/csv/tracker.csv && "
+        "pbdvr export /tmp/box.db --what events -o /tmp/csv/events.csv && "
+        "pbdvr import /tmp/csv -o /tmp/again.db\n"
+        "Positions in CSV are read in --units (m) and refused when they cannot be metres of a "
+        "human\ndemonstration (span over 10 m or 95th-percentile speed over 10 m/s).");
+    struct State {
+      InputArgs inputs;
+      std::string out;
+      PositionArgs positions;
+      bool overwrite = false;
+      OptionRegistry registry;
+      std::unique_ptr<OptionBinding> binding;
+    };
+    auto st = std::make_shared<State>();
+    st->inputs.Add(cmd, "FILE", "CSV file(s)");
+    cmd->add_option("-o,--output", st->out, "session file to write")->required();
+    st->positions.AddFlags(cmd);
+    cmd->add_flag("--overwrite", st->overwrite, "replace an existing session file");
+    st->positions.Describe(st->registry);
+    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    cmd->callback([st] {
+      st->binding->Resolve();
+      st->positions.Resolve();
+      session::ImportOptions options;
+      options.rate_hz = st->positions.csv.rate_hz;
+      options.planar = st->positions.csv.planar;
+      options.input = st->positions.csv.input;
+      options.overwrite = st->overwrite;
+      std::vector<std::string> files;
+      for (const auto& input : st->inputs.Expand({".csv"}).inputs) files.push_back(input.path);
+      session::ImportCsv(files, st->out, options);
+      const session::SessionReader r(st->out);
+      fmt::print("wrote {}: {} tracker samples, {} glove samples, {} events\n", st->out,
                  r.CountTrackerSamples(), r.CountGloveSamples(), r.Events().size());
     });
   }

@@ -47,7 +47,7 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
       std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("SESSION", st->in, "session file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("SESSION", st->in, "session file")->required();
     cmd->add_option("-o,--output", st->out, "session file to write")->required();
     cmd->add_option("--scene", st->scene, "scene JSON (default: the session's objects)");
     cmd->add_option("--registration", st->registration,
@@ -125,7 +125,7 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
       std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("SESSION", st->in, "session file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("SESSION", st->in, "session file")->required();
     cmd->add_option("-o,--output", st->out, "program JSON to write")->required();
     cmd->add_option("--listing", st->listing, "text listing to write (default: OUTPUT.txt)");
     cmd->add_option("--scene", st->scene, "scene JSON of the demonstration (default: session's)");

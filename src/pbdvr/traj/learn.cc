@@ -46,7 +46,30 @@ std::vector<std::string> DemoNames(const std::vector<session::Demonstration>& de
         unique ? std::to_string(d.index)
                : fmt::format("{}:{}", std::filesystem::path(d.source).stem().string(), d.index));
   }
+  // Files of one name in different folders (subject1/take.db, subject2/take.db): their paths.
+  if (std::set<std::string>(names.begin(), names.end()).size() != names.size()) {
+    for (size_t i = 0; i < demos.size(); ++i) {
+      names[i] =
+          fmt::format("{}:{}", std::filesystem::path(demos[i].source).replace_extension().string(),
+                      demos[i].index);
+    }
+  }
   return names;
+}
+
+void AddLabels(const std::vector<session::Demonstration>& demos, ClusterStageResult& r) {
+  for (const auto& d : demos) {
+    for (const auto& [name, value] : d.labels) {
+      if (std::find(r.label_names.begin(), r.label_names.end(), name) == r.label_names.end()) {
+        r.label_names.push_back(name);
+      }
+    }
+  }
+  for (const auto& d : demos) {
+    std::vector<std::string> row;
+    for (const auto& name : r.label_names) row.push_back(session::InputList::Label(d.labels, name));
+    r.demo_labels.push_back(std::move(row));
+  }
 }
 
 }  // namespace
@@ -119,6 +142,7 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
   if (demos.empty()) Fail("no demonstrations");
   ClusterStageResult r;
   r.demo_names = DemoNames(demos);
+  AddLabels(demos, r);
   for (size_t i = 0; i < demos.size(); ++i) {
     const auto& d = demos[i];
     if (d.position_m.size() < 2) {
@@ -228,9 +252,12 @@ LearnResult RunLearn(const LearnOptions& options,
 
 void WriteClustersCsv(std::ostream& out, const ClusterStageResult& result) {
   CsvWriter csv(out);
-  csv.Row({"demo", "cluster"});
+  std::vector<std::string> header = {"demo", "cluster"};
+  header.insert(header.end(), result.label_names.begin(), result.label_names.end());
+  csv.Row(header);
   for (size_t i = 0; i < result.demo_names.size(); ++i) {
     csv << result.demo_names[i] << result.clustering.labels[i];
+    for (const auto& v : result.demo_labels[i]) csv << v;
     csv.End();
   }
 }
@@ -259,7 +286,10 @@ void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
   {
     AtomicFile file(dir.Path("selection.csv"));
     CsvWriter csv(file.stream());
-    csv.Row({"cluster", "demo", "loglik", "selected"});
+    std::vector<std::string> header = {"cluster", "demo", "loglik", "selected"};
+    const auto& label_names = result.clusters.label_names;
+    header.insert(header.end(), label_names.begin(), label_names.end());
+    csv.Row(header);
     for (const auto& c : result.selection.clusters) {
       for (size_t k = 0; k < c.members.size(); ++k) {
         csv << c.cluster << names[c.members[k]];
@@ -269,6 +299,7 @@ void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
           csv << std::string_view();
         }
         csv << (c.selected[k] ? 1 : 0);
+        for (const auto& v : result.clusters.demo_labels[c.members[k]]) csv << v;
         csv.End();
       }
     }

@@ -85,7 +85,12 @@ struct LearnOptions {
 };
 
 struct ClusterStageResult {
-  std::vector<std::string> demo_names;     // the `demo` ids (file:id when ids repeat)
+  std::vector<std::string> demo_names;  // the `demo` ids (file:id when ids repeat)
+  // Manifest columns (subject, condition, ...; session/inputs.h) of each demo, as extra columns
+  // of clusters.csv and selection.csv: label_names in first-seen order, demo_labels[i] the
+  // values of demo i over them.
+  std::vector<std::string> label_names;
+  std::vector<std::vector<std::string>> demo_labels;
   std::vector<Eigen::MatrixXd> filtered;   // after the distance filter, n_i x 3
   std::vector<Eigen::MatrixXd> equalized;  // N x 3 each
   int equalized_length = 0;                // N
@@ -116,7 +121,8 @@ LearnResult RunLearn(const LearnOptions& options, const std::vector<session::Dem
 
 // Output files. clusters.csv `demo,cluster`; linkage.csv `left,right,distance,size`;
 // selection.csv `cluster,demo,loglik,selected` (loglik empty when the cluster was not
-// trained); convergence.csv `cluster,iteration,loglik`; trajectory_<cluster>.json/.csv.
+// trained); clusters.csv and selection.csv end with the label columns, if any; convergence.csv
+// `cluster,iteration,loglik`; trajectory_<cluster>.json/.csv.
 void WriteClustersCsv(std::ostream& out, const ClusterStageResult& result);
 void WriteLinkageCsv(std::ostream& out, const ClusterResult& clustering);
 // Writes every file above into `dir` (not committed) and summary.json.
