@@ -165,10 +165,7 @@ std::string KindOf(mode_t mode) {
 [[noreturn]] void FailKind(const std::string& path, const std::string& kind,
                            std::string_view expected) {
   if (kind == "a folder") {
-    Fail(
-        "{} is a folder: expected {} (only commands that read sessions or demonstrations "
-        "take folders)",
-        path, expected);
+    Fail("{} is a folder: expected {}", path, expected);
   }
   Fail(
       "{} is {}, not a regular file: expected {} (refused: reading it could block or never "
