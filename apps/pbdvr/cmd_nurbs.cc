@@ -101,11 +101,11 @@ void AddFit(CLI::App* group) {
   cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
   cmd->footer(
       "Examples:\n"
-      "  pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --method errbound --tolerance "
-      "0.01 -o /tmp/box.json\n"
+      "  pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --order arclength "
+      "--method lsq --control-points 12 -o /tmp/box.json\n"
       "  pbdvr nurbs fit datasets/examples/pick-box-mm.csv --units mm "
-      "--columns demo=trial,t=time,x=px,y=py,z=pz --method lsq --control-points 12 -o "
-      "/tmp/mm.json");
+      "--columns demo=trial,t=time,x=px,y=py,z=pz --order arclength --method lsq "
+      "--control-points 12 -o /tmp/mm.json");
   cmd->callback([st] {
     st->binding->Resolve();
     st->positions.Resolve();
