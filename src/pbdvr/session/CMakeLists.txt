@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PBDVR_MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
 pkg_check_modules(PBDVR_LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 pbdvr_add_library(session
-  SOURCES array_import.cc demos.cc inspect.cc plain_text.cc session.cc sqlite_db.cc
+  SOURCES array_import.cc demos.cc inputs.cc inspect.cc plain_text.cc positions.cc session.cc
+          sqlite_db.cc
   DEPS pbdvr_core SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::PBDVR_MATIO
        PkgConfig::PBDVR_LIBZIP)
