@@ -7,23 +7,31 @@
 #include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/curve.h"
 #include "pbdvr/nurbs/homogeneous.h"
+#include "pbdvr/nurbs/knot_removal.h"
+#include "pbdvr/nurbs/slot_curve.h"
 
 namespace pbdvr::nurbs {
-namespace {
-
-using internal::HPoints;
+namespace internal {
 
 int Multiplicity(const std::vector<double>& knots, double u) {
   return static_cast<int>(std::count(knots.begin(), knots.end(), u));
 }
 
-// Index r of the last knot equal to u (knots[r] == u < knots[r+1]); -1 when u is not a knot.
 int LastIndexOf(const std::vector<double>& knots, double u) {
   for (int i = static_cast<int>(knots.size()) - 1; i >= 0; --i) {
     if (knots[i] == u) return i;
   }
   return -1;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::HPoints;
+using internal::LastIndexOf;
+using internal::Multiplicity;
+using internal::RemoveKnotH;
 
 // A5.1 on homogeneous points: inserts u `r` times (span k, existing multiplicity s).
 void InsertKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int r) {
@@ -54,6 +62,25 @@ void InsertKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int r
   knots = std::move(uq);
   pw = std::move(qw);
 }
+
+// The last slot holding knot u, searching forward from slot `from` (which is before it).
+int LastSlotOf(const internal::SlotCurve& list, int from, double u) {
+  int id = from;
+  while (list.slot(id).knot != u || list.slot(list.slot(id).next).knot == u) {
+    id = list.slot(id).next;
+  }
+  return id;
+}
+
+double Binomial(int n, int k) {
+  double b = 1.0;
+  for (int i = 1; i <= k; ++i) b = b * (n - k + i) / i;
+  return b;
+}
+
+}  // namespace
+
+namespace internal {
 
 // A5.8 on homogeneous points: tries to remove knot u (last index r, multiplicity s) `num`
 // times with 4D tolerance `tol`; returns the number of removals done.
@@ -111,13 +138,27 @@ int RemoveKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int nu
   return t;
 }
 
-double Binomial(int n, int k) {
-  double b = 1.0;
-  for (int i = 1; i <= k; ++i) b = b * (n - k + i) / i;
-  return b;
+double RemovalBoundH(int p, const std::vector<double>& knots, const HPoints& pw, double u) {
+  const int r = LastIndexOf(knots, u);
+  const int s = Multiplicity(knots, u);
+  const int ord = p + 1, last = r - s, first = r - p, off = first - 1;
+  HPoints temp(last + 2 - off);
+  temp[0] = pw[off];
+  temp[last + 1 - off] = pw[last + 1];
+  int i = first, j = last, ii = 1, jj = last - off;
+  while (j - i > 0) {
+    const double alfi = (u - knots[i]) / (knots[i + ord] - knots[i]);
+    const double alfj = (u - knots[j]) / (knots[j + ord] - knots[j]);
+    temp[ii] = (pw[i] - (1.0 - alfi) * temp[ii - 1]) / alfi;
+    temp[jj] = (pw[j] - alfj * temp[jj + 1]) / (1.0 - alfj);
+    ++i, ++ii, --j, --jj;
+  }
+  if (j - i < 0) return (temp[ii - 1] - temp[jj + 1]).norm();
+  const double alfi = (u - knots[i]) / (knots[i + ord] - knots[i]);
+  return (pw[i] - (alfi * temp[ii + 1] + (1.0 - alfi) * temp[ii - 1])).norm();
 }
 
-}  // namespace
+}  // namespace internal
 
 Curve Curve::InsertKnot(double u, int times) const {
   if (!(u > u_min() && u < u_max())) {
@@ -159,24 +200,7 @@ double Curve::KnotRemovalErrorBound(double u) const {
   if (s == 0 || !(u > u_min() && u < u_max())) {
     Fail("knot removal bound: u = {} is not an interior knot", u);
   }
-  const int p = degree_;
-  const int r = LastIndexOf(knots_, u);
-  const HPoints pw = internal::ToHomogeneous(*this);
-  const int ord = p + 1, last = r - s, first = r - p, off = first - 1;
-  HPoints temp(last + 2 - off);
-  temp[0] = pw[off];
-  temp[last + 1 - off] = pw[last + 1];
-  int i = first, j = last, ii = 1, jj = last - off;
-  while (j - i > 0) {
-    const double alfi = (u - knots_[i]) / (knots_[i + ord] - knots_[i]);
-    const double alfj = (u - knots_[j]) / (knots_[j + ord] - knots_[j]);
-    temp[ii] = (pw[i] - (1.0 - alfi) * temp[ii - 1]) / alfi;
-    temp[jj] = (pw[j] - alfj * temp[jj + 1]) / (1.0 - alfj);
-    ++i, ++ii, --j, --jj;
-  }
-  if (j - i < 0) return (temp[ii - 1] - temp[jj + 1]).norm();
-  const double alfi = (u - knots_[i]) / (knots_[i + ord] - knots_[i]);
-  return (pw[i] - (alfi * temp[ii + 1] + (1.0 - alfi) * temp[ii - 1])).norm();
+  return internal::RemovalBoundH(degree_, knots_, internal::ToHomogeneous(*this), u);
 }
 
 Curve Curve::ElevateDegree(int times) const {
@@ -185,11 +209,23 @@ Curve Curve::ElevateDegree(int times) const {
   const int p = degree_, ph = p + times;
   // Split into Bezier segments (every interior knot at multiplicity p), elevate each segment,
   // then remove the extra knots again: the curve is unchanged (P&T 5.5).
-  std::vector<double> knots = knots_;
-  HPoints pw = internal::ToHomogeneous(*this);
+  // Each insertion and removal runs on a window of a slot list: the arithmetic of A5.1/A5.8 on
+  // the whole arrays at O(p) instead of O(n) per knot.
   const auto interior = InteriorKnots(*this);
-  for (const auto& [u, mult] : interior) {
-    if (mult < p) InsertKnotH(p, knots, pw, u, p - mult);
+  std::vector<double> knots;
+  HPoints pw;
+  {
+    internal::SlotCurve list(p, knots_, internal::ToHomogeneous(*this));
+    int cursor = list.head();
+    for (const auto& [u, mult] : interior) {
+      if (mult >= p) continue;
+      cursor = LastSlotOf(list, cursor, u);
+      internal::Window w = list.Cut(cursor, 2 * p + 2, 2 * p + 2);
+      InsertKnotH(p, w.knots, w.pw, u, p - mult);
+      list.Replace(w, w.knots, w.pw);
+      cursor = w.ids.front();
+    }
+    list.Export(&knots, &pw);
   }
   const int segments = static_cast<int>(interior.size()) + 1;
   HPoints out;
@@ -208,15 +244,19 @@ Curve Curve::ElevateDegree(int times) const {
   new_knots.insert(new_knots.end(), ph + 1, u_max());
   double scale = 1.0;
   for (const auto& q : out) scale = std::max(scale, q.norm());
+  // Removal is exact in theory; round-off beyond 1e-9 leaves some knots: a valid, equal curve.
+  internal::SlotCurve list(ph, new_knots, out);
+  int cursor = list.head();
   for (const auto& [u, mult] : interior) {
     const int extra = ph - (mult + times);
     if (extra <= 0) continue;
-    const int done = RemoveKnotH(ph, new_knots, out, u, extra, 1e-9 * scale);
-    if (done != extra) {
-      // Removal is exact in theory; round-off beyond 1e-9 leaves a valid, equal curve.
-      (void)done;
-    }
+    cursor = LastSlotOf(list, cursor, u);
+    internal::Window w = list.Cut(cursor, 3 * ph + 3, 3 * ph + 3);
+    RemoveKnotH(ph, w.knots, w.pw, u, extra, 1e-9 * scale);
+    list.Replace(w, w.knots, w.pw);
+    cursor = w.ids.front();
   }
+  list.Export(&new_knots, &out);
   return internal::FromHomogeneous(ph, std::move(new_knots), out, is_rational());
 }
 

@@ -12,80 +12,14 @@
 #include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/nurbs/fit_internal.h"
+#include "pbdvr/nurbs/knot_removal.h"
 
 namespace pbdvr::nurbs {
 namespace {
 
+using internal::RemoveKnotsWithinBound;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Value of the single basis function N_{index,p}(u) of `curve`.
-double BasisValue(const Curve& curve, int index, double u) {
-  const int p = curve.degree();
-  const int span = FindSpan(p, curve.knots(), curve.num_control_points(), u);
-  if (index < span - p || index > span) return 0.0;
-  return BasisFunctions(span, u, p, curve.knots())[index - (span - p)];
-}
-
-// The change of the curve at u caused by removing the knot with last index r once, per unit of
-// the bound B_r (P&T 9.4.4): N_{i,p}(u) with i = r - (p+s)/2 when p + s is even; when odd the
-// two control points i-1 and i next to the mismatch share it (a conservative sum).
-double RemovalWeight(const Curve& curve, int r, int s, double u) {
-  const int p = curve.degree();
-  if ((p + s) % 2 == 0) return BasisValue(curve, r - (p + s) / 2, u);
-  const int i = r - p + (p - s + 1) / 2;
-  return std::min(1.0, BasisValue(curve, i - 1, u) + BasisValue(curve, i, u));
-}
-
-// Removes as many interior knots of `curve` as the bound allows, always trying the knot with
-// the smallest removal bound first; `errors` holds each point's accumulated error bound.
-Curve RemoveKnotsWithinBound(Curve curve, const std::vector<double>& params,
-                             std::vector<double>& errors, double tolerance) {
-  const int p = curve.degree();
-  std::vector<double> blocked;  // knots that failed (their bound changes only when neighbours go)
-  for (;;) {
-    const auto interior = InteriorKnots(curve);
-    if (interior.empty()) break;
-    double best_bound = kInf, best_u = 0.0;
-    int best_s = 0;
-    for (const auto& [u, s] : interior) {
-      if (std::find(blocked.begin(), blocked.end(), u) != blocked.end()) continue;
-      const double b = curve.KnotRemovalErrorBound(u);
-      if (b < best_bound) best_bound = b, best_u = u, best_s = s;
-    }
-    if (!std::isfinite(best_bound)) break;
-    const auto& knots = curve.knots();
-    const int r =
-        static_cast<int>(std::upper_bound(knots.begin(), knots.end(), best_u) - knots.begin()) - 1;
-    // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
-    const double lo = knots[std::max(0, r - p - 1)];
-    const double hi = knots[std::min<int>(static_cast<int>(knots.size()) - 1, r + p + 1)];
-    const size_t k0 = std::lower_bound(params.begin(), params.end(), lo) - params.begin();
-    const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
-    std::vector<double> updated;
-    updated.reserve(k1 - k0);
-    bool ok = true;
-    for (size_t k = k0; k < k1 && ok; ++k) {
-      const double e = errors[k] + best_bound * RemovalWeight(curve, r, best_s, params[k]);
-      ok = e <= tolerance;
-      updated.push_back(e);
-    }
-    if (!ok) {
-      blocked.push_back(best_u);
-      continue;
-    }
-    int removed = 0;
-    Curve next = curve.RemoveKnot(best_u, 1, kInf, &removed);
-    if (removed != 1) {
-      blocked.push_back(best_u);
-      continue;
-    }
-    for (size_t k = k0; k < k1; ++k) errors[k] = updated[k - k0];
-    curve = std::move(next);
-    // Neighbours' bounds changed: give the blocked knots another chance.
-    blocked.clear();
-  }
-  return curve;
-}
 
 // Knot vector of the degree-1 curve through the distinct parameters (group means).
 Curve PolylineThrough(const Points& points, const std::vector<double>& params,
@@ -122,6 +56,18 @@ struct Checked {
   std::vector<double> params, dist;
   double max_error = kInf;
 };
+
+// True when one of every 64th point is farther than tol from the curve by the projection that
+// Verify makes: a quick no for most candidates Verify would reject (false decides nothing).
+bool QuickReject(const Curve& curve, const Points& points, const std::vector<double>& params,
+                 double tol) {
+  for (size_t k = 0; k < points.size(); k += 64) {
+    double d = 0.0;
+    internal::ProjectLocal(curve, points[k], params[k], &d);
+    if (d > tol) return true;
+  }
+  return false;
+}
 
 Checked Verify(const Curve& curve, const Points& points, std::vector<double> params) {
   Checked c{curve, {}, {}, 0.0};
@@ -245,10 +191,19 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
     if (one_at_a_time) extra.resize(1);
     previous = knots;
     last = refit;
-    for (const auto& [err, u] : extra) {
-      if (std::find(knots.begin(), knots.end(), u) == knots.end()) knots.push_back(u);
-    }
-    std::sort(knots.begin(), knots.end());
+    // Each new knot once, and none already there (a sorted merge, not a search per knot).
+    std::vector<double> added;
+    added.reserve(extra.size());
+    for (const auto& [err, u] : extra) added.push_back(u);
+    std::sort(added.begin(), added.end());
+    added.erase(std::unique(added.begin(), added.end()), added.end());
+    std::vector<double> merged;
+    merged.reserve(knots.size() + added.size());
+    std::set_difference(added.begin(), added.end(), knots.begin(), knots.end(),
+                        std::back_inserter(merged));
+    merged.insert(merged.end(), knots.begin(), knots.end());
+    std::sort(merged.begin(), merged.end());
+    knots = std::move(merged);
   }
   // The refit is usually well inside E: spend the slack on more removals at degree p, refitting
   // after each pass, while the refit stays within E.
@@ -259,9 +214,9 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
     const Curve fewer = RemoveKnotsWithinBound(best.curve, pass_params, slack_errors, tol);
     if (fewer.num_control_points() == best.curve.num_control_points()) break;
     try {
-      Checked refit =
-          Verify(internal::SolveLeastSquares(points, pass_params, p_final, fewer.knots()), points,
-                 pass_params);
+      const Curve fit = internal::SolveLeastSquares(points, pass_params, p_final, fewer.knots());
+      if (QuickReject(fit, points, pass_params, tol)) break;
+      Checked refit = Verify(fit, points, pass_params);
       if (!(refit.max_error <= tol)) break;
       best = std::move(refit);
     } catch (const Error&) {
@@ -304,8 +259,9 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
     for (int count = p_final + 1; count < limit && count <= p_final + 64; ++count) {
       try {
         const auto knots_c = CenteredLeastSquaresKnots(start_params, p_final, count);
-        Checked c = Verify(internal::SolveLeastSquares(points, start_params, p_final, knots_c),
-                           points, start_params);
+        Curve fit = internal::SolveLeastSquares(points, start_params, p_final, knots_c);
+        if (QuickReject(fit, points, start_params, tol)) continue;
+        Checked c = Verify(fit, points, start_params);
         if (c.max_error <= tol) {
           best = std::move(c);
           break;

@@ -1,0 +1,134 @@
+// Greedy knot removal within an error bound (P&T 9.4.4 with A5.8; the queue of A9.1).
+//
+// The greedy rule: remove the knot with the smallest removal bound B among those whose removal
+// keeps every point's accumulated bound within E; after a removal try again. Rescanning every
+// bound after each removal made this O(n^2) bounds (each copying the curve) for n knots. Here
+// the curve is a linked list of knot slots, so a removal edits O(p) slots, and the bounds sit in
+// a priority queue: a removal changes the bounds of the knots within p + 1 slots of it only, and
+// the error test of a knot that failed it before can change only when the removal is within a
+// few supports of it. Everything else keeps its queue entry, or stays blocked, exactly as in
+// the rescan, which therefore removes the same knots in the same order with the same
+// arithmetic: the result is bit-identical to it (tests/nurbs/knot_removal_test.cc checks).
+
+#include "pbdvr/nurbs/knot_removal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <tuple>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/slot_curve.h"
+
+namespace pbdvr::nurbs::internal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The span of u in window w: the one FindSpan gives on the whole curve (the window reaches the
+// ends of the domain whenever u can be at them).
+int LocalSpan(const Window& w, double u, double u_max) {
+  if (u >= u_max) {
+    for (int j = static_cast<int>(w.knots.size()) - 2; j > 0; --j) {
+      if (w.knots[j] < w.knots[j + 1]) return j;
+    }
+    return 0;
+  }
+  return static_cast<int>(std::upper_bound(w.knots.begin(), w.knots.end(), u) - w.knots.begin()) -
+         1;
+}
+
+// The change of the curve at u caused by removing the window's knot (multiplicity s) once, per
+// unit of its bound B (P&T 9.4.4): N_{i,p}(u) with i = r - (p+s)/2 when p + s is even; when odd
+// the two control points i-1 and i next to the mismatch share it (a conservative sum).
+double RemovalWeight(const Window& w, int p, int s, double u, double u_max) {
+  const int span = LocalSpan(w, u, u_max);
+  const auto basis = [&](const std::vector<double>& n, int index) {
+    return index < span - p || index > span ? 0.0 : n[index - (span - p)];
+  };
+  const std::vector<double> n = BasisFunctions(span, u, p, w.knots);
+  if ((p + s) % 2 == 0) return basis(n, w.r - (p + s) / 2);
+  const int i = w.r - p + (p - s + 1) / 2;
+  return std::min(1.0, basis(n, i - 1) + basis(n, i));
+}
+
+// Windows: a knot's bound reads p + 1 slots before it and p + 2 after (A5.8); its error test
+// reads the spans of the points within [u_{r-p-1}, u_{r+p+1}] and their basis functions, at most
+// 3p + 4 slots away. A removal changes the bounds of the knots within p + 2 slots of it and the
+// error tests of those within 4p + 8 (errors, points and knots all within those distances).
+int BoundBack(int p) { return p + 1; }
+int BoundAhead(int p) { return p + 2; }
+int TestBack(int p) { return 3 * p + 3; }
+int TestAhead(int p) { return 3 * p + 4; }
+int BoundReach(int p) { return p + 2; }
+int TestReach(int p) { return 4 * p + 8; }
+
+}  // namespace
+
+Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& params,
+                             std::vector<double>& errors, double tolerance) {
+  const int p = curve.degree();
+  const bool rational = curve.is_rational();
+  SlotCurve list(p, curve.knots(), ToHomogeneous(curve));
+  const double u_max = list.u_max();
+  using Entry = std::tuple<double, double, int, int>;  // bound, knot, slot, stamp
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const auto enqueue = [&](int id) {
+    Slot& slot = list.slot(id);
+    slot.blocked = false;
+    ++slot.stamp;
+    const Window w = list.Cut(id, BoundBack(p), BoundAhead(p));
+    const double bound = RemovalBoundH(p, w.knots, w.pw, slot.knot);
+    // Knots whose bound is infinite or NaN are never chosen (as by the rescan's "b < best").
+    if (std::isfinite(bound)) queue.emplace(bound, slot.knot, id, slot.stamp);
+  };
+  for (int id = list.head(); id >= 0; id = list.slot(id).next) {
+    if (list.IsKnotEnd(id)) enqueue(id);
+  }
+  std::vector<double> updated;
+  while (!queue.empty()) {
+    const auto [bound, u, id, stamp] = queue.top();
+    queue.pop();
+    Slot& slot = list.slot(id);
+    if (!slot.alive || slot.stamp != stamp) continue;
+    Window w = list.Cut(id, TestBack(p), TestAhead(p));
+    const int r = w.r, s = Multiplicity(w.knots, u);
+    // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
+    const double lo = w.knots[r - p - 1], hi = w.knots[r + p + 1];
+    const size_t k0 = std::lower_bound(params.begin(), params.end(), lo) - params.begin();
+    const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
+    updated.clear();
+    bool ok = true;
+    for (size_t k = k0; k < k1 && ok; ++k) {
+      const double e = errors[k] + bound * RemovalWeight(w, p, s, params[k], u_max);
+      ok = e <= tolerance;
+      updated.push_back(e);
+    }
+    if (!ok || RemoveKnotH(p, w.knots, w.pw, u, 1, kInf) != 1) {
+      slot.blocked = true;  // until a removal nearby changes its bound or its points' errors
+      continue;
+    }
+    std::copy(updated.begin(), updated.end(), errors.begin() + k0);
+    const int before = w.ids[r - 1];  // the slot in front of the removed one survives
+    list.CommitRemoval(w, rational);
+    // Re-queue the knots whose bound may have changed, and the blocked ones whose test may have.
+    int first = before, distance = 0;
+    while (distance < TestReach(p) && list.slot(first).prev >= 0) {
+      first = list.slot(first).prev, ++distance;
+    }
+    for (int cur = first, offset = -distance; cur >= 0 && offset <= TestReach(p) + 1;
+         cur = list.slot(cur).next, ++offset) {
+      if (!list.IsKnotEnd(cur)) continue;
+      const bool near = offset >= -BoundReach(p) && offset <= BoundReach(p) + 1;
+      if (near || list.slot(cur).blocked) enqueue(cur);
+    }
+  }
+  std::vector<double> knots;
+  HPoints pw;
+  list.Export(&knots, &pw);
+  return FromHomogeneous(p, std::move(knots), pw, rational);
+}
+
+}  // namespace pbdvr::nurbs::internal

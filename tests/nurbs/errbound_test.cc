@@ -1,0 +1,276 @@
+// The error-bounded fit (P&T 9.4.4): the queued knot removal against the plain rescan it
+// replaced (kept here as the brute-force reference), and the bound checked by dense sampling on
+// noisy, sparse, closed and self-intersecting curves.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
+#include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/fit.h"
+#include "pbdvr/nurbs/fit_internal.h"
+#include "pbdvr/nurbs/knot_removal.h"
+#include "test_curves.h"
+
+namespace pbdvr::nurbs {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- Reference: the O(n^3) rescan (pbdvr before the queue), through the public Curve API ----
+
+double RefBasisValue(const Curve& curve, int index, double u) {
+  const int p = curve.degree();
+  const int span = FindSpan(p, curve.knots(), curve.num_control_points(), u);
+  if (index < span - p || index > span) return 0.0;
+  return BasisFunctions(span, u, p, curve.knots())[index - (span - p)];
+}
+
+double RefRemovalWeight(const Curve& curve, int r, int s, double u) {
+  const int p = curve.degree();
+  if ((p + s) % 2 == 0) return RefBasisValue(curve, r - (p + s) / 2, u);
+  const int i = r - p + (p - s + 1) / 2;
+  return std::min(1.0, RefBasisValue(curve, i - 1, u) + RefBasisValue(curve, i, u));
+}
+
+// Every round: the smallest bound among the knots not blocked, blocked when its error test
+// fails, all unblocked after a removal.
+Curve RescanRemoval(Curve curve, const std::vector<double>& params, std::vector<double>& errors,
+                    double tolerance) {
+  const int p = curve.degree();
+  std::vector<double> blocked;
+  for (;;) {
+    double best_bound = kInf, best_u = 0.0;
+    int best_s = 0;
+    for (const auto& [u, s] : InteriorKnots(curve)) {
+      if (std::find(blocked.begin(), blocked.end(), u) != blocked.end()) continue;
+      const double b = curve.KnotRemovalErrorBound(u);
+      if (b < best_bound) best_bound = b, best_u = u, best_s = s;
+    }
+    if (!std::isfinite(best_bound)) break;
+    const auto& knots = curve.knots();
+    const int r =
+        static_cast<int>(std::upper_bound(knots.begin(), knots.end(), best_u) - knots.begin()) - 1;
+    const double lo = knots[std::max(0, r - p - 1)];
+    const double hi = knots[std::min<int>(static_cast<int>(knots.size()) - 1, r + p + 1)];
+    const size_t k0 = std::lower_bound(params.begin(), params.end(), lo) - params.begin();
+    const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
+    std::vector<double> updated;
+    bool ok = true;
+    for (size_t k = k0; k < k1 && ok; ++k) {
+      const double e = errors[k] + best_bound * RefRemovalWeight(curve, r, best_s, params[k]);
+      ok = e <= tolerance;
+      updated.push_back(e);
+    }
+    int removed = 0;
+    Curve next = ok ? curve.RemoveKnot(best_u, 1, kInf, &removed) : curve;
+    if (!ok || removed != 1) {
+      blocked.push_back(best_u);
+      continue;
+    }
+    for (size_t k = k0; k < k1; ++k) errors[k] = updated[k - k0];
+    curve = std::move(next);
+    blocked.clear();
+  }
+  return curve;
+}
+
+// ---- Data ----
+
+// Points along a path with Gaussian noise (m); `closed` ends where it starts.
+enum class Shape { kWave, kHelix, kCircle, kFigureEight, kTrefoil };
+
+Points MakePath(Shape shape, int count, double noise, uint64_t seed) {
+  Rng rng(seed);
+  Points pts;
+  for (int i = 0; i < count; ++i) {
+    const double t = static_cast<double>(i) / (count - 1), a = 2 * M_PI * t;
+    Eigen::Vector3d q;
+    switch (shape) {
+      case Shape::kWave:
+        q = {0.5 * t, 0.2 * std::sin(6.0 * t), 0.1 * std::cos(4.0 * t)};
+        break;
+      case Shape::kHelix:  // 4 turns, radius 0.1 m, 0.2 m high
+        q = {0.1 * std::cos(4 * a), 0.1 * std::sin(4 * a), 0.2 * t};
+        break;
+      case Shape::kCircle:  // closed
+        q = {0.15 * std::cos(a), 0.15 * std::sin(a), 0.0};
+        break;
+      case Shape::kFigureEight:  // closed, crosses itself at the origin
+        q = {0.2 * std::sin(a), 0.1 * std::sin(2 * a), 0.0};
+        break;
+      case Shape::kTrefoil:  // closed, planar projection crosses itself three times
+        q = {0.1 * (std::sin(a) + 2 * std::sin(2 * a)), 0.1 * (std::cos(a) - 2 * std::cos(2 * a)),
+             0.0};
+        break;
+    }
+    if (noise > 0 && i > 0 && i + 1 < count) {
+      q += Eigen::Vector3d(rng.Normal(0, noise), rng.Normal(0, noise), rng.Normal(0, noise));
+    }
+    pts.push_back(q);
+  }
+  return pts;
+}
+
+// Upper bound on the distance from q to the curve: the nearest of 64 samples per non-empty span,
+// refined by golden section between its neighbours (a point of the curve, so never below the
+// true distance). Independent of the fit's own Newton projection.
+struct Sampled {
+  std::vector<double> u;
+  Points x;
+};
+Sampled SampleCurve(const Curve& c) {
+  Sampled s;
+  const auto& k = c.knots();
+  for (size_t i = 0; i + 1 < k.size(); ++i) {
+    if (!(k[i + 1] > k[i])) continue;
+    for (int j = 0; j < 64; ++j) s.u.push_back(k[i] + (k[i + 1] - k[i]) * j / 64.0);
+  }
+  s.u.push_back(c.u_max());
+  for (double u : s.u) s.x.push_back(c.Evaluate(u));
+  return s;
+}
+
+double SampledDistance(const Curve& c, const Sampled& s, const Point& q) {
+  size_t best = 0;
+  for (size_t i = 1; i < s.x.size(); ++i) {
+    if ((s.x[i] - q).squaredNorm() < (s.x[best] - q).squaredNorm()) best = i;
+  }
+  double lo = s.u[best > 0 ? best - 1 : 0], hi = s.u[std::min(best + 1, s.u.size() - 1)];
+  for (int it = 0; it < 80; ++it) {
+    const double a = lo + (hi - lo) * 0.381966, b = lo + (hi - lo) * 0.618034;
+    if ((c.Evaluate(a) - q).norm() < (c.Evaluate(b) - q).norm()) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  return std::min((s.x[best] - q).norm(), (c.Evaluate(0.5 * (lo + hi)) - q).norm());
+}
+
+void ExpectSameCurve(const Curve& a, const Curve& b) {
+  ASSERT_EQ(a.degree(), b.degree());
+  ASSERT_EQ(a.knots(), b.knots());
+  ASSERT_EQ(a.num_control_points(), b.num_control_points());
+  for (int i = 0; i < a.num_control_points(); ++i) {
+    ASSERT_EQ(a.control_points()[i], b.control_points()[i]) << "control point " << i;
+  }
+}
+
+// ---- The queue gives exactly the rescan's curve ----
+
+// The fit's first step: the polyline through the data, degree 1.
+TEST(KnotRemoval, SameAsRescanFromThePolyline) {
+  for (Shape shape : {Shape::kWave, Shape::kHelix, Shape::kFigureEight}) {
+    for (double tol : {0.001, 0.004, 0.02}) {
+      const Points pts = MakePath(shape, 300, 0.002, 7);
+      const std::vector<double> u = ParameterizePoints(pts, "chord");
+      std::vector<double> knots = {0.0, 0.0};
+      knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
+      knots.insert(knots.end(), {1.0, 1.0});
+      const Curve polyline(1, knots, pts);
+      std::vector<double> e_fast(pts.size(), 0.0), e_ref(pts.size(), 0.0);
+      const Curve fast = internal::RemoveKnotsWithinBound(polyline, u, e_fast, tol);
+      const Curve ref = RescanRemoval(polyline, u, e_ref, tol);
+      ExpectSameCurve(fast, ref);
+      EXPECT_EQ(e_fast, e_ref);
+      EXPECT_LT(fast.num_control_points(), polyline.num_control_points());
+      for (double e : e_fast) EXPECT_LE(e, tol);
+    }
+  }
+}
+
+// Higher degrees, uneven and multiple interior knots, starting errors already spent.
+TEST(KnotRemoval, SameAsRescanOnCubicsWithMultipleKnots) {
+  for (int p : {2, 3, 4}) {
+    for (uint64_t seed : {1, 2, 3}) {
+      const Curve base = testing::RandomCurve(p, 40, seed);
+      // Doubled knots (one in three) and a degree-raised copy (all knots of multiplicity 2).
+      Curve doubled = base;
+      const auto interior = InteriorKnots(base);
+      for (size_t j = 0; j < interior.size(); j += 3)
+        doubled = doubled.InsertKnot(interior[j].first);
+      for (const Curve& c : {base, doubled, base.ElevateDegree(1)}) {
+        Rng rng(seed);
+        std::vector<double> u;
+        for (int k = 0; k < 400; ++k) u.push_back(rng.Uniform(0, 1));
+        u.push_back(0.0), u.push_back(1.0);
+        std::sort(u.begin(), u.end());
+        std::vector<double> e_fast(u.size()), e_ref;
+        for (double& e : e_fast) e = rng.Uniform(0.0, 0.02);
+        e_ref = e_fast;
+        const Curve fast = internal::RemoveKnotsWithinBound(c, u, e_fast, 0.05);
+        const Curve ref = RescanRemoval(c, u, e_ref, 0.05);
+        ExpectSameCurve(fast, ref);
+        EXPECT_EQ(e_fast, e_ref);
+      }
+    }
+  }
+}
+
+// Several demonstrations: groups of points share one parameter.
+TEST(KnotRemoval, SameAsRescanWithRepeatedParameters) {
+  const Points line = MakePath(Shape::kWave, 60, 0.0, 1);
+  std::vector<double> u = ParameterizePoints(line, "chord");
+  std::vector<double> knots = {0.0, 0.0};
+  knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
+  knots.insert(knots.end(), {1.0, 1.0});
+  const Curve polyline(1, knots, line);
+  std::vector<double> params;
+  for (double v : u) params.insert(params.end(), 3, v);
+  std::vector<double> e_fast(params.size(), 0.003), e_ref = e_fast;
+  const Curve fast = internal::RemoveKnotsWithinBound(polyline, params, e_fast, 0.01);
+  const Curve ref = RescanRemoval(polyline, params, e_ref, 0.01);
+  ExpectSameCurve(fast, ref);
+  EXPECT_EQ(e_fast, e_ref);
+}
+
+// ---- The bound holds on hard shapes ----
+
+struct Case {
+  const char* name;
+  Shape shape;
+  int count;
+  double noise_m, tolerance_m;
+};
+
+TEST(ErrorBoundShapes, EveryPointWithinTheToleranceByDenseSampling) {
+  const Case cases[] = {
+      {"noisy wave", Shape::kWave, 400, 0.004, 0.005},
+      {"noisy helix", Shape::kHelix, 500, 0.002, 0.003},
+      {"sparse wave", Shape::kWave, 9, 0.0, 1e-4},
+      {"sparse helix", Shape::kHelix, 14, 0.001, 5e-4},
+      {"closed circle", Shape::kCircle, 200, 0.001, 0.002},
+      {"figure eight", Shape::kFigureEight, 300, 0.001, 0.002},
+      {"trefoil", Shape::kTrefoil, 400, 0.002, 0.004},
+      {"exact trefoil", Shape::kTrefoil, 300, 0.0, 1e-4},
+  };
+  for (const Case& c : cases) {
+    for (int p : {1, 3, 5}) {
+      const Points pts = MakePath(c.shape, c.count, c.noise_m, 11);
+      ErrorBoundOptions o;
+      o.degree = p;
+      o.tolerance_m = c.tolerance_m;
+      const FitResult r = FitWithinErrorBound(o, pts);
+      SCOPED_TRACE(::testing::Message() << c.name << " p=" << p);
+      ASSERT_EQ(r.status, FitStatus::kOk) << r.message;
+      EXPECT_EQ(r.curve.degree(), p);
+      EXPECT_LE(r.max_error_m, c.tolerance_m);
+      // At worst (E below the data's scatter) the polyline through the data raised to degree p.
+      EXPECT_LE(r.num_control_points, (c.count - 1) * p + 1);
+      const Sampled s = SampleCurve(r.curve);
+      double worst = 0.0;
+      for (const auto& q : pts) worst = std::max(worst, SampledDistance(r.curve, s, q));
+      EXPECT_LE(worst, c.tolerance_m * (1 + 1e-9));
+      EXPECT_EQ(r.curve.Evaluate(0), pts.front());
+      EXPECT_LT((r.curve.Evaluate(1) - pts.back()).norm(), 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pbdvr::nurbs
