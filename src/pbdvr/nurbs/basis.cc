@@ -30,9 +30,10 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
   return low;
 }
 
-std::vector<double> BasisFunctions(int span, double u, int degree,
-                                   const std::vector<double>& knots) {
-  std::vector<double> basis(degree + 1), left(degree + 1), right(degree + 1);
+void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
+                        double* scratch) {
+  double* left = scratch;
+  double* right = scratch + degree + 1;
   basis[0] = 1.0;
   for (int j = 1; j <= degree; ++j) {
     left[j] = u - knots[span + 1 - j];
@@ -45,61 +46,82 @@ std::vector<double> BasisFunctions(int span, double u, int degree,
     }
     basis[j] = saved;
   }
+}
+
+std::vector<double> BasisFunctions(int span, double u, int degree,
+                                   const std::vector<double>& knots) {
+  std::vector<double> basis(degree + 1), scratch(2 * (degree + 1));
+  BasisFunctionsInto(span, u, degree, knots.data(), basis.data(), scratch.data());
   return basis;
 }
 
-Eigen::MatrixXd BasisDerivatives(int span, double u, int degree, int order,
-                                 const std::vector<double>& knots) {
-  const int p = degree;
-  Eigen::MatrixXd ders = Eigen::MatrixXd::Zero(order + 1, p + 1);
-  Eigen::MatrixXd ndu(p + 1, p + 1);
-  std::vector<double> left(p + 1), right(p + 1);
-  ndu(0, 0) = 1.0;
+int BasisDerivativesScratch(int degree) { return (degree + 1) * (degree + 1) + 4 * (degree + 1); }
+
+void BasisDerivativesInto(int span, double u, int degree, int order, const double* knots,
+                          double* ders, double* scratch) {
+  const int p = degree, cols = p + 1;
+  double* ndu = scratch;  // (p+1) x (p+1), ndu[r * cols + c] = ndu(r, c)
+  double* left = ndu + cols * cols;
+  double* right = left + cols;
+  double* a = right + cols;  // 2 x (p+1)
+  const auto N = [&](int r, int c) -> double& { return ndu[r * cols + c]; };
+  const auto A = [&](int r, int c) -> double& { return a[r * cols + c]; };
+  std::fill(ders, ders + (order + 1) * cols, 0.0);
+  N(0, 0) = 1.0;
   for (int j = 1; j <= p; ++j) {
     left[j] = u - knots[span + 1 - j];
     right[j] = knots[span + j] - u;
     double saved = 0.0;
     for (int r = 0; r < j; ++r) {
-      ndu(j, r) = right[r + 1] + left[j - r];  // lower triangle: knot differences
-      const double temp = ndu(r, j - 1) / ndu(j, r);
-      ndu(r, j) = saved + right[r + 1] * temp;  // upper triangle: basis functions
+      N(j, r) = right[r + 1] + left[j - r];  // lower triangle: knot differences
+      const double temp = N(r, j - 1) / N(j, r);
+      N(r, j) = saved + right[r + 1] * temp;  // upper triangle: basis functions
       saved = left[j - r] * temp;
     }
-    ndu(j, j) = saved;
+    N(j, j) = saved;
   }
-  for (int j = 0; j <= p; ++j) ders(0, j) = ndu(j, p);
+  for (int j = 0; j <= p; ++j) ders[j] = N(j, p);
   const int top = std::min(order, p);
-  Eigen::MatrixXd a(2, p + 1);
   for (int r = 0; r <= p; ++r) {
     int s1 = 0, s2 = 1;
-    a(0, 0) = 1.0;
+    A(0, 0) = 1.0;
     for (int k = 1; k <= top; ++k) {
       double d = 0.0;
       const int rk = r - k, pk = p - k;
       if (r >= k) {
-        a(s2, 0) = a(s1, 0) / ndu(pk + 1, rk);
-        d = a(s2, 0) * ndu(rk, pk);
+        A(s2, 0) = A(s1, 0) / N(pk + 1, rk);
+        d = A(s2, 0) * N(rk, pk);
       }
       const int j1 = rk >= -1 ? 1 : -rk;
       const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
       for (int j = j1; j <= j2; ++j) {
-        a(s2, j) = (a(s1, j) - a(s1, j - 1)) / ndu(pk + 1, rk + j);
-        d += a(s2, j) * ndu(rk + j, pk);
+        A(s2, j) = (A(s1, j) - A(s1, j - 1)) / N(pk + 1, rk + j);
+        d += A(s2, j) * N(rk + j, pk);
       }
       if (r <= pk) {
-        a(s2, k) = -a(s1, k - 1) / ndu(pk + 1, r);
-        d += a(s2, k) * ndu(r, pk);
+        A(s2, k) = -A(s1, k - 1) / N(pk + 1, r);
+        d += A(s2, k) * N(r, pk);
       }
-      ders(k, r) = d;
+      ders[k * cols + r] = d;
       std::swap(s1, s2);
     }
   }
   double factor = p;
   for (int k = 1; k <= top; ++k) {
-    ders.row(k) *= factor;
+    for (int j = 0; j <= p; ++j) ders[k * cols + j] *= factor;
     factor *= (p - k);
   }
-  return ders;
+}
+
+Eigen::MatrixXd BasisDerivatives(int span, double u, int degree, int order,
+                                 const std::vector<double>& knots) {
+  std::vector<double> ders((order + 1) * (degree + 1)), scratch(BasisDerivativesScratch(degree));
+  BasisDerivativesInto(span, u, degree, order, knots.data(), ders.data(), scratch.data());
+  Eigen::MatrixXd out(order + 1, degree + 1);
+  for (int k = 0; k <= order; ++k) {
+    for (int j = 0; j <= degree; ++j) out(k, j) = ders[k * (degree + 1) + j];
+  }
+  return out;
 }
 
 std::vector<double> UniformClampedKnots(int degree, int num_control_points) {

@@ -17,10 +17,20 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
 std::vector<double> BasisFunctions(int span, double u, int degree,
                                    const std::vector<double>& knots);
 
+// The same into basis[0..degree] without allocating; scratch holds 2 (degree + 1) doubles.
+void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
+                        double* scratch);
+
 // Basis functions and their derivatives up to order `order` (A2.3): row k holds the k-th
 // derivatives of N_{span-degree..span}; rows beyond `degree` are zero.
 Eigen::MatrixXd BasisDerivatives(int span, double u, int degree, int order,
                                  const std::vector<double>& knots);
+
+// The same into ders (row-major, (order + 1) x (degree + 1)) without allocating; scratch holds
+// BasisDerivativesScratch(degree) doubles.
+int BasisDerivativesScratch(int degree);
+void BasisDerivativesInto(int span, double u, int degree, int order, const double* knots,
+                          double* ders, double* scratch);
 
 // A clamped knot vector of `degree` for `num_control_points` control points with the interior
 // knots equally spaced on [0, 1].

@@ -5,6 +5,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/fit_internal.h"
 
 namespace pbdvr::nurbs {
 
@@ -62,10 +63,28 @@ bool Curve::is_rational() const {
   return std::any_of(weights_.begin(), weights_.end(), [](double w) { return w != 1.0; });
 }
 
+namespace {
+
+// Stack buffers for the usual small degrees, the heap beyond (no allocation per evaluation).
+class Scratch {
+ public:
+  explicit Scratch(size_t size) : heap_(size > kSmall ? size : 0) {}
+  double* data() { return heap_.empty() ? small_ : heap_.data(); }
+
+ private:
+  static constexpr size_t kSmall = 512;
+  double small_[kSmall];
+  std::vector<double> heap_;
+};
+
+}  // namespace
+
 Point Curve::Evaluate(double u) const {
   u = std::clamp(u, u_min(), u_max());
   const int span = FindSpan(degree_, knots_, num_control_points(), u);
-  const std::vector<double> n = BasisFunctions(span, u, degree_, knots_);
+  Scratch buffer(3 * (degree_ + 1));
+  double* n = buffer.data();
+  BasisFunctionsInto(span, u, degree_, knots_.data(), n, n + degree_ + 1);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double wsum = 0.0;
   for (int j = 0; j <= degree_; ++j) {
@@ -78,20 +97,37 @@ Point Curve::Evaluate(double u) const {
 }
 
 std::vector<Eigen::Vector3d> Curve::Derivatives(double u, int order) const {
-  u = std::clamp(u, u_min(), u_max());
-  const int span = FindSpan(degree_, knots_, num_control_points(), u);
-  const Eigen::MatrixXd nd = BasisDerivatives(span, u, degree_, order, knots_);
+  std::vector<Eigen::Vector3d> c(order + 1);
+  internal::DerivativesTo(*this, u, order, c.data());
+  return c;
+}
+
+void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* c) {
+  const int degree_ = curve.degree();
+  const auto& knots_ = curve.knots();
+  const auto& weights_ = curve.weights();
+  const auto& points_ = curve.control_points();
+  u = std::clamp(u, curve.u_min(), curve.u_max());
+  const int span = FindSpan(degree_, knots_, curve.num_control_points(), u);
+  const int cols = degree_ + 1;
+  Scratch buffer((order + 1) * cols + BasisDerivativesScratch(degree_) + 4 * (order + 1));
+  double* nd = buffer.data();
+  BasisDerivativesInto(span, u, degree_, order, knots_.data(), nd, nd + (order + 1) * cols);
   // Derivatives of the homogeneous curve A(u) = sum N w P and w(u) = sum N w (A4.2).
-  std::vector<Eigen::Vector3d> a(order + 1, Eigen::Vector3d::Zero());
-  std::vector<double> w(order + 1, 0.0);
+  double* w = nd + (order + 1) * cols + BasisDerivativesScratch(degree_);
+  std::vector<Eigen::Vector3d> a_heap;
+  Eigen::Vector3d a_small[4];
+  if (order + 1 > 4) a_heap.resize(order + 1);
+  Eigen::Vector3d* a = order + 1 > 4 ? a_heap.data() : a_small;
   for (int k = 0; k <= order; ++k) {
+    a[k] = Eigen::Vector3d::Zero();
+    w[k] = 0.0;
     for (int j = 0; j <= degree_; ++j) {
       const int i = span - degree_ + j;
-      a[k] += nd(k, j) * weights_[i] * points_[i];
-      w[k] += nd(k, j) * weights_[i];
+      a[k] += nd[k * cols + j] * weights_[i] * points_[i];
+      w[k] += nd[k * cols + j] * weights_[i];
     }
   }
-  std::vector<Eigen::Vector3d> c(order + 1);
   for (int k = 0; k <= order; ++k) {
     Eigen::Vector3d v = a[k];
     double binom = 1.0;  // C(k, i)
@@ -101,7 +137,6 @@ std::vector<Eigen::Vector3d> Curve::Derivatives(double u, int order) const {
     }
     c[k] = v / w[0];
   }
-  return c;
 }
 
 double Curve::Curvature(double u) const {

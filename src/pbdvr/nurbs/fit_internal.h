@@ -18,6 +18,9 @@ void RequireParams(const Points& points, const std::vector<double>& params);
 Curve SolveLeastSquares(const Points& points, const std::vector<double>& params, int degree,
                         std::vector<double> knots);
 
+// Curve::Derivatives into out[0..order], without allocating (the projections' inner loop).
+void DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* out);
+
 // Newton projection of q onto the curve starting from u0 (stays near u0): returns the new
 // parameter; *distance = |C(u) - q| which is never above |C(u0) - q|.
 double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, double* distance);

@@ -42,17 +42,36 @@ int LocalSpan(const Window& w, double u, double u_max) {
 
 // The change of the curve at u caused by removing the window's knot (multiplicity s) once, per
 // unit of its bound B (P&T 9.4.4): N_{i,p}(u) with i = r - (p+s)/2 when p + s is even; when odd
-// the two control points i-1 and i next to the mismatch share it (a conservative sum).
-double RemovalWeight(const Window& w, int p, int s, double u, double u_max) {
-  const int span = LocalSpan(w, u, u_max);
-  const auto basis = [&](const std::vector<double>& n, int index) {
-    return index < span - p || index > span ? 0.0 : n[index - (span - p)];
-  };
-  const std::vector<double> n = BasisFunctions(span, u, p, w.knots);
-  if ((p + s) % 2 == 0) return basis(n, w.r - (p + s) / 2);
-  const int i = w.r - p + (p - s + 1) / 2;
-  return std::min(1.0, basis(n, i - 1) + basis(n, i));
-}
+// the two control points i-1 and i next to the mismatch share it (a conservative sum). Called
+// for increasing u, so the span is found by walking on.
+class RemovalWeights {
+ public:
+  RemovalWeights(const Window& w, int p, int s, double u_max)
+      : w_(w), p_(p), s_(s), u_max_(u_max), n_(p + 1), scratch_(2 * (p + 1)) {}
+
+  double operator()(double u) {
+    const int count = static_cast<int>(w_.knots.size());
+    if (u >= u_max_ || span_ < 0) {
+      span_ = LocalSpan(w_, u, u_max_);
+    } else {
+      while (span_ + 1 < count && w_.knots[span_ + 1] <= u) ++span_;
+    }
+    BasisFunctionsInto(span_, u, p_, w_.knots.data(), n_.data(), scratch_.data());
+    if ((p_ + s_) % 2 == 0) return Basis(w_.r - (p_ + s_) / 2);
+    const int i = w_.r - p_ + (p_ - s_ + 1) / 2;
+    return std::min(1.0, Basis(i - 1) + Basis(i));
+  }
+
+ private:
+  double Basis(int index) const {
+    return index < span_ - p_ || index > span_ ? 0.0 : n_[index - (span_ - p_)];
+  }
+  const Window& w_;
+  int p_, s_;
+  double u_max_;
+  int span_ = -1;
+  std::vector<double> n_, scratch_;
+};
 
 // Windows: a knot's bound reads p + 1 slots before it and p + 2 after (A5.8); its error test
 // reads the spans of the points within [u_{r-p-1}, u_{r+p+1}] and their basis functions, at most
@@ -75,17 +94,32 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
   const double u_max = list.u_max();
   using Entry = std::tuple<double, double, int, int>;  // bound, knot, slot, stamp
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const auto bound_of = [&](int id) {
+    const Window w = list.Cut(id, BoundBack(p), BoundAhead(p));
+    return RemovalBoundH(p, w.knots, w.pw, list.slot(id).knot);
+  };
+  // (Re)queues a knot unless its valid entry already has this bound: far fewer stale entries.
   const auto enqueue = [&](int id) {
     Slot& slot = list.slot(id);
+    const double bound = bound_of(id);
+    if (slot.queued && bound == slot.bound) return;
     slot.blocked = false;
     ++slot.stamp;
-    const Window w = list.Cut(id, BoundBack(p), BoundAhead(p));
-    const double bound = RemovalBoundH(p, w.knots, w.pw, slot.knot);
     // Knots whose bound is infinite or NaN are never chosen (as by the rescan's "b < best").
-    if (std::isfinite(bound)) queue.emplace(bound, slot.knot, id, slot.stamp);
+    slot.queued = std::isfinite(bound);
+    slot.bound = bound;
+    if (slot.queued) queue.emplace(bound, slot.knot, id, slot.stamp);
   };
-  for (int id = list.head(); id >= 0; id = list.slot(id).next) {
-    if (list.IsKnotEnd(id)) enqueue(id);
+  {
+    std::vector<Entry> initial;
+    for (int id = list.head(); id >= 0; id = list.slot(id).next) {
+      if (!list.IsKnotEnd(id)) continue;
+      Slot& slot = list.slot(id);
+      slot.bound = bound_of(id);
+      slot.queued = std::isfinite(slot.bound);
+      if (slot.queued) initial.emplace_back(slot.bound, slot.knot, id, slot.stamp);
+    }
+    queue = decltype(queue)(std::greater<>(), std::move(initial));  // heapify: O(n)
   }
   std::vector<double> updated;
   while (!queue.empty()) {
@@ -93,6 +127,7 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
     queue.pop();
     Slot& slot = list.slot(id);
     if (!slot.alive || slot.stamp != stamp) continue;
+    slot.queued = false;
     Window w = list.Cut(id, TestBack(p), TestAhead(p));
     const int r = w.r, s = Multiplicity(w.knots, u);
     // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
@@ -101,8 +136,9 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
     const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
     updated.clear();
     bool ok = true;
+    RemovalWeights weight(w, p, s, u_max);
     for (size_t k = k0; k < k1 && ok; ++k) {
-      const double e = errors[k] + bound * RemovalWeight(w, p, s, params[k], u_max);
+      const double e = errors[k] + bound * weight(params[k]);
       ok = e <= tolerance;
       updated.push_back(e);
     }

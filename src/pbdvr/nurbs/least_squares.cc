@@ -29,10 +29,11 @@ Curve SolveLeastSquares(const Points& points, const std::vector<double>& params,
     // N^T N is banded (half-bandwidth p): accumulate it densely by band, then solve sparse.
     Eigen::MatrixXd band = Eigen::MatrixXd::Zero(unknowns, p + 1);
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
+    std::vector<double> basis(p + 1), scratch(2 * (p + 1));
     for (int k = 1; k < m; ++k) {
       const double u = params[k];
       const int span = FindSpan(p, knots, n + 1, u);
-      const std::vector<double> basis = BasisFunctions(span, u, p, knots);
+      BasisFunctionsInto(span, u, p, knots.data(), basis.data(), scratch.data());
       Eigen::Vector3d r = points[k];
       const int first = span - p;
       if (first == 0) r -= basis[0] * q0;
@@ -91,7 +92,8 @@ double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, dou
   double u = u0;
   double best = (curve.Evaluate(u) - q).norm();
   for (int it = 0; it < 12; ++it) {
-    const auto d = curve.Derivatives(u, 2);
+    Eigen::Vector3d d[3];
+    DerivativesTo(curve, u, 2, d);
     const Eigen::Vector3d diff = d[0] - q;
     const double f = d[1].dot(diff);
     const double fp = d[2].dot(diff) + d[1].squaredNorm();

@@ -22,6 +22,8 @@ struct Slot {
   int stamp = 0;         // for queues keyed by slot: entries with another stamp are stale
   bool alive = true;     // false once unlinked
   bool blocked = false;  // for the greedy removal: failed its error test
+  bool queued = false;   // has a valid queue entry, with `bound` as its key
+  double bound = 0.0;
 };
 
 // Consecutive slots copied out.
