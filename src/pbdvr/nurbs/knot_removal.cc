@@ -94,9 +94,10 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
   const double u_max = list.u_max();
   using Entry = std::tuple<double, double, int, int>;  // bound, knot, slot, stamp
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  Window around;  // reused: no allocation per bound
   const auto bound_of = [&](int id) {
-    const Window w = list.Cut(id, BoundBack(p), BoundAhead(p));
-    return RemovalBoundH(p, w.knots, w.pw, list.slot(id).knot);
+    list.CutInto(id, BoundBack(p), BoundAhead(p), &around);
+    return RemovalBoundH(p, around.knots, around.pw, list.slot(id).knot);
   };
   // (Re)queues a knot unless its valid entry already has this bound: far fewer stale entries.
   const auto enqueue = [&](int id) {
@@ -122,13 +123,14 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
     queue = decltype(queue)(std::greater<>(), std::move(initial));  // heapify: O(n)
   }
   std::vector<double> updated;
+  Window w;
   while (!queue.empty()) {
     const auto [bound, u, id, stamp] = queue.top();
     queue.pop();
     Slot& slot = list.slot(id);
     if (!slot.alive || slot.stamp != stamp) continue;
     slot.queued = false;
-    Window w = list.Cut(id, TestBack(p), TestAhead(p));
+    list.CutInto(id, TestBack(p), TestAhead(p), &w);
     const int r = w.r, s = Multiplicity(w.knots, u);
     // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
     const double lo = w.knots[r - p - 1], hi = w.knots[r + p + 1];

@@ -23,20 +23,26 @@ bool SlotCurve::IsKnotEnd(int id) const {
 }
 
 Window SlotCurve::Cut(int id, int back, int fwd) const {
+  Window w;
+  CutInto(id, back, fwd, &w);
+  return w;
+}
+
+void SlotCurve::CutInto(int id, int back, int fwd, Window* w) const {
   int first = id, last = id;
   for (int k = 0; k < back && slots_[first].prev >= 0; ++k) first = slots_[first].prev;
   for (int k = 0; k < fwd && slots_[last].next >= 0; ++k) last = slots_[last].next;
-  Window w;
+  w->ids.clear();
+  w->knots.clear();
+  w->pw.clear();
   for (int cur = first;; cur = slots_[cur].next) {
-    if (cur == id) w.r = static_cast<int>(w.ids.size());
-    w.ids.push_back(cur);
-    w.knots.push_back(slots_[cur].knot);
+    if (cur == id) w->r = static_cast<int>(w->ids.size());
+    w->ids.push_back(cur);
+    w->knots.push_back(slots_[cur].knot);
     if (cur == last) break;
   }
-  const int points = static_cast<int>(w.ids.size()) - p_ - 1;
-  w.pw.reserve(points);
-  for (int j = 0; j < points; ++j) w.pw.push_back(slots_[w.ids[j]].pw);
-  return w;
+  const int points = static_cast<int>(w->ids.size()) - p_ - 1;
+  for (int j = 0; j < points; ++j) w->pw.push_back(slots_[w->ids[j]].pw);
 }
 
 void SlotCurve::CommitRemoval(const Window& w, bool rational) {

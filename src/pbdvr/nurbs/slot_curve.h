@@ -49,6 +49,8 @@ class SlotCurve {
   bool IsKnotEnd(int id) const;
   // Slots from `back` before `id` to `fwd` after it (fewer at the ends of the list).
   Window Cut(int id, int back, int fwd) const;
+  // The same into *w, reusing its buffers.
+  void CutInto(int id, int back, int fwd, Window* w) const;
   // A5.8 removed the knot at w.r once on the window (w.knots, w.pw updated): unlinks slot
   // ids[r] and stores the window's new points in the surviving slots (so every other slot keeps
   // its knot, and queue entries keyed by slot stay valid). `rational` keeps weights; otherwise
