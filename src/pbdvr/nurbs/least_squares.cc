@@ -30,9 +30,16 @@ Curve SolveLeastSquares(const Points& points, const std::vector<double>& params,
     Eigen::MatrixXd band = Eigen::MatrixXd::Zero(unknowns, p + 1);
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
     std::vector<double> basis(p + 1), scratch(2 * (p + 1));
+    int span = p;
     for (int k = 1; k < m; ++k) {
       const double u = params[k];
-      const int span = FindSpan(p, knots, n + 1, u);
+      // Parameters usually increase: walk on from the last span (the span FindSpan gives, the
+      // last one with knots[span] <= u); otherwise, and at the right end, search.
+      if (u >= knots[n + 1] || u < knots[span]) {
+        span = FindSpan(p, knots, n + 1, u);
+      } else {
+        while (span < n && knots[span + 1] <= u) ++span;
+      }
       BasisFunctionsInto(span, u, p, knots.data(), basis.data(), scratch.data());
       Eigen::Vector3d r = points[k];
       const int first = span - p;
