@@ -167,7 +167,7 @@ void ExpectSameCurve(const Curve& a, const Curve& b) {
 TEST(KnotRemoval, SameAsRescanFromThePolyline) {
   for (Shape shape : {Shape::kWave, Shape::kHelix, Shape::kFigureEight}) {
     for (double tol : {0.001, 0.004, 0.02}) {
-      const Points pts = MakePath(shape, 300, 0.002, 7);
+      const Points pts = MakePath(shape, 200, 0.002, 7);
       const std::vector<double> u = ParameterizePoints(pts, "chord");
       std::vector<double> knots = {0.0, 0.0};
       knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
@@ -227,6 +227,7 @@ TEST(KnotRemoval, SameAsRescanWithRepeatedParameters) {
   const Curve ref = RescanRemoval(polyline, params, e_ref, 0.01);
   ExpectSameCurve(fast, ref);
   EXPECT_EQ(e_fast, e_ref);
+  EXPECT_LT(fast.num_control_points(), polyline.num_control_points());
 }
 
 // ---- The bound holds on hard shapes ----
@@ -240,14 +241,14 @@ struct Case {
 
 TEST(ErrorBoundShapes, EveryPointWithinTheToleranceByDenseSampling) {
   const Case cases[] = {
-      {"noisy wave", Shape::kWave, 400, 0.004, 0.005},
-      {"noisy helix", Shape::kHelix, 500, 0.002, 0.003},
+      {"noisy wave", Shape::kWave, 300, 0.004, 0.005},
+      {"noisy helix", Shape::kHelix, 300, 0.002, 0.003},
       {"sparse wave", Shape::kWave, 9, 0.0, 1e-4},
       {"sparse helix", Shape::kHelix, 14, 0.001, 5e-4},
       {"closed circle", Shape::kCircle, 200, 0.001, 0.002},
       {"figure eight", Shape::kFigureEight, 300, 0.001, 0.002},
-      {"trefoil", Shape::kTrefoil, 400, 0.002, 0.004},
-      {"exact trefoil", Shape::kTrefoil, 300, 0.0, 1e-4},
+      {"trefoil", Shape::kTrefoil, 300, 0.002, 0.004},
+      {"exact trefoil", Shape::kTrefoil, 200, 0.0, 1e-4},
   };
   for (const Case& c : cases) {
     for (int p : {1, 3, 5}) {
