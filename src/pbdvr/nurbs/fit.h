@@ -8,7 +8,8 @@
 // - global approximation within an error bound E (P&T 9.4.4): from the piecewise-linear curve
 //   through the data, for each degree remove as many knots as the bound allows, raise the degree,
 //   refit, re-project; a final least-squares refit; the result is checked against E (and refined
-//   with extra knots until it holds).
+//   with extra knots until it holds). The removal keeps the bounds in a priority queue (P&T
+//   A9.1) over a linked list of knots, O(n log n) for n knots (knot_removal.h).
 // Fitted curves are non-rational, clamped, on the domain [0, 1].
 
 #include <string>
