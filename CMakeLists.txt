@@ -57,6 +57,23 @@ endforeach()
 
 add_subdirectory(apps/pbdvr)
 
+# Python bindings (python/README.md): on by default when Python's headers and pybind11 are found
+# (not in the sanitizer and partial builds, which do not build every module).
+# Debian's interpreter (python3-numpy, -pytest, -scipy), not a python3 earlier on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+set(_pbdvr_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND AND NOT PBDVR_ONLY AND NOT PBDVR_SANITIZE)
+  set(_pbdvr_python_default ON)
+endif()
+option(PBDVR_PYTHON "Build the pbdvr Python module (python/)" ${_pbdvr_python_default})
+if(PBDVR_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(PBDVR_BUILD_TESTS OR PBDVR_BUILD_BENCHMARKS OR PBDVR_BUILD_FUZZERS)
   file(GLOB _test_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
   foreach(d ${_test_dirs})
