@@ -17,6 +17,8 @@ PACKAGES=(
   libspdlog-dev
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+  # Python bindings (python/) and their tests
+  pybind11-dev python3-dev python3-pytest python3-scipy
 )
 
 missing=()

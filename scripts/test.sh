@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test:
-#   1. Release build of everything, all ctest suites (unit, cli, slow);
+#   1. Release build of everything, all ctest suites (unit, cli, slow), the Python tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests, run;
 #   3. libFuzzer targets (CSV importer, session reader) for a bounded time, when clang is present;
 #   4. clang-format check of every C++ file.
@@ -22,6 +22,11 @@ cmake --build build -j"$JOBS"
 
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
+
+# Python bindings against the CLI of the same build (python/README.md). Debian's interpreter;
+# pytest exits 5 when it collects nothing, which fails this stage like any other failure.
+stamp "tests (python)"
+PYTHONPATH=build/python /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
 
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   stamp "sanitizer build (ASan + UBSan, unit tests)"
@@ -58,6 +63,6 @@ else
 fi
 
 stamp "clang-format check"
-files=$(git ls-files '*.cc' '*.h' | grep -E '^(src|apps|tests)/')
+files=$(git ls-files '*.cc' '*.h' | grep -E '^(src|apps|tests|python)/')
 clang-format --dry-run --Werror $files
 stamp "all tests passed"
