@@ -19,10 +19,11 @@ target_link_libraries(pbdvr_python PRIVATE pbdvr_session pbdvr_signal pbdvr_hmm 
 # built from pbdvr never clash and the linker may bind them locally.
 target_link_options(pbdvr_python PRIVATE -Wl,--exclude-libs,ALL)
 
-# A shared object can only contain position-independent code: the libraries are built with
-# -fPIC when the module is built (same compile time; Debian's default -fPIE objects cannot be
-# linked into a .so: thread_local and extern data use executable-only relocations).
-foreach(m ${PBDVR_MODULES})
+# A shared object can only contain position-independent code: the libraries the module links
+# (and theirs) are built with -fPIC when the module is built (same compile time, and the CLI
+# and tests link the same objects; Debian's default -fPIE objects cannot go into a .so, their
+# thread_local and extern data accesses use executable-only relocations).
+foreach(m core session hand signal hmm nurbs traj scene task robot grasp stats fixtures)
   if(TARGET pbdvr_${m})
     set_target_properties(pbdvr_${m} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
