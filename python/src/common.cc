@@ -113,8 +113,7 @@ Eigen::Isometry3d ToPose(const py::handle& obj, std::string_view what) {
 }
 
 std::vector<Eigen::MatrixXd> ToMatrixList(const py::handle& obj, std::string_view what, long cols) {
-  if (py::isinstance<py::array>(obj) || !py::isinstance<py::sequence>(obj) ||
-      py::isinstance<py::str>(obj)) {
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj)) {
     Fail("{}: expected a list of arrays", what);
   }
   std::vector<Eigen::MatrixXd> out;
@@ -196,6 +195,8 @@ void ApplyOptions(OptionRegistry& registry, const py::handle& options) {
       text = py::cast<bool>(v) ? "true" : "false";
     } else if (py::isinstance<py::int_>(v) || py::isinstance<py::str>(v)) {
       text = py::cast<std::string>(py::str(v));
+    } else if (py::hasattr(v, "__index__")) {  // NumPy integers
+      text = py::cast<std::string>(py::str(py::int_(py::reinterpret_borrow<py::object>(v))));
     } else if (py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")) {
       text = py::cast<std::string>(py::repr(py::float_(py::reinterpret_borrow<py::object>(v))));
     } else {

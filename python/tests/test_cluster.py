@@ -73,10 +73,9 @@ def test_distance_filter_brute_force():
     rng = np.random.default_rng(2)
     pts = np.cumsum(rng.normal(scale=0.01, size=(200, 3)), axis=0)
     kept = [0]
-    for i in range(1, len(pts)):
+    for i in range(1, len(pts) - 1):
         if np.linalg.norm(pts[i] - pts[kept[-1]]) >= 0.02:
             kept.append(i)
-    if kept[-1] != len(pts) - 1:
-        kept.append(len(pts) - 1)
+    kept.append(len(pts) - 1)  # the last sample is always kept
     np.testing.assert_array_equal(pbdvr.distance_filter_indices(pts, 0.02), kept)
     np.testing.assert_array_equal(pbdvr.distance_filter(pts, 0.02), pts[kept])
