@@ -320,7 +320,7 @@ void BindTraj(py::module_& m) {
       py::arg("curve"), py::arg("options") = py::none(), py::arg("demo_points") = py::none(),
       py::arg("frame_from_curve") = py::none(),
       "`pbdvr trajectory`: waypoints along a curve at a speed with an acceleration limit. "
-      "Options 'trajectory.speed_m_s', 'trajectory.max_accel_m_s2', 'trajectory.profile', ... "
+      "Options 'trajectory.speed', 'trajectory.max_accel', 'trajectory.profile', ... "
       "Returns t, s, u, positions, velocities (arrays), length_m, duration_s, "
       "max_deviation_m, summary and json (the file `pbdvr trajectory` writes).");
   AddStage("trajectory", [] { return DescribeStage<TrajectoryExportOptions>("trajectory"); });

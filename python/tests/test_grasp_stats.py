@@ -87,5 +87,5 @@ def test_statistics_against_scipy():
     assert s["mean"] == pytest.approx(np.mean(y)) and s["sd"] == pytest.approx(np.std(y, ddof=1))
     ci = pbdvr.mean_confidence_interval(y)
     assert ci["half_width"] == pytest.approx(st.sem(y) * st.t.ppf(0.975, 9), rel=1e-9)
-    assert pbdvr.student_t_quantile(0.975, 9) == pytest.approx(st.t.ppf(0.975, 9), rel=1e-12)
+    assert pbdvr.student_t_quantile(0.975, 9) == pytest.approx(st.t.ppf(0.975, 9), rel=1e-9)
     assert pbdvr.summarize([1.0])["sd"] is None

@@ -67,7 +67,7 @@ def test_trajectory_and_simulate_equal_cli(cli, work):
     cli("trajectory", curve_path, "--speed", 0.1, "--max-accel", 0.5, "--robot", "puma560",
         "-o", traj)
     curve = pbdvr.Curve.read(str(curve_path))
-    tr = pbdvr.trajectory(curve, {"speed": 0.1, "max-accel": 0.5})
+    tr = pbdvr.trajectory(curve, {"trajectory.speed": 0.1, "trajectory.max_accel": 0.5})
     j = json.loads(traj.read_text())
     np.testing.assert_array_equal(tr["t"], [w["t"] for w in j["waypoints"]])
     np.testing.assert_array_equal(tr["positions"][:, 0], [w["x"] for w in j["waypoints"]])
