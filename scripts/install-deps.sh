@@ -24,6 +24,8 @@ PACKAGES=(
   libmatio-dev libzip-dev octave python3-h5py
   # the Python side-by-side of the learning pipeline (scripts/bench_python_pipeline.py)
   python3-scipy python3-sklearn
+  # Python bindings (python/) and their tests
+  pybind11-dev python3-dev python3-pytest python3-scipy
 )
 
 missing=()
