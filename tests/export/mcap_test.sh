@@ -4,6 +4,7 @@
 # (scripts/test.sh runs it). Usage: mcap_test.sh PBDVR_BINARY
 set -euo pipefail
 pbdvr=$1
+py=${PBDVR_PYTHON:-python3}
 here=$(cd "$(dirname "$0")" && pwd)
 if [ ! -d "$here/mcap_reader/node_modules/@mcap/core" ]; then
   echo "mcap_test: run 'npm ci --prefix tests/export/mcap_reader' first" >&2
@@ -21,10 +22,10 @@ for c in zstd lz4 none; do
     -o "$tmp/take_$c.mcap" > /dev/null
 done
 read_mcap "$tmp/take_zstd.mcap" "$tmp/take_zstd.json"
-python3 "$here/compare_mcap.py" session "$tmp/take.db" "$tmp/take_zstd.json"
+"$py" "$here/compare_mcap.py" session "$tmp/take.db" "$tmp/take_zstd.json"
 for c in lz4 none; do
   read_mcap "$tmp/take_$c.mcap" "$tmp/take_$c.json"
-  python3 "$here/compare_mcap.py" session "$tmp/take.db" "$tmp/take_$c.json"
+  "$py" "$here/compare_mcap.py" session "$tmp/take.db" "$tmp/take_$c.json"
 done
 
 # Same input, same bytes.
@@ -37,7 +38,7 @@ cmp "$tmp/take_zstd.mcap" "$tmp/again.mcap"
 if [ -f "$tmp/sim/joints.json" ]; then
   "$pbdvr" export "$tmp/sim" --what mcap -o "$tmp/sim.mcap" > /dev/null
   read_mcap "$tmp/sim.mcap" "$tmp/sim.json"
-  python3 "$here/compare_mcap.py" simulate "$tmp/sim" "$tmp/sim.json"
+  "$py" "$here/compare_mcap.py" simulate "$tmp/sim" "$tmp/sim.json"
 else
   echo "mcap_test: simulate wrote no joints.json" >&2
   exit 1
