@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_inputs.h"
 #include "cli_options.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
@@ -108,17 +109,24 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "postures",
         "Grasp postures CSV from sessions: glove angles, contacts and contact "
         "normals (hand frame) at each grasp event");
-    cmd->footer("Example:\n  pbdvr grasp postures a.db b.db -o postures.csv");
+    cmd->footer(
+        "Sessions: files, folders (--recursive), quoted glob patterns or a manifest CSV.\n"
+        "Example:\n  pbdvr synth ch5-grasp --seed 1 -o /tmp/g5 && pbdvr grasp postures "
+        "/tmp/g5/demo.db -o /tmp/g5/postures_again.csv");
     struct State : StageFlags<SessionPostureOptions> {
+      InputArgs inputs;
       std::vector<std::string> sessions;
       std::string out;
     };
     auto st = std::make_shared<State>();
-    cmd->add_option("SESSION", st->sessions, "session file(s)")->required();
+    st->inputs.Add(cmd, "SESSION", "session file(s)");
     cmd->add_option("-o,--output", st->out, "postures CSV to write")->required();
     st->Bind(cmd, "postures");
     cmd->callback([st] {
       st->Resolve();
+      for (const auto& input : st->inputs.Expand({".db"}).inputs) {
+        st->sessions.push_back(input.path);
+      }
       std::vector<Posture> all;
       for (const auto& s : st->sessions) {
         auto p = PosturesFromSession(st->options, s);
