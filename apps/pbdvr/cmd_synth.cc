@@ -54,12 +54,14 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
   cmd->footer(
       "Examples:\n"
       "  pbdvr synth list\n"
-      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db");
+      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db\n"
+      "  pbdvr synth cohort --subjects 5 --sessions-per-subject 4 --seed 1 -o /tmp/study");
   struct State {
     std::string name;
     std::string seed = "1";
     std::string out;
     bool overwrite = false;
+    int subjects = 0, sessions_per_subject = 0;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("NAME", st->name, "generator name, or 'list' (also LIST)")->required();
@@ -68,6 +70,11 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       ->type_name("UINT");
   cmd->add_option("-o,--output", st->out, "output path (session file, folder or CSV)");
   cmd->add_flag("--overwrite", st->overwrite, "replace an existing output");
+  cmd->add_option("--subjects", st->subjects, "study generators (cohort): number of subjects")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--sessions-per-subject", st->sessions_per_subject,
+                  "study generators (cohort): sessions per subject")
+      ->check(CLI::PositiveNumber);
   cmd->callback([st] {
     if (st->name == "list" || st->name == "LIST") {
       PrintList();
@@ -79,6 +86,12 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
     if (st->out.empty()) throw UsageError("synth " + st->name + ": -o OUT is required");
     request.out = st->out;
     request.overwrite = st->overwrite;
+    if ((st->subjects || st->sessions_per_subject) && !generator.sized) {
+      throw UsageError("synth " + st->name +
+                       ": --subjects / --sessions-per-subject apply to study generators only");
+    }
+    request.subjects = st->subjects;
+    request.sessions_per_subject = st->sessions_per_subject;
     if (!request.overwrite && std::filesystem::exists(request.out)) {
       Fail("{}: already exists (use --overwrite to replace it)", request.out);
     }

@@ -16,6 +16,7 @@ std::vector<Generator> Ch4NurbsGenerators();     // ch4_nurbs.cc
 std::vector<Generator> Ch4LearningGenerators();  // ch4_learning.cc
 std::vector<Generator> Ch5GraspGenerators();     // ch5_grasp.cc
 std::vector<Generator> Ch6FixturesGenerators();  // ch6_fixtures.cc
+std::vector<Generator> CohortGenerators();       // cohort.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
@@ -29,6 +30,7 @@ const std::vector<Generator>& Generators() {
     add(Ch4LearningGenerators());
     add(Ch5GraspGenerators());
     add(Ch6FixturesGenerators());
+    add(CohortGenerators());
     return g;
   }();
   return all;

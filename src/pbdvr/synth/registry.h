@@ -13,6 +13,9 @@ struct GeneratorRequest {
   uint64_t seed = 1;
   std::string out;         // a session file, a folder, or a CSV, as the generator says
   bool overwrite = false;  // replace an existing output
+  // Study generators only (Generator::sized): 0 = the generator's default.
+  int subjects = 0;              // --subjects N
+  int sessions_per_subject = 0;  // --sessions-per-subject K
 };
 
 struct Generator {
@@ -21,6 +24,7 @@ struct Generator {
   std::string description;  // one line for `pbdvr synth LIST`
   // Writes the output atomically (temp then rename); returns a one-line summary.
   std::function<std::string(const GeneratorRequest&)> run;
+  bool sized = false;  // takes --subjects / --sessions-per-subject (a whole study)
 };
 
 const std::vector<Generator>& Generators();
