@@ -144,9 +144,10 @@ void AddTables(CLI::App* group) {
       "(sessions, demonstrations, grasp recognition, peg-in-hole success) as CSV, Markdown, "
       "LaTeX");
   cmd->footer(
-      "Example (inside a study folder after `snakemake -j 2`):\n"
-      "  pbdvr workflow tables --manifest manifest.csv --results results/sessions \\\n"
-      "    --predictions results/groups/subject/*/predictions.csv -o /tmp/tables\n"
+      "Example (after the `pbdvr workflow init --help` example and cd /tmp/study-run &&\n"
+      "snakemake -j 2):\n"
+      "  pbdvr workflow tables --manifest /tmp/study-run/manifest.csv \\\n"
+      "    --results /tmp/study-run/results/sessions -o /tmp/tables\n"
       "Reads results/<session stem>/info.json and demos.csv | postures.csv | trials.csv by the\n"
       "manifest's kind; writes subjects.{csv,md,tex} and conditions.{csv,md,tex}.");
   struct State {
@@ -244,8 +245,9 @@ void AddCompare(CLI::App* group) {
       "Comparison table of a parameter sweep: one row per learn output folder, named by its "
       "parent folder KEY=VALUE,KEY=VALUE (as the workflow's sweep writes them)");
   cmd->footer(
-      "Example (after a workflow run with a sweep):\n"
-      "  pbdvr workflow compare results/sweep/*/learn -o /tmp/comparison\n"
+      "Example (after the `pbdvr workflow init --help` example and cd /tmp/study-run &&\n"
+      "snakemake -j 2, whose config has a sweep):\n"
+      "  pbdvr workflow compare /tmp/study-run/results/sweep/*/learn -o /tmp/comparison\n"
       "Columns: the swept keys, demos, clusters, converged, trajectories, control_points,\n"
       "length_m (means over trajectories), max_fit_error_m. Writes comparison.{csv,md,tex}.");
   auto dirs = std::make_shared<std::vector<std::string>>();
