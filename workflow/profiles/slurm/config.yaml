@@ -8,6 +8,9 @@ cluster: >-
   sbatch --parsable --job-name=pbdvr.{rule} --cpus-per-task={threads}
   --mem={resources.mem_mb}M --time={resources.runtime}
   --output=logs/slurm/{rule}.%j.log
+# Short jobs are packed: one Slurm job runs the per-session jobs of 10 sessions, or the jobs of
+# 8 groups (the rules' `group:` in the Snakefile); the study-wide jobs run alone.
+group-components: ["session=10", "group=8"]
 cluster-status: status.py
 cluster-cancel: scancel
 jobs: 16
