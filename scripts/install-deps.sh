@@ -17,6 +17,9 @@ PACKAGES=(
   libspdlog-dev
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+  # batch workflow (workflow/): Snakemake, and a local single-node Slurm with accounting for
+  # its tests (scripts/slurm-local.sh; iproute2 for its loopback-only network namespace)
+  snakemake slurmctld slurmd slurmdbd slurm-client munge mariadb-server iproute2
 )
 
 missing=()

@@ -23,6 +23,9 @@ cmake --build build -j"$JOBS"
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
+stamp "batch workflow (Snakemake locally and through a local Slurm)"
+tests/workflow/run.sh
+
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   stamp "sanitizer build (ASan + UBSan, unit tests)"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
