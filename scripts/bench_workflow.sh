@@ -27,6 +27,9 @@ cleanup() {
   rm -rf "$WORK"
 }
 trap cleanup EXIT
+# A signal ends the script through its EXIT trap too (bash skips EXIT traps on signals).
+trap 'exit 143' TERM
+trap 'exit 130' INT
 [ -x "$PBDVR" ] || { echo "bench_workflow: $PBDVR not built" >&2; exit 1; }
 
 case " $MODES " in *" slurm "*)

@@ -191,6 +191,8 @@ start() {
   stop  # leftovers of an earlier run in the same folder
   STARTING=1
   trap 'if [ "$STARTING" = 1 ]; then log "start failed: stopping what was started"; stop; fi' EXIT
+  trap 'exit 143' TERM
+  trap 'exit 130' INT
   rm -rf "$DIR"
   mkdir -p "$DIR/state" "$DIR/spool" "$DIR/log"
   if [ "$USE_NETNS" = 1 ]; then

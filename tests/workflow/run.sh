@@ -26,6 +26,9 @@ cleanup() {
   exit $status
 }
 trap cleanup EXIT
+# A signal ends the script through its EXIT trap too (bash skips EXIT traps on signals).
+trap 'exit 143' TERM
+trap 'exit 130' INT
 start=$(date +%s)
 step() { echo "== workflow test [$(($(date +%s) - start))s] $*"; }
 fail() {

@@ -11,6 +11,10 @@ cluster: >-
 # Short jobs are packed: one Slurm job runs the per-session jobs of 10 sessions, or the jobs of
 # 8 groups (the rules' `group:` in the Snakefile); the study-wide jobs run alone.
 group-components: ["session=10", "group=8"]
+# The most cores (and, below, memory) one packed job asks for: Snakemake fits the packed jobs
+# into it, running them side by side or one after another. Raise it on larger nodes.
+cores: 2
+resources: ["mem_mb=4000"]
 cluster-status: status.py
 cluster-cancel: scancel
 jobs: 16
