@@ -38,6 +38,7 @@ case " $MODES " in *" slurm "*)
   ;;
 esac
 
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=()
 for size in $SIZES; do
   subjects=$(((size + 3) / 4))
@@ -79,7 +80,7 @@ for size in $SIZES; do
 done
 
 {
-  echo "Workflow benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo), load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "Workflow benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo), load before: $load_before"
   echo
   echo "| sessions | mode | jobs at once | jobs | wall s | sessions/min | peak MB (any job) | peak MB per rule |"
   echo "| ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |"
