@@ -26,6 +26,9 @@ PACKAGES=(
   python3-scipy python3-sklearn
   # Python bindings (python/) and their tests
   pybind11-dev python3-dev python3-pytest python3-scipy
+  # batch workflow (workflow/): Snakemake, and a local single-node Slurm with accounting for
+  # its tests (scripts/slurm-local.sh; iproute2 for its loopback-only network namespace)
+  snakemake slurmctld slurmd slurmdbd slurm-client munge mariadb-server iproute2
 )
 
 missing=()

@@ -30,6 +30,8 @@ ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 # pytest exits 5 when it collects nothing, which fails this stage like any other failure.
 stamp "tests (python)"
 PYTHONPATH=build/python /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
+stamp "batch workflow (Snakemake locally and through a local Slurm)"
+tests/workflow/run.sh
 
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   stamp "sanitizer build (ASan + UBSan, unit tests)"
