@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "pbdvr/core/random.h"
 
 namespace pbdvr::devices::cyberglove {
@@ -15,6 +17,11 @@ Record MakeRecord(int sensors, Rng& rng) {
   r.device_time = static_cast<uint32_t>(rng.NextU64());
   r.status = 0x83;
   return r;
+}
+
+// The sensor bytes of an encoded plain record (header, bytes, 0x00).
+std::vector<uint8_t> MakeRaw(const std::string& encoded) {
+  return {encoded.begin() + 1, encoded.end() - 1};
 }
 
 std::vector<Record> DecodeAll(const std::string& bytes, const RecordFormat& f, bool bytewise,
@@ -105,8 +112,81 @@ TEST(CyberGloveProtocol, ResynchronisesAfterGarbageAndCountsIt) {
   Decoder d(f);
   const auto got = DecodeAll(stream, f, false, &d);
   EXPECT_EQ(static_cast<int>(got.size()), valid);
-  EXPECT_EQ(d.counters().dropped_records, 8 + 14);  // cut records + "e1S" frames with a header
+  // The cut records only: a short stray frame such as "e1S" is garbage, not a lost record.
+  EXPECT_EQ(d.counters().dropped_records, 8);
+  EXPECT_EQ(d.counters().garbage_runs, 14 + 8 - 3);  // k = 0, 15, 30 have both in one run
   EXPECT_GT(d.counters().garbage_bytes, 0);
+}
+
+// The FASTRAK decoder once let a stray byte take the next record with it; the glove's frames
+// end at 0x00, which no sensor byte can be, so no stray byte (or pair) between two records may
+// cost a record here either.
+TEST(CyberGloveProtocol, StrayBytesNeverSwallowTheNextRecord) {
+  Rng rng(31);
+  const RecordFormat f{22, false, false};
+  std::string recs[3];
+  for (auto& r : recs) r = EncodeRecord(MakeRecord(22, rng), f);
+  for (int a = -1; a < 256; ++a) {
+    for (int b = 0; b < 256; ++b) {
+      std::string stray(1, static_cast<char>(b));
+      if (a >= 0) stray.insert(stray.begin(), static_cast<char>(a));
+      Decoder d(f);
+      const auto got = DecodeAll(recs[0] + stray + recs[1] + recs[2], f, false, &d);
+      ASSERT_EQ(got.size(), 3u) << "stray bytes " << a << " " << b;
+      ASSERT_EQ(got[1].raw, MakeRaw(recs[1])) << "stray bytes " << a << " " << b;
+      ASSERT_EQ(d.counters().dropped_records, 0) << "stray bytes " << a << " " << b;
+      ASSERT_LE(d.counters().garbage_runs, 1);
+    }
+  }
+}
+
+// A record that lost 1 to 3 bytes is one dropped record, whatever stray bytes come before it,
+// with one exception the protocol cannot detect (no checksum): stray bytes starting with a
+// header letter can complete a damaged plain record into a record-shaped frame, which is then
+// taken as a record. So: with stray bytes free of header letters the count is exact; with
+// them, every damaged record is dropped or misread, and misreads only follow stray bytes.
+TEST(CyberGloveProtocol, EachDamagedRecordCountsAsOneLostRecord) {
+  for (const RecordFormat f : {RecordFormat{22, false, false}, RecordFormat{18, true, true}}) {
+    for (const bool header_letters : {false, true}) {
+      SCOPED_TRACE(fmt::format("{} sensors, stray header letters {}", f.values, header_letters));
+      Rng rng(32);
+      std::string stream;
+      int64_t damaged = 0, damaged_after_junk = 0, kept = 0;
+      const std::string junk = header_letters ? std::string("e1SG") + '\0' + "02\r\n.-\x7f"
+                                              : std::string("e1xy") + '\0' + "02\r\n.-\x7f";
+      for (int k = 0; k < 400; ++k) {
+        std::string rec = EncodeRecord(MakeRecord(f.values, rng), f);
+        const bool stray = rng.Bernoulli(0.3);
+        if (stray) {
+          stream += junk.substr(static_cast<size_t>(rng.UniformInt(0, 5)),
+                                static_cast<size_t>(rng.UniformInt(1, 6)));
+        }
+        if (rng.Bernoulli(0.25)) {
+          const int64_t lose = rng.UniformInt(1, 3);
+          for (int64_t i = 0; i < lose; ++i) {
+            rec.erase(static_cast<size_t>(rng.UniformInt(1, static_cast<int64_t>(rec.size()) - 2)),
+                      1);
+          }
+          ++damaged;
+          damaged_after_junk += stray ? 1 : 0;
+        } else {
+          ++kept;
+        }
+        stream += rec;
+      }
+      for (bool bytewise : {false, true}) {
+        Decoder d(f);
+        const int64_t misread =
+            static_cast<int64_t>(DecodeAll(stream, f, bytewise, &d).size()) - kept;
+        EXPECT_EQ(d.counters().dropped_records + misread, damaged);
+        EXPECT_GE(misread, 0);
+        EXPECT_LE(misread, damaged_after_junk);
+        if (!header_letters) {
+          EXPECT_EQ(misread, 0);
+        }
+      }
+    }
+  }
 }
 
 TEST(CyberGloveProtocol, ErrorPairsBeforeTheTerminatorAreReported) {

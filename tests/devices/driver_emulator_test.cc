@@ -7,6 +7,8 @@
 #include <chrono>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "pbdvr/devices/cyberglove_driver.h"
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/devices/fastrak_driver.h"
@@ -23,6 +25,34 @@ std::vector<Rec> ReadFor(Driver& driver, double seconds) {
   std::vector<Rec> out;
   const int64_t end = MonotonicNs() + static_cast<int64_t>(seconds * 1e9);
   while (MonotonicNs() < end) driver.Read(20, &out);
+  return out;
+}
+
+// Reads until the emulator has sent all its records (EmulatorFaults::record_limit) and at
+// least `intact` of them came, or `timeout_s` passed (a generous bound: the tests compare
+// counts, they time nothing), then a little longer: a record too many must show up too.
+template <class Driver, class Rec>
+std::vector<Rec> ReadAll(Driver& driver, const Emulator& emu, int64_t limit,
+                         double timeout_s = 30) {
+  std::vector<Rec> out;
+  const int64_t end = MonotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
+  const auto done = [&] {
+    if (emu.stats().records_sent < limit) return false;
+    int64_t intact = 0;
+    for (const auto& s : emu.sent()) intact += s.damaged ? 0 : 1;
+    return static_cast<int64_t>(out.size()) >= intact;
+  };
+  while (!done() && MonotonicNs() < end) driver.Read(20, &out);
+  const int64_t extra = MonotonicNs() + 100'000'000;
+  while (MonotonicNs() < extra) driver.Read(20, &out);
+  return out;
+}
+
+std::vector<SentRecord> Intact(const std::vector<SentRecord>& sent) {
+  std::vector<SentRecord> out;
+  for (const auto& s : sent) {
+    if (!s.damaged) out.push_back(s);
+  }
   return out;
 }
 
@@ -179,6 +209,62 @@ TEST(GloveDriver, SurvivesGarbageAndDamagedRecords) {
             stats.records_sent - 2 * stats.records_damaged - stats.garbage_bursts - 5);
 }
 
+// Stored against sent, record by record: garbage bursts cost no record and each damaged
+// record is one dropped record; with both faults at once, a damaged record right behind a
+// burst may instead be misread as a record (cyberglove_protocol.h: no checksum), and then only
+// there.
+TEST(GloveDriver, BurstsAndDamageCountedExactly) {
+  for (const auto& [garbage, drop] : {std::pair{0.6, 0.0}, {0.0, 0.2}, {0.6, 0.1}}) {
+    SCOPED_TRACE(::testing::Message() << "garbage " << garbage << " drop " << drop);
+    EmulatorFaults f;
+    f.garbage_rate = garbage;
+    f.drop_rate = drop;
+    f.random_seed = 17;
+    f.record_limit = 300;
+    f.log_records = true;
+    CyberGloveEmulator emu(LinkPath(fmt::format("gburst{}{}", garbage, drop)), {}, f);
+    emu.Start();
+    CyberGloveOptions o;
+    o.rate_hz = 400;  // the test's duration, not its outcome, depends on the rate
+    CyberGloveDriver driver(emu.port(), o);
+    driver.Open();
+    const auto recs = ReadAll<CyberGloveDriver, cyberglove::Record>(driver, emu, 300);
+    const auto stats = emu.stats();
+    ASSERT_EQ(stats.records_sent, 300);
+    const auto sent = emu.sent();
+    // Walk both in order: every intact record is stored as sent; anything else stored stands
+    // in for a damaged record that followed a burst.
+    size_t j = 0;
+    int64_t misread = 0;
+    for (size_t i = 0; i < sent.size(); ++i) {
+      if (!sent[i].damaged) {
+        ASSERT_LT(j, recs.size());
+        ASSERT_EQ(recs[j++].raw, sent[i].raw) << "record " << i;
+        continue;
+      }
+      size_t next = i + 1;
+      while (next < sent.size() && sent[next].damaged) ++next;
+      if (j < recs.size() && (next == sent.size() || recs[j].raw != sent[next].raw)) {
+        ASSERT_TRUE(sent[i].garbage) << "record " << i << " misread without a burst before it";
+        ++j;
+        ++misread;
+      }
+    }
+    EXPECT_EQ(j, recs.size());
+    EXPECT_EQ(driver.counters().dropped_records + misread, stats.records_damaged);
+    if (drop == 0 || garbage == 0) {
+      EXPECT_EQ(misread, 0);
+    }
+    if (garbage > 0) {
+      EXPECT_GT(stats.garbage_bursts, 100);
+    }
+    if (drop > 0) {
+      EXPECT_GT(stats.records_damaged, 20);
+    }
+    for (size_t i = 1; i < recs.size(); ++i) EXPECT_GT(recs[i].t_ns, recs[i - 1].t_ns);
+  }
+}
+
 TEST(GloveDriver, UnpluggedDeviceThrowsDeviceLost) {
   CyberGloveEmulator emu(LinkPath("gunplug"), {});
   emu.Start();
@@ -290,6 +376,55 @@ TEST(TrackerDriver, SurvivesGarbage) {
   EXPECT_GT(poses.size(), 20u);
   EXPECT_GT(driver.counters().garbage_bytes, 0);
   for (const auto& p : poses) EXPECT_LT(p.position_m.norm(), 1.0);
+}
+
+// The same for the tracker in both formats. Before the resync fix a stray '2' and a station
+// digit took the next record with them (several per cent of records under heavy bursts) and
+// the driver never counted them.
+TEST(TrackerDriver, BurstsAndDamageCountedExactly) {
+  for (const char* format : {"ascii", "binary"}) {
+    for (double drop : {0.0, 0.1}) {
+      SCOPED_TRACE(std::string(format) + (drop > 0 ? " with damage" : " bursts only"));
+      EmulatorFaults f;
+      f.garbage_rate = 0.6;
+      f.drop_rate = drop;
+      f.random_seed = 19;
+      f.record_limit = 400;
+      f.log_records = true;
+      FastrakEmulatorOptions eo;
+      eo.stations = 2;
+      eo.rate_hz = 600;  // shortens the test; the outcome does not depend on it
+      FastrakEmulator emu(LinkPath(std::string("tburst") + format + (drop > 0 ? "1" : "0")), eo, f);
+      emu.Start();
+      FastrakOptions o;
+      o.format = format;
+      o.stations = 2;
+      FastrakDriver driver(emu.port(), o);
+      driver.Open();
+      const auto poses = ReadAll<FastrakDriver, TrackerPose>(driver, emu, 400);
+      const auto stats = emu.stats();
+      ASSERT_EQ(stats.records_sent, 400);
+      const auto sent = Intact(emu.sent());
+      ASSERT_EQ(poses.size(), sent.size());
+      const bool ascii = std::string(format) == "ascii";
+      for (size_t i = 0; i < poses.size(); ++i) {
+        ASSERT_EQ(poses[i].station, sent[i].station) << i;
+        const Eigen::Isometry3d& want = sent[i].transmitter_from_receiver;
+        // ASCII: 0.01 cm and 4-decimal quaternions; binary: float32.
+        ASSERT_LE((poses[i].position_m - want.translation()).cwiseAbs().maxCoeff(),
+                  ascii ? 0.00005 + 1e-12 : 1e-6)
+            << i;
+        ASSERT_LE(poses[i].orientation.angularDistance(Eigen::Quaterniond(want.linear())),
+                  ascii ? 3e-4 : 1e-5)
+            << i;
+      }
+      EXPECT_GT(stats.garbage_bursts, 150);
+      EXPECT_EQ(driver.counters().dropped_records, stats.records_damaged);
+      if (drop == 0) {
+        EXPECT_EQ(driver.counters().garbage_runs, stats.garbage_bursts);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -133,6 +133,101 @@ TEST(FastrakProtocol, BinaryResynchronisesAfterGarbage) {
   EXPECT_EQ(Decode(stream, {2, 11, 1}, Format::kBinary).size(), 20u);
 }
 
+// Every stray byte, and every pair of stray bytes, between two records: the next record is
+// always kept and the stray bytes are one counted run with no record lost. Before the fix a
+// stray '2' followed by a station digit or a blank was read as the start of a reply line and
+// took the next record with it up to its CR LF.
+TEST(FastrakProtocol, StrayBytesNeverSwallowTheNextRecord) {
+  Rng rng(21);
+  for (Format f : {Format::kAscii, Format::kBinary}) {
+    const std::vector<int> items = {2, 11, 1};
+    std::string recs[3];
+    for (auto& r : recs) r = EncodeRecord(RandomRecord(rng, 1), items, f);
+    int cases = 0;
+    for (int a = -1; a < 256; ++a) {
+      for (int b = 0; b < 256; ++b) {
+        std::string stray(1, static_cast<char>(b));
+        if (a >= 0) stray.insert(stray.begin(), static_cast<char>(a));
+        Decoder d(items, f);
+        const auto got = Decode(recs[0] + stray + recs[1] + recs[2], items, f, &d);
+        ASSERT_EQ(got.size(), 3u) << "stray bytes " << a << " " << b;
+        ASSERT_EQ(d.counters().garbage_bytes, static_cast<int64_t>(stray.size()));
+        ASSERT_EQ(d.counters().garbage_runs, 1);
+        ASSERT_EQ(d.counters().dropped_records, 0);
+        ++cases;
+      }
+    }
+    EXPECT_EQ(cases, 257 * 256);
+  }
+}
+
+// A record that lost 1 to 3 bytes anywhere after its header byte is one lost record, whatever
+// stray bytes surround it, and the records on both sides are kept.
+TEST(FastrakProtocol, EachDamagedRecordCountsAsOneLostRecord) {
+  Rng rng(22);
+  const std::vector<int> items = {2, 11, 1};
+  int64_t damaged = 0, kept = 0;
+  Decoder d(items, Format::kAscii);
+  std::string stream;
+  for (int k = 0; k < 400; ++k) {
+    std::string rec = EncodeRecord(RandomRecord(rng, 1 + k % 2), items, Format::kAscii);
+    if (rng.Bernoulli(0.3)) {
+      stream += std::string("21S\r\n-.").substr(0, static_cast<size_t>(rng.UniformInt(0, 7)));
+    }
+    if (rng.Bernoulli(0.25)) {
+      const int64_t lose = rng.UniformInt(1, 3);
+      for (int64_t i = 0; i < lose; ++i) {
+        rec.erase(static_cast<size_t>(rng.UniformInt(1, static_cast<int64_t>(rec.size()) - 2)), 1);
+      }
+      ++damaged;
+    } else {
+      ++kept;
+    }
+    stream += rec;
+  }
+  stream += EncodeRecord(RandomRecord(rng, 1), items, Format::kAscii);  // closes the last run
+  ++kept;
+  for (bool bytewise : {false, true}) {
+    Decoder dd(items, Format::kAscii);
+    EXPECT_EQ(static_cast<int64_t>(Decode(stream, items, Format::kAscii, &dd, bytewise).size()),
+              kept);
+    EXPECT_EQ(dd.counters().dropped_records, damaged);
+  }
+}
+
+TEST(FastrakProtocol, RepliesAmidRecordsAreNotGarbage) {
+  Rng rng(23);
+  const std::vector<int> items = {2, 11, 1};
+  const std::string rec = EncodeRecord(RandomRecord(rng, 1), items, Format::kAscii);
+  Status st;
+  st.firmware = "3.0emu";
+  st.system_id = "POLHEMUS FASTRAK";
+  Decoder d(items, Format::kAscii);
+  const auto got = Decode(rec + "21l1000\r\n" + rec + EncodeStatus(st) + rec + "2 E bad\r\n" + rec,
+                          items, Format::kAscii, &d);
+  EXPECT_EQ(got.size(), 4u);
+  EXPECT_EQ(d.counters().replies, 2);
+  EXPECT_EQ(d.counters().error_records, 1);
+  EXPECT_EQ(d.counters().garbage_bytes, 0);
+  EXPECT_EQ(d.counters().garbage_runs, 0);
+}
+
+TEST(FastrakProtocol, TimesNeverPrecedeTheFloor) {
+  Rng rng(24);
+  const std::vector<int> items = {2, 11, 1};
+  const std::string rec = EncodeRecord(RandomRecord(rng, 1), items, Format::kAscii);
+  Decoder d(items, Format::kAscii);
+  d.set_time_floor_ns(1'000'000);
+  std::vector<Record> out;
+  const std::string two = rec + rec;
+  // Two records read 5 ms after the floor: dated backwards at 86.8 us per byte, the first
+  // header would come before the stream could have started.
+  d.Feed(reinterpret_cast<const uint8_t*>(two.data()), two.size(), 6'000'000, &out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].t_ns, 1'000'000);  // 6 ms - 107 bytes would be 3.3 ms before the floor
+  EXPECT_EQ(out[1].t_ns, 6'000'000 - static_cast<int64_t>(rec.size() - 1) * 86'806);
+}
+
 TEST(FastrakProtocol, StatusRecordIs55BytesAndParses) {
   Status s;
   s.station = 1;

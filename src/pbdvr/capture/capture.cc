@@ -25,6 +25,9 @@ std::string CaptureOptions::Check() const {
   }
   if (!(duration_s >= 0 && duration_s < 1e7)) return "duration_s must be >= 0 (0: until stopped)";
   if (!(watchdog_s >= 0.2 && watchdog_s <= 60)) return "watchdog_s must be in [0.2, 60]";
+  if (!(stall_gap_s > 0 && stall_gap_s <= watchdog_s)) {
+    return "stall_gap_s must be in (0, watchdog_s]";
+  }
   if (!(commit_interval_s > 0 && commit_interval_s <= 1)) {
     return "commit_interval_s must be in (0, 1]: a crash loses at most this much";
   }
@@ -35,6 +38,8 @@ std::string CaptureOptions::Check() const {
 void CaptureOptions::Describe(OptionRegistry& r, std::string_view section) {
   r.Add(section, "duration_s", &duration_s, "stop after this many seconds (0: until stopped)");
   r.Add(section, "watchdog_s", &watchdog_s, "reopen a device silent for this long, s");
+  r.Add(section, "stall_gap_s", &stall_gap_s,
+        "record a pause between samples longer than this as a gap, s (validate: 0.25)");
   r.Add(section, "commit_interval_s", &commit_interval_s,
         "longest time between durable commits, s");
   r.Add(section, "subject", &subject, "subject name stored in the session meta");
@@ -45,6 +50,7 @@ std::string CaptureStatus::Line() const {
   for (const auto& d : devices) {
     line += fmt::format(" | {} {:6.1f} Hz", d.name, d.rate_hz);
     if (d.stats.dropped_records) line += fmt::format(" drop {}", d.stats.dropped_records);
+    if (d.stats.garbage_runs) line += fmt::format(" junk {}", d.stats.garbage_runs);
     if (d.stats.in_gap) line += " NO DATA";
   }
   line += fmt::format(" | gaps {} | {:.1f} MB", gaps, static_cast<double>(file_bytes) / 1e6);
@@ -75,6 +81,7 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
   }
   WorkerOptions wo;
   wo.watchdog_s = options.watchdog_s;
+  wo.stall_gap_s = options.stall_gap_s;
 
   // Identify both devices before anything is written.
   std::unique_ptr<GloveWorker> glove;
@@ -251,9 +258,10 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
     const double per = d.name == "tracker" ? options.tracker.stations : 1;
     d.rate_hz =
         result.duration_s > 0 ? static_cast<double>(d.samples) / result.duration_s / per : 0;
-    parts += fmt::format("{}{} {} samples ({:.1f} Hz{}, {} dropped)", parts.empty() ? "" : ", ",
-                         d.name, d.samples, d.rate_hz, d.name == "tracker" ? " per station" : "",
-                         d.stats.dropped_records);
+    parts += fmt::format("{}{} {} samples ({:.1f} Hz{}, {} dropped, {} garbage runs of {} bytes)",
+                         parts.empty() ? "" : ", ", d.name, d.samples, d.rate_hz,
+                         d.name == "tracker" ? " per station" : "", d.stats.dropped_records,
+                         d.stats.garbage_runs, d.stats.garbage_bytes);
   }
   result.devices = reports;
   result.gaps = all_gaps;

@@ -28,6 +28,8 @@ struct CaptureOptions {
   devices::FastrakOptions tracker;
   double duration_s = 0.0;          // stop after this long (0: until stopped)
   double watchdog_s = 2.0;          // no valid record for this long: reopen the device
+  double stall_gap_s = 0.25;        // a pause between samples longer than this is a gap (s;
+                                    // `pbdvr validate` flags unexplained ones over 0.25 s)
   double commit_interval_s = 0.1;   // longest time between durable commits
   double status_interval_s = 0.25;  // how often the status callback runs
   bool overwrite = false;           // replace an existing session file

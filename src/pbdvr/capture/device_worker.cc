@@ -1,5 +1,6 @@
 #include "pbdvr/capture/device_worker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -32,6 +33,24 @@ WorkerStats DeviceWorker::stats() const {
   return s;
 }
 
+void DeviceWorker::AddGap(int64_t from_ns, int64_t to_ns, const std::string& reason) {
+  gaps_.push_back({device_id_, from_ns, to_ns, reason});
+  stats_.gaps++;
+  last_gap_end_ns_ = std::max(last_gap_end_ns_, to_ns);
+}
+
+void DeviceWorker::NoteSample(int stream, int64_t t_ns) {
+  auto [it, first] = last_t_ns_.try_emplace(stream, t_ns);
+  const int64_t prev = it->second;
+  it->second = t_ns;
+  last_any_t_ns_ = std::max(last_any_t_ns_, t_ns);
+  if (first || stats_.in_gap) return;  // an open watchdog gap is closed by Loop()
+  const auto stall_ns = static_cast<int64_t>(options_.stall_gap_s * 1e9);
+  // A device-wide silence shows on every stream: the first stream to resume records it, the
+  // others overlap that gap (which explains them for the validator too).
+  if (t_ns - prev > stall_ns && prev >= last_gap_end_ns_) AddGap(prev, t_ns, "stall");
+}
+
 void DeviceWorker::Loop() {
   const auto watchdog_ns = static_cast<int64_t>(options_.watchdog_s * 1e9);
   const auto retry_ns = static_cast<int64_t>(options_.reopen_interval_s * 1e9);
@@ -51,7 +70,8 @@ void DeviceWorker::Loop() {
     std::lock_guard lock(mutex_);
     if (stats_.in_gap) return;
     stats_.in_gap = true;
-    gap_start_ns = last_valid_ns;
+    // From the last sample received: the first missing one would have followed it.
+    gap_start_ns = last_any_t_ns_ != INT64_MIN ? last_any_t_ns_ : last_valid_ns - session_start_ns_;
     reason = why;
   };
   const auto close = [&] {
@@ -94,10 +114,8 @@ void DeviceWorker::Loop() {
       std::lock_guard lock(mutex_);
       stats_.samples += n;
       if (stats_.in_gap) {
-        gaps_.push_back(
-            {device_id_, gap_start_ns - session_start_ns_, first_t - session_start_ns_, reason});
+        AddGap(gap_start_ns, first_t - session_start_ns_, reason);
         stats_.in_gap = false;
-        stats_.gaps++;
         stats_.reopens++;
       }
       last_valid_ns = MonotonicNs();
@@ -114,10 +132,8 @@ void DeviceWorker::Loop() {
   if (open) CloseDevice();
   std::lock_guard lock(mutex_);
   if (stats_.in_gap) {
-    gaps_.push_back(
-        {device_id_, gap_start_ns - session_start_ns_, MonotonicNs() - session_start_ns_, reason});
+    AddGap(gap_start_ns, MonotonicNs() - session_start_ns_, reason);
     stats_.in_gap = false;
-    stats_.gaps++;
   }
 }
 
@@ -140,6 +156,7 @@ int GloveWorker::ReadSome(int timeout_ms, int64_t* first_t_ns) {
     s.t_ns = r.t_ns - session_start_ns_;
     s.raw = r.raw;
     s.angles_rad = devices::cyberglove::RawToAngles(r.raw, calibration_);
+    NoteSample(0, s.t_ns);
     samples_.push_back(std::move(s));
   }
   return static_cast<int>(records_.size());
@@ -148,6 +165,7 @@ int GloveWorker::ReadSome(int timeout_ms, int64_t* first_t_ns) {
 void GloveWorker::UpdateCounters(WorkerStats* s) const {
   s->dropped_records = counters_.dropped_records;
   s->garbage_bytes = counters_.garbage_bytes;
+  s->garbage_runs = counters_.garbage_runs;
   s->device_errors = counters_.error_reports;
 }
 
@@ -174,14 +192,16 @@ int TrackerWorker::ReadSome(int timeout_ms, int64_t* first_t_ns) {
     s.t_ns = p.t_ns - session_start_ns_;
     s.position_m = p.position_m;
     s.orientation = p.orientation;
+    NoteSample(s.station, s.t_ns);
     samples_.push_back(s);
   }
   return static_cast<int>(poses_.size());
 }
 
 void TrackerWorker::UpdateCounters(WorkerStats* s) const {
-  s->dropped_records = 0;
+  s->dropped_records = counters_.dropped_records;
   s->garbage_bytes = counters_.garbage_bytes;
+  s->garbage_runs = counters_.garbage_runs;
   s->device_errors = counters_.error_records;
 }
 

@@ -2,11 +2,15 @@
 // One reader thread per device. The thread owns its driver: it reads, decodes and timestamps
 // records (host monotonic clock at the first byte) and keeps a watchdog: no valid record for
 // watchdog_s means close, reopen and re-initialise the port (retrying until the device
-// answers), with the outage recorded as a gap instead of hidden. A device that fails never
-// blocks the other one.
+// answers), with the outage recorded as a gap instead of hidden. A shorter silence (a stall
+// longer than stall_gap_s, which `pbdvr validate` would flag) is a gap too, reason "stall",
+// from the last sample before it to the first one after it. A device that fails never blocks
+// the other one.
 
 #include <atomic>
+#include <climits>
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -21,12 +25,14 @@ namespace pbdvr::capture {
 struct WorkerOptions {
   double watchdog_s = 2.0;         // no valid record for this long: reopen and re-initialise
   double reopen_interval_s = 0.5;  // wait between failed reopen attempts
+  double stall_gap_s = 0.25;       // a pause between two samples longer than this is a gap (s)
 };
 
 struct WorkerStats {
   int64_t samples = 0;          // valid records delivered
-  int64_t dropped_records = 0;  // malformed records the decoder dropped
+  int64_t dropped_records = 0;  // records lost on the line (the decoder's estimate)
   int64_t garbage_bytes = 0;
+  int64_t garbage_runs = 0;   // stretches of discarded bytes
   int64_t device_errors = 0;  // error codes / error records reported by the device
   int64_t reopens = 0;        // successful re-initialisations after a gap
   int64_t gaps = 0;
@@ -60,6 +66,9 @@ class DeviceWorker {
   // host time of the first one. Throws devices::DeviceLost.
   virtual int ReadSome(int timeout_ms, int64_t* first_t_ns) = 0;
   virtual void UpdateCounters(WorkerStats* stats) const = 0;
+  // Called (under mutex_) for every sample in time order, with its stream (station) and its
+  // time since the session start: records a stall gap when the pause before it is too long.
+  void NoteSample(int stream, int64_t t_ns);
   int64_t device_id_ = 0;
   int64_t session_start_ns_ = 0;
   mutable std::mutex mutex_;
@@ -70,8 +79,12 @@ class DeviceWorker {
   WorkerOptions options_;
   std::thread thread_;
   std::atomic<bool> running_{false};
+  void AddGap(int64_t from_ns, int64_t to_ns, const std::string& reason);  // under mutex_
   std::vector<session::Gap> gaps_;
   WorkerStats stats_;
+  std::map<int, int64_t> last_t_ns_;     // last sample time per stream (session time)
+  int64_t last_any_t_ns_ = INT64_MIN;    // last sample time of the device
+  int64_t last_gap_end_ns_ = INT64_MIN;  // end of the last gap recorded
 };
 
 class GloveWorker : public DeviceWorker {

@@ -189,6 +189,9 @@ void CyberGloveDriver::Identify() {
 
 void CyberGloveDriver::StartStreaming() {
   if (!port_) Fail("port is not open");
+  // Nothing streams before this moment: no record may be dated before it (t >= 0 in a capture
+  // that starts its clock before starting the devices).
+  decoder_.set_time_floor_ns(MonotonicNs());
   if (options_.stream) {
     port_->Write("S");
   } else {
@@ -226,7 +229,10 @@ void CyberGloveDriver::Read(int timeout_ms, std::vector<cg::Record>* out) {
   const size_t n = port_->Read(chunk, sizeof chunk, wait_ms);
   if (n == 0) return;
   const size_t first = out->size();
-  decoder_.Feed(chunk, n, MonotonicNs(), out);
+  const int64_t now = MonotonicNs();
+  decoder_.Feed(chunk, n, now, out);
+  // The next read's bytes arrived after this one returned.
+  decoder_.set_time_floor_ns(now);
   for (size_t i = first; i < out->size(); ++i) {
     auto& r = (*out)[i];
     if (r.t_ns <= last_t_ns_) r.t_ns = last_t_ns_ + 1;

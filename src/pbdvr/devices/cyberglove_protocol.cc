@@ -76,13 +76,15 @@ std::string DescribeError(char code) {
 void Decoder::Reset() {
   buffer_.clear();
   times_.clear();
+  discards_.Reset();
 }
 
 void Decoder::Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<Record>* out) {
   size_t begin = 0;
   for (size_t i = 0; i < size; ++i) {
     buffer_.push_back(data[i]);
-    times_.push_back(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_);
+    times_.push_back(
+        std::max(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_, floor_ns_));
     if (data[i] == 0) {
       OnFrame(begin, buffer_.size() - 1, out);
       buffer_.clear();
@@ -93,16 +95,20 @@ void Decoder::Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<R
   const size_t limit = static_cast<size_t>(format_.BodySize()) * 8 + 64;
   if (buffer_.size() > limit) {
     const size_t cut = buffer_.size() - limit / 2;
-    counters_.garbage_bytes += static_cast<int64_t>(cut);
+    discards_.Discard(static_cast<int64_t>(cut));
     buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(cut));
     times_.erase(times_.begin(), times_.begin() + static_cast<long>(cut));
   }
+  counters_.garbage_bytes = discards_.bytes();
+  counters_.garbage_runs = discards_.runs();
+  counters_.dropped_records = discards_.lost_records();
 }
 
 void Decoder::OnFrame(size_t begin, size_t end, std::vector<Record>* out) {
   // Frame = buffer_[begin, end), terminator at `end`.
   const size_t len = end - begin;
   const size_t body = static_cast<size_t>(format_.BodySize());
+  const auto record_bytes = static_cast<int64_t>(body + 2);
   // Candidates: header at len-1-body-2k for k error pairs (k = 0 first: the common case).
   for (size_t k = 0; 1 + body + 2 * k <= len && k <= 4; ++k) {
     const size_t h = begin + len - 1 - body - 2 * k;
@@ -112,6 +118,12 @@ void Decoder::OnFrame(size_t begin, size_t end, std::vector<Record>* out) {
       if (buffer_[h + 1 + body + 2 * p] != 'e') pairs_ok = false;
     }
     if (!pairs_ok) continue;
+    // The flag byte of the timestamp is 0x80 plus four flags, the status byte has bit 7 set:
+    // a frame whose bytes there break this is not a record (one that lost bytes, completed by
+    // stray bytes in front of it). Plain records have no such check (no checksum either).
+    const size_t after = h + 1 + static_cast<size_t>(format_.values);
+    if (format_.timestamp && (buffer_[after] & 0xF0) != 0x80) continue;
+    if (format_.status && !(buffer_[after + (format_.timestamp ? 5 : 0)] & 0x80)) continue;
     Record r;
     r.header = static_cast<char>(buffer_[h]);
     r.t_ns = times_[h];
@@ -131,7 +143,8 @@ void Decoder::OnFrame(size_t begin, size_t end, std::vector<Record>* out) {
     }
     if (format_.status) r.status = buffer_[pos++];
     for (size_t p = 0; p < k; ++p) r.errors += static_cast<char>(buffer_[pos + 2 * p + 1]);
-    counters_.garbage_bytes += static_cast<int64_t>(h - begin);
+    discards_.Discard(static_cast<int64_t>(h - begin));
+    discards_.Accept(record_bytes);
     counters_.records++;
     if (!r.errors.empty()) {
       counters_.error_reports++;
@@ -146,6 +159,7 @@ void Decoder::OnFrame(size_t begin, size_t end, std::vector<Record>* out) {
   if (!text.empty() && text.size() <= 2 && std::isalpha(static_cast<unsigned char>(text[0])) &&
       !IsHeader(static_cast<uint8_t>(text[0]))) {
     counters_.acks++;
+    discards_.Accept(record_bytes);
     return;
   }
   const size_t e = text.rfind('e');
@@ -156,10 +170,8 @@ void Decoder::OnFrame(size_t begin, size_t end, std::vector<Record>* out) {
   }
   // A lone header is a record cut short by a 0 sensor byte: the glove is not connected.
   if (text.size() == 1 && IsHeader(static_cast<uint8_t>(text[0]))) counters_.glove_unplugged++;
-  const bool had_header = std::any_of(text.begin(), text.end(),
-                                      [](char c) { return IsHeader(static_cast<uint8_t>(c)); });
-  if (had_header) counters_.dropped_records++;
-  counters_.garbage_bytes += static_cast<int64_t>(len + 1);
+  discards_.Discard(static_cast<int64_t>(len + 1));
+  discards_.Cut(record_bytes);
 }
 
 Calibration Calibration::Default(int sensors) {

@@ -3,10 +3,13 @@
 // encoder (used by the emulator) and a resynchronising stream decoder (used by the driver),
 // plus the raw-to-angle calibration and the distal coupling of 18-sensor gloves.
 
+#include <climits>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "pbdvr/devices/discards.h"
 
 namespace pbdvr::devices::cyberglove {
 
@@ -49,7 +52,12 @@ std::string DescribeError(char code);
 // records come out. The 0x00 terminator delimits frames (sensor bytes are never 0); a frame is
 // a record when a header byte sits exactly where the format says it must, optionally followed
 // by `e` error pairs. Anything else is counted and dropped, so the decoder resynchronises on
-// the next frame whatever garbage came before.
+// the next frame whatever garbage came before: stray bytes before a record stay in front of
+// its header and are cut off, and a stray 0x00 ends at most the frame it falls in, so no stray
+// byte can take the next record with it. Limit (no checksum in the protocol): a record that
+// lost n bytes right behind n stray bytes of which the first is 'S' or 'G' has a record's
+// shape and is taken as one (with the timestamp or status switch on, their fixed bits catch
+// most of these).
 class Decoder {
  public:
   explicit Decoder(RecordFormat format) : format_(format) {}
@@ -57,6 +65,9 @@ class Decoder {
   // Transmission time of one byte on the line (10 bits per byte): the bytes of one read are
   // dated backwards from the time of the read, so records read together get distinct times.
   void set_byte_time_ns(int64_t ns) { byte_time_ns_ = ns; }
+  // Bytes fed from now on are dated no earlier than this (host monotonic ns; see
+  // fastrak::Decoder::set_time_floor_ns).
+  void set_time_floor_ns(int64_t ns) { floor_ns_ = ns; }
   const RecordFormat& format() const { return format_; }
 
   // Appends bytes received at t_ns and appends every completed record to `out`.
@@ -65,8 +76,10 @@ class Decoder {
 
   struct Counters {
     int64_t records = 0;          // valid records decoded
-    int64_t dropped_records = 0;  // frames that began with a header but were malformed
+    int64_t dropped_records = 0;  // records lost on the line (discards.h: discarded pieces of
+                                  // at least half a record between terminators)
     int64_t garbage_bytes = 0;    // bytes outside any valid record
+    int64_t garbage_runs = 0;     // stretches of such bytes between accepted frames
     int64_t acks = 0;             // command acknowledgements seen in the stream
     int64_t error_reports = 0;    // `e` codes seen (in records or alone)
     int64_t glove_unplugged = 0;  // records saying the glove is not connected (eg / zero byte)
@@ -78,6 +91,8 @@ class Decoder {
   void OnFrame(size_t begin, size_t end, std::vector<Record>* out);
   RecordFormat format_;
   int64_t byte_time_ns_ = 86'806;  // 115200 baud
+  int64_t floor_ns_ = INT64_MIN;
+  Discards discards_;
   std::vector<uint8_t> buffer_;
   std::vector<int64_t> times_;  // arrival time of each buffered byte
   Counters counters_;

@@ -18,6 +18,8 @@ namespace pbdvr::devices {
 std::string EmulatorFaults::Check() const {
   if (!(garbage_rate >= 0 && garbage_rate <= 1)) return "garbage rate must be in [0, 1]";
   if (!(drop_rate >= 0 && drop_rate <= 1)) return "drop rate must be in [0, 1]";
+  if (!(silence_for_s >= 0 && silence_for_s < 3600)) return "silence must be in [0, 3600) s";
+  if (record_limit < 0) return "record limit must be >= 0 (0: no limit)";
   return {};
 }
 
@@ -47,8 +49,25 @@ EmulatorStats Emulator::stats() const {
   return stats_;
 }
 
-void Emulator::Send(const std::string& bytes, bool record) {
-  if (silent_ || link_.unplugged()) return;
+std::vector<SentRecord> Emulator::sent() const {
+  std::lock_guard lock(mutex_);
+  return sent_;
+}
+
+bool Emulator::Send(const std::string& bytes, bool record, SentRecord log) {
+  const int64_t now = MonotonicNs();
+  if (record && !stall_done_ && faults_.silence_after_records >= 0 &&
+      stats_.records_sent >= faults_.silence_after_records) {
+    stall_done_ = true;
+    silence_until_ns_ = now + static_cast<int64_t>(faults_.silence_for_s * 1e9);
+  }
+  if (record && faults_.record_limit > 0 && stats_.records_sent >= faults_.record_limit) {
+    return false;
+  }
+  if (Silent(now) || link_.unplugged()) {
+    if (record) stats_.records_silenced++;
+    return false;
+  }
   std::string out;
   if (record && faults_.garbage_rate > 0 && rng_.Bernoulli(faults_.garbage_rate)) {
     // Stray fragments like real units emit: "e1S", a lone terminator, random bytes.
@@ -59,6 +78,7 @@ void Emulator::Send(const std::string& bytes, bool record) {
                                  : static_cast<char>(rng_.UniformInt(1, 255));
     }
     stats_.garbage_bursts++;
+    log.garbage = true;
   }
   std::string body = bytes;
   if (record && faults_.drop_rate > 0 && body.size() > 4 && rng_.Bernoulli(faults_.drop_rate)) {
@@ -67,15 +87,20 @@ void Emulator::Send(const std::string& bytes, bool record) {
       body.erase(static_cast<size_t>(rng_.UniformInt(1, static_cast<int64_t>(body.size()) - 2)), 1);
     }
     stats_.records_damaged++;
+    log.damaged = true;
   }
   out += body;
-  if (record) stats_.records_sent++;
+  if (record) {
+    log.index = stats_.records_sent++;
+    if (faults_.log_records) sent_.push_back(std::move(log));
+  }
   size_t done = 0;
   while (done < out.size()) {
     const ssize_t n = ::write(link_.master_fd(), out.data() + done, out.size() - done);
     if (n <= 0) break;  // nobody reading and the buffer is full: bytes are lost, as on a line
     done += static_cast<size_t>(n);
   }
+  return true;
 }
 
 void Emulator::Loop() {
@@ -101,7 +126,7 @@ void Emulator::Loop() {
     const int r = ::poll(&p, 1, static_cast<int>((wait_ns + 999'999) / 1'000'000));
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = ::read(link_.master_fd(), buf, sizeof buf);
-      if (n > 0 && !silent_) {
+      if (n > 0 && !Silent(MonotonicNs())) {
         std::lock_guard lock(mutex_);
         const int64_t t = MonotonicNs();
         for (ssize_t i = 0; i < n; ++i) OnInput(buf[i], t);
@@ -226,7 +251,9 @@ void CyberGloveEmulator::SendRecord(char header, int64_t now_ns) {
   r.raw.resize(static_cast<size_t>(format_.values), 1);
   r.device_time = static_cast<uint32_t>((now_ns - start_ns()) / 1000);  // microseconds
   r.status = 0x81;
-  Send(cyberglove::EncodeRecord(r, format_), true);
+  SentRecord log;
+  log.raw = r.raw;
+  Send(cyberglove::EncodeRecord(r, format_), true, std::move(log));
 }
 
 void CyberGloveEmulator::Execute(const std::string& c, int64_t now_ns) {
@@ -456,9 +483,12 @@ void FastrakEmulator::SendRecord(int station, int64_t now_ns) {
   const Eigen::Quaterniond q(pose.linear());
   r.quaternion = q.w() < 0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
   r.euler_deg = fastrak::QuaternionToEuler(q);
+  SentRecord log;
+  log.station = station;
+  log.transmitter_from_receiver = pose;
   Send(fastrak::EncodeRecord(r, lists_[station - 1],
                              binary_ ? fastrak::Format::kBinary : fastrak::Format::kAscii),
-       true);
+       true, std::move(log));
 }
 
 void FastrakEmulator::OnInput(uint8_t byte, int64_t now_ns) {

@@ -27,15 +27,35 @@ struct EmulatorFaults {
   double garbage_rate = 0.0;  // probability per record of a burst of 1..8 garbage bytes before it
   double drop_rate = 0.0;     // probability per record of losing some of its bytes
   uint64_t random_seed = 1;   // seeds the faults (and nothing else)
+  // A stall: after this many records the device goes silent (neither answers nor streams, input
+  // is discarded) for silence_for_s, then carries on; counted in records, not seconds, so that
+  // a test knows which record is the last before the stall whatever the machine's load.
+  int64_t silence_after_records = -1;  // -1: never
+  double silence_for_s = 0.0;          // length of that silence (s)
+  // A finite recording: streaming stops after this many records (0: no limit), so that a test
+  // can compare everything that was sent with everything that was stored.
+  int64_t record_limit = 0;
+  bool log_records = false;  // keep every record sent (Emulator::sent()) for comparisons
   std::string Check() const;
 };
 
 struct EmulatorStats {
   int64_t records_sent = 0;
-  int64_t records_damaged = 0;  // records sent with bytes lost (drop faults)
+  int64_t records_damaged = 0;   // records sent with bytes lost (drop faults)
+  int64_t records_silenced = 0;  // records due while silent (not sent)
   int64_t garbage_bursts = 0;
   int64_t commands = 0;
   std::string forbidden;  // forbidden commands received (FASTRAK: "W", "^K")
+};
+
+// One record as the emulator meant to send it (before faults), for stored-vs-sent checks.
+struct SentRecord {
+  int64_t index = 0;  // 0, 1, ... in sending order
+  int station = 0;    // FASTRAK station (0 for the glove)
+  Eigen::Isometry3d transmitter_from_receiver = Eigen::Isometry3d::Identity();  // FASTRAK, m
+  std::vector<uint8_t> raw;  // glove sensor bytes
+  bool damaged = false;      // went out with bytes lost (drop fault)
+  bool garbage = false;      // a garbage burst went out just before it
 };
 
 class Emulator {
@@ -53,20 +73,27 @@ class Emulator {
   void Unplug();
   const std::string& port() const { return link_.port(); }
   EmulatorStats stats() const;
+  // Every record sent so far (with EmulatorFaults::log_records).
+  std::vector<SentRecord> sent() const;
 
  protected:
   // Called with every input byte (under the emulator's mutex, on its thread).
   virtual void OnInput(uint8_t byte, int64_t now_ns) = 0;
   // Called at and after each due time; returns the next due time (INT64_MAX: nothing due).
   virtual int64_t OnTick(int64_t now_ns) = 0;
-  // Sends bytes (as one record when `record` is set: faults apply).
-  void Send(const std::string& bytes, bool record = false);
+  // Sends bytes (as one record when `record` is set: faults apply). For a record, returns
+  // whether it went out and logs `log` (index and fault flags filled in) when logging.
+  bool Send(const std::string& bytes, bool record = false, SentRecord log = {});
   int64_t start_ns() const { return start_ns_; }
   EmulatorStats stats_;
   mutable std::mutex mutex_;
 
  private:
   void Loop();
+  bool Silent(int64_t now_ns) const { return silent_ || now_ns < silence_until_ns_; }
+  std::vector<SentRecord> sent_;
+  int64_t silence_until_ns_ = 0;  // scheduled stall (emulator thread only)
+  bool stall_done_ = false;
   PtyLink link_;
   EmulatorFaults faults_;
   Rng rng_;

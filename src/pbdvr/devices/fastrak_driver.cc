@@ -118,6 +118,8 @@ void FastrakDriver::Identify() {
 
 void FastrakDriver::StartStreaming() {
   if (!port_) Fail("port is not open");
+  // Nothing streams before this moment: no record may be dated before it.
+  decoder_.set_time_floor_ns(MonotonicNs());
   port_->Write("C");
 }
 
@@ -137,7 +139,9 @@ void FastrakDriver::Read(int timeout_ms, std::vector<TrackerPose>* out) {
   const size_t n = port_->Read(chunk, sizeof chunk, timeout_ms);
   if (n == 0) return;
   records_.clear();
-  decoder_.Feed(chunk, n, MonotonicNs(), &records_);
+  const int64_t now = MonotonicNs();
+  decoder_.Feed(chunk, n, now, &records_);
+  decoder_.set_time_floor_ns(now);  // the next read's bytes arrived after this one returned
   for (auto& r : records_) {
     if (r.station > options_.stations) continue;
     if (r.t_ns <= last_t_ns_) r.t_ns = last_t_ns_ + 1;

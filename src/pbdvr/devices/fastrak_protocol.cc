@@ -1,6 +1,7 @@
 #include "pbdvr/devices/fastrak_protocol.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -51,6 +52,8 @@ void AppendFloat(std::string* out, double value) {
   std::memcpy(&bits, &f, 4);
   for (int k = 0; k < 4; ++k) *out += static_cast<char>((bits >> (8 * k)) & 0xFF);
 }
+
+bool PlausibleReply(const std::string& line);
 
 float ReadFloat(const uint8_t* p) {
   const uint32_t bits = static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 |
@@ -148,13 +151,14 @@ std::optional<Status> ParseStatus(const std::string& b) {
   if (b[1] < '1' || b[1] > '4') return {};
   Status s;
   s.station = b[1] - '0';
-  try {
-    size_t used = 0;
-    s.flags = std::stoi(b.substr(3, 3), &used, 16);
-    if (used != 3) return {};
-  } catch (const std::exception&) {
-    return {};
+  // Three hex digits (std::stoi would skip leading white space such as a CR).
+  for (int i = 3; i < 6; ++i) {
+    if (!std::isxdigit(static_cast<unsigned char>(b[i]))) return {};
   }
+  for (int i = 6; i < 53; ++i) {
+    if (b[i] < 0x20 || b[i] > 0x7e) return {};
+  }
+  s.flags = std::stoi(b.substr(3, 3), nullptr, 16);
   s.self_test = b.substr(6, 3);
   s.firmware = b.substr(15, 6);
   s.system_id = b.substr(21, 32);
@@ -170,6 +174,8 @@ void Decoder::Configure(std::vector<int> items, Format format) {
 void Decoder::Reset() {
   buffer_.clear();
   times_.clear();
+  discards_.Reset();
+  skipped_cr_ = false;
 }
 
 bool Decoder::Parse(size_t pos, Record* r) const {
@@ -219,54 +225,106 @@ bool Decoder::Parse(size_t pos, Record* r) const {
   return true;
 }
 
+namespace {
+
+bool PlausibleReply(const std::string& line) {
+  // The status record has a fixed shape; other replies are short printable text. A stray "2"
+  // (or "21S") before a record, intact or damaged, must not pass: the line would swallow the
+  // record. Records hold a header ("0", station, status) and decimal fields, replies neither.
+  if (line[2] == 'S') return ParseStatus(line).has_value();
+  for (size_t q = 1; q + 2 < line.size(); ++q) {
+    const auto c = static_cast<unsigned char>(line[q]);
+    if (c < 0x20 || c > 0x7e) return false;
+    if (c == '0' && line[q + 1] >= '1' && line[q + 1] <= '4' &&
+        (line[q + 2] == ' ' || std::isalpha(static_cast<unsigned char>(line[q + 2])))) {
+      return false;
+    }
+    if (c == '.' && std::isdigit(static_cast<unsigned char>(line[q - 1])) &&
+        std::isdigit(static_cast<unsigned char>(line[q + 1]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+long Decoder::ReplyLength(size_t pos) const {
+  constexpr size_t kLongestLine = 96;
+  const size_t size = buffer_.size();
+  const auto station_or_blank = [](uint8_t b) { return (b >= '1' && b <= '4') || b == ' '; };
+  if (pos + 1 >= size) return -1;
+  if (!station_or_blank(buffer_[pos + 1])) return 0;
+  if (pos + 2 >= size) return -1;
+  // Replies and error lines carry a command letter third ("21S", "21l", "2 E"); numeric
+  // record fields never do, so a '2' inside a damaged record does not start a line.
+  if (!std::isalpha(buffer_[pos + 2])) return 0;
+  size_t end = pos + 3;
+  while (end + 1 < size && end - pos < kLongestLine &&
+         !(buffer_[end] == '\r' && buffer_[end + 1] == '\n')) {
+    ++end;
+  }
+  if (end + 1 >= size) return end - pos < kLongestLine ? -1 : 0;
+  if (buffer_[end] != '\r' || buffer_[end + 1] != '\n') return 0;
+  const std::string line(buffer_.begin() + static_cast<long>(pos),
+                         buffer_.begin() + static_cast<long>(end + 2));
+  return PlausibleReply(line) ? static_cast<long>(line.size()) : 0;
+}
+
+void Decoder::Skip(size_t pos) {
+  const uint8_t b = buffer_[pos];
+  discards_.Discard(1);
+  // A CR LF among skipped bytes ends a piece (a damaged record ends with its CR LF).
+  if (b == '\n' && skipped_cr_) discards_.Cut(RecordSize(items_, format_));
+  skipped_cr_ = b == '\r';
+}
+
 void Decoder::Feed(const uint8_t* data, size_t size, int64_t t_ns, std::vector<Record>* out) {
   buffer_.insert(buffer_.end(), data, data + size);
   for (size_t i = 0; i < size; ++i) {
-    times_.push_back(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_);
+    times_.push_back(
+        std::max(t_ns - static_cast<int64_t>(size - 1 - i) * byte_time_ns_, floor_ns_));
   }
   const size_t record_size = static_cast<size_t>(RecordSize(items_, format_));
+  const auto accept = [&] {
+    discards_.Accept(static_cast<int64_t>(record_size));
+    skipped_cr_ = false;
+  };
   size_t pos = 0;
   while (pos < buffer_.size()) {
     const uint8_t c = buffer_[pos];
-    if (c == '2' && pos + 1 < buffer_.size() &&
-        ((buffer_[pos + 1] >= '1' && buffer_[pos + 1] <= '4') || buffer_[pos + 1] == ' ')) {
-      // A reply or error line ("2 E...", "21l1000"): skip it whole when its CR LF is here.
-      size_t end = pos + 1;
-      while (end + 1 < buffer_.size() && end - pos < 96 &&
-             !(buffer_[end] == '\r' && buffer_[end + 1] == '\n')) {
-        ++end;
-      }
-      if (end + 1 < buffer_.size() && buffer_[end] == '\r' && buffer_[end + 1] == '\n') {
-        const bool error = end - pos >= 3 && (buffer_[pos + 1] == ' ' || buffer_[pos + 2] == 'E');
-        (error ? counters_.error_records : counters_.replies)++;
-        pos = end + 2;
+    if (c == '0') {
+      if (pos + record_size > buffer_.size()) break;  // wait for the rest of the record
+      Record r;
+      if (Parse(pos, &r)) {
+        r.t_ns = times_[pos];
+        counters_.records++;
+        if (r.status != ' ') counters_.flagged++;
+        out->push_back(std::move(r));
+        accept();
+        pos += record_size;
         continue;
       }
-      if (end - pos < 96) break;  // wait for the rest of the line
-      counters_.garbage_bytes++;
-      ++pos;
-      continue;
+    } else if (c == '2') {
+      // A reply or error line ("2 E...", "21l1000"): taken whole when it is one.
+      const long n = ReplyLength(pos);
+      if (n < 0) break;  // wait for the rest of the line
+      if (n > 0) {
+        const bool error = buffer_[pos + 1] == ' ' || buffer_[pos + 2] == 'E';
+        (error ? counters_.error_records : counters_.replies)++;
+        accept();
+        pos += static_cast<size_t>(n);
+        continue;
+      }
     }
-    if (c != '0') {
-      counters_.garbage_bytes++;
-      ++pos;
-      continue;
-    }
-    if (pos + record_size > buffer_.size()) break;  // wait for the rest of the record
-    Record r;
-    if (Parse(pos, &r)) {
-      r.t_ns = times_[pos];
-      counters_.records++;
-      if (r.status != ' ') counters_.flagged++;
-      out->push_back(std::move(r));
-      pos += record_size;
-    } else {
-      counters_.garbage_bytes++;
-      ++pos;
-    }
+    Skip(pos);
+    ++pos;
   }
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<long>(pos));
   times_.erase(times_.begin(), times_.begin() + static_cast<long>(pos));
+  counters_.garbage_bytes = discards_.bytes();
+  counters_.garbage_runs = discards_.runs();
+  counters_.dropped_records = discards_.lost_records();
 }
 
 }  // namespace pbdvr::devices::fastrak
