@@ -1,5 +1,6 @@
 #include "pbdvr/scene/grasping.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -162,6 +163,83 @@ TEST(VirtualGrasping, GraspCarryRelease) {
   EXPECT_EQ(r.final_poses.at("blue").translation(),
             scene.Require("blue", "t").world_from_object.translation());
   EXPECT_FALSE(r.contacts.empty());
+}
+
+// Frames of a pinch at the red box every 10 ms: `closures` gives the hand closure per frame
+// (1 = the pinch), the receiver carried along `move` while the hand is closed after frame 10.
+std::vector<HandFrame> PinchFrames(const std::vector<double>& closures, const Vector3d& move) {
+  const Scene scene = testing::TwoBoxes();
+  const hand::HandModel model;
+  const Vector3d start = scene.Require("red", "t").world_from_object.translation();
+  const auto pinch = hand::PlacePinch(model, start, Vector3d::UnitY(), 0.05, 0.001);
+  std::vector<HandFrame> frames;
+  for (size_t i = 0; i < closures.size(); ++i) {
+    HandFrame f;
+    f.t_ns = static_cast<int64_t>(i) * 10'000'000;
+    f.joints = hand::PinchPosture(pinch.closure * closures[i]);
+    const double s = std::clamp((static_cast<double>(i) - 10.0) / 20.0, 0.0, 1.0);
+    f.world_from_receiver = Eigen::Translation3d(s * move) * pinch.world_from_receiver;
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+std::vector<double> Closures(int frames, const std::vector<std::pair<int, int>>& closed) {
+  std::vector<double> c(static_cast<size_t>(frames), 0.0);
+  for (const auto& [from, to] : closed) {
+    for (int i = from; i < to; ++i) c[static_cast<size_t>(i)] = 1.0;
+  }
+  return c;
+}
+
+GraspOptions Undebounced() {
+  GraspOptions o;
+  o.grasp_confirm_s = 0;
+  o.release_confirm_s = 0;
+  return o;
+}
+
+// Glove noise makes the condition flicker: one open frame in the middle of a carry is not a
+// release (the undebounced rule releases the box in mid-air there).
+TEST(VirtualGrasping, AFlickerDoesNotRelease) {
+  auto c = Closures(50, {{0, 40}});
+  c[20] = 0.0;
+  const auto frames = PinchFrames(c, Vector3d(0.2, 0, 0.05));
+  const GraspingResult r = RunVirtualGrasping({}, testing::TwoBoxes(), hand::HandModel{}, frames);
+  ASSERT_EQ(r.events.size(), 2u) << r.summary;
+  EXPECT_EQ(r.events[1].kind, "release");
+  EXPECT_GE(r.events[1].t_ns, 40 * 10'000'000);
+  const GraspingResult raw =
+      RunVirtualGrasping(Undebounced(), testing::TwoBoxes(), hand::HandModel{}, frames);
+  ASSERT_GE(raw.events.size(), 2u) << raw.summary;
+  EXPECT_EQ(raw.events[1].t_ns, 20 * 10'000'000);  // let go in mid-air
+}
+
+// A grasp shorter than grasp_confirm_s (50 ms here, as in ch3-exp2 seed 8) never starts; one
+// that lasts is dated at its first frame, as without the debounce, and so is its release.
+TEST(VirtualGrasping, ShortGraspsAreIgnoredAndLongOnesDatedAtTheirStart) {
+  const auto brief = PinchFrames(Closures(40, {{5, 10}}), Vector3d::Zero());
+  EXPECT_EQ(RunVirtualGrasping({}, testing::TwoBoxes(), hand::HandModel{}, brief).grasps, 0);
+  EXPECT_EQ(RunVirtualGrasping(Undebounced(), testing::TwoBoxes(), hand::HandModel{}, brief).grasps,
+            1);
+  const auto carry = PinchFrames(Closures(60, {{5, 40}}), Vector3d(0.2, 0.05, 0));
+  const GraspingResult r = RunVirtualGrasping({}, testing::TwoBoxes(), hand::HandModel{}, carry);
+  const GraspingResult raw =
+      RunVirtualGrasping(Undebounced(), testing::TwoBoxes(), hand::HandModel{}, carry);
+  ASSERT_EQ(r.events.size(), 2u) << r.summary;
+  ASSERT_EQ(raw.events.size(), 2u) << raw.summary;
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(r.events[i].kind, raw.events[i].kind);
+    EXPECT_EQ(r.events[i].t_ns, raw.events[i].t_ns);
+  }
+  EXPECT_TRUE(r.final_poses.at("red").isApprox(raw.final_poses.at("red"), 1e-12));
+  // While the grasp was being confirmed the box already moved with the hand: the recorded
+  // poses are those of the undebounced run.
+  ASSERT_EQ(r.poses.size(), raw.poses.size());
+  for (size_t i = 0; i < r.poses.size(); ++i) {
+    EXPECT_EQ(r.poses[i].t_ns, raw.poses[i].t_ns);
+    EXPECT_TRUE(r.poses[i].world_from_object.isApprox(raw.poses[i].world_from_object, 1e-12));
+  }
 }
 
 TEST(VirtualGrasping, UnsortedTimeIsAnError) {

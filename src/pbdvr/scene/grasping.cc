@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -35,6 +36,12 @@ std::string GraspOptions::Check() const {
   }
   if (!(snap_xy_m >= 0 && snap_gap_m >= 0 && snap_yaw_rad >= 0)) return "grasp.snap_* must be >= 0";
   if (!(speed_window_s > 0.0)) return "grasp.speed_window_s must be positive";
+  if (!(grasp_confirm_s >= 0.0 && grasp_confirm_s < 10.0)) {
+    return "grasp.grasp_confirm_s must be in [0, 10)";
+  }
+  if (!(release_confirm_s >= 0.0 && release_confirm_s < 10.0)) {
+    return "grasp.release_confirm_s must be in [0, 10)";
+  }
   return {};
 }
 
@@ -51,6 +58,10 @@ void GraspOptions::Describe(OptionRegistry& r, std::string_view section) {
   r.Add(section, "snap_gap_m", &snap_gap_m, "snap: largest gap between the faces (m)");
   r.Add(section, "snap_yaw_rad", &snap_yaw_rad, "snap: largest yaw difference (rad)");
   r.Add(section, "speed_window_s", &speed_window_s, "window of the hand speed at release (s)");
+  r.Add(section, "grasp_confirm_s", &grasp_confirm_s,
+        "the grasp condition must hold this long to start a grasp (s, debounce)");
+  r.Add(section, "release_confirm_s", &release_confirm_s,
+        "it must fail this long to release (s, debounce)");
 }
 
 GraspCheck EvaluateGrasp(const std::vector<HandContact>& contacts, std::string_view object,
@@ -135,100 +146,223 @@ Eigen::Isometry3d SnapOnTop(const GraspOptions& options, const Scene& scene, con
   return released;
 }
 
+namespace {
+
+// The grasp state machine of RunVirtualGrasping, one frame at a time. Grasp and release are
+// debounced: a grasp starts when the condition has held for grasp_confirm_s and a release
+// happens when it has failed for release_confirm_s; both are dated at the first frame of that
+// run, as if the decision had been taken then. While a grasp is being confirmed the object
+// follows the hand tentatively (a hand that closes and lifts at once keeps its contacts), and
+// goes back where it was if the run ends too soon; while a release is being confirmed it stays
+// in the hand, and goes to where it was at the release's first frame once confirmed.
+class GraspTracker {
+ public:
+  GraspTracker(const GraspOptions& options, const Scene& scene,
+               const std::vector<HandFrame>& frames, GraspingResult* result)
+      : o_(options), scene_(scene), frames_(frames), r_(*result) {}
+
+  PoseMap& poses() { return poses_; }
+  const std::string& held() const { return held_; }
+
+  // The held object's pose at frame i (before its contacts are computed); an object whose
+  // grasp is being confirmed follows the hand too.
+  void Follow(size_t i) {
+    if (!held_.empty()) {
+      poses_[held_] = frames_[i].world_from_receiver * receiver_from_object_;
+    } else if (!candidate_.empty()) {
+      poses_[candidate_] = frames_[i].world_from_receiver * candidate_rfo_;
+    }
+  }
+
+  // Frame i with its contacts (computed with the poses of poses()).
+  void Step(size_t i, const std::vector<HandContact>& contacts, double hand_speed_m_s) {
+    if (!held_.empty()) {
+      Hold(i, contacts, hand_speed_m_s);
+    } else {
+      Seek(i, contacts);
+    }
+  }
+
+  // End of the frames: a release waiting for confirmation happens (nothing regrasped).
+  void Finish() {
+    if (!held_.empty() && failing_) Release();
+    if (!candidate_.empty()) poses_[candidate_] = candidate_pose_;  // never confirmed
+  }
+
+ private:
+  int64_t T(size_t i) const { return frames_[i].t_ns; }
+  bool Lasted(size_t first, size_t now, double seconds) const {
+    return static_cast<double>(T(now) - T(first)) * 1e-9 >= seconds - 1e-12;
+  }
+
+  void Hold(size_t i, const std::vector<HandContact>& contacts, double speed) {
+    const GraspCheck hold = EvaluateGrasp(contacts, held_, o_, o_.release_epsilon_m);
+    if (hold.grasped) {
+      failing_ = false;  // a flicker shorter than release_confirm_s: still held
+    } else if (!failing_) {
+      failing_ = true;
+      fail_ = {i, poses_[held_], speed, hold.reason, r_.poses.size()};
+    }
+    if (failing_ && Lasted(fail_.frame, i, o_.release_confirm_s)) {
+      Release();
+      return;
+    }
+    r_.poses.push_back({T(i), held_, poses_[held_]});
+  }
+
+  void Release() {
+    r_.poses.resize(fail_.poses_size);  // the frames after the hand let go were tentative
+    Json data = {{"hand_speed_m_s", fail_.speed}, {"reason", fail_.reason}};
+    Eigen::Isometry3d released = fail_.pose;
+    if (o_.snap_fixture) {
+      std::string on;
+      released = SnapOnTop(o_, scene_, poses_, held_, released, &on);
+      if (!on.empty()) {
+        data["snapped_on"] = on;
+        ++r_.snaps;
+      }
+    }
+    poses_[held_] = released;
+    r_.poses.push_back({T(fail_.frame), held_, released});
+    r_.events.push_back({T(fail_.frame), "release", held_, data.dump()});
+    released_last_ = held_;
+    held_.clear();
+    failing_ = false;
+  }
+
+  void Seek(size_t i, const std::vector<HandContact>& contacts) {
+    if (!released_last_.empty() &&
+        std::none_of(contacts.begin(), contacts.end(),
+                     [&](const HandContact& c) { return c.object == released_last_; })) {
+      released_last_.clear();
+    }
+    if (!candidate_.empty()) {
+      // Tentatively held since candidate_frame_ (it followed the hand): confirmed or dropped.
+      if (EvaluateGrasp(contacts, candidate_, o_, o_.grasp_epsilon_m).grasped) {
+        if (Lasted(candidate_frame_, i, o_.grasp_confirm_s)) Grasp(i);
+        return;
+      }
+      poses_[candidate_] = candidate_pose_;  // too short: the object never moved
+      candidate_.clear();
+      return;
+    }
+    // The object whose contacts pass the grasp test with the most fingers.
+    std::string best;
+    GraspCheck best_check;
+    for (const auto& o : scene_.objects) {
+      if (!o.movable() || o.name == released_last_) continue;
+      GraspCheck g = EvaluateGrasp(contacts, o.name, o_, o_.grasp_epsilon_m);
+      if (g.grasped && g.parts.size() > best_check.parts.size()) best = o.name, best_check = g;
+    }
+    if (best.empty()) return;
+    candidate_ = best;
+    candidate_frame_ = i;
+    candidate_parts_ = best_check.parts;
+    candidate_pose_ = poses_[best];
+    candidate_rfo_ = frames_[i].world_from_receiver.inverse() * candidate_pose_;
+    if (Lasted(i, i, o_.grasp_confirm_s)) Grasp(i);
+  }
+
+  void Grasp(size_t now) {
+    const size_t first = candidate_frame_;
+    held_ = candidate_;
+    candidate_.clear();
+    receiver_from_object_ = candidate_rfo_;
+    ++r_.grasps;
+    r_.events.push_back({T(first), "grasp", held_, Json({{"parts", candidate_parts_}}).dump()});
+    r_.poses.push_back({T(first), held_, candidate_pose_});
+    // The frames while the grasp was being confirmed: the object moved with the hand.
+    for (size_t k = first + 1; k <= now; ++k) {
+      r_.poses.push_back({T(k), held_, frames_[k].world_from_receiver * receiver_from_object_});
+    }
+  }
+
+  struct Failing {
+    size_t frame = 0;  // first frame without the grasp condition
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // the object's pose then
+    double speed = 0;                                        // hand speed then (m/s)
+    std::string reason;
+    size_t poses_size = 0;  // result poses before that frame's
+  };
+  const GraspOptions& o_;
+  const Scene& scene_;
+  const std::vector<HandFrame>& frames_;
+  GraspingResult& r_;
+  PoseMap poses_;
+  std::string held_;
+  Eigen::Isometry3d receiver_from_object_ = Eigen::Isometry3d::Identity();
+  bool failing_ = false;
+  Failing fail_;
+  std::string candidate_;  // object passing the grasp test since candidate_frame_
+  size_t candidate_frame_ = 0;
+  std::vector<std::string> candidate_parts_;
+  Eigen::Isometry3d candidate_pose_ = Eigen::Isometry3d::Identity();  // its pose before
+  Eigen::Isometry3d candidate_rfo_ = Eigen::Isometry3d::Identity();   // receiver_from_object
+  // A released object cannot be grasped again until the fingers have left it: the snap
+  // fixture moves it under the opening hand, which must not count as a new grasp.
+  std::string released_last_;
+};
+
+// Hand speed over the last speed_window_s (m/s), from the receiver positions.
+class SpeedWindow {
+ public:
+  explicit SpeedWindow(double window_s) : window_ns_(static_cast<int64_t>(window_s * 1e9)) {}
+  double Add(int64_t t_ns, const Eigen::Vector3d& p) {
+    recent_.emplace_back(t_ns, p);
+    while (recent_.size() > 2 && t_ns - recent_.front().first > window_ns_) recent_.pop_front();
+    if (recent_.size() < 2 || recent_.back().first <= recent_.front().first) return 0.0;
+    return (recent_.back().second - recent_.front().second).norm() /
+           (static_cast<double>(recent_.back().first - recent_.front().first) * 1e-9);
+  }
+
+ private:
+  int64_t window_ns_;
+  std::deque<std::pair<int64_t, Eigen::Vector3d>> recent_;
+};
+
+}  // namespace
+
 GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
                                   const hand::HandModel& model,
                                   const std::vector<HandFrame>& frames) {
   if (auto why = options.Check(); !why.empty()) throw Error(why);
   GraspingResult result;
-  PoseMap poses;
+  GraspTracker tracker(options, scene, frames, &result);
   for (const auto& o : scene.objects) {
     if (o.role == Role::kTable) continue;
-    poses[o.name] = o.world_from_object;
+    tracker.poses()[o.name] = o.world_from_object;
     if (!frames.empty()) result.poses.push_back({frames.front().t_ns, o.name, o.world_from_object});
   }
   ContactFinder finder(scene);
   ContactOptions contact_options;
   contact_options.collision_epsilon_m = options.release_epsilon_m;
-  std::string held;
-  // A released object cannot be grasped again until the fingers have left it: the snap
-  // fixture moves it under the opening hand, which must not count as a new grasp.
-  std::string released_last;
-  Eigen::Isometry3d receiver_from_object = Eigen::Isometry3d::Identity();
-  std::deque<std::pair<int64_t, Eigen::Vector3d>> recent;  // receiver positions for the speed
+  SpeedWindow speed(options.speed_window_s);
   int64_t last_t = std::numeric_limits<int64_t>::min();
   for (size_t i = 0; i < frames.size(); ++i) {
     const HandFrame& f = frames[i];
     if (f.t_ns < last_t)
       Fail("hand frames: time goes backwards at frame {} (t = {} ns)", i, f.t_ns);
     last_t = f.t_ns;
-    recent.emplace_back(f.t_ns, f.world_from_receiver.translation());
-    while (recent.size() > 2 &&
-           f.t_ns - recent.front().first > static_cast<int64_t>(options.speed_window_s * 1e9)) {
-      recent.pop_front();
-    }
-    const hand::HandPose hand = model.Pose(f.joints, f.world_from_receiver);
-    if (!held.empty()) poses[held] = f.world_from_receiver * receiver_from_object;
-    const auto contacts = finder.Find(hand, poses, contact_options);
+    const double hand_speed = speed.Add(f.t_ns, f.world_from_receiver.translation());
+    tracker.Follow(i);
+    const auto contacts =
+        finder.Find(model.Pose(f.joints, f.world_from_receiver), tracker.poses(), contact_options);
     for (const auto& c : contacts) {
       if (c.distance_m <= options.grasp_epsilon_m) {
         result.contacts.push_back({f.t_ns, c.object, c.hand_part, c.point_world, c.normal_world});
       }
     }
-    if (!held.empty()) {
-      const GraspCheck hold = EvaluateGrasp(contacts, held, options, options.release_epsilon_m);
-      if (hold.grasped) {
-        result.poses.push_back({f.t_ns, held, poses[held]});
-        continue;
-      }
-      double speed = 0.0;
-      if (recent.size() >= 2 && recent.back().first > recent.front().first) {
-        speed = (recent.back().second - recent.front().second).norm() /
-                ((recent.back().first - recent.front().first) * 1e-9);
-      }
-      Json data = {{"hand_speed_m_s", speed}, {"reason", hold.reason}};
-      Eigen::Isometry3d released = poses[held];
-      if (options.snap_fixture) {
-        std::string on;
-        released = SnapOnTop(options, scene, poses, held, released, &on);
-        if (!on.empty()) {
-          data["snapped_on"] = on;
-          ++result.snaps;
-        }
-      }
-      poses[held] = released;
-      result.poses.push_back({f.t_ns, held, released});
-      result.events.push_back({f.t_ns, "release", held, data.dump()});
-      released_last = held;
-      held.clear();
-      continue;
-    }
-    if (!released_last.empty() &&
-        std::none_of(contacts.begin(), contacts.end(),
-                     [&](const HandContact& c) { return c.object == released_last; })) {
-      released_last.clear();
-    }
-    // Not holding: the object whose contacts pass the grasp test with the most fingers.
-    std::string best;
-    GraspCheck best_check;
-    for (const auto& o : scene.objects) {
-      if (!o.movable() || o.name == released_last) continue;
-      GraspCheck g = EvaluateGrasp(contacts, o.name, options, options.grasp_epsilon_m);
-      if (g.grasped && g.parts.size() > best_check.parts.size()) best = o.name, best_check = g;
-    }
-    if (best.empty()) continue;
-    held = best;
-    receiver_from_object = f.world_from_receiver.inverse() * poses[held];
-    ++result.grasps;
-    result.events.push_back({f.t_ns, "grasp", held, Json({{"parts", best_check.parts}}).dump()});
-    result.poses.push_back({f.t_ns, held, poses[held]});
+    tracker.Step(i, contacts, hand_speed);
   }
-  result.final_poses = poses;
+  tracker.Finish();
+  result.final_poses = tracker.poses();
   if (result.grasps == 0) {
     result.status = GraspingResult::Status::kNoGrasps;
     result.message = "no object was grasped";
   }
   int releases = 0;
   for (const auto& e : result.events) releases += e.kind == "release" ? 1 : 0;
+  const std::string& held = tracker.held();
   result.summary =
       fmt::format("{} frames, {} grasps, {} releases{}{}", frames.size(), result.grasps, releases,
                   held.empty() ? "" : fmt::format(", '{}' still held at the end", held),

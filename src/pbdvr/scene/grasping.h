@@ -41,6 +41,12 @@ struct GraspOptions {
   double snap_gap_m = 0.03;      // largest gap between the faces to snap (m)
   double snap_yaw_rad = 0.5;     // largest yaw difference to snap (rad)
   double speed_window_s = 0.05;  // hand speed at release is measured over this window (s)
+  // Debounce (glove noise makes the condition flicker at its edges; a real grasp lasts far
+  // longer than these): a grasp starts once the condition has held for grasp_confirm_s, a
+  // release happens once it has failed for release_confirm_s; both are dated at the first
+  // frame of that run. 0 gives the undebounced rule.
+  double grasp_confirm_s = 0.1;    // (s)
+  double release_confirm_s = 0.1;  // (s)
 
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
@@ -79,7 +85,9 @@ struct GraspingResult {
 
 // Runs the grasp state machine over the frames (time order; throws on unsorted time). One
 // object is held at a time; objects do not fall when released (as in the thesis's virtual
-// environment), so a release in mid-air leaves the object where it was let go.
+// environment), so a release in mid-air leaves the object where it was let go. Grasp and
+// release are debounced (GraspOptions::grasp_confirm_s, release_confirm_s); a release still
+// being confirmed when the frames end happens.
 GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
                                   const hand::HandModel& model,
                                   const std::vector<HandFrame>& frames);
