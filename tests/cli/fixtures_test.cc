@@ -76,8 +76,8 @@ TEST(FixturesCli, TrialsFromSynthSession) {
 TEST(FixturesCli, TwoSessionsOfOneSubjectNameTheSessions) {
   TempDir tmp;
   for (const char* seed : {"1", "2"}) {
-    const auto r = RunPbdvr({"synth", "ch6-session", "--seed", seed, "-o",
-                             tmp.Path(std::string("s") + seed + ".db")});
+    const auto r = RunPbdvr(
+        {"synth", "ch6-session", "--seed", seed, "-o", tmp.Path(std::string("s") + seed + ".db")});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const auto r = RunPbdvr(

@@ -30,7 +30,7 @@ struct Joint {
   double offset = 0.0;                       // added to q (rad or m)
   double lower = -3.14159, upper = 3.14159;  // limits (rad or m)
   double max_velocity = 1.0;                 // rad/s or m/s
-  double max_acceleration = 0.0;  // rad/s^2 or m/s^2; 0 when the model file gives none
+  double max_acceleration = 0.0;             // rad/s^2 or m/s^2; 0 when the model file gives none
   double link_radius_m = 0.04;  // capsule radius of the link this joint moves (collisions)
   // parent_from_child at joint value q.
   Eigen::Isometry3d Transform(double q) const;
