@@ -36,7 +36,9 @@ py::dict PosturesDict(const PostureSet& set) {
     }
   }
   std::vector<std::string> names;
-  for (const auto& name : JointNames()) names.emplace_back(name);
+  // The 22 sensor joints of the angles matrix (the 23rd slot, index abduction of CyberGlove III
+  // exports, is not part of this table).
+  for (int j = 0; j < kNumJoints; ++j) names.emplace_back(JointNames()[static_cast<size_t>(j)]);
   py::dict d;
   d["subject"] = subject;
   d["trial"] = OutInts(trial);
