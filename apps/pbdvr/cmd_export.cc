@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "cli_options.h"
+#include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/export/mcap_export.h"
 #include "pbdvr/session/plain_text.h"
@@ -43,9 +44,7 @@ void AddCommands_export(CLI::App& app, Context& ctx) {
       fmt::print("wrote {}: {}\n", st->out, r.summary);
       return;
     }
-    if (exporter::DetectMcapSource(st->path) != exporter::McapSource::kSession) {
-      Fail("{}: --what {} needs a session file", st->path, st->what);
-    }
+    RequireRegularFile(st->path, "a session file");
     const auto kind = session::ParsePlainTextKind(st->what);
     const size_t rows = session::ExportCsv(st->path, kind, st->out);
     fmt::print("wrote {}: {} rows of {}\n", st->out, rows, st->what);

@@ -365,8 +365,7 @@ McapSource DetectMcapSource(const std::string& path) {
         "(joints.json)",
         path);
   }
-  if (!fs::exists(p)) Fail("{}: no such file or folder", path);
-  if (!fs::is_regular_file(p)) Fail("{} is not a regular file", path);
+  RequireRegularFile(path, "a session file, a trajectory JSON or an output folder");
   if (p.extension() == ".json") return McapSource::kTrajectory;
   return McapSource::kSession;
 }
