@@ -4,8 +4,6 @@
 
 #include <filesystem>
 #include <map>
-#include <regex>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,22 +15,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Every file of a report by relative path; in the experiment-5 table the last number of
-// each row (the wall-clock run time) is blanked.
+// Every file of a report by relative path, but the run-time files (`*_timing.csv`, untracked
+// wall-clock times that differ on every run).
 std::map<std::string, std::string> ReadReport(const std::string& dir) {
   std::map<std::string, std::string> files;
-  const std::regex seconds("[0-9]+\\.[0-9]+( \\||( \\\\\\\\))?$");
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const std::string name = fs::relative(e.path(), dir).string();
-    std::string text = ReadText(e.path());
-    if (name.find("exp5_rejection") != std::string::npos) {
-      std::istringstream in(text);
-      std::string line, out;
-      while (std::getline(in, line)) out += std::regex_replace(line, seconds, "T$1") + "\n";
-      text = out;
-    }
-    files[name] = text;
+    if (name.ends_with("_timing.csv")) continue;
+    files[name] = ReadText(e.path());
   }
   return files;
 }
