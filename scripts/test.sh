@@ -70,4 +70,6 @@ fi
 stamp "clang-format check"
 files=$(git ls-files '*.cc' '*.h' | grep -E '^(src|apps|tests|python)/')
 clang-format --dry-run --Werror $files
+# JavaScript (the MCAP test reader): Prettier from its lock file.
+(cd tests/export/mcap_reader && npx --no-install prettier --check "*.mjs")
 stamp "all tests passed"

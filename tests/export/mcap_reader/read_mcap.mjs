@@ -32,7 +32,9 @@ const decompressHandlers = {
   },
 };
 const json = (v) =>
-  JSON.stringify(v, (_k, x) => (typeof x === "bigint" ? x.toString() : ArrayBuffer.isView(x) ? Array.from(x) : x));
+  JSON.stringify(v, (_k, x) =>
+    typeof x === "bigint" ? x.toString() : ArrayBuffer.isView(x) ? Array.from(x) : x,
+  );
 
 // 1. Linear read: every record, chunk CRCs checked by the reader.
 const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
@@ -59,7 +61,8 @@ const summaryStart = Number(footer.summaryStart);
 dataEndOffset = summaryStart - 13;
 if (bytes[dataEndOffset] !== 0x0f) fail("no DataEnd record just before the summary");
 const dataCrc = crc32(bytes.subarray(0, dataEndOffset));
-if (dataEnd.dataSectionCrc !== dataCrc) fail(`data section CRC ${dataEnd.dataSectionCrc} != ${dataCrc}`);
+if (dataEnd.dataSectionCrc !== dataCrc)
+  fail(`data section CRC ${dataEnd.dataSectionCrc} != ${dataCrc}`);
 
 // 3. Indexed read: the summary CRC (checked by Initialize), then every message through the
 // chunk and message indexes; it must give exactly the linear read's messages.
@@ -70,17 +73,23 @@ const readable = {
 const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
 const viaIndex = [];
 for await (const m of indexed.readMessages()) viaIndex.push(m);
-if (viaIndex.length !== linear.length) fail(`index gives ${viaIndex.length} messages, linear read ${linear.length}`);
+if (viaIndex.length !== linear.length)
+  fail(`index gives ${viaIndex.length} messages, linear read ${linear.length}`);
 const key = (m) => `${m.channelId}:${m.sequence}`;
 const linearByKey = new Map(linear.map((m) => [key(m), m]));
 for (const m of viaIndex) {
   const l = linearByKey.get(key(m));
-  if (!l || l.logTime !== m.logTime || Buffer.compare(Buffer.from(l.data), Buffer.from(m.data)) !== 0) {
+  if (
+    !l ||
+    l.logTime !== m.logTime ||
+    Buffer.compare(Buffer.from(l.data), Buffer.from(m.data)) !== 0
+  ) {
     fail(`indexed message ${key(m)} differs from the linear read`);
   }
 }
 const stats = indexed.statistics;
-if (!stats || stats.messageCount !== BigInt(linear.length)) fail("statistics message count is wrong");
+if (!stats || stats.messageCount !== BigInt(linear.length))
+  fail("statistics message count is wrong");
 for (let i = 1; i < viaIndex.length; ++i) {
   if (viaIndex[i].logTime < viaIndex[i - 1].logTime) fail("indexed messages are not in time order");
 }
@@ -91,8 +100,10 @@ const topics = {};
 for (const m of linear) {
   const ch = channels.get(m.channelId);
   const schema = schemas.get(ch.schemaId);
-  if (ch.messageEncoding !== "cdr" || schema.encoding !== "ros2msg") fail(`channel ${ch.topic} is not cdr/ros2msg`);
-  if (!ch.metadata.get("offered_qos_profiles")) fail(`channel ${ch.topic} has no offered_qos_profiles`);
+  if (ch.messageEncoding !== "cdr" || schema.encoding !== "ros2msg")
+    fail(`channel ${ch.topic} is not cdr/ros2msg`);
+  if (!ch.metadata.get("offered_qos_profiles"))
+    fail(`channel ${ch.topic} has no offered_qos_profiles`);
   if (!readers.has(schema.id)) {
     const text = new TextDecoder().decode(schema.data);
     readers.set(schema.id, new MessageReader(parse(text, { ros2: true })));
