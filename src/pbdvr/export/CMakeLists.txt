@@ -3,5 +3,5 @@
 # private to the library.
 pbdvr_add_library(export
   SOURCES cdr.cc ros2_messages.cc mcap_writer.cc mcap_export.cc controller_programs.cc
-  DEPS pbdvr_core pbdvr_session pbdvr_scene pbdvr_robot pbdvr_traj)
+  DEPS pbdvr_core pbdvr_session pbdvr_scene pbdvr_robot pbdvr_traj pbdvr_grasp)
 target_link_libraries(pbdvr_export PRIVATE PkgConfig::zstd PkgConfig::lz4 ZLIB::ZLIB)

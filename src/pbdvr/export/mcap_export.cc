@@ -9,6 +9,7 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/export/ros2_messages.h"
+#include "pbdvr/grasp/taxonomy.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/version.h"
@@ -90,30 +91,13 @@ class Bag {
   int64_t min_t_ = 0;
 };
 
-// CyberGlove sensor names in record order (docs/protocols.md), 22 and 18 sensors.
+// CyberGlove sensor names in record order (docs/protocols.md; the grasp module's table), 22
+// and 18 sensors.
 std::vector<std::string> GloveJointNames(std::size_t n) {
-  static const std::vector<std::string> k22 = {"thumb_rotation",
-                                               "thumb_mcp",
-                                               "thumb_ip",
-                                               "thumb_abduction",
-                                               "index_mcp",
-                                               "index_pip",
-                                               "index_dip",
-                                               "middle_mcp",
-                                               "middle_pip",
-                                               "middle_dip",
-                                               "middle_index_abduction",
-                                               "ring_mcp",
-                                               "ring_pip",
-                                               "ring_dip",
-                                               "ring_middle_abduction",
-                                               "pinky_mcp",
-                                               "pinky_pip",
-                                               "pinky_dip",
-                                               "pinky_ring_abduction",
-                                               "palm_arch",
-                                               "wrist_pitch",
-                                               "wrist_yaw"};
+  std::vector<std::string> k22;
+  for (int j = 0; j < grasp::kNumJoints; ++j) {
+    k22.emplace_back(grasp::JointNames()[static_cast<std::size_t>(j)]);
+  }
   if (n == 22) return k22;
   std::vector<std::string> out;
   if (n == 18) {
