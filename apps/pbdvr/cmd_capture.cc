@@ -14,6 +14,7 @@
 #include "pbdvr/capture/glove_calibration.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/progress.h"
+#include "pbdvr/hand/registration.h"
 #include "pbdvr/scene/scene.h"
 
 namespace pbdvr::cli {
@@ -37,7 +38,7 @@ bool EnterPressed() {
 
 struct CaptureState {
   capture::CaptureOptions options;
-  std::string out, calibration, scene;
+  std::string out, calibration, scene, registration;
   int glove_sensors = 0;
   int stations = 1;
   OptionRegistry registry;
@@ -61,6 +62,10 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   cmd->add_option("--stations", st->stations, "FASTRAK receivers to record (1..4)");
   cmd->add_option("--duration", st->options.duration_s, "seconds to record (0: until stopped)");
   cmd->add_option("--scene", st->scene, "scene JSON whose objects go into the session")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--registration", st->registration,
+                  "registration.json (pbdvr calibrate registration): world_from_transmitter "
+                  "stored in the session's frames")
       ->check(CLI::ExistingFile);
   cmd->add_option("--subject", st->options.subject, "subject name stored in the session");
   cmd->add_option("-o,--output", st->out, "session file to write")->required();
@@ -88,6 +93,10 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
     if (!st->scene.empty()) {
       setup.objects = scene::ToSessionObjects(scene::ReadScene(st->scene));
       setup.meta["scene"] = st->scene;
+    }
+    if (!st->registration.empty()) {
+      setup.frames.push_back({"transmitter", "world", hand::ReadRegistration(st->registration)});
+      setup.meta["registration"] = st->registration;
     }
     setup.meta["command"] = ctx.argv_line;
 

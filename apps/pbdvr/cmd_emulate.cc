@@ -16,9 +16,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/devices/emulator.h"
-#include "pbdvr/session/session.h"
-#include "pbdvr/synth/device_noise.h"
-#include "pbdvr/synth/motion.h"
+#include "pbdvr/synth/emulator_sources.h"
 
 namespace pbdvr::cli {
 namespace {
@@ -42,6 +40,7 @@ struct EmulateArgs {
   double silence_for_s = 0;
   double unplug_at_s = -1;
   double reboot_delay_s = 2.5;
+  double postures_hold_s = 0;  // > 0: hold the calibration postures this long each
 };
 
 devices::EmulatorFaults Faults(const EmulateArgs& a) {
@@ -53,99 +52,11 @@ devices::EmulatorFaults Faults(const EmulateArgs& a) {
   return f;
 }
 
-// Synthetic glove: the hand closes and opens every 4 s (fist posture), through the synth
-// CyberGlove model (repeatability noise, quantisation through its default calibration).
-devices::GloveSource SyntheticGlove(int sensors, uint64_t seed) {
-  auto rng = std::make_shared<Rng>(Rng::Derive(seed, 71));
-  synth::CyberGloveModel model;
-  model.sensors = sensors;
-  const auto calib = synth::DefaultGloveCalibration(1, sensors);
-  return [rng, model, calib, sensors](int64_t t_ns) {
-    const double t = static_cast<double>(t_ns) * 1e-9;
-    const double closure = 0.5 - 0.5 * std::cos(2 * 3.141592653589793 * t / 4.0);
-    std::vector<double> angles(static_cast<size_t>(sensors));
-    for (int i = 0; i < sensors; ++i) {
-      const int j = devices::cyberglove::SensorToAngleIndex(sensors, i);
-      const bool flexion =
-          (j >= 4 && j <= 9) || (j >= 11 && j <= 13) || (j >= 15 && j <= 17) || j == 1 || j == 2;
-      angles[i] = flexion ? 1.2 * closure : 0.1 * closure;
-    }
-    return synth::MeasureGlove(angles, t_ns, 1, calib, model, *rng).raw;
-  };
-}
-
-// Synthetic tracker: minimum-jerk reaches back and forth between two points (synth human
-// motion model, tremor included), through the FASTRAK noise model.
-devices::TrackerSource SyntheticTracker(uint64_t seed) {
-  Rng rng = Rng::Derive(seed, 72);
-  synth::MotionOptions mo;
-  mo.dwell_s = 0.3;
-  const std::vector<Eigen::Vector3d> out = {
-      {0.30, -0.15, 0.10}, {0.40, 0.00, 0.25}, {0.30, 0.15, 0.10}};
-  const std::vector<Eigen::Vector3d> back(out.rbegin(), out.rend());
-  auto path =
-      std::make_shared<std::vector<synth::MotionSample>>(synth::HumanMotion(out, 120.0, mo, rng));
-  const auto ret = synth::HumanMotion(back, 120.0, mo, rng);
-  path->insert(path->end(), ret.begin(), ret.end());
-  auto noise = std::make_shared<Rng>(Rng::Derive(seed, 73));
-  return [path, noise](int station, int64_t t_ns) {
-    const size_t i = static_cast<size_t>(static_cast<double>(t_ns) * 1e-9 * 120.0) % path->size();
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.translation() = (*path)[i].position_m + Eigen::Vector3d(0, 0.05 * (station - 1), 0);
-    pose.linear() = (*path)[i].orientation.toRotationMatrix();
-    const auto m = synth::MeasureTracker(pose, t_ns, station, synth::FastrakModel{}, *noise);
-    return m.transmitter_from_receiver();
-  };
-}
-
-devices::GloveSource ReplayGlove(const std::string& path, int* sensors) {
-  const session::SessionReader r(path);
-  auto samples = std::make_shared<std::vector<session::GloveSample>>(r.GloveSamples());
-  if (samples->empty()) Fail("{}: no glove samples to replay", path);
-  const int n = static_cast<int>(samples->front().raw.size());
-  if (n != 18 && n != 22) Fail("{}: glove samples have {} raw values (18 or 22 expected)", path, n);
-  if (*sensors != 0 && *sensors != n) {
-    throw UsageError(fmt::format("--sensors {} but {} holds a {}-sensor glove", *sensors, path, n));
-  }
-  *sensors = n;
-  const int64_t t0 = samples->front().t_ns;
-  const int64_t span = std::max<int64_t>(samples->back().t_ns - t0, 1);
-  return [samples, t0, span](int64_t t_ns) {
-    const int64_t t = t0 + t_ns % span;
-    auto it = std::lower_bound(samples->begin(), samples->end(), t,
-                               [](const session::GloveSample& s, int64_t v) { return s.t_ns < v; });
-    if (it == samples->end()) --it;
-    return it->raw;
-  };
-}
-
-devices::TrackerSource ReplayTracker(const std::string& path, int stations) {
-  const session::SessionReader r(path);
-  auto per = std::make_shared<std::vector<std::vector<session::TrackerSample>>>();
-  for (int st = 1; st <= stations; ++st) {
-    per->push_back(r.TrackerSamples({}, std::nullopt, st));
-    if (per->back().empty()) {
-      if (st == 1) Fail("{}: no tracker samples to replay", path);
-      per->back() = per->front();  // more stations than recorded: repeat station 1
-    }
-  }
-  return [per](int station, int64_t t_ns) {
-    const auto& s = (*per)[static_cast<size_t>(station - 1)];
-    const int64_t t0 = s.front().t_ns;
-    const int64_t span = std::max<int64_t>(s.back().t_ns - t0, 1);
-    const int64_t t = t0 + t_ns % span;
-    auto it =
-        std::lower_bound(s.begin(), s.end(), t,
-                         [](const session::TrackerSample& x, int64_t v) { return x.t_ns < v; });
-    if (it == s.end()) --it;
-    return it->transmitter_from_receiver();
-  };
-}
-
 void AddCommonOptions(CLI::App* cmd, EmulateArgs& a) {
   cmd->add_option("--link", a.link, "symlink to create at this path for the pseudo-terminal")
       ->required();
-  cmd->add_option("--replay", a.replay, "session file whose samples the device replays (looped)")
+  cmd->add_option("--replay", a.replay,
+                  "session file whose samples the device replays (looped, from its first record)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--garbage-rate", a.garbage_rate,
                   "probability per record of a burst of garbage bytes before it");
@@ -210,6 +121,12 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
                     "protocol variants: ack3 (3-byte acknowledgements), caret-stop (stops on the "
                     "text ^c), caret-reboot (answers a reboot with the text ^R)");
     cmd->add_option("--reboot-delay", a->reboot_delay_s, "time a reboot takes, s");
+    cmd->add_option("--postures", a->postures_hold_s,
+                    "hold the postures of `pbdvr calibrate glove` in turn, this many seconds each "
+                    "(its settle_s + hold_s, 1.5 by default), through the --replay session's "
+                    "glove calibration or the nominal one")
+        ->expected(0, 1)
+        ->default_str("1.5");
     cmd->footer(
         "Example:\n  pbdvr emulate cyberglove --link /tmp/glove --sensors 18 --garbage-rate 0.01");
     cmd->callback([a] {
@@ -218,9 +135,23 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
       int sensors = a->sensors;
       if (sensors != 0 && sensors != 18 && sensors != 22)
         throw UsageError("--sensors must be 18 or 22");
-      if (!a->replay.empty()) source = ReplayGlove(a->replay, &sensors);
+      devices::cyberglove::Calibration calibration;
+      if (!a->replay.empty()) {
+        auto replayed = synth::ReplayGloveSource(a->replay, sensors);
+        sensors = replayed.sensors;
+        source = std::move(replayed.source);
+        calibration = replayed.calibration;
+      }
       o.sensors = sensors == 0 ? 22 : sensors;
-      if (!source) source = SyntheticGlove(o.sensors, a->seed);
+      if (a->replay.empty()) {
+        calibration = devices::cyberglove::Calibration::Default(o.sensors);
+        calibration.right_handed = !a->left;
+      }
+      if (a->postures_hold_s > 0) {
+        source = synth::PostureGloveSource(calibration, o.sensors, a->postures_hold_s);
+      } else if (!source) {
+        source = synth::SyntheticGloveSource(o.sensors, a->seed);
+      }
       o.right_handed = !a->left;
       o.glove_connected = !a->glove_unplugged;
       o.reboot_delay_s = a->reboot_delay_s;
@@ -252,8 +183,9 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
       devices::FastrakEmulatorOptions o;
       o.stations = a->stations;
       if (const std::string p = o.Check(); !p.empty()) throw UsageError(p);
-      devices::TrackerSource source =
-          a->replay.empty() ? SyntheticTracker(a->seed) : ReplayTracker(a->replay, a->stations);
+      devices::TrackerSource source = a->replay.empty()
+                                          ? synth::SyntheticTrackerSource(a->seed)
+                                          : synth::ReplayTrackerSource(a->replay, a->stations);
       devices::FastrakEmulator emu(a->link, o, Faults(*a), source);
       Run(emu, *a, fmt::format("FASTRAK ({} station{})", o.stations, o.stations > 1 ? "s" : ""));
     });

@@ -62,6 +62,7 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
     std::string out;
     bool overwrite = false;
     int subjects = 0, sessions_per_subject = 0;
+    std::string from;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("NAME", st->name, "generator name, or 'list' (also LIST)")->required();
@@ -75,6 +76,9 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
   cmd->add_option("--sessions-per-subject", st->sessions_per_subject,
                   "study generators (cohort): sessions per subject")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--from", st->from,
+                  "generators that measure a session (registration-pairs): that session")
+      ->check(CLI::ExistingFile);
   cmd->callback([st] {
     if (st->name == "list" || st->name == "LIST") {
       PrintList();
@@ -90,6 +94,10 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       throw UsageError("synth " + st->name +
                        ": --subjects / --sessions-per-subject apply to study generators only");
     }
+    if (!st->from.empty() && !generator.needs_session) {
+      throw UsageError("synth " + st->name + ": --from applies to registration-pairs only");
+    }
+    request.from = st->from;
     request.subjects = st->subjects;
     request.sessions_per_subject = st->sessions_per_subject;
     if (!request.overwrite && std::filesystem::exists(request.out)) {

@@ -8,12 +8,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "cli_util.h"
+#include "pbdvr/core/json.h"
 
 namespace pbdvr::testing {
 namespace {
@@ -257,6 +260,98 @@ TEST_F(CaptureCli, CalibrateGlove) {
   r = RunPbdvr({"calibrate", "glove", "--glove", dir_.Path("glove"), "-o", dir_.Path("c.json")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("already exists"), std::string::npos);
+}
+
+// The capture flow rehearsed without hardware (README "Rehearse a capture"): a thesis session
+// replayed through both emulators, the glove calibrated against the emulator holding the
+// calibration postures, the tracker registered from point pairs, then captured with the scene
+// and the registration: the recognised program is the original session's.
+TEST_F(CaptureCli, RehearsalThroughTheEmulatorsGivesTheOriginalProgram) {
+  const std::string orig = dir_.Path("orig.db");
+  ASSERT_EQ(RunPbdvr({"synth", "ch3-exp2", "--seed", "1", "-o", orig}).exit_code, 0);
+  RunResult r = RunPbdvr({"tasks", orig, "-o", dir_.Path("orig.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  {  // calibrate glove: settle 0.5 s + hold 1.0 s per posture = the emulator's 1.5 s default
+    Child postures(
+        {"emulate", "cyberglove", "--link", dir_.Path("cal"), "--replay", orig, "--postures"},
+        dir_.dir(), "postures");
+    ASSERT_TRUE(WaitForPath(dir_.Path("cal"), 10)) << postures.err();
+    r = RunPbdvr({"calibrate", "glove", "--glove", dir_.Path("cal"), "-o", dir_.Path("cal.json")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  // The fit recovers the replayed session's calibration to the raw byte's quantisation.
+  const Json cal = ReadJsonFile(dir_.Path("cal.json"));
+  // Read with the sqlite3 shell, independently of pbdvr's session reader.
+  std::string rows;
+  {
+    const std::string command =
+        "sqlite3 '" + orig + "' 'select offset, gain from calibration order by sensor'";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) rows += buf;
+    ASSERT_EQ(::pclose(pipe), 0) << command;
+  }
+  std::istringstream lines(rows);
+  std::string line;
+  size_t sensor = 0;
+  while (std::getline(lines, line)) {
+    const double offset = std::stod(line.substr(0, line.find('|')));
+    const double gain = std::stod(line.substr(line.find('|') + 1));
+    ASSERT_LT(sensor, cal["offset"].size());
+    EXPECT_NEAR(cal["offset"][sensor].get<double>(), offset, 1.0) << "sensor " << sensor;
+    EXPECT_NEAR(cal["gain"][sensor].get<double>(), gain, 0.05 * std::abs(gain))
+        << "sensor " << sensor;
+    ++sensor;
+  }
+  EXPECT_EQ(sensor, 22u);
+
+  ASSERT_EQ(RunPbdvr({"synth", "registration-pairs", "--from", orig, "-o", dir_.Path("pairs.csv")})
+                .exit_code,
+            0);
+  r = RunPbdvr({"calibrate", "registration", dir_.Path("pairs.csv"), "-o", dir_.Path("reg.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  StartEmulators({"--replay", orig}, {"--replay", orig});
+  // A little shorter than the session, so that the loop of the replay does not start again.
+  const double duration_s = InfoDuration(orig) - 0.2;
+  ASSERT_GT(duration_s, 10);
+  auto args = CaptureArgs(dir_.Path("cap.db"));
+  args.insert(args.end(),
+              {"--calibration", dir_.Path("cal.json"), "--registration", dir_.Path("reg.json"),
+               "--scene", std::string(PBDVR_SOURCE_DIR) + "/datasets/scenes/ch3-exp2.json",
+               "--duration", std::to_string(duration_s)});
+  r = RunPbdvr(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunPbdvr({"tasks", dir_.Path("cap.db"), "-o", dir_.Path("cap.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+
+  // Same tasks, same basic tasks, the same targets to a centimetre and a few degrees.
+  const Json want = ReadJsonFile(dir_.Path("orig.json"))["tasks"];
+  const Json got = ReadJsonFile(dir_.Path("cap.json"))["tasks"];
+  ASSERT_EQ(got.size(), want.size()) << ReadText(dir_.Path("cap.txt"));
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i]["type"], want[i]["type"]) << "task " << i;
+    EXPECT_EQ(got[i]["object"], want[i]["object"]) << "task " << i;
+    EXPECT_EQ(got[i]["target"], want[i]["target"]) << "task " << i;
+    const Json& wb = want[i]["basic_tasks"];
+    const Json& gb = got[i]["basic_tasks"];
+    ASSERT_EQ(gb.size(), wb.size()) << "task " << i;
+    for (size_t k = 0; k < wb.size(); ++k) {
+      EXPECT_EQ(gb[k]["op"], wb[k]["op"]) << "task " << i << " step " << k;
+      for (const char* key : {"x_m", "y_m", "z_m"}) {
+        if (wb[k].contains(key)) {
+          EXPECT_NEAR(gb[k][key].get<double>(), wb[k][key].get<double>(), 0.01)
+              << "task " << i << " step " << k << " " << key;
+        }
+      }
+      if (wb[k].contains("yaw_rad")) {
+        EXPECT_NEAR(gb[k]["yaw_rad"].get<double>(), wb[k]["yaw_rad"].get<double>(), 0.1)
+            << "task " << i << " step " << k;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "pbdvr/capture/glove_calibration.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -10,6 +11,24 @@
 
 namespace pbdvr::capture {
 namespace cg = devices::cyberglove;
+namespace {
+
+// Interquartile mean of sensor i's raw values over the records of one posture: the mean of the
+// middle half. Robust like a median to records from a hand still moving into or out of the
+// posture (up to a quarter at each end), and, unlike a median of integer bytes, it keeps the
+// sub-unit resolution that sensor noise gives the mean of quantised values.
+double RobustRaw(const std::vector<std::vector<uint8_t>>& records, int i) {
+  std::vector<double> v;
+  v.reserve(records.size());
+  for (const auto& raw : records) v.push_back(raw[static_cast<size_t>(i)]);
+  std::sort(v.begin(), v.end());
+  const size_t lo = v.size() / 4, hi = v.size() - v.size() / 4;  // [lo, hi) is never empty
+  double sum = 0;
+  for (size_t k = lo; k < hi; ++k) sum += v[k];
+  return sum / static_cast<double>(hi - lo);
+}
+
+}  // namespace
 
 const std::vector<Posture>& StandardPostures() {
   static const std::vector<Posture> postures = [] {
@@ -97,24 +116,19 @@ CalibrationFit FitGloveCalibration(int sensors, bool right_handed,
           "that moves it",
           i);
     }
-    size_t n = 0;
-    for (const auto& s : samples) n += s.size();
-    Eigen::MatrixXd a(static_cast<Eigen::Index>(n), 2);
-    Eigen::VectorXd y(static_cast<Eigen::Index>(n));
-    Eigen::Index row = 0;
-    double mean_lo = 0, mean_hi = 0;
+    // One row per posture, its interquartile-mean raw value: a hand still moving into a
+    // posture, or already leaving it, when the recording window opens or closes spoils a few
+    // records and not the line (a mean over all records let those pull the gain by 10%).
+    const auto k_count = static_cast<Eigen::Index>(samples.size());
+    Eigen::MatrixXd a(k_count, 2);
+    Eigen::VectorXd y(k_count);
     for (size_t k = 0; k < samples.size(); ++k) {
-      for (const auto& raw : samples[k]) {
-        a(row, 0) = 1.0;
-        a(row, 1) = sign * postures[k].angles_rad[j];  // the angle the sensor itself sees
-        y(row) = raw[i];
-        ++row;
-        if (k == lo) mean_lo += raw[i];
-        if (k == hi) mean_hi += raw[i];
-      }
+      a(static_cast<Eigen::Index>(k), 0) = 1.0;
+      a(static_cast<Eigen::Index>(k), 1) = sign * postures[k].angles_rad[j];  // what it sees
+      y(static_cast<Eigen::Index>(k)) = RobustRaw(samples[k], i);
     }
-    mean_lo /= static_cast<double>(samples[lo].size());
-    mean_hi /= static_cast<double>(samples[hi].size());
+    const double mean_lo = y(static_cast<Eigen::Index>(lo));
+    const double mean_hi = y(static_cast<Eigen::Index>(hi));
     if (std::abs(mean_hi - mean_lo) < options.min_raw_range) {
       Fail(
           "glove calibration: sensor {} barely changed between '{}' and '{}' (raw {:.1f} vs "
@@ -125,9 +139,19 @@ CalibrationFit FitGloveCalibration(int sensors, bool right_handed,
     const double offset = coef(0), slope = coef(1);  // raw = offset + slope * angle
     fit.calibration.offset[i] = offset;
     fit.calibration.gain[i] = 1.0 / slope;
-    const Eigen::VectorXd resid_rad = (y - a * coef) / slope;
-    fit.rms_residual_rad[i] = std::sqrt(resid_rad.squaredNorm() / static_cast<double>(n));
-    total_sq += resid_rad.squaredNorm();
+    // The residual is over every sample, so that a posture not held shows in it.
+    size_t n = 0;
+    double sq = 0;
+    for (size_t k = 0; k < samples.size(); ++k) {
+      const double predicted = offset + slope * sign * postures[k].angles_rad[j];
+      for (const auto& raw : samples[k]) {
+        const double r = (raw[i] - predicted) / slope;
+        sq += r * r;
+        ++n;
+      }
+    }
+    fit.rms_residual_rad[i] = std::sqrt(sq / static_cast<double>(n));
+    total_sq += sq;
     total_n += n;
   }
   fit.rms_residual_rad_all = std::sqrt(total_sq / static_cast<double>(total_n));
@@ -146,7 +170,7 @@ void GloveCalibrationOptions::Describe(OptionRegistry& r, std::string_view secti
   r.Add(section, "settle_s", &settle_s, "time to settle into each posture before recording, s");
   r.Add(section, "hold_s", &hold_s, "recording time per posture, s");
   r.Add(section, "min_raw_range", &fit.min_raw_range,
-        "least change of a sensor's mean raw value between postures that move it");
+        "least change of a sensor's raw value (interquartile mean) between postures that move it");
 }
 
 CalibrationFit CalibrateGlove(devices::CyberGloveDriver& driver,
@@ -160,16 +184,20 @@ CalibrationFit CalibrateGlove(devices::CyberGloveDriver& driver,
     if (prompt) prompt(postures[k], k);
     const int64_t settle_end =
         devices::MonotonicNs() + static_cast<int64_t>(options.settle_s * 1e9);
-    while (devices::MonotonicNs() < settle_end) {
-      records.clear();
-      driver.Read(20, &records);
-    }
-    const int64_t hold_end = devices::MonotonicNs() + static_cast<int64_t>(options.hold_s * 1e9);
-    while (devices::MonotonicNs() < hold_end) {
-      records.clear();
-      driver.Read(20, &records);
-      for (const auto& r : records) samples[k].push_back(r.raw);
-    }
+    // Reads never wait past a window's end and the hold follows the settle on the clock, so
+    // that without prompts (an emulator holding the postures) the windows keep their schedule.
+    auto read_until = [&](int64_t end_ns, std::vector<std::vector<uint8_t>>* keep) {
+      for (int64_t now = devices::MonotonicNs(); now < end_ns; now = devices::MonotonicNs()) {
+        records.clear();
+        driver.Read(static_cast<int>(std::min<int64_t>(20, (end_ns - now) / 1'000'000 + 1)),
+                    &records);
+        if (keep) {
+          for (const auto& r : records) keep->push_back(r.raw);
+        }
+      }
+    };
+    read_until(settle_end, nullptr);
+    read_until(settle_end + static_cast<int64_t>(options.hold_s * 1e9), &samples[k]);
   }
   return FitGloveCalibration(driver.identity().sensors, driver.identity().right_handed, postures,
                              samples, options.fit);

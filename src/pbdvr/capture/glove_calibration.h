@@ -26,7 +26,7 @@ struct Posture {
 const std::vector<Posture>& StandardPostures();
 
 struct CalibrationFitOptions {
-  double min_raw_range = 3.0;  // a sensor whose mean raw value moves less than this between
+  double min_raw_range = 3.0;  // a sensor whose typical raw value moves less than this between
                                // postures that should move it is reported (glove not worn?)
   std::string Check() const;
 };

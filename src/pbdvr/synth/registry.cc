@@ -8,15 +8,16 @@
 namespace pbdvr::synth {
 
 // Generator lists, one per file (defined in generic_*.cc and ch<N>_*.cc), in thesis order.
-std::vector<Generator> ReachGenerators();        // generic_reach.cc
-std::vector<Generator> Ch3AssemblyGenerators();  // ch3_assembly.cc
-std::vector<Generator> Ch3MobileGenerators();    // ch3_mobile.cc
-std::vector<Generator> Ch4Exp1Generators();      // generic_ch4_exp1.cc
-std::vector<Generator> Ch4NurbsGenerators();     // ch4_nurbs.cc
-std::vector<Generator> Ch4LearningGenerators();  // ch4_learning.cc
-std::vector<Generator> Ch5GraspGenerators();     // ch5_grasp.cc
-std::vector<Generator> Ch6FixturesGenerators();  // ch6_fixtures.cc
-std::vector<Generator> CohortGenerators();       // cohort.cc
+std::vector<Generator> ReachGenerators();         // generic_reach.cc
+std::vector<Generator> Ch3AssemblyGenerators();   // ch3_assembly.cc
+std::vector<Generator> Ch3MobileGenerators();     // ch3_mobile.cc
+std::vector<Generator> Ch4Exp1Generators();       // generic_ch4_exp1.cc
+std::vector<Generator> Ch4NurbsGenerators();      // ch4_nurbs.cc
+std::vector<Generator> Ch4LearningGenerators();   // ch4_learning.cc
+std::vector<Generator> Ch5GraspGenerators();      // ch5_grasp.cc
+std::vector<Generator> Ch6FixturesGenerators();   // ch6_fixtures.cc
+std::vector<Generator> CohortGenerators();        // cohort.cc
+std::vector<Generator> RegistrationGenerators();  // registration_pairs.cc
 
 const std::vector<Generator>& Generators() {
   static const std::vector<Generator> all = [] {
@@ -31,6 +32,7 @@ const std::vector<Generator>& Generators() {
     add(Ch5GraspGenerators());
     add(Ch6FixturesGenerators());
     add(CohortGenerators());
+    add(RegistrationGenerators());
     return g;
   }();
   return all;

@@ -16,6 +16,8 @@ struct GeneratorRequest {
   // Study generators only (Generator::sized): 0 = the generator's default.
   int subjects = 0;              // --subjects N
   int sessions_per_subject = 0;  // --sessions-per-subject K
+  // Generators that measure an existing session (Generator::needs_session): --from SESSION.
+  std::string from;
 };
 
 struct Generator {
@@ -24,7 +26,8 @@ struct Generator {
   std::string description;  // one line for `pbdvr synth LIST`
   // Writes the output atomically (temp then rename); returns a one-line summary.
   std::function<std::string(const GeneratorRequest&)> run;
-  bool sized = false;  // takes --subjects / --sessions-per-subject (a whole study)
+  bool sized = false;          // takes --subjects / --sessions-per-subject (a whole study)
+  bool needs_session = false;  // takes --from SESSION (measures that session's set-up)
 };
 
 const std::vector<Generator>& Generators();
