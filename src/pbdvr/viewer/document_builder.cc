@@ -53,7 +53,7 @@ std::string DocumentBuilder::AddClock(const std::string& wanted_id,
                                       const std::vector<double>& t_s) {
   std::string id = wanted_id;
   for (int k = 2; doc_["clocks"].contains(id); ++k) id = fmt::format("{}:{}", wanted_id, k);
-  doc_["clocks"][id] = Numbers(t_s);
+  doc_["clocks"][id] = EncodeNumbers(t_s, options_.base64_min_values, true);
   if (!t_s.empty()) ExtendTime(t_s.front(), t_s.back());
   return id;
 }

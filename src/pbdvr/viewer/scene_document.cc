@@ -220,22 +220,29 @@ std::string Base64Decode(std::string_view text) {
   return out;
 }
 
-Json EncodeNumbers(const std::vector<double>& values, int base64_min_values) {
+Json EncodeNumbers(const std::vector<double>& values, int base64_min_values, bool float64) {
   if (static_cast<int>(values.size()) < base64_min_values) {
     Json a = Json::array();
     for (double v : values) a.push_back(v);
     return a;
   }
-  // Little-endian float32 on every host (the page reads a Float32Array, little-endian on every
-  // browser platform; the bytes are composed explicitly so a big-endian build writes the same).
-  std::string bytes(values.size() * 4, '\0');
+  // Little-endian on every host (the page reads Float32Array/Float64Array, little-endian on
+  // every browser platform; the bytes are composed explicitly so a big-endian build agrees).
+  const size_t width = float64 ? 8 : 4;
+  std::string bytes(values.size() * width, '\0');
   for (size_t i = 0; i < values.size(); ++i) {
-    const float f = static_cast<float>(values[i]);
-    uint32_t u;
-    std::memcpy(&u, &f, 4);
-    for (int k = 0; k < 4; ++k) bytes[4 * i + k] = char((u >> (8 * k)) & 255);
+    uint64_t u = 0;
+    if (float64) {
+      std::memcpy(&u, &values[i], 8);
+    } else {
+      const float f = static_cast<float>(values[i]);
+      uint32_t u32;
+      std::memcpy(&u32, &f, 4);
+      u = u32;
+    }
+    for (size_t k = 0; k < width; ++k) bytes[width * i + k] = char((u >> (8 * k)) & 255);
   }
-  return "f32:" + Base64Encode(bytes);
+  return (float64 ? "f64:" : "f32:") + Base64Encode(bytes);
 }
 
 std::vector<double> DecodeNumbers(const Json& j) {

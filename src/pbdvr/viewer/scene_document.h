@@ -65,8 +65,9 @@ InputKind DetectInputKind(const std::string& path);
 Json BuildSceneDocument(const ViewOptions& options, const std::vector<std::string>& paths);
 
 // Numeric arrays: a JSON array below options' threshold, else "f32:" + base64 of little-endian
-// float32 values. DecodeNumbers reads both forms (and "f64:").
-Json EncodeNumbers(const std::vector<double>& values, int base64_min_values);
+// float32 values ("f64:" and float64 with `float64`: clocks, whose times must match the
+// samples exactly). DecodeNumbers reads every form.
+Json EncodeNumbers(const std::vector<double>& values, int base64_min_values, bool float64 = false);
 std::vector<double> DecodeNumbers(const Json& j);
 std::string Base64Encode(std::string_view bytes);
 std::string Base64Decode(std::string_view text);  // throws pbdvr::Error on bad input

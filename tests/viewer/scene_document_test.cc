@@ -1,0 +1,331 @@
+// Scene document invariants against independent references: the hand module's forward
+// kinematics, the grasping module's object poses, the robot's link frames; decimation and the
+// base64 arrays.
+
+#include "pbdvr/viewer/scene_document.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "pbdvr/core/json.h"
+#include "pbdvr/robot/kinematics.h"
+#include "pbdvr/scene/grasping.h"
+#include "pbdvr/session/session.h"
+#include "pbdvr/task/demonstration.h"
+#include "test_data.h"
+
+namespace pbdvr::viewer {
+namespace {
+
+using testing::Ch3Exp1Simulation;
+using testing::Ch3Exp2Session;
+
+TEST(Base64, KnownVectors) {
+  EXPECT_EQ(Base64Encode("Man"), "TWFu");
+  EXPECT_EQ(Base64Encode("Ma"), "TWE=");
+  EXPECT_EQ(Base64Encode("M"), "TQ==");
+  EXPECT_EQ(Base64Encode(""), "");
+  EXPECT_EQ(Base64Decode("TWFu"), "Man");
+  EXPECT_EQ(Base64Decode("TWE="), "Ma");
+  EXPECT_EQ(Base64Decode("TQ=="), "M");
+  EXPECT_THROW(Base64Decode("TQ="), Error);
+  EXPECT_THROW(Base64Decode("T*=="), Error);
+}
+
+TEST(Base64, FloatArraysRoundTrip) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 3.0);
+  for (size_t count : {0u, 1u, 2u, 3u, 100u, 1001u}) {
+    std::vector<double> v(count);
+    for (auto& x : v) x = n(rng);
+    const Json encoded = EncodeNumbers(v, 1);
+    ASSERT_TRUE(count == 0 || encoded.is_string());
+    const auto back = DecodeNumbers(encoded);
+    ASSERT_EQ(back.size(), v.size());
+    for (size_t i = 0; i < v.size(); ++i)
+      EXPECT_EQ(back[i], static_cast<double>(static_cast<float>(v[i])));
+    // Below the threshold: plain JSON numbers, exact.
+    const Json plain = EncodeNumbers(v, static_cast<int>(count) + 1);
+    ASSERT_TRUE(plain.is_array());
+    EXPECT_EQ(DecodeNumbers(plain), v);
+  }
+}
+
+TEST(Base64, Float64AndLittleEndianLayout) {
+  // 1.0f is 0x3f800000: little-endian bytes 00 00 80 3f.
+  EXPECT_EQ(EncodeNumbers({1.0}, 1).get<std::string>(),
+            "f32:" + Base64Encode(std::string("\x00\x00\x80\x3f", 4)));
+  const double d = -2.5e-7;
+  uint64_t u;
+  std::memcpy(&u, &d, 8);
+  std::string bytes(8, '\0');
+  for (int k = 0; k < 8; ++k) bytes[k] = char((u >> (8 * k)) & 255);
+  EXPECT_EQ(DecodeNumbers(Json("f64:" + Base64Encode(bytes))), std::vector<double>{d});
+  EXPECT_THROW(DecodeNumbers(Json("x32:AAAA")), Error);
+}
+
+TEST(Decimation, KeepsEndsAndNeverExceedsTheRate) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(0.0, 0.004);
+  std::vector<double> t;
+  double x = 0.0;
+  for (int i = 0; i < 5000; ++i) t.push_back(x += 1.0 / 120.0 + jitter(rng));
+  for (double rate : {1.0, 25.0, 60.0, 119.0, 1000.0}) {
+    const auto kept = DecimateIndices(t, rate);
+    ASSERT_GE(kept.size(), 2u);
+    EXPECT_EQ(kept.front(), 0u);
+    EXPECT_EQ(kept.back(), t.size() - 1);
+    for (size_t k = 1; k < kept.size(); ++k) {
+      EXPECT_GT(kept[k], kept[k - 1]);
+      EXPECT_GE(t[kept[k]] - t[kept[k - 1]], 1.0 / rate - 1e-12) << rate << " at " << k;
+    }
+    // Not more thinned than needed: no gap of more than two periods plus one sample.
+    const double span = t.back() - t.front();
+    EXPECT_GE(static_cast<double>(kept.size()), std::min<double>(t.size(), span * rate / 2.0));
+  }
+  EXPECT_EQ(DecimateIndices(t, 0.0).size(), t.size());
+  EXPECT_EQ(DecimateIndices({1.0}, 60.0), std::vector<size_t>{0});
+  EXPECT_TRUE(DecimateIndices({}, 60.0).empty());
+}
+
+const Json* FindById(const Json& list, const std::string& id) {
+  for (const auto& n : list) {
+    if (n["id"] == id) return &n;
+  }
+  return nullptr;
+}
+
+std::vector<const Json*> InLayer(const Json& doc, const std::string& layer) {
+  std::vector<const Json*> out;
+  for (const auto& n : doc["nodes"]) {
+    if (n["layer"] == layer) out.push_back(&n);
+  }
+  return out;
+}
+
+Eigen::Vector3d PositionAt(const std::vector<double>& poses, size_t k) {
+  return {poses[7 * k], poses[7 * k + 1], poses[7 * k + 2]};
+}
+Eigen::Quaterniond RotationAt(const std::vector<double>& poses, size_t k) {
+  return Eigen::Quaterniond(poses[7 * k + 3], poses[7 * k + 4], poses[7 * k + 5], poses[7 * k + 6]);
+}
+
+class SessionDocument : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    path_ = Ch3Exp2Session();
+    ASSERT_FALSE(path_.empty()) << "pbdvr synth ch3-exp2 failed";
+    doc_ = BuildSceneDocument(ViewOptions{}, {path_});
+  }
+  static std::string path_;
+  static Json doc_;
+};
+std::string SessionDocument::path_;
+Json SessionDocument::doc_;
+
+TEST_F(SessionDocument, TopLevelFormat) {
+  EXPECT_EQ(doc_["format"], "pbdvr-view-scene");
+  EXPECT_EQ(doc_["version"], 1);
+  EXPECT_EQ(doc_["frame"], "world");
+  ASSERT_TRUE(doc_.contains("time"));
+  EXPECT_LT(doc_["time"]["start_s"].get<double>(), doc_["time"]["end_s"].get<double>());
+  // Every node's layer is declared, ids are unique, tracks name an existing clock of the right
+  // size.
+  std::set<std::string> layers, ids;
+  for (const auto& l : doc_["layers"]) layers.insert(l["id"]);
+  for (const auto& n : doc_["nodes"]) {
+    EXPECT_TRUE(layers.count(n["layer"])) << n["id"];
+    EXPECT_TRUE(ids.insert(n["id"]).second) << n["id"];
+    EXPECT_EQ(n["pose"].size(), 7u);
+    if (!n.contains("track")) continue;
+    const auto clock = DecodeNumbers(doc_["clocks"].at(n["track"]["clock"].get<std::string>()));
+    EXPECT_EQ(DecodeNumbers(n["track"]["poses"]).size(), 7 * clock.size()) << n["id"];
+  }
+  EXPECT_FALSE(InLayer(doc_, "objects").empty());
+  EXPECT_FALSE(InLayer(doc_, "stations").empty());
+}
+
+TEST_F(SessionDocument, HandSegmentsAreTheHandModelAtTheClockTimes) {
+  const session::SessionReader reader(path_);
+  const auto frames =
+      task::SessionHandFrames(reader, task::SessionWorldFromTransmitter(reader), {});
+  const hand::HandModel model;
+  const auto hand_nodes = InLayer(doc_, "hand");
+  const hand::HandPose first =
+      model.Pose(frames.front().joints, frames.front().world_from_receiver);
+  ASSERT_EQ(hand_nodes.size(), first.segments.size());
+  const auto clock =
+      DecodeNumbers(doc_["clocks"].at((*hand_nodes[0])["track"]["clock"].get<std::string>()));
+  ASSERT_GT(clock.size(), 100u);
+  size_t f = 0, checked = 0;
+  for (size_t k = 0; k < clock.size(); k += 37) {
+    while (f < frames.size() && std::abs(frames[f].t_ns * 1e-9 - clock[k]) > 1e-9) ++f;
+    ASSERT_LT(f, frames.size()) << "clock time " << clock[k] << " is not a frame time";
+    const hand::HandPose pose = model.Pose(frames[f].joints, frames[f].world_from_receiver);
+    for (const Json* node : hand_nodes) {
+      const hand::HandSegment* seg = pose.Find((*node)["info"]["part"].get<std::string>());
+      ASSERT_NE(seg, nullptr);
+      const auto poses = DecodeNumbers((*node)["track"]["poses"]);
+      const Eigen::Vector3d p = PositionAt(poses, k);
+      const Eigen::Matrix3d r = RotationAt(poses, k).normalized().toRotationMatrix();
+      if (seg->is_capsule()) {
+        // Capsule centred mid-phalanx, its axis (node z) along the phalanx (segment x).
+        const Eigen::Vector3d mid =
+            seg->world_from_segment * Eigen::Vector3d(seg->length_m / 2, 0, 0);
+        EXPECT_LT((p - mid).norm(), 2e-5) << seg->name;
+        EXPECT_GT(r.col(2).dot(seg->world_from_segment.linear().col(0)), 1.0 - 1e-5) << seg->name;
+        EXPECT_DOUBLE_EQ((*node)["shape"]["length_m"].get<double>(), seg->length_m);
+      } else {
+        EXPECT_LT((p - seg->world_from_segment.translation()).norm(), 2e-5);
+        EXPECT_LT((r - seg->world_from_segment.linear()).norm(), 1e-5);
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 16u * 10u);
+}
+
+TEST_F(SessionDocument, GraspedObjectFollowsTheGraspingModule) {
+  const session::SessionReader reader(path_);
+  const auto frames =
+      task::SessionHandFrames(reader, task::SessionWorldFromTransmitter(reader), {});
+  const scene::Scene sc = task::SessionScene(reader, "");
+  const auto result = scene::RunVirtualGrasping({}, sc, hand::HandModel(), frames);
+  ASSERT_GT(result.grasps, 0);
+  std::map<std::pair<std::string, int64_t>, const session::ObjectPose*> reference;
+  for (const auto& p : result.poses) reference[{p.object, p.t_ns}] = &p;
+  size_t checked = 0;
+  for (const Json* node : InLayer(doc_, "objects")) {
+    if (!node->contains("track")) continue;
+    const std::string object = (*node)["id"];
+    const auto clock =
+        DecodeNumbers(doc_["clocks"].at((*node)["track"]["clock"].get<std::string>()));
+    const auto poses = DecodeNumbers((*node)["track"]["poses"]);
+    for (size_t k = 0; k < clock.size(); ++k) {
+      const int64_t t_ns = std::llround(clock[k] * 1e9);
+      const auto it = reference.find({object, t_ns});
+      if (it == reference.end()) continue;  // between grasps: held at the last pose
+      const Eigen::Isometry3d& w = it->second->world_from_object;
+      EXPECT_LT((PositionAt(poses, k) - w.translation()).norm(), 2e-5)
+          << object << " t " << clock[k];
+      EXPECT_GT(std::abs(RotationAt(poses, k).normalized().dot(Eigen::Quaterniond(w.rotation()))),
+                1 - 1e-6);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50u) << "no grasped-object sample compared";
+  // The grasps and releases are the grasping module's, on the timeline.
+  int grasps = 0;
+  for (const auto& e : doc_["events"]) grasps += e["kind"] == "grasp";
+  EXPECT_EQ(grasps, result.grasps);
+}
+
+TEST_F(SessionDocument, ContactsHighlightPhalanges) {
+  size_t highlights = 0;
+  for (const Json* node : InLayer(doc_, "hand")) {
+    for (const auto& h : (*node)["highlights"]) {
+      EXPECT_LE(h["t0_s"].get<double>(), h["t1_s"].get<double>());
+      ++highlights;
+    }
+  }
+  EXPECT_GT(highlights, 0u);
+  size_t tasks = 0;
+  for (const auto& e : doc_["events"]) tasks += e["kind"] == "task";
+  EXPECT_EQ(tasks,
+            3u);  // ch3-exp2: cylinder into the container, yellow box moved, blue box stacked
+}
+
+TEST(SimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
+  const std::string sim = Ch3Exp1Simulation();
+  ASSERT_FALSE(sim.empty()) << "synth/tasks/simulate failed";
+  ViewOptions options;
+  options.rate_hz = 5.0;
+  const Json doc = BuildSceneDocument(options, {sim});
+  const Json joints = ReadJsonFile(sim + "/joints.json");
+  const Json verdict = ReadJsonFile(sim + "/verdict.json");
+  const auto model = robot::LoadRobotModel("puma560");
+  const Eigen::Isometry3d base = PoseFromJson(verdict["world_from_base"], "verdict");
+  const auto links = InLayer(doc, "robot");
+  ASSERT_GE(links.size(), 5u);
+  const auto clock =
+      DecodeNumbers(doc["clocks"].at((*links[0])["track"]["clock"].get<std::string>()));
+  const auto t = joints["t"].get<std::vector<double>>();
+  size_t checked = 0;
+  for (size_t k = 0; k < clock.size(); k += 7) {
+    const size_t w = std::lower_bound(t.begin(), t.end(), clock[k]) - t.begin();
+    ASSERT_LT(w, t.size());
+    ASSERT_EQ(t[w], clock[k]) << "a clock time that is no waypoint time";
+    const auto row = joints["q"][w].get<std::vector<double>>();
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(row.data(), row.size());
+    // Link i runs between consecutive joint origins (DH: the link frames), the last to the tool.
+    const auto frames = robot::LinkFrames(model, q);
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < model.dof(); ++i) {
+      points.push_back(base * (frames[i] * model.joints[i].parent_from_origin).translation());
+    }
+    points.push_back(base * frames[model.dof()].translation());
+    points.push_back(base * frames[model.dof() + 1].translation());
+    for (const Json* node : links) {
+      const std::string part = (*node)["info"]["part"];
+      if (part.rfind("link ", 0) != 0) continue;
+      const int i = std::stoi(part.substr(5));
+      const auto poses = DecodeNumbers((*node)["track"]["poses"]);
+      const Eigen::Vector3d c = PositionAt(poses, k);
+      const Eigen::Vector3d z = RotationAt(poses, k).normalized().toRotationMatrix().col(2);
+      const double half = (*node)["shape"]["length_m"].get<double>() / 2;
+      EXPECT_LT((c - z * half - points[i - 1]).norm(), 1e-4) << part << " at " << clock[k];
+      EXPECT_LT((c + z * half - points[i]).norm(), 1e-4) << part << " at " << clock[k];
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20u);
+  // Decimated for display at 5 Hz, the waypoints themselves untouched.
+  for (size_t k = 1; k < clock.size(); ++k) EXPECT_GE(clock[k] - clock[k - 1], 0.2 - 1e-6);
+  EXPECT_DOUBLE_EQ(clock.front(), t.front());
+  EXPECT_DOUBLE_EQ(clock.back(), t.back());
+}
+
+TEST(InlinePage, ReplacesScriptAndMarkerAndEscapesScriptEnds) {
+  const std::string index =
+      "<html><head><script "
+      "src=\"viewer.js\"></script></head><body><!--PBDVR_SCENE--></body></html>";
+  Json doc = {{"title", "a </script><script>alert(1)</script> b"}, {"n", 1}};
+  const std::string page = InlinePage(index, "var s = '</script>';", doc);
+  EXPECT_EQ(page.find("src=\"viewer.js\""), std::string::npos);
+  EXPECT_EQ(page.find("<!--PBDVR_SCENE-->"), std::string::npos);
+  // Exactly the two script elements we put: the bundle's and the scene's.
+  size_t ends = 0;
+  for (size_t at = page.find("</script>"); at != std::string::npos;
+       at = page.find("</script>", at + 1))
+    ++ends;
+  EXPECT_EQ(ends, 2u);
+  const std::string open = "<script id=\"pbdvr-scene\" type=\"application/json\">";
+  const size_t a = page.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const size_t b = page.find("</script>", a);
+  EXPECT_EQ(Json::parse(page.substr(a + open.size(), b - a - open.size())), doc);
+  EXPECT_THROW(InlinePage("<html></html>", "", doc), Error);
+}
+
+TEST(DetectInputKind, RefusesWhatItCannotShow) {
+  const std::string dir = testing::DataDir();
+  EXPECT_THROW(DetectInputKind(dir + "/missing.db"), Error);
+  EXPECT_THROW(DetectInputKind(dir), Error);  // a folder that is no learn/simulate output
+  EXPECT_THROW(DetectInputKind("/dev/null"), Error);
+  std::ofstream(dir + "/x.json") << "{\"hello\": 1}";
+  EXPECT_THROW(DetectInputKind(dir + "/x.json"), Error);
+  std::ofstream(dir + "/c.json")
+      << "{\"degree\": 1, \"knots\": [0,0,1,1], \"control_points\": [[0,0,0],[1,0,0]]}";
+  EXPECT_EQ(DetectInputKind(dir + "/c.json"), InputKind::kCurve);
+  const std::string s = Ch3Exp2Session();
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(DetectInputKind(s), InputKind::kSession);
+}
+
+}  // namespace
+}  // namespace pbdvr::viewer

@@ -1,0 +1,53 @@
+#pragma once
+// Test data made with the pbdvr binary's synthetic generators (once per test binary run).
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace pbdvr::viewer::testing {
+
+// A folder for this test binary's data, removed at exit by the OS temp cleaner's rules: the
+// name carries the process id so parallel ctest runs do not share it.
+inline const std::string& DataDir() {
+  static const std::string dir = [] {
+    const auto d =
+        std::filesystem::temp_directory_path() / fmt::format("pbdvr_viewer_test_{}", getpid());
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+// Runs `pbdvr ARGS` (a shell line, outputs to /dev/null); true on exit 0.
+inline bool Pbdvr(const std::string& args) {
+  const std::string line = fmt::format("'{}' {} >/dev/null 2>&1 </dev/null", PBDVR_BINARY, args);
+  return std::system(line.c_str()) == 0;
+}
+
+// Makes `name` in DataDir() once with the given command; returns its path.
+inline std::string Made(const std::string& name, const std::string& command_with_out) {
+  const std::string path = DataDir() + "/" + name;
+  if (!std::filesystem::exists(path)) {
+    if (!Pbdvr(fmt::format(fmt::runtime(command_with_out), fmt::arg("out", path),
+                           fmt::arg("dir", DataDir())))) {
+      return "";
+    }
+  }
+  return path;
+}
+
+inline std::string Ch3Exp2Session() { return Made("s.db", "synth ch3-exp2 --seed 1 -o {out}"); }
+
+// ch3-exp1 -> tasks -> simulate (Puma 560 at the thesis placement).
+inline std::string Ch3Exp1Simulation() {
+  const std::string db = Made("e1.db", "synth ch3-exp1 --seed 1 -o {out}");
+  const std::string prog = Made("prog.json", "tasks " + db +
+                                                 " --workspace " PBDVR_SOURCE_DIR
+                                                 "/datasets/scenes/ch3-exp1.json -o {out}");
+  return Made("sim", "simulate " + prog + " --robot puma560 -o {out}");
+}
+
+}  // namespace pbdvr::viewer::testing
