@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 
+#include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/scene/grasping.h"
@@ -251,7 +252,7 @@ TEST(SimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   const auto model = robot::LoadRobotModel("puma560");
   const Eigen::Isometry3d base = PoseFromJson(verdict["world_from_base"], "verdict");
   const auto links = InLayer(doc, "robot");
-  ASSERT_GE(links.size(), 5u);
+  ASSERT_GE(links.size(), 3u);  // the Puma 560 has zero-length DH links: no capsule there
   const auto clock =
       DecodeNumbers(doc["clocks"].at((*links[0])["track"]["clock"].get<std::string>()));
   const auto t = joints["t"].get<std::vector<double>>();
