@@ -26,7 +26,7 @@ namespace {
 using testing::Ch3Exp1Simulation;
 using testing::Ch3Exp2Session;
 
-TEST(Base64, KnownVectors) {
+TEST(ViewerBase64, KnownVectors) {
   EXPECT_EQ(Base64Encode("Man"), "TWFu");
   EXPECT_EQ(Base64Encode("Ma"), "TWE=");
   EXPECT_EQ(Base64Encode("M"), "TQ==");
@@ -38,7 +38,7 @@ TEST(Base64, KnownVectors) {
   EXPECT_THROW(Base64Decode("T*=="), Error);
 }
 
-TEST(Base64, FloatArraysRoundTrip) {
+TEST(ViewerBase64, FloatArraysRoundTrip) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 3.0);
   for (size_t count : {0u, 1u, 2u, 3u, 100u, 1001u}) {
@@ -57,7 +57,7 @@ TEST(Base64, FloatArraysRoundTrip) {
   }
 }
 
-TEST(Base64, Float64AndLittleEndianLayout) {
+TEST(ViewerBase64, Float64AndLittleEndianLayout) {
   // 1.0f is 0x3f800000: little-endian bytes 00 00 80 3f.
   EXPECT_EQ(EncodeNumbers({1.0}, 1).get<std::string>(),
             "f32:" + Base64Encode(std::string("\x00\x00\x80\x3f", 4)));
@@ -70,7 +70,7 @@ TEST(Base64, Float64AndLittleEndianLayout) {
   EXPECT_THROW(DecodeNumbers(Json("x32:AAAA")), Error);
 }
 
-TEST(Decimation, KeepsEndsAndNeverExceedsTheRate) {
+TEST(ViewerDecimation, KeepsEndsAndNeverExceedsTheRate) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(0.0, 0.004);
   std::vector<double> t;
@@ -116,7 +116,7 @@ Eigen::Quaterniond RotationAt(const std::vector<double>& poses, size_t k) {
   return Eigen::Quaterniond(poses[7 * k + 3], poses[7 * k + 4], poses[7 * k + 5], poses[7 * k + 6]);
 }
 
-class SessionDocument : public ::testing::Test {
+class ViewerSessionDocument : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     path_ = Ch3Exp2Session();
@@ -126,10 +126,10 @@ class SessionDocument : public ::testing::Test {
   static std::string path_;
   static Json doc_;
 };
-std::string SessionDocument::path_;
-Json SessionDocument::doc_;
+std::string ViewerSessionDocument::path_;
+Json ViewerSessionDocument::doc_;
 
-TEST_F(SessionDocument, TopLevelFormat) {
+TEST_F(ViewerSessionDocument, TopLevelFormat) {
   EXPECT_EQ(doc_["format"], "pbdvr-view-scene");
   EXPECT_EQ(doc_["version"], 1);
   EXPECT_EQ(doc_["frame"], "world");
@@ -151,7 +151,7 @@ TEST_F(SessionDocument, TopLevelFormat) {
   EXPECT_FALSE(InLayer(doc_, "stations").empty());
 }
 
-TEST_F(SessionDocument, HandSegmentsAreTheHandModelAtTheClockTimes) {
+TEST_F(ViewerSessionDocument, HandSegmentsAreTheHandModelAtTheClockTimes) {
   const session::SessionReader reader(path_);
   const auto frames =
       task::SessionHandFrames(reader, task::SessionWorldFromTransmitter(reader), {});
@@ -191,7 +191,7 @@ TEST_F(SessionDocument, HandSegmentsAreTheHandModelAtTheClockTimes) {
   EXPECT_GT(checked, 16u * 10u);
 }
 
-TEST_F(SessionDocument, GraspedObjectFollowsTheGraspingModule) {
+TEST_F(ViewerSessionDocument, GraspedObjectFollowsTheGraspingModule) {
   const session::SessionReader reader(path_);
   const auto frames =
       task::SessionHandFrames(reader, task::SessionWorldFromTransmitter(reader), {});
@@ -226,7 +226,7 @@ TEST_F(SessionDocument, GraspedObjectFollowsTheGraspingModule) {
   EXPECT_EQ(grasps, result.grasps);
 }
 
-TEST_F(SessionDocument, ContactsHighlightPhalanges) {
+TEST_F(ViewerSessionDocument, ContactsHighlightPhalanges) {
   size_t highlights = 0;
   for (const Json* node : InLayer(doc_, "hand")) {
     for (const auto& h : (*node)["highlights"]) {
@@ -241,7 +241,7 @@ TEST_F(SessionDocument, ContactsHighlightPhalanges) {
             3u);  // ch3-exp2: cylinder into the container, yellow box moved, blue box stacked
 }
 
-TEST(SimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
+TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   const std::string sim = Ch3Exp1Simulation();
   ASSERT_FALSE(sim.empty()) << "synth/tasks/simulate failed";
   ViewOptions options;
@@ -291,7 +291,7 @@ TEST(SimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   EXPECT_DOUBLE_EQ(clock.back(), t.back());
 }
 
-TEST(InlinePage, ReplacesScriptAndMarkerAndEscapesScriptEnds) {
+TEST(ViewerInlinePage, ReplacesScriptAndMarkerAndEscapesScriptEnds) {
   const std::string index =
       "<html><head><script "
       "src=\"viewer.js\"></script></head><body><!--PBDVR_SCENE--></body></html>";
@@ -313,7 +313,7 @@ TEST(InlinePage, ReplacesScriptAndMarkerAndEscapesScriptEnds) {
   EXPECT_THROW(InlinePage("<html></html>", "", doc), Error);
 }
 
-TEST(DetectInputKind, RefusesWhatItCannotShow) {
+TEST(ViewerDetectInputKind, RefusesWhatItCannotShow) {
   const std::string dir = testing::DataDir();
   EXPECT_THROW(DetectInputKind(dir + "/missing.db"), Error);
   EXPECT_THROW(DetectInputKind(dir), Error);  // a folder that is no learn/simulate output

@@ -76,7 +76,7 @@ nurbs::Curve TestCurve() {
       {{0.3, -0.2, 0.1}, {0.35, -0.1, 0.2}, {0.4, 0.0, 0.25}, {0.35, 0.1, 0.2}, {0.3, 0.2, 0.1}});
 }
 
-class ServerTest : public ::testing::Test {
+class ViewerServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = testing::DataDir() + "/server_" +
@@ -102,7 +102,7 @@ class ServerTest : public ::testing::Test {
   std::unique_ptr<ViewerServer> server_;
 };
 
-TEST_F(ServerTest, ServesThePageScriptAndSceneOnly) {
+TEST_F(ViewerServerTest, ServesThePageScriptAndSceneOnly) {
   ASSERT_GT(port_, 0);
   EXPECT_EQ(token_.size(), 32u);
   EXPECT_NE(server_->url().find("127.0.0.1:" + std::to_string(port_) + "/?token=" + token_),
@@ -117,7 +117,7 @@ TEST_F(ServerTest, ServesThePageScriptAndSceneOnly) {
   EXPECT_EQ(Json::parse(scene.body)["format"], "pbdvr-view-scene");
 }
 
-TEST_F(ServerTest, NotFoundOutsideTheBundle) {
+TEST_F(ViewerServerTest, NotFoundOutsideTheBundle) {
   for (const std::string& t : std::vector<std::string>{
            "/../curve.json", "/..", "/%2e%2e/curve.json", "/viewer.js/../curve.json",
            "//etc/passwd", "/etc/passwd", "/curve.json", "/server_test", "/index.htm",
@@ -129,7 +129,7 @@ TEST_F(ServerTest, NotFoundOutsideTheBundle) {
   }
 }
 
-TEST_F(ServerTest, TokenGuardsSceneAndWrites) {
+TEST_F(ViewerServerTest, TokenGuardsSceneAndWrites) {
   EXPECT_EQ(Http(port_, "GET", "/scene.json").status, 403);
   EXPECT_EQ(Http(port_, "GET", "/scene.json?token=" + std::string(32, '0')).status, 403);
   EXPECT_EQ(Http(port_, "GET", "/scene.json?token=").status, 403);
@@ -142,7 +142,7 @@ TEST_F(ServerTest, TokenGuardsSceneAndWrites) {
   EXPECT_EQ(Slurp(curve_path_), before);
 }
 
-TEST_F(ServerTest, BadCurveRefusedFileUntouched) {
+TEST_F(ViewerServerTest, BadCurveRefusedFileUntouched) {
   const std::string before = Slurp(curve_path_);
   for (
       const std::string& body : std::vector<std::string>{
@@ -163,7 +163,7 @@ TEST_F(ServerTest, BadCurveRefusedFileUntouched) {
   EXPECT_EQ(files, 1u);
 }
 
-TEST_F(ServerTest, GoodCurveWrittenAsNurbsEditWritesIt) {
+TEST_F(ViewerServerTest, GoodCurveWrittenAsNurbsEditWritesIt) {
   nurbs::Curve moved = TestCurve();
   moved.MoveControlPoint(2, {0.01, -0.02, 0.05});
   const auto r =
@@ -185,7 +185,7 @@ TEST_F(ServerTest, GoodCurveWrittenAsNurbsEditWritesIt) {
   EXPECT_TRUE(testing::Pbdvr("nurbs info " + curve_path_));
 }
 
-TEST(ServerCheck, SaveWithRobotReportsTheSimulation) {
+TEST(ViewerServerCheck, SaveWithRobotReportsTheSimulation) {
   const std::string dir = testing::DataDir() + "/server_check";
   std::filesystem::create_directories(dir);
   EditTarget target;

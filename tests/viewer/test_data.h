@@ -5,20 +5,30 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 namespace pbdvr::viewer::testing {
 
-// A folder for this test binary's data, removed at exit by the OS temp cleaner's rules: the
-// name carries the process id so parallel ctest runs do not share it.
+// A folder for this test process's data (the pid keeps parallel ctest runs apart), removed
+// when the process exits.
 inline const std::string& DataDir() {
-  static const std::string dir = [] {
-    const auto d =
-        std::filesystem::temp_directory_path() / fmt::format("pbdvr_viewer_test_{}", getpid());
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+  struct Dir {
+    std::string path;
+    Dir() {
+      path =
+          (std::filesystem::temp_directory_path() / fmt::format("pbdvr_viewer_test_{}", getpid()))
+              .string();
+      std::filesystem::create_directories(path);
+    }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
 }
 
 // Runs `pbdvr ARGS` (a shell line, outputs to /dev/null); true on exit 0.
