@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 
@@ -70,27 +71,31 @@ TEST(ViewerBase64, Float64AndLittleEndianLayout) {
   EXPECT_THROW(DecodeNumbers(Json("x32:AAAA")), Error);
 }
 
-TEST(ViewerDecimation, KeepsEndsAndNeverExceedsTheRate) {
+TEST(ViewerDecimation, OnePerSlotKeepsEndsAndNeverExceedsTheRate) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(0.0, 0.004);
   std::vector<double> t;
-  double x = 0.0;
+  double x = 0.25;
   for (int i = 0; i < 5000; ++i) t.push_back(x += 1.0 / 120.0 + jitter(rng));
   for (double rate : {1.0, 25.0, 60.0, 119.0, 1000.0}) {
     const auto kept = DecimateIndices(t, rate);
     ASSERT_GE(kept.size(), 2u);
     EXPECT_EQ(kept.front(), 0u);
     EXPECT_EQ(kept.back(), t.size() - 1);
-    for (size_t k = 1; k < kept.size(); ++k) {
-      EXPECT_GT(kept[k], kept[k - 1]);
-      EXPECT_GE(t[kept[k]] - t[kept[k - 1]], 1.0 / rate - 1e-12) << rate << " at " << k;
+    // Slots counted here independently: every slot with samples has exactly one kept sample.
+    std::map<long, int> samples, shown;
+    for (size_t i = 0; i < t.size(); ++i) ++samples[std::lround(std::floor((t[i] - t[0]) * rate))];
+    for (size_t k = 0; k < kept.size(); ++k) {
+      if (k > 0) EXPECT_GT(kept[k], kept[k - 1]);
+      ++shown[std::lround(std::floor((t[kept[k]] - t[0]) * rate))];
     }
-    // Not more thinned than needed: no gap of more than two periods plus one sample.
-    const double span = t.back() - t.front();
-    EXPECT_GE(static_cast<double>(kept.size()), std::min<double>(t.size(), span * rate / 2.0));
+    for (const auto& [s, n] : samples) EXPECT_EQ(shown[s], 1) << "rate " << rate << " slot " << s;
+    // Never above the rate: at most one per slot over the span.
+    EXPECT_LE(static_cast<double>(kept.size()), std::floor((t.back() - t.front()) * rate) + 1.0);
   }
   EXPECT_EQ(DecimateIndices(t, 0.0).size(), t.size());
   EXPECT_EQ(DecimateIndices({1.0}, 60.0), std::vector<size_t>{0});
+  EXPECT_EQ(DecimateIndices({1.0, 1.001}, 60.0), (std::vector<size_t>{0, 1}));
   EXPECT_TRUE(DecimateIndices({}, 60.0).empty());
 }
 
@@ -286,7 +291,8 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   }
   EXPECT_GT(checked, 20u);
   // Decimated for display at 5 Hz, the waypoints themselves untouched.
-  for (size_t k = 1; k < clock.size(); ++k) EXPECT_GE(clock[k] - clock[k - 1], 0.2 - 1e-6);
+  EXPECT_LE(static_cast<double>(clock.size()), std::floor((t.back() - t.front()) * 5.0) + 1.0);
+  EXPECT_GT(clock.size(), 100u);
   EXPECT_DOUBLE_EQ(clock.front(), t.front());
   EXPECT_DOUBLE_EQ(clock.back(), t.back());
 }

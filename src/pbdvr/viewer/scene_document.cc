@@ -286,16 +286,20 @@ std::vector<size_t> DecimateIndices(const std::vector<double>& t_s, double rate_
     for (size_t i = 0; i < t_s.size(); ++i) kept.push_back(i);
     return kept;
   }
-  const double period = 1.0 / rate_hz;
+  // One sample per display slot [k / rate, (k + 1) / rate) from the first sample: a minimum
+  // spacing of 1 / rate instead would halve a 120 Hz tracker shown at 60 Hz whenever jitter
+  // puts every other sample a hair short of the period.
+  auto slot = [&](size_t i) {
+    return static_cast<int64_t>(std::floor((t_s[i] - t_s[0]) * rate_hz));
+  };
   kept.push_back(0);
   for (size_t i = 1; i < t_s.size(); ++i) {
-    if (t_s[i] - t_s[kept.back()] >= period) kept.push_back(i);
+    if (slot(i) > slot(kept.back())) kept.push_back(i);
   }
   const size_t last = t_s.size() - 1;
   if (kept.back() != last) {
-    // The last sample must be shown; the kept one before it gives way when too close, so the
-    // rate holds everywhere.
-    if (kept.size() > 1 && t_s[last] - t_s[kept.back()] < period) kept.pop_back();
+    // The last sample must be shown: it takes its slot's place (the first sample keeps its own).
+    if (kept.size() > 1 && slot(kept.back()) == slot(last)) kept.pop_back();
     kept.push_back(last);
   }
   return kept;

@@ -72,8 +72,9 @@ std::vector<double> DecodeNumbers(const Json& j);
 std::string Base64Encode(std::string_view bytes);
 std::string Base64Decode(std::string_view text);  // throws pbdvr::Error on bad input
 
-// Indices of the samples kept for display at `rate_hz`: the first and the last always, and no
-// two kept samples closer than 1 / rate_hz in time (t_s ascending). rate_hz <= 0 keeps all.
+// Indices of the samples kept for display at `rate_hz` (t_s ascending): exactly one in each
+// display slot [t0 + k / rate, t0 + (k + 1) / rate) that has samples, the first sample and the
+// last always (the last replaces its slot's earlier pick). rate_hz <= 0 keeps all.
 std::vector<size_t> DecimateIndices(const std::vector<double>& t_s, double rate_hz);
 
 // world_from_node of a capsule drawn on a hand phalanx or a robot link: the document's capsule
