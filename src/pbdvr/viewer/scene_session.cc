@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -28,20 +29,20 @@ struct Grasping {
   std::string note;
 };
 
-Grasping SessionGrasping(const session::SessionReader& reader, const scene::Scene& sc,
+Grasping SessionGrasping(const session::SessionReader& reader, const scene::Scene* sc,
                          const hand::HandModel& model, const std::vector<scene::HandFrame>& frames,
                          const ViewOptions& options) {
   Grasping g;
   for (const auto& e : reader.Events()) {
     if (e.kind == "grasp" || e.kind == "release") g.events.push_back(e);
   }
-  if (!g.events.empty()) {
+  if (!g.events.empty() || !sc || frames.empty()) {
     g.poses = reader.ObjectPoses();
     g.contacts = reader.Contacts();
     g.note = fmt::format("{} grasp/release events from the session", g.events.size());
     return g;
   }
-  auto result = scene::RunVirtualGrasping(options.grasp, sc, model, frames);
+  auto result = scene::RunVirtualGrasping(options.grasp, *sc, model, frames);
   g.events = std::move(result.events);
   g.poses = std::move(result.poses);
   g.contacts = std::move(result.contacts);
@@ -232,28 +233,100 @@ void AddTasks(DocumentBuilder& b, const scene::Scene& sc, const Grasping& g) {
 
 }  // namespace
 
+namespace {
+
+// What a session offers, each part optional: sessions imported from demonstrations have no
+// glove, some have objects that are no valid scene. The parts that are there are drawn; why the
+// others are not goes to the status bar. A scene given with --scene must be valid.
+struct SessionParts {
+  std::optional<scene::Scene> scene;
+  std::optional<Eigen::Isometry3d> world_from_transmitter;
+  std::vector<scene::HandFrame> frames;
+  std::vector<std::string> notes;
+};
+
+SessionParts ReadParts(const session::SessionReader& reader, const ViewOptions& opt) {
+  SessionParts p;
+  try {
+    p.scene = task::SessionScene(reader, opt.scene_path);
+    (void)p.scene->Table();
+  } catch (const Error& e) {
+    if (!opt.scene_path.empty()) throw;
+    p.scene.reset();
+    p.notes.push_back(fmt::format("objects not drawn: {}", e.what()));
+  }
+  p.world_from_transmitter = reader.Transform("world", "transmitter");
+  if (!p.world_from_transmitter) {
+    p.notes.push_back("no world_from_transmitter frame: no hand or stations");
+    return p;
+  }
+  try {
+    p.frames = task::SessionHandFrames(reader, *p.world_from_transmitter, opt.hand);
+  } catch (const Error& e) {
+    p.notes.push_back(fmt::format("no virtual hand: {}", e.what()));
+  }
+  return p;
+}
+
+// A clock for object tracks when there is no hand: the object poses' own times.
+std::vector<double> PoseClock(const std::vector<session::ObjectPose>& poses, double rate_hz) {
+  std::vector<double> t;
+  for (const auto& p : poses) t.push_back(Seconds(p.t_ns));
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  std::vector<double> kept;
+  for (size_t i : DecimateIndices(t, rate_hz)) kept.push_back(t[i]);
+  return kept;
+}
+
+// Objects the session moves but whose shapes are not known (no valid scene): 3 cm boxes at
+// their logged poses, so a demonstration still shows where the object went.
+void AddUnshapedObjects(DocumentBuilder& b, const std::vector<session::ObjectPose>& poses,
+                        const SessionParts& parts, std::map<std::string, std::string>* ids) {
+  if (parts.scene) return;
+  b.AddLayer("objects", "Objects");
+  for (const auto& p : poses) {
+    if (ids->count(p.object)) continue;
+    Json node = {{"id", p.object},
+                 {"layer", "objects"},
+                 {"label", p.object},
+                 {"shape", {{"type", "box"}, {"size_m", {0.03, 0.03, 0.03}}}},
+                 {"color", "#8c8c8c"},
+                 {"opacity", 0.7},
+                 {"pose", PoseVector(p.world_from_object)},
+                 {"info", {{"note", "shape unknown (no valid scene): drawn as a 3 cm box"}}}};
+    (*ids)[p.object] = b.AddNode(std::move(node))["id"].get<std::string>();
+  }
+}
+
+}  // namespace
+
 void AddSession(DocumentBuilder& b, const std::string& path) {
   const ViewOptions& opt = b.options();
   const session::SessionReader reader(path);
-  const scene::Scene sc = task::SessionScene(reader, opt.scene_path);
-  (void)sc.Table();
-  const Eigen::Isometry3d world_from_transmitter = task::SessionWorldFromTransmitter(reader);
-  const auto frames = task::SessionHandFrames(reader, world_from_transmitter, opt.hand);
+  const SessionParts parts = ReadParts(reader, opt);
   const hand::HandModel model(opt.hand);
-  const Grasping g = SessionGrasping(reader, sc, model, frames, opt);
+  const Grasping g =
+      SessionGrasping(reader, parts.scene ? &*parts.scene : nullptr, model, parts.frames, opt);
 
   const std::string prefix = std::filesystem::path(path).stem().string();
   std::vector<double> clock_t;
-  const auto kept = KeptFrames(frames, opt.rate_hz, &clock_t);
-  const std::string clock = b.AddClock(prefix + "/hand", clock_t);
-  const auto ids = b.AddSceneObjects(sc, opt.scene_path.empty() ? path : opt.scene_path);
-  AddHand(b, model, frames, kept, clock, g.contacts);
-  AddObjectTracks(b, ids, g.poses, clock_t, clock);
-  AddStations(b, reader, world_from_transmitter, prefix);
+  const auto kept = KeptFrames(parts.frames, opt.rate_hz, &clock_t);
+  if (clock_t.empty()) clock_t = PoseClock(g.poses, opt.rate_hz);
+  const std::string clock = clock_t.empty() ? "" : b.AddClock(prefix + "/hand", clock_t);
+  std::map<std::string, std::string> ids;
+  if (parts.scene)
+    ids = b.AddSceneObjects(*parts.scene, opt.scene_path.empty() ? path : opt.scene_path);
+  AddUnshapedObjects(b, g.poses, parts, &ids);
+  if (!parts.frames.empty()) AddHand(b, model, parts.frames, kept, clock, g.contacts);
+  if (!clock.empty()) AddObjectTracks(b, ids, g.poses, clock_t, clock);
+  if (parts.world_from_transmitter) AddStations(b, reader, *parts.world_from_transmitter, prefix);
   AddTimeline(b, reader, g);
-  AddTasks(b, sc, g);
-  b.AddSummary(
-      fmt::format("{}: {} hand frames ({} shown), {}", path, frames.size(), kept.size(), g.note));
+  if (parts.scene) AddTasks(b, *parts.scene, g);
+  std::string notes;
+  for (const auto& n : parts.notes) notes += "; " + n;
+  b.AddSummary(fmt::format("{}: {} hand frames ({} shown), {}{}", path, parts.frames.size(),
+                           kept.size(), g.note, notes));
 }
 
 }  // namespace pbdvr::viewer
