@@ -13,8 +13,10 @@
 #include <random>
 #include <set>
 
+#include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/session/session.h"
@@ -215,7 +217,10 @@ TEST_F(ViewerSessionDocument, GraspedObjectFollowsTheGraspingModule) {
     for (size_t k = 0; k < clock.size(); ++k) {
       const int64_t t_ns = std::llround(clock[k] * 1e9);
       const auto it = reference.find({object, t_ns});
-      if (it == reference.end()) continue;  // between grasps: held at the last pose
+      if (it == reference.end()) {  // every shown pose is one the grasping produced
+        ADD_FAILURE() << object << " at " << clock[k] << " s is no grasping pose";
+        continue;
+      }
       const Eigen::Isometry3d& w = it->second->world_from_object;
       EXPECT_LT((PositionAt(poses, k) - w.translation()).norm(), 2e-5)
           << object << " t " << clock[k];
@@ -295,6 +300,89 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   EXPECT_GT(clock.size(), 100u);
   EXPECT_DOUBLE_EQ(clock.front(), t.front());
   EXPECT_DOUBLE_EQ(clock.back(), t.back());
+}
+
+TEST(ViewerCurveDocument, SamplesLieOnTheCurveAndControlPointsAreTheFile) {
+  const std::string path = testing::Ch4Exp3Curve();
+  ASSERT_FALSE(path.empty());
+  const nurbs::Curve c = nurbs::ReadCurveJson(path);
+  const Json doc = BuildSceneDocument(ViewOptions{}, {path});
+  ASSERT_EQ(doc["curves"].size(), 1u);
+  const Json& curve = doc["curves"][0];
+  EXPECT_EQ(curve["nurbs"], ReadJsonFile(path));
+  const auto samples = DecodeNumbers(curve["samples_m"]);
+  ASSERT_EQ(samples.size(), 3u * 200u);
+  for (int i = 0; i < 200; ++i) {
+    const auto p = c.Evaluate(c.u_min() + (c.u_max() - c.u_min()) * i / 199.0);
+    EXPECT_LT((Eigen::Vector3d(samples[3 * i], samples[3 * i + 1], samples[3 * i + 2]) - p).norm(),
+              1e-5)
+        << i;
+  }
+  std::set<std::string> layers;
+  for (const auto& l : doc["layers"]) layers.insert(l["id"]);
+  EXPECT_TRUE(layers.count("control_points"));
+  EXPECT_FALSE(doc.contains("time"));  // a static scene
+}
+
+TEST(ViewerLearnDocument, DemosColouredByClusterSelectedSolid) {
+  const std::string learn = testing::Ch4Exp4Learn(), csv = testing::Ch4Exp4Demos();
+  ASSERT_FALSE(learn.empty());
+  const Json doc = BuildSceneDocument(ViewOptions{}, {learn, csv});
+  // The learn folder's own tables, read here independently.
+  const CsvTable clusters = ReadCsv(learn + "/clusters.csv");
+  const CsvTable selection = ReadCsv(learn + "/selection.csv");
+  std::map<std::string, int> cluster_of;
+  for (size_t r = 0; r < clusters.num_rows(); ++r) {
+    cluster_of[clusters.Text(r, clusters.RequireColumn("demo"))] =
+        static_cast<int>(clusters.Integer(r, clusters.RequireColumn("cluster")));
+  }
+  std::map<std::string, bool> selected;
+  for (size_t r = 0; r < selection.num_rows(); ++r) {
+    selected[selection.Text(r, selection.RequireColumn("demo"))] =
+        selection.Integer(r, selection.RequireColumn("selected")) != 0;
+  }
+  std::map<int, std::string> curve_colour;
+  const Json summary = ReadJsonFile(learn + "/summary.json");
+  size_t fitted = 0;
+  for (const auto& c : summary["clusters"]) fitted += c.contains("trajectory");
+  ASSERT_EQ(doc["curves"].size(), fitted);
+  for (const auto& c : doc["curves"]) {
+    const int k = c["info"]["cluster"];
+    curve_colour[k] = c["color"];
+    const Json t = ReadJsonFile(learn + "/trajectory_" + std::to_string(k) + ".json");
+    EXPECT_EQ(c["nurbs"]["control_points"], t["curve"]["control_points"]);
+  }
+  size_t demos = 0, dashed = 0;
+  for (const auto& p : doc["polylines"]) {
+    if (p["layer"] != "demos") continue;
+    ++demos;
+    const std::string name = std::to_string(p["info"]["demo"].get<int>());
+    ASSERT_TRUE(cluster_of.count(name)) << name;
+    EXPECT_EQ(p["info"]["cluster"], cluster_of[name]);
+    EXPECT_EQ(p["dashed"], !selected[name]) << name;
+    dashed += p["dashed"].get<bool>();
+    if (curve_colour.count(cluster_of[name])) EXPECT_EQ(p["color"], curve_colour[cluster_of[name]]);
+  }
+  EXPECT_EQ(demos, clusters.num_rows());
+  EXPECT_GT(dashed, 0u);
+  EXPECT_LT(dashed, demos);
+  ASSERT_EQ(doc["learn"].size(), 1u);
+  EXPECT_EQ(doc["learn"][0]["linkage"].size(), ReadCsv(learn + "/linkage.csv").num_rows());
+}
+
+TEST(ViewerMergedDocument, SessionAndCurveInOneWorld) {
+  const std::string s = Ch3Exp2Session(), c = testing::Ch4Exp3Curve();
+  ASSERT_FALSE(s.empty());
+  ASSERT_FALSE(c.empty());
+  const Json doc = BuildSceneDocument(ViewOptions{}, {s, c});
+  EXPECT_EQ(InLayer(doc, "hand").size(), 16u);
+  EXPECT_EQ(doc["curves"].size(), 1u);
+  EXPECT_EQ(doc["sources"].size(), 2u);
+  // The same session twice: every id still unique.
+  const Json twice = BuildSceneDocument(ViewOptions{}, {s, s});
+  std::set<std::string> ids;
+  for (const auto& n : twice["nodes"]) EXPECT_TRUE(ids.insert(n["id"]).second) << n["id"];
+  EXPECT_EQ(InLayer(twice, "hand").size(), 32u);
 }
 
 TEST(ViewerInlinePage, ReplacesScriptAndMarkerAndEscapesScriptEnds) {

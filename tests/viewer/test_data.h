@@ -60,4 +60,19 @@ inline std::string Ch3Exp1Simulation() {
   return Made("sim", "simulate " + prog + " --robot puma560 -o {out}");
 }
 
+// ch4-exp4 demonstrations and their learn folder (the experiment's options).
+inline std::string Ch4Exp4Demos() { return Made("d.csv", "synth ch4-exp4 --seed 1 -o {out}"); }
+inline std::string Ch4Exp4Learn() {
+  const std::string csv = Ch4Exp4Demos();
+  return Made("learn",
+              "learn " + csv + " --config " PBDVR_SOURCE_DIR "/experiments/ch4-exp4.toml -o {out}");
+}
+
+// The ch4-exp3 demonstration fitted by least squares (8 control points).
+inline std::string Ch4Exp3Curve() {
+  const std::string dir = Made("exp3", "synth ch4-exp3 --seed 1 -o {out}");
+  return Made("curve.json",
+              "nurbs fit " + dir + "/demo.csv --method lsq --control-points 8 -o {out}");
+}
+
 }  // namespace pbdvr::viewer::testing

@@ -136,30 +136,56 @@ void AddHand(DocumentBuilder& b, const hand::HandModel& model,
   b.AddLegend("contact on a phalanx", "#ffd700");
 }
 
-// Objects that move get a track on the hand clock: at each display time the latest pose the
-// grasping produced at or before it (the object is held still between its poses).
+// Display indices of an object's poses: each run of poses (a grasp, logged every frame) is
+// decimated on its own so that its first and last poses stay, the last being the released
+// (snapped) pose the object then keeps. Runs are split where poses are further apart than a
+// display period.
+std::vector<size_t> KeptPoses(const std::vector<double>& t, double rate_hz) {
+  std::vector<size_t> kept;
+  size_t begin = 0;
+  for (size_t i = 1; i <= t.size(); ++i) {
+    if (i < t.size() && t[i] - t[i - 1] <= 1.0 / rate_hz) continue;
+    const std::vector<double> run(t.begin() + begin, t.begin() + i);
+    for (size_t k : DecimateIndices(run, rate_hz)) kept.push_back(begin + k);
+    begin = i;
+  }
+  return kept;
+}
+
+// Objects that move get a track on their own clock: the grasping's poses (held still between
+// runs: the page interpolates between a release and the next grasp, which start at the same
+// pose). Most of a long session an object rests, so this is far smaller than the hand clock.
 void AddObjectTracks(DocumentBuilder& b, const std::map<std::string, std::string>& ids,
-                     const std::vector<session::ObjectPose>& poses,
-                     const std::vector<double>& clock_t, const std::string& clock) {
+                     const std::vector<session::ObjectPose>& poses, const std::string& prefix) {
   std::map<std::string, std::vector<const session::ObjectPose*>> by_object;
   for (const auto& p : poses) by_object[p.object].push_back(&p);
   for (auto& [object, list] : by_object) {
     std::stable_sort(list.begin(), list.end(),
                      [](const auto* a, const auto* c) { return a->t_ns < c->t_ns; });
+    // One pose per time: the later row wins (a release's snapped pose over the frame's).
+    std::vector<const session::ObjectPose*> unique;
+    for (const auto* p : list) {
+      if (!unique.empty() && unique.back()->t_ns == p->t_ns)
+        unique.back() = p;
+      else
+        unique.push_back(p);
+    }
     const auto it = ids.find(object);
-    if (it == ids.end() || list.size() < 2) continue;
+    if (it == ids.end() || unique.size() < 2) continue;
     Json* node = nullptr;
     for (auto& n : b.Nodes()) {
       if (n["id"] == it->second) node = &n;
     }
     if (!node) continue;
-    std::vector<double> track;
-    size_t j = 0;
-    for (double t : clock_t) {
-      while (j + 1 < list.size() && Seconds(list[j + 1]->t_ns) <= t + 1e-12) ++j;
-      const auto v = PoseVector(list[j]->world_from_object);
+    std::vector<double> t;
+    for (const auto* p : unique) t.push_back(Seconds(p->t_ns));
+    std::vector<double> kept_t, track;
+    for (size_t i : KeptPoses(t, b.options().rate_hz)) {
+      kept_t.push_back(t[i]);
+      const auto v = PoseVector(unique[i]->world_from_object);
       track.insert(track.end(), v.begin(), v.end());
     }
+    const std::string clock = b.AddClock(prefix + "/" + object, kept_t);
     (*node)["track"] = {{"clock", clock}, {"poses", b.Numbers(track)}};
   }
 }
@@ -268,17 +294,6 @@ SessionParts ReadParts(const session::SessionReader& reader, const ViewOptions& 
   return p;
 }
 
-// A clock for object tracks when there is no hand: the object poses' own times.
-std::vector<double> PoseClock(const std::vector<session::ObjectPose>& poses, double rate_hz) {
-  std::vector<double> t;
-  for (const auto& p : poses) t.push_back(Seconds(p.t_ns));
-  std::sort(t.begin(), t.end());
-  t.erase(std::unique(t.begin(), t.end()), t.end());
-  std::vector<double> kept;
-  for (size_t i : DecimateIndices(t, rate_hz)) kept.push_back(t[i]);
-  return kept;
-}
-
 // Objects the session moves but whose shapes are not known (no valid scene): 3 cm boxes at
 // their logged poses, so a demonstration still shows where the object went.
 void AddUnshapedObjects(DocumentBuilder& b, const std::vector<session::ObjectPose>& poses,
@@ -312,14 +327,13 @@ void AddSession(DocumentBuilder& b, const std::string& path) {
   const std::string prefix = std::filesystem::path(path).stem().string();
   std::vector<double> clock_t;
   const auto kept = KeptFrames(parts.frames, opt.rate_hz, &clock_t);
-  if (clock_t.empty()) clock_t = PoseClock(g.poses, opt.rate_hz);
   const std::string clock = clock_t.empty() ? "" : b.AddClock(prefix + "/hand", clock_t);
   std::map<std::string, std::string> ids;
   if (parts.scene)
     ids = b.AddSceneObjects(*parts.scene, opt.scene_path.empty() ? path : opt.scene_path);
   AddUnshapedObjects(b, g.poses, parts, &ids);
   if (!parts.frames.empty()) AddHand(b, model, parts.frames, kept, clock, g.contacts);
-  if (!clock.empty()) AddObjectTracks(b, ids, g.poses, clock_t, clock);
+  AddObjectTracks(b, ids, g.poses, prefix);
   if (parts.world_from_transmitter) AddStations(b, reader, *parts.world_from_transmitter, prefix);
   AddTimeline(b, reader, g);
   if (parts.scene) AddTasks(b, *parts.scene, g);
