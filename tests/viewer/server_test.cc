@@ -31,7 +31,7 @@ struct HttpReply {
 
 // One request on a fresh connection ("Connection: close"), the raw target as given.
 HttpReply Http(int port, const std::string& method, const std::string& target,
-               const std::string& body = "") {
+               const std::string& body = "", const std::string& extra_headers = "") {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -41,7 +41,8 @@ HttpReply Http(int port, const std::string& method, const std::string& target,
     close(fd);
     return {};
   }
-  std::string req = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
+  std::string req = method + " " + target +
+                    " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n" + extra_headers;
   if (!body.empty() || method == "POST") {
     req +=
         "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
@@ -139,7 +140,12 @@ TEST_F(ViewerServerTest, TokenGuardsSceneAndWrites) {
   const std::string body = nurbs::CurveToJson(moved).dump();
   EXPECT_EQ(Http(port_, "POST", "/api/curve", body).status, 403);
   EXPECT_EQ(Http(port_, "POST", "/api/curve?token=" + token_.substr(1), body).status, 403);
+  EXPECT_EQ(Http(port_, "POST", "/api/curve", body, "X-Pbdvr-Token: nope\r\n").status, 403);
   EXPECT_EQ(Slurp(curve_path_), before);
+  // The page's save sends the token in a header as well.
+  EXPECT_EQ(Http(port_, "POST", "/api/curve", body, "X-Pbdvr-Token: " + token_ + "\r\n").status,
+            200);
+  EXPECT_NE(Slurp(curve_path_), before);
 }
 
 TEST_F(ViewerServerTest, BadCurveRefusedFileUntouched) {

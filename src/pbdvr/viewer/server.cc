@@ -267,7 +267,13 @@ Response ViewerServer::Impl::Handle(const Request& req) {
   const Target t = ParseTarget(std::string_view(req.target().data(), req.target().size()));
   if (!t.valid) return Text(req, http::status::not_found, "not found");
   const bool get = req.method() == http::verb::get || req.method() == http::verb::head;
-  const bool authorised = SameToken(t.token, options.token);
+  // The token comes in the query (?token=) or, from the page's save, an X-Pbdvr-Token header.
+  const auto header = req.find("X-Pbdvr-Token");
+  const std::string header_token =
+      header == req.end() ? std::string()
+                          : std::string(header->value().data(), header->value().size());
+  const bool authorised =
+      SameToken(t.token, options.token) || SameToken(header_token, options.token);
   if (t.path == "/api/curve") {
     if (!authorised) return Text(req, http::status::forbidden, "forbidden: missing or wrong token");
     return HandleSave(req);
