@@ -302,6 +302,49 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   EXPECT_DOUBLE_EQ(clock.back(), t.back());
 }
 
+TEST(ViewerSimulationDocument, FailingWaypointsRedAtTheToolCollidingLinksHighlighted) {
+  const std::string sim = testing::CollidingSimulation();
+  ASSERT_FALSE(sim.empty());
+  ViewOptions options;
+  options.scene_path = testing::kCh3Exp1Scene;
+  const Json doc = BuildSceneDocument(options, {sim});
+  const Json verdict = ReadJsonFile(sim + "/verdict.json");
+  const Json joints = ReadJsonFile(sim + "/joints.json");
+  ASSERT_FALSE(verdict["passed"].get<bool>());
+  const auto& failed = verdict["failed_steps"];
+  ASSERT_GT(failed.size(), 0u);
+  ASSERT_EQ(doc["markers"].size(), failed.size());
+  const auto model = robot::LoadRobotModel("puma560");
+  robot::SimulateOptions placement;
+  placement.base_y_m = 0.5;
+  placement.base_z_m = 0.4;
+  placement.base_yaw_deg = -90;
+  const Eigen::Isometry3d base = placement.WorldFromBase();
+  std::map<std::string, size_t> collisions_of;
+  for (size_t k = 0; k < failed.size(); ++k) {
+    const size_t i = failed[k]["index"];
+    const auto row = joints["q"][i].get<std::vector<double>>();
+    const Eigen::Vector3d tool =
+        base *
+        robot::ForwardKinematics(model, Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()))
+            .translation();
+    const auto p = doc["markers"][k]["position_m"].get<std::vector<double>>();
+    EXPECT_LT((Eigen::Vector3d(p[0], p[1], p[2]) - tool).norm(), 1e-9) << i;
+    EXPECT_EQ(doc["markers"][k]["color"], "#ff0000");
+    const std::string problem = failed[k]["problem"];
+    const size_t at = problem.find(" collides with ");
+    if (at != std::string::npos) ++collisions_of[problem.substr(0, at)];
+  }
+  ASSERT_FALSE(collisions_of.empty());
+  for (const Json* node : InLayer(doc, "robot")) {
+    const std::string part = (*node)["info"]["part"];
+    EXPECT_EQ((*node)["highlights"].size(), collisions_of[part]) << part;
+    for (const auto& h : (*node)["highlights"]) EXPECT_EQ(h["color"], "#ff0000");
+  }
+  // The scene of --scene is drawn with the robot.
+  EXPECT_EQ(InLayer(doc, "objects").size(), 5u);
+}
+
 TEST(ViewerCurveDocument, SamplesLieOnTheCurveAndControlPointsAreTheFile) {
   const std::string path = testing::Ch4Exp3Curve();
   ASSERT_FALSE(path.empty());

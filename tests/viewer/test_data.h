@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <unistd.h>
@@ -73,6 +74,24 @@ inline std::string Ch4Exp3Curve() {
   const std::string dir = Made("exp3", "synth ch4-exp3 --seed 1 -o {out}");
   return Made("curve.json",
               "nurbs fit " + dir + "/demo.csv --method lsq --control-points 8 -o {out}");
+}
+
+// A straight pass of the Puma 560's tool through the ch3-exp1 boxes: a simulation whose arm
+// collides (link 4 with red_box).
+inline const std::string kCh3Exp1Scene = PBDVR_SOURCE_DIR "/datasets/scenes/ch3-exp1.json";
+inline std::string CollidingSimulation() {
+  const std::string curve = DataDir() + "/hit.json";
+  if (!std::filesystem::exists(curve)) {
+    std::ofstream(curve) << R"({"degree":1,"knots":[0,0,1,1],"control_points":)"
+                         << R"([[-0.45,-0.12,0.78],[0.0,-0.12,0.78]]})";
+  }
+  const std::string traj =
+      Made("hit_t.json", "trajectory " + curve + " --trajectory.sample_period 0.05 -o {out}");
+  // simulate exits 1 for a failing trajectory: the folder is written all the same.
+  const std::string out = DataDir() + "/sim_hit";
+  Pbdvr("simulate " + traj + " --robot puma560 --scene " + kCh3Exp1Scene +
+        " --simulate.base_y_m 0.5 --simulate.base_z_m 0.4 --simulate.base_yaw_deg -90 -o " + out);
+  return std::filesystem::exists(out + "/verdict.json") ? out : "";
 }
 
 }  // namespace pbdvr::viewer::testing
