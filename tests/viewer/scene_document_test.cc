@@ -345,6 +345,39 @@ TEST(ViewerSimulationDocument, FailingWaypointsRedAtTheToolCollidingLinksHighlig
   EXPECT_EQ(InLayer(doc, "objects").size(), 5u);
 }
 
+TEST(ViewerMobileDocument, BaseFollowsThePlanAndTheMapIsDrawn) {
+  const std::string path = testing::MobilePlan();
+  ASSERT_FALSE(path.empty());
+  const Json doc = BuildSceneDocument(ViewOptions{}, {path});
+  const Json plan = ReadJsonFile(path);
+  const Json* base = FindById(doc["nodes"], "robot/plan/base");
+  ASSERT_NE(base, nullptr);
+  const double h = plan["base"]["base_from_arm"]["t"][2];
+  const auto clock = DecodeNumbers(doc["clocks"].at((*base)["track"]["clock"].get<std::string>()));
+  const auto poses = DecodeNumbers((*base)["track"]["poses"]);
+  std::map<double, Json> samples;
+  for (const auto& ph : plan["phases"]) {
+    for (const auto& p : ph["base_poses"]) samples[p["t"].get<double>()] = p;
+  }
+  size_t checked = 0;
+  for (size_t k = 0; k < clock.size(); ++k) {
+    const auto it = samples.find(clock[k]);
+    if (it == samples.end()) continue;  // an arm posture's time: the base interpolated there
+    const Json& p = it->second;
+    EXPECT_LT((PositionAt(poses, k) - Eigen::Vector3d(p["x"], p["y"], h / 2)).norm(), 1e-5)
+        << clock[k];
+    const Eigen::Vector3d x_axis = RotationAt(poses, k).normalized().toRotationMatrix().col(0);
+    const double yaw = p["yaw"];
+    EXPECT_GT(x_axis.dot(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 1 - 1e-5) << clock[k];
+    ++checked;
+  }
+  EXPECT_GT(checked, 50u);
+  size_t walls = 0;
+  for (const auto& l : doc["polylines"]) walls += l["layer"] == "floor";
+  EXPECT_GT(walls, 4u);
+  EXPECT_GE(InLayer(doc, "robot").size(), 3u);  // the base and the Manus's links
+}
+
 TEST(ViewerCurveDocument, SamplesLieOnTheCurveAndControlPointsAreTheFile) {
   const std::string path = testing::Ch4Exp3Curve();
   ASSERT_FALSE(path.empty());

@@ -94,4 +94,13 @@ inline std::string CollidingSimulation() {
   return std::filesystem::exists(out + "/verdict.json") ? out : "";
 }
 
+// The ch3-mobile clicks planned on two_rooms (Nomad 200 with the Manus).
+inline std::string MobilePlan() {
+  const std::string dir = Made("mobile", "synth ch3-mobile --seed 1 -o {out}");
+  return Made("plan.json", "mobile plan --map two_rooms --via " + dir +
+                               "/approach_via.csv --object blue_cube "
+                               "--release-via " +
+                               dir + "/release_via.csv --release-table table_a1 -o {out}");
+}
+
 }  // namespace pbdvr::viewer::testing
