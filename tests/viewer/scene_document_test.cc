@@ -18,6 +18,7 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/robot/kinematics.h"
+#include "pbdvr/robot/program_sim.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/task/demonstration.h"
@@ -259,10 +260,14 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   const Json doc = BuildSceneDocument(options, {sim});
   const Json joints = ReadJsonFile(sim + "/joints.json");
   const Json verdict = ReadJsonFile(sim + "/verdict.json");
-  const auto model = robot::LoadRobotModel("puma560");
+  // The program ran the bare Puma with the simulator's on-off gripper: a tool 15 cm out along z.
+  auto model = robot::LoadRobotModel("puma560");
+  model.flange_from_tool.translation().z() += robot::ProgramSimOptions{}.bare_arm_gripper_length_m;
   const Eigen::Isometry3d base = PoseFromJson(verdict["world_from_base"], "verdict");
   const auto links = InLayer(doc, "robot");
-  ASSERT_GE(links.size(), 3u);  // the Puma 560 has zero-length DH links: no capsule there
+  // The Puma 560 has zero-length DH links (no capsule there); the gripper stub is link 7.
+  ASSERT_GE(links.size(), 4u);
+  ASSERT_NE(FindById(doc["nodes"], "robot/sim/link 7"), nullptr);
   const auto clock =
       DecodeNumbers(doc["clocks"].at((*links[0])["track"]["clock"].get<std::string>()));
   const auto t = joints["t"].get<std::vector<double>>();

@@ -13,6 +13,7 @@
 #include "pbdvr/robot/capsules.h"
 #include "pbdvr/robot/floor_map.h"
 #include "pbdvr/robot/kinematics.h"
+#include "pbdvr/robot/program_sim.h"
 #include "pbdvr/viewer/document_builder.h"
 #include "pbdvr/viewer/robot_view.h"
 
@@ -164,6 +165,19 @@ Eigen::Isometry3d SimulationBase(const fs::path& dir, const Json& verdict) {
   return sim.WorldFromBase();
 }
 
+// A task program ran a bare arm with the on-off gripper of robot::SimulateProgram: its tool
+// frame moved out along the flange z by [program] bare_arm_gripper_length_m (the folder's
+// config.toml), which the link capsules then draw as the tool stub.
+robot::RobotModel ProgramModel(const fs::path& dir, robot::RobotModel model) {
+  if (!model.flange_from_tool.isApprox(Eigen::Isometry3d::Identity())) return model;
+  robot::ProgramSimOptions program;
+  OptionRegistry registry;
+  program.Describe(registry, "program");
+  if (fs::exists(dir / "config.toml")) registry.ApplyTomlFile((dir / "config.toml").string());
+  model.flange_from_tool.translation().z() += program.bare_arm_gripper_length_m;
+  return model;
+}
+
 }  // namespace
 
 void AddSimulationFolder(DocumentBuilder& b, const std::string& dir_text) {
@@ -174,7 +188,8 @@ void AddSimulationFolder(DocumentBuilder& b, const std::string& dir_text) {
   const std::string name = b.options().robot.empty()
                                ? JsonRequire(joints, "robot", jpath).get<std::string>()
                                : b.options().robot;
-  const robot::RobotModel model = robot::LoadRobotModel(name);
+  robot::RobotModel model = robot::LoadRobotModel(name);
+  if (verdict.value("kind", "") == "task-program") model = ProgramModel(dir, model);
   const Json& t = JsonRequire(joints, "t", jpath);
   const Json& q = JsonRequire(joints, "q", jpath);
   if (!t.is_array() || !q.is_array() || t.size() != q.size() || t.empty()) {
