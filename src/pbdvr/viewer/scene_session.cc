@@ -336,11 +336,11 @@ void AddSession(DocumentBuilder& b, const std::string& path) {
   AddObjectTracks(b, ids, g.poses, prefix);
   if (parts.world_from_transmitter) AddStations(b, reader, *parts.world_from_transmitter, prefix);
   AddTimeline(b, reader, g);
-  if (parts.scene) AddTasks(b, *parts.scene, g);
   std::string notes;
   for (const auto& n : parts.notes) notes += "; " + n;
   b.AddSummary(fmt::format("{}: {} hand frames ({} shown), {}{}", path, parts.frames.size(),
                            kept.size(), g.note, notes));
+  if (parts.scene) AddTasks(b, *parts.scene, g);
 }
 
 }  // namespace pbdvr::viewer
