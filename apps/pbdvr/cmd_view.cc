@@ -79,6 +79,14 @@ void Run(ViewState& st) {
     AddEditing(doc, *target, server_options.token);
   }
   viewer::ViewerServer server(server_options, bundle, std::move(doc), target);
+  if (target) {
+    // After a save the served document is rebuilt from the saved file.
+    server.SetDocumentRebuilder([&st, paths, target, token = server_options.token] {
+      Json d = viewer::BuildSceneDocument(st.view, paths);
+      AddEditing(d, *target, token);
+      return d;
+    });
+  }
   server.Start();
   fmt::print("pbdvr view: serving on port {}\n{}\n(Ctrl-C to stop)\n", server.port(), server.url());
   std::fflush(stdout);

@@ -191,6 +191,20 @@ TEST_F(ViewerServerTest, GoodCurveWrittenAsNurbsEditWritesIt) {
   EXPECT_TRUE(testing::Pbdvr("nurbs info " + curve_path_));
 }
 
+TEST_F(ViewerServerTest, SceneRebuiltAfterASave) {
+  server_->SetDocumentRebuilder([this] {
+    return Json{{"format", "pbdvr-view-scene"}, {"curve", ReadJsonFile(curve_path_)}};
+  });
+  nurbs::Curve moved = TestCurve();
+  moved.MoveControlPoint(1, {0, 0.03, 0});
+  ASSERT_EQ(
+      Http(port_, "POST", "/api/curve?token=" + token_, nurbs::CurveToJson(moved).dump()).status,
+      200);
+  const auto scene = Http(port_, "GET", "/scene.json?token=" + token_);
+  ASSERT_EQ(scene.status, 200);
+  EXPECT_EQ(Json::parse(scene.body)["curve"], nurbs::CurveToJson(moved));
+}
+
 TEST(ViewerServerCheck, SaveWithRobotReportsTheSimulation) {
   const std::string dir = testing::DataDir() + "/server_check";
   std::filesystem::create_directories(dir);

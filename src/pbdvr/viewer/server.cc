@@ -195,6 +195,7 @@ struct ViewerServer::Impl {
   std::string scene_text;
   std::optional<EditTarget> edit;
   std::mutex edit_mutex;  // one save at a time
+  std::function<Json()> rebuild;
   asio::io_context io{1};
   tcp::acceptor acceptor{io};
   std::thread thread;
@@ -256,6 +257,13 @@ Response ViewerServer::Impl::HandleSave(const Request& req) {
   try {
     const std::lock_guard lock(edit_mutex);
     reply = SaveCurve(*edit, req.body(), &status);
+    if (status == 200 && rebuild) {
+      try {
+        scene_text = rebuild().dump();
+      } catch (const std::exception& e) {
+        reply["warning"] = fmt::format("scene.json not updated: {}", e.what());
+      }
+    }
   } catch (const std::exception& e) {
     status = 500;
     reply = {{"error", e.what()}};
@@ -310,6 +318,11 @@ ViewerServer::ViewerServer(ServerOptions options, Bundle bundle, Json document,
 }
 
 ViewerServer::~ViewerServer() { Stop(); }
+
+void ViewerServer::SetDocumentRebuilder(std::function<Json()> rebuild) {
+  const std::lock_guard lock(impl_->edit_mutex);  // saves read it under this lock
+  impl_->rebuild = std::move(rebuild);
+}
 
 void ViewerServer::Start() {
   auto& im = *impl_;

@@ -6,6 +6,7 @@
 // scene.json and the write endpoint (403 without it). The browser never names a file: the
 // editor writes only the curve given on the command line.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,11 @@ class ViewerServer {
   ~ViewerServer();
   ViewerServer(const ViewerServer&) = delete;
   ViewerServer& operator=(const ViewerServer&) = delete;
+
+  // Called after each successful save (on the server thread) for the document that then
+  // replaces scene.json, so that a reloaded page shows the saved curve. An exception keeps the
+  // old document.
+  void SetDocumentRebuilder(std::function<Json()> rebuild);
 
   // Binds and listens (throws pbdvr::Error naming host and port when it cannot), then serves
   // on a background thread.
