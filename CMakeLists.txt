@@ -56,6 +56,8 @@ foreach(m ${PBDVR_MODULES})
 endforeach()
 
 add_subdirectory(apps/pbdvr)
+# The browser viewer's bundle (needs node and npm; option PBDVR_VIEWER).
+add_subdirectory(apps/viewer)
 
 # Python bindings (python/README.md): on by default when Python's headers and pybind11 are found
 # (not in the sanitizer and partial builds, which do not build every module).

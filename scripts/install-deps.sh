@@ -20,6 +20,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
   # independent readers in the export tests: PyYAML; Node.js runs the MCAP reader (npm ci)
   python3-yaml
+  # the viewer's browser tests (tests/viewer/browser): Debian's chromium, headless, driven by
+  # playwright-core from npm; fonts for the page's text in its screenshots
+  chromium fonts-dejavu-core
   # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import; Octave and h5py write the test files
   libmatio-dev libzip-dev octave python3-h5py
   # the Python side-by-side of the learning pipeline (scripts/bench_python_pipeline.py)

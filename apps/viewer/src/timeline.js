@@ -48,12 +48,12 @@ export class Timeline {
     const back = el(
       "button",
       { id: "step-back", title: "One frame back (←)", onclick: () => this.stepBy(-1) },
-      "⏮",
+      "|◀",
     );
     const fwd = el(
       "button",
       { id: "step-forward", title: "One frame on (→)", onclick: () => this.stepBy(1) },
-      "⏭",
+      "▶|",
     );
     this.slider = el("input", {
       id: "time-slider",
@@ -136,6 +136,6 @@ export class Timeline {
     if (!this.slider) return;
     this.slider.value = String(this.t);
     this.readout.textContent = `${this.t.toFixed(3)} s / ${this.end.toFixed(3)} s`;
-    this.play.textContent = this.playing ? "⏸" : "▶";
+    this.play.textContent = this.playing ? "❚❚" : "▶";
   }
 }
