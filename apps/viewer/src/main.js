@@ -1,6 +1,7 @@
 // pbdvr viewer page (issue 13): loads the scene document, builds the three.js scene, and wires
 // the timeline, layers, picking, the NURBS editor (document has `edit`) and the live view
 // (document has `live`). window.pbdvrViewer is the test interface of datasets/README.md.
+import * as THREE from "three";
 import css from "./styles.css";
 import { el } from "./dom.js";
 import { loadDocument } from "./load.js";
@@ -92,6 +93,13 @@ async function start() {
       if (editor && id === doc.edit.curve) return editor.curveJson();
       const c = model.curves.get(id);
       return c ? structuredClone(c.nurbs) : null;
+    },
+    // Test aid beyond the contract: where a world point is on screen (client pixels), so that a
+    // test can click an object or drag a control point with the real mouse.
+    project: (p) => {
+      const v = new THREE.Vector3(p[0], p[1], p[2]).project(view.camera);
+      const r = view.renderer.domElement.getBoundingClientRect();
+      return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
     },
     moveControlPoint: (id, index, p) => {
       if (!editor || id !== doc.edit.curve) throw new Error(`curve ${id} is not being edited`);

@@ -48,6 +48,12 @@ export function exportPage(bundleDir, doc) {
   const js = fs.readFileSync(path.join(bundleDir, "viewer.js"), "utf8");
   const json = JSON.stringify(doc).replace(/</g, "\\u003c");
   return html
-    .replace("<!--PBDVR_SCENE-->", () => `<script id="pbdvr-scene" type="application/json">${json}</script>`)
-    .replace('<script src="viewer.js"></script>', () => `<script>${js.replace(/<\/script/gi, "<\\/script")}</script>`);
+    .replace(
+      "<!--PBDVR_SCENE-->",
+      () => `<script id="pbdvr-scene" type="application/json">${json}</script>`,
+    )
+    .replace(
+      '<script src="viewer.js"></script>',
+      () => `<script>${js.replace(/<\/script/gi, "<\\/script")}</script>`,
+    );
 }

@@ -45,7 +45,15 @@ export function movingScene({ seconds = 10, rate = 60, segments = 3 } = {}) {
         poses: track((t) => {
           const a = t + (2 * Math.PI * s) / segments;
           const h = a / 2;
-          return [(0.5 * t) / seconds + 0.1 * Math.cos(a), 0.1 * Math.sin(a), 0.1, Math.cos(h), 0, 0, Math.sin(h)];
+          return [
+            (0.5 * t) / seconds + 0.1 * Math.cos(a),
+            0.1 * Math.sin(a),
+            0.1,
+            Math.cos(h),
+            0,
+            0,
+            Math.sin(h),
+          ];
         }),
       },
     });
@@ -68,7 +76,16 @@ export function movingScene({ seconds = 10, rate = 60, segments = 3 } = {}) {
     ],
     nodes,
     polylines: [
-      { id: "demo0", layer: "demos", label: "demo 0", points_m: [0, 0, 0, 0.2, 0.1, 0.1, 0.4, 0, 0], color: "#40a0ff", width_px: 2, dashed: false, info: { cluster: 0 } },
+      {
+        id: "demo0",
+        layer: "demos",
+        label: "demo 0",
+        points_m: [0, 0, 0, 0.2, 0.1, 0.1, 0.4, 0, 0],
+        color: "#40a0ff",
+        width_px: 2,
+        dashed: false,
+        info: { cluster: 0 },
+      },
     ],
     curves: [
       {
@@ -78,7 +95,13 @@ export function movingScene({ seconds = 10, rate = 60, segments = 3 } = {}) {
         nurbs: {
           degree: 3,
           knots: [0, 0, 0, 0, 0.5, 1, 1, 1, 1],
-          control_points: [[0, 0, 0], [0.1, 0.2, 0.1], [0.2, 0.2, 0.2], [0.3, -0.1, 0.1], [0.4, 0, 0]],
+          control_points: [
+            [0, 0, 0],
+            [0.1, 0.2, 0.1],
+            [0.2, 0.2, 0.2],
+            [0.3, -0.1, 0.1],
+            [0.4, 0, 0],
+          ],
           weights: [1, 1, 2, 1, 1],
         },
         color: "#ffd24a",
@@ -86,7 +109,16 @@ export function movingScene({ seconds = 10, rate = 60, segments = 3 } = {}) {
         info: {},
       },
     ],
-    markers: [{ id: "goal", layer: "objects", label: "goal", position_m: [0.4, 0, 0], color: "#ff4040", info: {} }],
+    markers: [
+      {
+        id: "goal",
+        layer: "objects",
+        label: "goal",
+        position_m: [0.4, 0, 0],
+        color: "#ff4040",
+        info: {},
+      },
+    ],
     events: [
       { t_s: 1, kind: "grasp", label: "grasp cube" },
       { t_s: 6, kind: "release", label: "release cube" },

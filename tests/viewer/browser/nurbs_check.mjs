@@ -22,7 +22,10 @@ function evalCpp(file) {
   const cols = header.split(",");
   return rows.map((r) => {
     const v = r.split(",").map(Number);
-    return { u: v[cols.indexOf("u")], p: [v[cols.indexOf("x")], v[cols.indexOf("y")], v[cols.indexOf("z")]] };
+    return {
+      u: v[cols.indexOf("u")],
+      p: [v[cols.indexOf("x")], v[cols.indexOf("y")], v[cols.indexOf("z")]],
+    };
   });
 }
 
@@ -44,14 +47,31 @@ rational.weights = curve.control_points.map((_, i) => 1 + 0.5 * Math.sin(i));
 const rationalPath = path.join(tmp, "rational.json");
 fs.writeFileSync(rationalPath, JSON.stringify(rational));
 const rgap = largestGap(rational, evalCpp(rationalPath));
-check(rgap < 1e-9, `page and C++ agree on a rational curve (largest gap ${rgap.toExponential(2)} m)`);
+check(
+  rgap < 1e-9,
+  `page and C++ agree on a rational curve (largest gap ${rgap.toExponential(2)} m)`,
+);
 
 // Local support: move the control point with the shortest support (so that part of the curve
 // must stay) with the C++ editor, and compare the two curves.
 const spans = curve.control_points.map((_, i) => supportOf(curve, i));
-const index = spans.reduce((best, s, i) => (s[1] - s[0] < spans[best][1] - spans[best][0] ? i : best), 0);
+const index = spans.reduce(
+  (best, s, i) => (s[1] - s[0] < spans[best][1] - spans[best][0] ? i : best),
+  0,
+);
 const movedPath = path.join(tmp, "moved_cpp.json");
-execFileSync(pbdvr, ["nurbs", "edit", curvePath, "--move", String(index), "0.01", "-0.02", "0.03", "-o", movedPath]);
+execFileSync(pbdvr, [
+  "nurbs",
+  "edit",
+  curvePath,
+  "--move",
+  String(index),
+  "0.01",
+  "-0.02",
+  "0.03",
+  "-o",
+  movedPath,
+]);
 const moved = JSON.parse(fs.readFileSync(movedPath, "utf8"));
 const [u0, u1] = supportOf(curve, index);
 const [a, b] = domain(curve);
@@ -66,6 +86,9 @@ for (let s = 0; s <= 400; s++) {
   if (u < u0 || u > u1) outside = Math.max(outside, d);
   else inside = Math.max(inside, d);
 }
-check(outside < 1e-12, `moving point ${index} leaves the curve outside [${u0.toFixed(3)}, ${u1.toFixed(3)}] (${outside.toExponential(2)} m)`);
+check(
+  outside < 1e-12,
+  `moving point ${index} leaves the curve outside [${u0.toFixed(3)}, ${u1.toFixed(3)}] (${outside.toExponential(2)} m)`,
+);
 check(inside > 1e-3, `and moves it inside (${(inside * 1000).toFixed(1)} mm)`);
 process.exit(failures ? 1 : 0);

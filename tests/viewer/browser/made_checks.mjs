@@ -1,0 +1,183 @@
+// The page on documents made by made_scenes.mjs: decoding of both numeric encodings, tracks,
+// layers, picking with the mouse, the timeline controls, the screenshot button and the
+// editor's drag, undo and redo (saving is checked against pbdvr's server in served_checks).
+import fs from "node:fs";
+import path from "node:path";
+import { exportPage } from "./browser.mjs";
+import { movingScene } from "./made_scenes.mjs";
+import {
+  openViewer,
+  canvasStats,
+  summary,
+  nodePose,
+  project,
+  slideTo,
+  distance,
+  drag,
+} from "./page_checks.mjs";
+
+export async function madeChecks(context, bundle, tmp, R) {
+  const doc = movingScene();
+  doc.edit = { curve: "c0", save_url: "save", token: "made" };
+  const file = path.join(tmp, "made.html");
+  fs.writeFileSync(file, exportPage(bundle, doc));
+  const page = await context.newPage();
+  const requests = [];
+  page.on("request", (r) => requests.push(r.url()));
+  const state = await openViewer(page, `file://${file}`);
+  R.check(
+    !state.error && !state.errors.length,
+    "made scene: page loads",
+    state.error || state.errors.join("; "),
+  );
+  const s = await summary(page);
+  R.check(
+    s.nodes === 4 && s.handSegments === 3 && s.demos === 1 && s.controlPoints === 5,
+    "made scene: summary counts nodes, hand segments, demos, control points",
+    JSON.stringify(s),
+  );
+  R.check(
+    JSON.stringify(s.objects) === '["cube"]' && s.layers.control_points === 5,
+    "made scene: objects and layer counts",
+    JSON.stringify(s.layers),
+  );
+  const before = await canvasStats(page);
+  R.check(
+    before.fraction > 0.02,
+    "made scene: canvas is not blank",
+    `${(before.fraction * 100).toFixed(1)}% drawn`,
+  );
+
+  // Tracks: the cube goes from x = 0 to 0.5 over 10 s (float32 poses, float64 clock).
+  await slideTo(page, 5.004);
+  const cube = await nodePose(page, "cube");
+  R.check(
+    Math.abs(cube[0] - 0.2502) < 1e-5 && Math.abs(cube[2] - 0.025) < 1e-6,
+    "made scene: time slider moves the cube along its track",
+    `x ${cube[0].toFixed(5)}`,
+  );
+  const seg = await nodePose(page, "seg0");
+  const a = 5.004;
+  const expect = [0.25 * (a / 5) + 0.1 * Math.cos(a), 0.1 * Math.sin(a), 0.1];
+  R.check(
+    distance(seg, expect) < 2e-4,
+    "made scene: a hand segment interpolates between samples",
+    `${(distance(seg, expect) * 1000).toFixed(3)} mm off`,
+  );
+  const qnorm = Math.hypot(seg[3], seg[4], seg[5], seg[6]);
+  R.check(
+    Math.abs(qnorm - 1) < 1e-6 && Math.abs(Math.abs(seg[3]) - Math.abs(Math.cos(a / 2))) < 1e-3,
+    "made scene: orientation slerped",
+    `qw ${seg[3].toFixed(4)}`,
+  );
+  const readout = await page.textContent("#time-readout");
+  R.check(readout.startsWith("5.004 s"), "made scene: current time shown", readout);
+
+  // Frame step, and play at 5x for about half a second of wall-clock time.
+  await page.click("#step-forward");
+  const stepped = (await summary(page)).time_s;
+  R.check(
+    Math.abs(stepped - (5.004 + 1 / 60)) < 1e-9,
+    "made scene: frame step is one display sample",
+    `${stepped.toFixed(4)} s`,
+  );
+  await page.selectOption("#speed", "5");
+  const wall0 = Date.now();
+  await page.click("#play");
+  await page.waitForTimeout(500);
+  await page.click("#play");
+  const wall = (Date.now() - wall0) / 1000;
+  const played = (await summary(page)).time_s;
+  // Frames longer than 0.25 s are clamped, so a slow machine plays slower, never faster.
+  R.check(
+    played > stepped + 1 && played - stepped <= 5 * wall + 1e-6,
+    "made scene: play at 5x advances time, pause stops it",
+    `${(played - stepped).toFixed(2)} s of scene in ${wall.toFixed(2)} s`,
+  );
+
+  // Layers: hiding the hand changes the picture, showing it again restores it.
+  await slideTo(page, 5);
+  const shown = await canvasStats(page);
+  await page.uncheck('input[data-layer="hand"]');
+  const hidden = await canvasStats(page);
+  await page.check('input[data-layer="hand"]');
+  const again = await canvasStats(page);
+  R.check(
+    hidden.sum !== shown.sum && again.sum === shown.sum,
+    "made scene: layer hand hides and shows",
+    `${shown.drawn} / ${hidden.drawn} / ${again.drawn} pixels`,
+  );
+
+  // Picking: click the cube on screen, the panel shows its name and info.
+  const cubeAt = await project(page, (await nodePose(page, "cube")).slice(0, 3));
+  await page.mouse.click(cubeAt[0], cubeAt[1]);
+  const info = await page.textContent(".info");
+  R.check(
+    info.includes("cube") && info.includes("mass_kg"),
+    "made scene: click picks the cube and shows its info",
+    info.slice(0, 60),
+  );
+
+  // Screenshot button: a PNG download of the canvas.
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.click("button.screenshot"),
+  ]);
+  const png = await fs.promises.readFile(await download.path());
+  R.check(
+    png.subarray(1, 4).toString() === "PNG" && png.length > 10000,
+    "made scene: screenshot button downloads a PNG",
+    `${png.length} bytes`,
+  );
+
+  // Editor: drag control point 2 with the mouse; only it changes; undo, redo.
+  const original = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  const from = await project(page, original.control_points[2]);
+  await drag(page, from, [from[0] + 40, from[1] - 30]);
+  const dragged = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  const changed = dragged.control_points.map(
+    (q, i) => distance(q, original.control_points[i]) > 1e-9,
+  );
+  R.check(
+    changed[2] && changed.filter(Boolean).length === 1,
+    "made scene: mouse drag moves control point 2 only",
+    `moved ${(distance(dragged.control_points[2], original.control_points[2]) * 1000).toFixed(1)} mm`,
+  );
+  R.check(
+    JSON.stringify(dragged.knots) === JSON.stringify(original.knots) &&
+      JSON.stringify(dragged.weights) === JSON.stringify(original.weights),
+    "made scene: knots and weights unchanged by the drag",
+  );
+  const span = await page.textContent(".edit-point");
+  R.check(span.includes("control point 2"), "made scene: the dragged point is selected", span);
+  await page.click("#undo");
+  const undone = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  R.check(
+    JSON.stringify(undone) === JSON.stringify(original),
+    "made scene: undo restores the curve",
+  );
+  await page.click("#redo");
+  const redone = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  R.check(
+    JSON.stringify(redone) === JSON.stringify(dragged),
+    "made scene: redo reapplies the drag",
+  );
+  await page.fill("#edit-weight", "3");
+  await page.dispatchEvent("#edit-weight", "change");
+  const weighted = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  R.check(
+    weighted.weights[2] === 3 &&
+      weighted.weights.filter((w, i) => w !== original.weights[i]).length === 1,
+    "made scene: weight edit changes that weight only",
+  );
+
+  const external = requests.filter(
+    (u) => !u.startsWith("file:") && !u.startsWith("data:") && !u.startsWith("blob:"),
+  );
+  R.check(
+    external.length === 0,
+    "made scene: the exported page makes no network request",
+    external.join(" "),
+  );
+  await page.close();
+}

@@ -1,0 +1,89 @@
+// Checks on one open viewer page, shared by every section of viewer_test.mjs.
+
+export class Results {
+  constructor() {
+    this.failed = 0;
+    this.passed = 0;
+  }
+  check(ok, what, detail = "") {
+    if (ok) this.passed++;
+    else this.failed++;
+    console.log(`${ok ? "ok  " : "FAIL"} ${what}${detail ? ` (${detail})` : ""}`);
+    return ok;
+  }
+}
+
+// Waits for window.pbdvrViewer.ready (first frame drawn) or its load error.
+export async function openViewer(page, url, timeout = 30000) {
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  const t0 = Date.now();
+  await page.goto(url, { timeout });
+  await page.waitForFunction(
+    () => window.pbdvrViewer && (window.pbdvrViewer.ready || window.pbdvrViewer.error),
+    null,
+    { timeout },
+  );
+  const state = await page.evaluate(() => ({
+    error: window.pbdvrViewer.error,
+    loadMs: window.pbdvrViewer.loadMs,
+    buildMs: window.pbdvrViewer.buildMs,
+  }));
+  return { ...state, errors, readyMs: Date.now() - t0 };
+}
+
+// Reads the WebGL canvas back (the renderer keeps its drawing buffer) and counts the sampled
+// pixels that differ from the clear colour; `sum` tells two pictures apart.
+export async function canvasStats(page) {
+  await page.evaluate(
+    () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))),
+  );
+  return page.evaluate(() => {
+    const c = document.querySelector("#stage canvas");
+    const off = document.createElement("canvas");
+    off.width = c.width;
+    off.height = c.height;
+    const g = off.getContext("2d");
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, off.width, off.height).data;
+    let drawn = 0;
+    let samples = 0;
+    let sum = 0;
+    for (let i = 0; i < d.length; i += 4 * 5) {
+      samples++;
+      const dist = Math.abs(d[i] - 0x1d) + Math.abs(d[i + 1] - 0x21) + Math.abs(d[i + 2] - 0x27);
+      if (dist > 24) drawn++;
+      sum = (sum * 31 + d[i] * 7 + d[i + 1] * 3 + d[i + 2]) % 1000000007;
+    }
+    return { drawn, samples, fraction: drawn / samples, sum, width: c.width, height: c.height };
+  });
+}
+
+export const summary = (page) => page.evaluate(() => window.pbdvrViewer.summary());
+export const nodePose = (page, id) => page.evaluate((i) => window.pbdvrViewer.nodePose(i), id);
+export const project = (page, p) => page.evaluate((q) => window.pbdvrViewer.project(q), p);
+
+// Moves the time slider as a user does (value + input event) and waits for a frame.
+export async function slideTo(page, t) {
+  await page.evaluate((v) => {
+    const s = document.getElementById("time-slider");
+    s.value = String(v);
+    s.dispatchEvent(new Event("input", { bubbles: true }));
+  }, t);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+}
+
+export function distance(a, b) {
+  return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+// Drags with the real mouse from screen point a to b in steps.
+export async function drag(page, a, b, { shift = false } = {}) {
+  if (shift) await page.keyboard.down("Shift");
+  await page.mouse.move(a[0], a[1]);
+  await page.mouse.down();
+  for (let s = 1; s <= 8; s++)
+    await page.mouse.move(a[0] + ((b[0] - a[0]) * s) / 8, a[1] + ((b[1] - a[1]) * s) / 8);
+  await page.mouse.up();
+  if (shift) await page.keyboard.up("Shift");
+}

@@ -1,0 +1,27 @@
+// Browser tests of the viewer (ctest viewer.browser, tests/viewer/browser/run.sh): one headless
+// chromium for every check. Usage: node viewer_test.mjs BUNDLE_DIR TMPDIR [INPUTS.json]
+// INPUTS.json (written by run.sh) names pbdvr, the inputs made with it and what they hold.
+import fs from "node:fs";
+import { launch } from "./browser.mjs";
+import { Results } from "./page_checks.mjs";
+import { madeChecks } from "./made_checks.mjs";
+
+const [bundle, tmp, inputsPath] = process.argv.slice(2);
+const R = new Results();
+const t0 = Date.now();
+const { context, close } = await launch();
+try {
+  await madeChecks(context, bundle, tmp, R);
+  if (inputsPath) {
+    const inputs = JSON.parse(fs.readFileSync(inputsPath, "utf8"));
+    const { pbdvrChecks } = await import("./pbdvr_checks.mjs");
+    await pbdvrChecks(context, inputs, tmp, R);
+  }
+} catch (err) {
+  R.check(false, "viewer test ran to the end", err.stack || String(err));
+} finally {
+  await close();
+}
+console.log(`viewer browser test: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+console.log(`${R.passed} passed, ${R.failed} failed`);
+process.exit(R.failed ? 1 : 0);
