@@ -22,6 +22,9 @@ cmake --build build -j"$JOBS"
 
 stamp "test readers (npm ci)"
 npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
+# The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test): the
+# build's pbdvr_viewer_web ran npm ci already when node_modules was older than the lock file.
+npm ci --prefix apps/viewer --no-audit --no-fund > /dev/null
 
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
@@ -70,6 +73,10 @@ fi
 stamp "clang-format check"
 files=$(git ls-files '*.cc' '*.h' | grep -E '^(src|apps|tests|python)/')
 clang-format --dry-run --Werror $files
-# JavaScript (the MCAP test reader): Prettier from its lock file.
+# JavaScript (the MCAP test reader, the viewer and its browser test): Prettier from their lock
+# files.
 (cd tests/export/mcap_reader && npx --no-install prettier --check "*.mjs")
+apps/viewer/node_modules/.bin/prettier --config apps/viewer/.prettierrc.json --check \
+  "apps/viewer/src/*.js" "apps/viewer/src/*.css" apps/viewer/index.html \
+  "apps/viewer/tools/*.mjs" "tests/viewer/browser/*.mjs" scripts/viewer-screenshots.mjs
 stamp "all tests passed"

@@ -3,7 +3,7 @@
 // editor's drag, undo and redo (saving is checked against pbdvr's server in served_checks).
 import fs from "node:fs";
 import path from "node:path";
-import { exportPage } from "./browser.mjs";
+import { exportPage } from "../../../apps/viewer/tools/chromium.mjs";
 import { movingScene } from "./made_scenes.mjs";
 import {
   openViewer,

@@ -2,7 +2,7 @@
 // chromium for every check. Usage: node viewer_test.mjs BUNDLE_DIR TMPDIR [INPUTS.json]
 // INPUTS.json (written by run.sh) names pbdvr, the inputs made with it and what they hold.
 import fs from "node:fs";
-import { launch } from "./browser.mjs";
+import { launch } from "../../../apps/viewer/tools/chromium.mjs";
 import { Results } from "./page_checks.mjs";
 import { madeChecks } from "./made_checks.mjs";
 

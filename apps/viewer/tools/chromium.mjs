@@ -6,13 +6,13 @@ import os from "node:os";
 import path from "node:path";
 import { createRequire } from "node:module";
 
-// The viewer's own package (apps/viewer/package-lock.json) pins playwright-core for its tests.
-const require = createRequire(new URL("../../../apps/viewer/package.json", import.meta.url));
+// The viewer's own package (apps/viewer/package-lock.json) pins playwright-core.
+const require = createRequire(new URL("../package.json", import.meta.url));
 const { chromium } = require("playwright-core");
 
 export const CHROMIUM = process.env.PBDVR_CHROMIUM || "/usr/bin/chromium";
 
-export async function launch() {
+export async function launch({ viewport = { width: 1200, height: 760 } } = {}) {
   if (!fs.existsSync(CHROMIUM)) {
     throw new Error(`${CHROMIUM} not found: scripts/install-deps.sh installs Debian's chromium`);
   }
@@ -20,7 +20,7 @@ export async function launch() {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
     headless: true,
-    viewport: { width: 1200, height: 760 },
+    viewport,
     acceptDownloads: true,
     args: [
       "--no-sandbox",
