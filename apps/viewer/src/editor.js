@@ -277,7 +277,7 @@ export class Editor {
     this.verdict.className = `verdict ${good ? "ok" : "bad"}`;
     this.verdict.append(
       el("div", {}, r.ok ? "saved" : `refused (HTTP ${r.status})`),
-      r.message ? el("div", {}, r.message) : null,
+      ...(r.message ? [el("div", {}, r.message)] : []),
     );
     if (sim) {
       this.verdict.append(

@@ -38,7 +38,8 @@ export class Panel {
       el("em", {}, "click an object, a demonstration or a point"),
     );
     this.gridNote = el("span", {});
-    root.append(
+    // DOM append() would write null as text: the optional parts are filtered out first.
+    const parts = [
       el("h1", {}, doc.title || "pbdvr viewer"),
       el(
         "div",
@@ -69,7 +70,8 @@ export class Panel {
         { class: "screenshot", onclick: onScreenshot, title: "Save the view as PNG" },
         "Screenshot",
       ),
-    );
+    ];
+    root.append(...parts.filter((x) => x != null));
   }
 
   setGrid(cell) {

@@ -14,6 +14,7 @@ const EVENT_COLOURS = {
   trial_error: "#ff3b30",
   collision: "#ff3b30",
   waypoint_failed: "#ff9500",
+  issue: "#ff9500",
 };
 
 function medianStep(times) {
@@ -92,10 +93,13 @@ export class Timeline {
     const span = Math.max(1e-9, this.end - this.start);
     const left = ((e.t_s - this.start) / span) * 100;
     const width = e.t_end_s != null ? ((e.t_end_s - e.t_s) / span) * 100 : 0;
+    // Spans (tasks, gaps) sit in the lower half under the instants (grasp, release) so that
+    // an instant at a span's start stays visible.
+    const span_ = e.t_end_s != null && width > 0.3;
     const tick = el("div", {
-      class: `event ${e.kind}`,
-      title: `${e.label || e.kind} at ${e.t_s.toFixed(3)} s`,
-      style: `left:${left}%;width:${width > 0.3 ? width + "%" : "3px"};background:${EVENT_COLOURS[e.kind] || "#ccc"}`,
+      class: `event ${e.kind}${span_ ? " span" : ""}`,
+      title: `${e.label || e.kind} at ${e.t_s.toFixed(3)} s${e.t_end_s != null ? ` to ${e.t_end_s.toFixed(3)} s` : ""}`,
+      style: `left:${left}%;width:${span_ ? width + "%" : "3px"};background:${EVENT_COLOURS[e.kind] || "#ccc"}`,
       onclick: () => this.set(e.t_s),
     });
     this.events.append(tick);
