@@ -73,7 +73,6 @@ export async function madeChecks(context, bundle, tmp, R) {
   const readout = await page.textContent("#time-readout");
   R.check(readout.startsWith("5.004 s"), "made scene: current time shown", readout);
 
-  // Frame step, and play at 5x for about half a second of wall-clock time.
   await page.click("#step-forward");
   const stepped = (await summary(page)).time_s;
   R.check(
@@ -81,18 +80,24 @@ export async function madeChecks(context, bundle, tmp, R) {
     "made scene: frame step is one display sample",
     `${stepped.toFixed(4)} s`,
   );
-  await page.selectOption("#speed", "5");
+
+  // Play at 2x from the start until half a second of scene has passed, pause.
+  // (A loaded CI machine is slow to answer clicks, so the check waits on the page's time.)
+  await page.selectOption("#speed", "2");
+  await slideTo(page, 0);
   const wall0 = Date.now();
   await page.click("#play");
-  await page.waitForTimeout(500);
+  await page.waitForFunction(() => window.pbdvrViewer.summary().time_s > 0.5);
   await page.click("#play");
   const wall = (Date.now() - wall0) / 1000;
   const played = (await summary(page)).time_s;
+  await page.waitForTimeout(300);
+  const still = (await summary(page)).time_s;
   // Frames longer than 0.25 s are clamped, so a slow machine plays slower, never faster.
   R.check(
-    played > stepped + 1 && played - stepped <= 5 * wall + 1e-6,
-    "made scene: play at 5x advances time, pause stops it",
-    `${(played - stepped).toFixed(2)} s of scene in ${wall.toFixed(2)} s`,
+    played > 0.5 && played <= 2 * wall + 1e-6 && still === played,
+    "made scene: play at 2x advances time, pause stops it",
+    `${played.toFixed(2)} s of scene in ${wall.toFixed(2)} s`,
   );
 
   // Layers: hiding the hand changes the picture, showing it again restores it.
