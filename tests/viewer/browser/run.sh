@@ -17,6 +17,9 @@ fi
 for f in index.html viewer.js; do
   [ -f "$bundle/$f" ] || { echo "viewer test: $bundle/$f missing (build pbdvr_viewer_web)" >&2; exit 1; }
 done
+# Optional: where to write a screenshot of the ch3-exp2 session (README's picture).
+shot=""
+if [ -n "${PBDVR_VIEWER_SCREENSHOT:-}" ]; then shot=$(realpath -m "$PBDVR_VIEWER_SCREENSHOT"); fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
@@ -37,6 +40,6 @@ cat > inputs.json <<JSON
 {"pbdvr": "$pbdvr", "python": "$py", "truth": "$here/inputs_truth.py", "dir": "$tmp",
  "session": "$tmp/session.db", "grasped": "$tmp/grasped.db", "learn": "$tmp/learn",
  "curve": "$tmp/curve.json", "simulation": "$tmp/sim", "scene_exp1":
- "$root/datasets/scenes/ch3-exp1.json", "screenshot": "${PBDVR_VIEWER_SCREENSHOT:-}"}
+ "$root/datasets/scenes/ch3-exp1.json", "screenshot": "$shot"}
 JSON
 node "$here/viewer_test.mjs" "$bundle" "$tmp" inputs.json
