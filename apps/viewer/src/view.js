@@ -57,7 +57,9 @@ export class View {
     this.scene.add(this.grid);
     this.gridCell = cell;
     this.controls.target.copy(centre);
-    this.camera.position.copy(centre).add(new THREE.Vector3(0.55, -0.75, 0.5).multiplyScalar(size));
+    this.camera.position
+      .copy(centre)
+      .add(new THREE.Vector3(0.45, -0.62, 0.42).multiplyScalar(size));
     this.camera.near = size / 500;
     this.camera.far = size * 50;
     this.camera.updateProjectionMatrix();
