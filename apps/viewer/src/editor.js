@@ -27,6 +27,8 @@ export class Editor {
     model.layer("curves").group.add(this.span);
     this.build(root);
     this.installDrag();
+    // With --scene/--robot the document carries the simulation verdict of the curve as loaded.
+    if (doc.edit.check) this.showVerdict({ ok: true, status: null, check: doc.edit.check });
     window.addEventListener("keydown", (e) => {
       if (!(e.ctrlKey || e.metaKey) || e.target.tagName === "INPUT") return;
       if (e.key === "z" && !e.shiftKey) this.undo();
@@ -258,9 +260,10 @@ export class Editor {
       try {
         body = JSON.parse(text);
       } catch {
-        body = { ok: false, message: text };
+        body = { error: text };
       }
-      result = { status: res.status, ok: res.ok && body.ok !== false, ...body };
+      // pbdvr's server answers {"saved": true, "check"?} or 400 {"error": one line}; 403 is text.
+      result = { status: res.status, ok: res.ok && body.saved !== false && !body.error, ...body };
     } catch (err) {
       result = { status: 0, ok: false, message: `no answer from the server: ${err.message}` };
     }
@@ -272,31 +275,35 @@ export class Editor {
 
   showVerdict(r) {
     this.verdict.replaceChildren();
-    const sim = r.simulation;
-    const good = r.ok && (!sim || sim.passed !== false);
+    const check = r.check || null;
+    const good = r.ok && (!check || check.passed !== false);
     this.verdict.className = `verdict ${good ? "ok" : "bad"}`;
-    this.verdict.append(
-      el("div", {}, r.ok ? "saved" : `refused (HTTP ${r.status})`),
-      ...(r.message ? [el("div", {}, r.message)] : []),
-    );
-    if (sim) {
+    if (r.status != null) {
+      this.verdict.append(
+        el("div", {}, r.ok ? `saved ${r.file || ""}` : `refused (HTTP ${r.status})`),
+      );
+    }
+    const message = r.error || r.message;
+    if (message) this.verdict.append(el("div", {}, message));
+    if (check) {
       this.verdict.append(
         el(
           "div",
           {},
-          `simulation: ${sim.passed ? "passed" : "failed"}${sim.summary ? " · " + sim.summary : ""}`,
+          `simulation${check.robot ? ` (${check.robot})` : ""}: ${check.passed ? "passed" : "failed"}`,
         ),
       );
-      const colliding = sim.colliding_waypoints || [];
-      if (colliding.length)
-        this.verdict.append(
-          el(
-            "div",
-            {},
-            `colliding waypoints: ${colliding.map((w) => (typeof w === "object" && w.index != null ? w.index : JSON.stringify(w))).join(", ")}`,
-          ),
-        );
-      this.showColliding(colliding);
+      if (check.summary) this.verdict.append(el("div", { class: "hint" }, check.summary));
+      const failed = check.failed_waypoints || [];
+      if (failed.length) {
+        const list = failed
+          .slice(0, 12)
+          .map((w) => w.index)
+          .join(", ");
+        const more = failed.length > 12 ? ` and ${failed.length - 12} more` : "";
+        this.verdict.append(el("div", {}, `failing waypoints: ${list}${more}`));
+      }
+      this.showColliding(failed);
     }
   }
 
