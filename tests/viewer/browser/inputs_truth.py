@@ -111,8 +111,16 @@ def simulation(folder):
         j = json.load(f)
     with open(os.path.join(folder, "verdict.json")) as f:
         v = json.load(f)
+    # The robot's links with a body, from its model file: link i runs from joint i's frame to
+    # joint i+1's, so under standard DH parameters its length is hypot(a_i, d_i) (robot
+    # library, capsules.h: zero-length or zero-radius links have no capsule).
+    robots = os.path.join(os.path.dirname(__file__), "..", "..", "..", "datasets", "robots")
+    with open(os.path.join(robots, j["robot"] + ".json")) as f:
+        model = json.load(f)
+    links = [f"link {i + 1}" for i, q in enumerate(model["joints"])
+             if math.hypot(q["a"], q["d"]) > 0 and q.get("link_radius", 0) > 0]
     return {"robot": j["robot"], "joints": len(j["joint_names"]), "samples": len(j["t"]),
-            "t_end": j["t"][-1], "passed": v["passed"]}
+            "t_end": j["t"][-1], "passed": v["passed"], "links": links}
 
 
 def main():

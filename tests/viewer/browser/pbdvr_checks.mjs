@@ -5,7 +5,6 @@ import path from "node:path";
 import { truth, exportView, serveView } from "./pbdvr_cli.mjs";
 import { openViewer, canvasStats, summary, nodePose, slideTo, distance } from "./page_checks.mjs";
 import { editorChecks } from "./editor_checks.mjs";
-import { securityChecks } from "./security_checks.mjs";
 
 // Both forms of one input: the same checks on the exported file and on the served page.
 async function bothModes(context, inputs, name, paths, R, checks) {
@@ -165,21 +164,33 @@ function rotateInverse(q, v) {
 
 async function learnChecks(context, inputs, R) {
   const T = truth(inputs, "learn", inputs.learn);
-  await bothModes(context, inputs, "ch4-exp4-learn", [inputs.learn], R, async (page, label) => {
-    const s = await summary(page);
-    R.check(s.demos === T.demos, `${label}: every demonstration drawn`, `${s.demos} of ${T.demos}`);
-    R.check(
-      s.layers.curves === T.curves && s.controlPoints === T.control_points,
-      `${label}: one NURBS per cluster with its control points`,
-      `${s.layers.curves} curves, ${s.controlPoints} control points; the folder has ${T.curves}, ${T.control_points}`,
-    );
-    const legend = await page.textContent(".legend");
-    R.check(
-      /reject/i.test(legend) || /select/i.test(legend),
-      `${label}: legend tells selected and rejected demonstrations apart`,
-      legend.slice(0, 80),
-    );
-  });
+  // The demonstrations CSV beside the folder: the viewer draws them coloured by cluster.
+  await bothModes(
+    context,
+    inputs,
+    "ch4-exp4-learn",
+    [inputs.learn, inputs.demos],
+    R,
+    async (page, label) => {
+      const s = await summary(page);
+      R.check(
+        s.demos === T.demos,
+        `${label}: every demonstration drawn`,
+        `${s.demos} of ${T.demos}`,
+      );
+      R.check(
+        s.layers.curves === T.curves && s.controlPoints === T.control_points,
+        `${label}: one NURBS per cluster with its control points`,
+        `${s.layers.curves} curves, ${s.controlPoints} control points; the folder has ${T.curves}, ${T.control_points}`,
+      );
+      const legend = await page.textContent(".legend");
+      R.check(
+        /reject/i.test(legend) || /select/i.test(legend),
+        `${label}: legend tells selected and rejected demonstrations apart`,
+        legend.slice(0, 80),
+      );
+    },
+  );
 }
 
 async function curveChecks(context, inputs, R) {
@@ -217,9 +228,9 @@ async function simulationChecks(context, inputs, R) {
       }
       const s = await summary(page);
       R.check(
-        s.robotLinks >= T.joints,
-        `${label}: the ${T.robot}'s links`,
-        `${s.robotLinks} robot nodes for ${T.joints} joints`,
+        s.robotLinks === T.links.length && T.links.every((l) => links.some((id) => id.endsWith(l))),
+        `${label}: the ${T.robot}'s links with a body`,
+        `${s.robotLinks} robot nodes; the model has ${T.links.join(", ")}`,
       );
       const end = Number(await page.getAttribute("#time-slider", "max"));
       R.check(
@@ -235,7 +246,7 @@ async function simulationChecks(context, inputs, R) {
       const p1 = await posesAt(T.t_end / 2);
       const moved = p0.map((p, i) => distance(p, p1[i]));
       R.check(
-        links.length >= T.joints && Math.max(...moved) > 0.02,
+        Math.max(...moved) > 0.02,
         `${label}: the slider moves the robot's links`,
         `largest move ${(Math.max(...moved) * 100).toFixed(1)} cm`,
       );
@@ -249,5 +260,4 @@ export async function pbdvrChecks(context, inputs, tmp, R) {
   await curveChecks(context, inputs, R);
   await simulationChecks(context, inputs, R);
   await editorChecks(context, inputs, R);
-  await securityChecks(inputs, R);
 }

@@ -38,7 +38,7 @@ cd "$tmp"
 node "$here/nurbs_check.mjs" "$pbdvr" curve.json "$tmp"
 cat > inputs.json <<JSON
 {"pbdvr": "$pbdvr", "python": "$py", "truth": "$here/inputs_truth.py", "dir": "$tmp",
- "session": "$tmp/session.db", "grasped": "$tmp/grasped.db", "learn": "$tmp/learn",
+ "session": "$tmp/session.db", "grasped": "$tmp/grasped.db", "learn": "$tmp/learn", "demos": "$tmp/demos.csv",
  "curve": "$tmp/curve.json", "simulation": "$tmp/sim", "scene_exp1":
  "$root/datasets/scenes/ch3-exp1.json", "screenshot": "$shot"}
 JSON
