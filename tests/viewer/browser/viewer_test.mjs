@@ -5,6 +5,7 @@ import fs from "node:fs";
 import { launch } from "../../../apps/viewer/tools/chromium.mjs";
 import { Results } from "./page_checks.mjs";
 import { madeChecks } from "./made_checks.mjs";
+import { liveChecks } from "./live_checks.mjs";
 
 const [bundle, tmp, inputsPath] = process.argv.slice(2);
 const R = new Results();
@@ -12,6 +13,7 @@ const t0 = Date.now();
 const { context, close } = await launch();
 try {
   await madeChecks(context, bundle, tmp, R);
+  await liveChecks(context, bundle, R);
   if (inputsPath) {
     const inputs = JSON.parse(fs.readFileSync(inputsPath, "utf8"));
     const { pbdvrChecks } = await import("./pbdvr_checks.mjs");
