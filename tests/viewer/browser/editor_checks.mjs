@@ -95,6 +95,57 @@ export async function editorChecks(context, inputs, R) {
   } finally {
     await server.stop();
   }
+  await checkedEditorChecks(context, inputs, R);
+}
+
+// With --robot and --scene each save re-runs the simulation: the page shows the verdict of the
+// curve as loaded and of each save, and lists the failing waypoints the server names.
+async function checkedEditorChecks(context, inputs, R) {
+  const file = path.join(inputs.dir, "checked.json");
+  fs.copyFileSync(inputs.curve, file);
+  const server = await serveView(
+    inputs,
+    [file],
+    ["--edit", "--robot", "puma560", "--scene", inputs.curve_scene],
+  );
+  try {
+    const page = await context.newPage();
+    const state = await openViewer(page, server.url);
+    R.check(!state.error, "editor with simulation (served): page loads", state.error || "");
+    const first = await page.textContent("#edit-verdict");
+    R.check(
+      /simulation \(puma560\): (passed|failed)/.test(first),
+      "editor with simulation: the loaded curve's verdict shown",
+      first.slice(0, 90),
+    );
+    const curveId = await editedCurveId(page, server.url);
+    const start = await page.evaluate(([c]) => window.pbdvrViewer.curve(c), [curveId]);
+    const from = await project(page, start.control_points[3]);
+    await drag(page, from, [from[0], from[1] - 40]);
+    const replies = [];
+    page.on("response", async (r) => {
+      if (r.request().method() === "POST") replies.push(await r.json());
+    });
+    const verdict = await saveAndWait(page);
+    await page.waitForTimeout(100);
+    const reply = replies[0];
+    const failed = reply && reply.check ? reply.check.failed_waypoints.length : -1;
+    const shown =
+      reply &&
+      reply.check &&
+      (reply.check.passed
+        ? /passed/.test(verdict.text)
+        : /failed/.test(verdict.text) &&
+          verdict.text.includes(`failing waypoints: ${reply.check.failed_waypoints[0].index}`));
+    R.check(
+      reply && reply.saved && shown,
+      "editor with simulation: each save shows the server's verdict and failing waypoints",
+      `${failed} failing waypoints; ${verdict.text.slice(0, 80)}`,
+    );
+    await page.close();
+  } finally {
+    await server.stop();
+  }
 }
 
 // The curve the document says is being edited (`edit.curve`), from the served scene.json.

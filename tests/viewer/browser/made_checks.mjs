@@ -6,6 +6,7 @@ import path from "node:path";
 import { exportPage } from "../../../apps/viewer/tools/chromium.mjs";
 import { movingScene } from "./made_scenes.mjs";
 import {
+  colourPixels,
   openViewer,
   canvasStats,
   summary,
@@ -137,6 +138,7 @@ export async function madeChecks(context, bundle, tmp, R) {
 
   // Editor: drag control point 2 with the mouse; only it changes; undo, redo.
   const original = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
+  const pinkBefore = await colourPixels(page, [0xff, 0x4f, 0xd8]);
   const from = await project(page, original.control_points[2]);
   await drag(page, from, [from[0] + 40, from[1] - 30]);
   const dragged = await page.evaluate(() => window.pbdvrViewer.curve("c0"));
@@ -152,6 +154,12 @@ export async function madeChecks(context, bundle, tmp, R) {
     JSON.stringify(dragged.knots) === JSON.stringify(original.knots) &&
       JSON.stringify(dragged.weights) === JSON.stringify(original.weights),
     "made scene: knots and weights unchanged by the drag",
+  );
+  const pinkAfter = await colourPixels(page, [0xff, 0x4f, 0xd8]);
+  R.check(
+    pinkBefore === 0 && pinkAfter > 30,
+    "made scene: the span the point changes is drawn in pink",
+    `${pinkBefore} -> ${pinkAfter} pixels`,
   );
   const span = await page.textContent(".edit-point");
   R.check(span.includes("control point 2"), "made scene: the dragged point is selected", span);

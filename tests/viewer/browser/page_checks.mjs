@@ -59,6 +59,35 @@ export async function canvasStats(page) {
   });
 }
 
+// Pixels of one colour (within tol per channel) in the canvas: e.g. the editor's pink span.
+export async function colourPixels(page, [r, g, b], tol = 40) {
+  await page.evaluate(
+    () => new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res))),
+  );
+  return page.evaluate(
+    ([r, g, b, tol]) => {
+      const c = document.querySelector("#stage canvas");
+      const off = document.createElement("canvas");
+      off.width = c.width;
+      off.height = c.height;
+      const g2 = off.getContext("2d");
+      g2.drawImage(c, 0, 0);
+      const d = g2.getImageData(0, 0, off.width, off.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (
+          Math.abs(d[i] - r) <= tol &&
+          Math.abs(d[i + 1] - g) <= tol &&
+          Math.abs(d[i + 2] - b) <= tol
+        )
+          n++;
+      }
+      return n;
+    },
+    [r, g, b, tol],
+  );
+}
+
 export const summary = (page) => page.evaluate(() => window.pbdvrViewer.summary());
 export const nodePose = (page, id) => page.evaluate((i) => window.pbdvrViewer.nodePose(i), id);
 export const project = (page, p) => page.evaluate((q) => window.pbdvrViewer.project(q), p);

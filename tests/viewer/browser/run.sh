@@ -30,6 +30,16 @@ cd "$tmp"
 "$pbdvr" synth ch4-exp3 --seed 1 -o exp3 > /dev/null
 "$pbdvr" nurbs fit exp3/demo.csv --method errbound --degree 3 --tolerance 0.005 -o curve.json \
   > /dev/null
+# The editor's simulation check needs a scene: the experiment's box obstacle on a table.
+"$py" - exp3/obstacle.json exp3/scene.json <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+table = {"name": "table", "role": "table", "shape": "plane", "colour": "grey",
+         "pose": {"t": [0.35, 0.0, 0.0], "q": [1, 0, 0, 0]}, "size": {"x": 1.0, "y": 1.0}}
+box = {"name": o["name"], "role": "obstacle", "shape": "box", "colour": "red",
+       "pose": {"t": o["center"], "q": [1, 0, 0, 0]}, "size": dict(zip("xyz", o["size"]))}
+json.dump({"name": "ch4-exp3", "objects": [table, box]}, open(sys.argv[2], "w"))
+PY
 "$pbdvr" synth ch3-exp1 --seed 1 -o exp1.db > /dev/null
 "$pbdvr" tasks exp1.db --recompute --workspace "$root/datasets/scenes/ch3-exp1.json" \
   -o program.json > /dev/null
@@ -39,7 +49,7 @@ node "$here/nurbs_check.mjs" "$pbdvr" curve.json "$tmp"
 cat > inputs.json <<JSON
 {"pbdvr": "$pbdvr", "python": "$py", "truth": "$here/inputs_truth.py", "dir": "$tmp",
  "session": "$tmp/session.db", "grasped": "$tmp/grasped.db", "learn": "$tmp/learn", "demos": "$tmp/demos.csv",
- "curve": "$tmp/curve.json", "simulation": "$tmp/sim", "scene_exp1":
+ "curve": "$tmp/curve.json", "curve_scene": "$tmp/exp3/scene.json", "simulation": "$tmp/sim", "scene_exp1":
  "$root/datasets/scenes/ch3-exp1.json", "screenshot": "$shot"}
 JSON
 node "$here/viewer_test.mjs" "$bundle" "$tmp" inputs.json
