@@ -124,6 +124,42 @@ export async function madeChecks(context, bundle, tmp, R) {
     info.slice(0, 60),
   );
 
+  // A demonstration is picked by clicking its line (at its middle vertex).
+  const demoAt = await project(page, [0.2, 0.1, 0.1]);
+  await page.mouse.click(demoAt[0], demoAt[1]);
+  const demoInfo = await page.textContent(".info");
+  R.check(
+    demoInfo.includes("demo 0") && demoInfo.includes("cluster"),
+    "made scene: click picks a demonstration and shows its info",
+    demoInfo.slice(0, 60),
+  );
+
+  // Highlights over time: the cube is red over [2, 3] s (as contacts light phalanges).
+  const reddish = () =>
+    page.evaluate(() => {
+      const c = document.querySelector("#stage canvas");
+      const off = document.createElement("canvas");
+      off.width = c.width;
+      off.height = c.height;
+      const g = off.getContext("2d");
+      g.drawImage(c, 0, 0);
+      const d = g.getImageData(0, 0, off.width, off.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] > 140 && d[i + 1] < 50 && d[i + 2] < 50) n++;
+      return n;
+    });
+  await slideTo(page, 2.5);
+  await canvasStats(page);
+  const lit = await reddish();
+  await slideTo(page, 3.5);
+  await canvasStats(page);
+  const unlit = await reddish();
+  R.check(
+    lit > unlit + 200,
+    "made scene: a highlight colours its node over its interval only",
+    `${lit} red pixels at 2.5 s, ${unlit} at 3.5 s`,
+  );
+
   // Screenshot button: a PNG download of the canvas.
   const [download] = await Promise.all([
     page.waitForEvent("download"),
