@@ -24,6 +24,12 @@ function layout() {
   return { stage, side, bar, status };
 }
 
+function fail(api, ui, what, err) {
+  api.error = `${what}: ${String((err && err.message) || err)}`;
+  ui.status.textContent = api.error;
+  ui.status.classList.add("error");
+}
+
 async function start() {
   const api = { ready: false, error: null };
   window.pbdvrViewer = api;
@@ -34,11 +40,18 @@ async function start() {
     loaded = await loadDocument(window);
     api.loadMs = performance.now() - t0;
   } catch (err) {
-    api.error = String(err.message || err);
-    ui.status.textContent = `cannot load the scene: ${api.error}`;
-    ui.status.classList.add("error");
+    fail(api, ui, "cannot load the scene", err);
     return;
   }
+  try {
+    build(api, ui, loaded);
+  } catch (err) {
+    // A document the page cannot draw (bad shape, track length) or no WebGL in this browser.
+    fail(api, ui, "cannot show the scene", err);
+  }
+}
+
+function build(api, ui, loaded) {
   const { doc } = loaded;
   document.title = `${doc.title || "scene"} · pbdvr viewer`;
   const t1 = performance.now();

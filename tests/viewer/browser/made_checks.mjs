@@ -220,6 +220,21 @@ export async function madeChecks(context, bundle, tmp, R) {
     "made scene: weight edit changes that weight only",
   );
 
+  // A document the page cannot draw says why on the page (and in the test interface).
+  const bad = movingScene();
+  bad.nodes[0].shape = { type: "torus" };
+  const badFile = path.join(tmp, "bad.html");
+  fs.writeFileSync(badFile, exportPage(bundle, bad));
+  const badPage = await context.newPage();
+  const badState = await openViewer(badPage, `file://${badFile}`);
+  const shownError = await badPage.textContent("#status");
+  R.check(
+    /unknown type "torus"/.test(badState.error || "") && shownError.includes("torus"),
+    "made scene: a bad document's error is shown",
+    shownError,
+  );
+  await badPage.close();
+
   const external = requests.filter(
     (u) => !u.startsWith("file:") && !u.startsWith("data:") && !u.startsWith("blob:"),
   );
