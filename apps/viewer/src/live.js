@@ -1,7 +1,7 @@
 // Live view while capturing (`pbdvr capture --view`): a WebSocket feeds pose frames, events and
 // status. Every pose, grasp and contact arrives computed by C++; the page only draws them, and
 // acknowledges each drawn frame so that the server can measure the latency from a sample's
-// arrival to its frame on screen. Message format: datasets/README.md ("Live messages").
+// arrival to its frame on screen. Message format: apps/viewer/README.md ("Live messages").
 import { el } from "./dom.js";
 
 export function liveUrl(live, href) {

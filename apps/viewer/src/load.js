@@ -9,7 +9,10 @@ export async function loadDocument(win = window) {
   url.search = win.location.search;
   const res = await fetch(url, { cache: "no-store" });
   if (!res.ok) throw new Error(`scene.json: HTTP ${res.status} ${await res.text()}`);
-  return { doc: checkDocument(await res.json()), mode: "served" };
+  // Bytes then one UTF-8 decode: for an 80 MB document (30-minute session) in chromium this is
+  // about a second faster than res.json() or res.text().
+  const text = new TextDecoder().decode(await res.arrayBuffer());
+  return { doc: checkDocument(JSON.parse(text)), mode: "served" };
 }
 
 export function checkDocument(doc) {
