@@ -78,6 +78,8 @@ function build(api, ui, loaded) {
 
   window.addEventListener("keydown", (e) => {
     if (e.target.tagName === "INPUT" || e.target.tagName === "SELECT") return;
+    // Space on a focused button already clicks it (play after clicking play would toggle twice).
+    if (e.key === " " && e.target.tagName === "BUTTON") return;
     if (e.key === " ") timeline.toggle();
     else if (e.key === "ArrowRight") timeline.stepBy(1);
     else if (e.key === "ArrowLeft") timeline.stepBy(-1);
