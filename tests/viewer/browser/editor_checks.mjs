@@ -90,6 +90,22 @@ export async function editorChecks(context, inputs, R) {
         JSON.stringify(restored.control_points) === JSON.stringify(original.control_points),
       "editor (served): undo and save restore the original points",
     );
+    // A curve the server refuses (a coordinate that is not a number): the page shows the
+    // refusal and the server's message, the file stays as it was.
+    const kept = fs.readFileSync(file);
+    await page.evaluate(([c]) => window.pbdvrViewer.moveControlPoint(c, 0, [NaN, 0, 0]), [curveId]);
+    const refused = await saveAndWait(page);
+    R.check(
+      !refused.ok &&
+        /refused \(HTTP 400\)/.test(refused.text) &&
+        /control_points\[0\]/.test(refused.text),
+      "editor (served): a refused save shows the server's message",
+      refused.text.slice(0, 100),
+    );
+    R.check(
+      Buffer.compare(kept, fs.readFileSync(file)) === 0,
+      "editor (served): the refused save left the file untouched",
+    );
     await page.close();
     await securityChecks(inputs, server.url, file, R);
   } finally {

@@ -255,9 +255,15 @@ async function simulationChecks(context, inputs, R) {
 }
 
 export async function pbdvrChecks(context, inputs, tmp, R) {
-  await sessionChecks(context, inputs, R);
-  await learnChecks(context, inputs, R);
-  await curveChecks(context, inputs, R);
-  await simulationChecks(context, inputs, R);
-  await editorChecks(context, inputs, R);
+  for (const [name, step] of [
+    ["session", sessionChecks],
+    ["learn", learnChecks],
+    ["curve", curveChecks],
+    ["simulation", simulationChecks],
+    ["editor and server", editorChecks],
+  ]) {
+    const t0 = Date.now();
+    await step(context, inputs, R);
+    console.log(`     (${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+  }
 }
