@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -28,20 +29,20 @@ struct Grasping {
   std::string note;
 };
 
-Grasping SessionGrasping(const session::SessionReader& reader, const scene::Scene& sc,
+Grasping SessionGrasping(const session::SessionReader& reader, const scene::Scene* sc,
                          const hand::HandModel& model, const std::vector<scene::HandFrame>& frames,
                          const ViewOptions& options) {
   Grasping g;
   for (const auto& e : reader.Events()) {
     if (e.kind == "grasp" || e.kind == "release") g.events.push_back(e);
   }
-  if (!g.events.empty()) {
+  if (!g.events.empty() || !sc || frames.empty()) {
     g.poses = reader.ObjectPoses();
     g.contacts = reader.Contacts();
     g.note = fmt::format("{} grasp/release events from the session", g.events.size());
     return g;
   }
-  auto result = scene::RunVirtualGrasping(options.grasp, sc, model, frames);
+  auto result = scene::RunVirtualGrasping(options.grasp, *sc, model, frames);
   g.events = std::move(result.events);
   g.poses = std::move(result.poses);
   g.contacts = std::move(result.contacts);
@@ -135,30 +136,56 @@ void AddHand(DocumentBuilder& b, const hand::HandModel& model,
   b.AddLegend("contact on a phalanx", "#ffd700");
 }
 
-// Objects that move get a track on the hand clock: at each display time the latest pose the
-// grasping produced at or before it (the object is held still between its poses).
+// Display indices of an object's poses: each run of poses (a grasp, logged every frame) is
+// decimated on its own so that its first and last poses stay, the last being the released
+// (snapped) pose the object then keeps. Runs are split where poses are further apart than a
+// display period.
+std::vector<size_t> KeptPoses(const std::vector<double>& t, double rate_hz) {
+  std::vector<size_t> kept;
+  size_t begin = 0;
+  for (size_t i = 1; i <= t.size(); ++i) {
+    if (i < t.size() && t[i] - t[i - 1] <= 1.0 / rate_hz) continue;
+    const std::vector<double> run(t.begin() + begin, t.begin() + i);
+    for (size_t k : DecimateIndices(run, rate_hz)) kept.push_back(begin + k);
+    begin = i;
+  }
+  return kept;
+}
+
+// Objects that move get a track on their own clock: the grasping's poses (held still between
+// runs: the page interpolates between a release and the next grasp, which start at the same
+// pose). Most of a long session an object rests, so this is far smaller than the hand clock.
 void AddObjectTracks(DocumentBuilder& b, const std::map<std::string, std::string>& ids,
-                     const std::vector<session::ObjectPose>& poses,
-                     const std::vector<double>& clock_t, const std::string& clock) {
+                     const std::vector<session::ObjectPose>& poses, const std::string& prefix) {
   std::map<std::string, std::vector<const session::ObjectPose*>> by_object;
   for (const auto& p : poses) by_object[p.object].push_back(&p);
   for (auto& [object, list] : by_object) {
     std::stable_sort(list.begin(), list.end(),
                      [](const auto* a, const auto* c) { return a->t_ns < c->t_ns; });
+    // One pose per time: the later row wins (a release's snapped pose over the frame's).
+    std::vector<const session::ObjectPose*> unique;
+    for (const auto* p : list) {
+      if (!unique.empty() && unique.back()->t_ns == p->t_ns)
+        unique.back() = p;
+      else
+        unique.push_back(p);
+    }
     const auto it = ids.find(object);
-    if (it == ids.end() || list.size() < 2) continue;
+    if (it == ids.end() || unique.size() < 2) continue;
     Json* node = nullptr;
     for (auto& n : b.Nodes()) {
       if (n["id"] == it->second) node = &n;
     }
     if (!node) continue;
-    std::vector<double> track;
-    size_t j = 0;
-    for (double t : clock_t) {
-      while (j + 1 < list.size() && Seconds(list[j + 1]->t_ns) <= t + 1e-12) ++j;
-      const auto v = PoseVector(list[j]->world_from_object);
+    std::vector<double> t;
+    for (const auto* p : unique) t.push_back(Seconds(p->t_ns));
+    std::vector<double> kept_t, track;
+    for (size_t i : KeptPoses(t, b.options().rate_hz)) {
+      kept_t.push_back(t[i]);
+      const auto v = PoseVector(unique[i]->world_from_object);
       track.insert(track.end(), v.begin(), v.end());
     }
+    const std::string clock = b.AddClock(prefix + "/" + object, kept_t);
     (*node)["track"] = {{"clock", clock}, {"poses", b.Numbers(track)}};
   }
 }
@@ -232,28 +259,88 @@ void AddTasks(DocumentBuilder& b, const scene::Scene& sc, const Grasping& g) {
 
 }  // namespace
 
+namespace {
+
+// What a session offers, each part optional: sessions imported from demonstrations have no
+// glove, some have objects that are no valid scene. The parts that are there are drawn; why the
+// others are not goes to the status bar. A scene given with --scene must be valid.
+struct SessionParts {
+  std::optional<scene::Scene> scene;
+  std::optional<Eigen::Isometry3d> world_from_transmitter;
+  std::vector<scene::HandFrame> frames;
+  std::vector<std::string> notes;
+};
+
+SessionParts ReadParts(const session::SessionReader& reader, const ViewOptions& opt) {
+  SessionParts p;
+  try {
+    p.scene = task::SessionScene(reader, opt.scene_path);
+    (void)p.scene->Table();
+  } catch (const Error& e) {
+    if (!opt.scene_path.empty()) throw;
+    p.scene.reset();
+    p.notes.push_back(fmt::format("objects not drawn: {}", e.what()));
+  }
+  p.world_from_transmitter = reader.Transform("world", "transmitter");
+  if (!p.world_from_transmitter) {
+    p.notes.push_back("no world_from_transmitter frame: no hand or stations");
+    return p;
+  }
+  try {
+    p.frames = task::SessionHandFrames(reader, *p.world_from_transmitter, opt.hand);
+  } catch (const Error& e) {
+    p.notes.push_back(fmt::format("no virtual hand: {}", e.what()));
+  }
+  return p;
+}
+
+// Objects the session moves but whose shapes are not known (no valid scene): 3 cm boxes at
+// their logged poses, so a demonstration still shows where the object went.
+void AddUnshapedObjects(DocumentBuilder& b, const std::vector<session::ObjectPose>& poses,
+                        const SessionParts& parts, std::map<std::string, std::string>* ids) {
+  if (parts.scene) return;
+  b.AddLayer("objects", "Objects");
+  for (const auto& p : poses) {
+    if (ids->count(p.object)) continue;
+    Json node = {{"id", p.object},
+                 {"layer", "objects"},
+                 {"label", p.object},
+                 {"shape", {{"type", "box"}, {"size_m", {0.03, 0.03, 0.03}}}},
+                 {"color", "#8c8c8c"},
+                 {"opacity", 0.7},
+                 {"pose", PoseVector(p.world_from_object)},
+                 {"info", {{"note", "shape unknown (no valid scene): drawn as a 3 cm box"}}}};
+    (*ids)[p.object] = b.AddNode(std::move(node))["id"].get<std::string>();
+  }
+}
+
+}  // namespace
+
 void AddSession(DocumentBuilder& b, const std::string& path) {
   const ViewOptions& opt = b.options();
   const session::SessionReader reader(path);
-  const scene::Scene sc = task::SessionScene(reader, opt.scene_path);
-  (void)sc.Table();
-  const Eigen::Isometry3d world_from_transmitter = task::SessionWorldFromTransmitter(reader);
-  const auto frames = task::SessionHandFrames(reader, world_from_transmitter, opt.hand);
+  const SessionParts parts = ReadParts(reader, opt);
   const hand::HandModel model(opt.hand);
-  const Grasping g = SessionGrasping(reader, sc, model, frames, opt);
+  const Grasping g =
+      SessionGrasping(reader, parts.scene ? &*parts.scene : nullptr, model, parts.frames, opt);
 
   const std::string prefix = std::filesystem::path(path).stem().string();
   std::vector<double> clock_t;
-  const auto kept = KeptFrames(frames, opt.rate_hz, &clock_t);
-  const std::string clock = b.AddClock(prefix + "/hand", clock_t);
-  const auto ids = b.AddSceneObjects(sc, opt.scene_path.empty() ? path : opt.scene_path);
-  AddHand(b, model, frames, kept, clock, g.contacts);
-  AddObjectTracks(b, ids, g.poses, clock_t, clock);
-  AddStations(b, reader, world_from_transmitter, prefix);
+  const auto kept = KeptFrames(parts.frames, opt.rate_hz, &clock_t);
+  const std::string clock = clock_t.empty() ? "" : b.AddClock(prefix + "/hand", clock_t);
+  std::map<std::string, std::string> ids;
+  if (parts.scene)
+    ids = b.AddSceneObjects(*parts.scene, opt.scene_path.empty() ? path : opt.scene_path);
+  AddUnshapedObjects(b, g.poses, parts, &ids);
+  if (!parts.frames.empty()) AddHand(b, model, parts.frames, kept, clock, g.contacts);
+  AddObjectTracks(b, ids, g.poses, prefix);
+  if (parts.world_from_transmitter) AddStations(b, reader, *parts.world_from_transmitter, prefix);
   AddTimeline(b, reader, g);
-  AddTasks(b, sc, g);
-  b.AddSummary(
-      fmt::format("{}: {} hand frames ({} shown), {}", path, frames.size(), kept.size(), g.note));
+  if (parts.scene) AddTasks(b, *parts.scene, g);
+  std::string notes;
+  for (const auto& n : parts.notes) notes += "; " + n;
+  b.AddSummary(fmt::format("{}: {} hand frames ({} shown), {}{}", path, parts.frames.size(),
+                           kept.size(), g.note, notes));
 }
 
 }  // namespace pbdvr::viewer
