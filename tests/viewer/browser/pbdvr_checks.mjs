@@ -66,7 +66,8 @@ async function sessionChecks(context, inputs, R) {
   const t1 = grasp.t_s + 0.25 * (release.t_s - grasp.t_s);
   const t2 = grasp.t_s + 0.75 * (release.t_s - grasp.t_s);
   const dt = 1 / 30;
-  const T = truth(inputs, "session", inputs.grasped, [t0, t1, t1 - dt, t2, t2 - dt]);
+  const t3 = release.t_s + 0.5;
+  const T = truth(inputs, "session", inputs.grasped, [t0, t1, t1 - dt, t2, t2 - dt, t3]);
   await bothModes(
     context,
     inputs,
@@ -116,6 +117,12 @@ async function sessionChecks(context, inputs, R) {
         distance(a.object, truthAt(t1)) < slack(t1) && distance(b.object, truthAt(t2)) < slack(t2),
         `${label}: slider moves ${grasp.object} as the session's grasping says`,
         `${(distance(a.object, truthAt(t1)) * 1000).toFixed(1)}, ${(distance(b.object, truthAt(t2)) * 1000).toFixed(1)} mm off`,
+      );
+      const after = await at(t3);
+      R.check(
+        distance(after.object, truthAt(t3)) < 0.002,
+        `${label}: ${grasp.object} stays where it was released`,
+        `${(distance(after.object, truthAt(t3)) * 1000).toFixed(2)} mm off`,
       );
       R.check(
         distance(a.object, b.object) > 0.05,
