@@ -27,6 +27,10 @@ async function bothModes(context, inputs, name, paths, R, checks) {
         )
           external.push(u);
       });
+      const failedRequests = [];
+      page.on("response", (r) => {
+        if (r.status() >= 400) failedRequests.push(`${r.status()} ${r.url()}`);
+      });
       const state = await openViewer(page, url);
       const label = `${name} (${mode})`;
       R.check(
@@ -43,6 +47,11 @@ async function bothModes(context, inputs, name, paths, R, checks) {
         );
         await checks(page, label, mode);
       }
+      R.check(
+        failedRequests.length === 0,
+        `${label}: every request the page makes is answered`,
+        failedRequests.join(" "),
+      );
       R.check(
         external.length === 0,
         `${label}: no request leaves the page's own origin`,
