@@ -1,6 +1,7 @@
 // Side panel: title, units and frame, layers (show/hide), legend, the picked item's name and
 // info, and the screenshot button.
 import { el, formatValue } from "./dom.js";
+import { EVENT_COLOURS } from "./timeline.js";
 
 export class Panel {
   constructor(root, doc, model, { onScreenshot }) {
@@ -29,6 +30,19 @@ export class Panel {
           {},
           el("span", { class: "swatch", style: `background:${item.color}` }),
           ` ${item.label}`,
+        ),
+      );
+    }
+    // The timeline's colours, for the event kinds this document has.
+    const kinds = [...new Set((doc.events || []).map((e) => e.kind))];
+    for (const kind of kinds) {
+      const colour = EVENT_COLOURS[kind] || "#ccc";
+      legend.append(
+        el(
+          "div",
+          {},
+          el("span", { class: "swatch", style: `background:${colour}` }),
+          ` timeline: ${kind.replace(/_/g, " ")}`,
         ),
       );
     }
@@ -61,7 +75,7 @@ export class Panel {
       doc.summary ? el("div", { class: "summary" }, doc.summary) : null,
       el("h2", {}, "Layers"),
       this.layerList,
-      (doc.legend || []).length ? el("h2", {}, "Legend") : null,
+      legend.childElementCount ? el("h2", {}, "Legend") : null,
       legend,
       el("h2", {}, "Selection"),
       this.info,

@@ -4,7 +4,7 @@ import { el } from "./dom.js";
 
 export const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
 
-const EVENT_COLOURS = {
+export const EVENT_COLOURS = {
   grasp: "#4cd964",
   release: "#ffcc00",
   gap: "#ff3b30",
