@@ -18,6 +18,7 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/robot/kinematics.h"
+#include "pbdvr/robot/program_sim.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/task/demonstration.h"
@@ -259,10 +260,14 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   const Json doc = BuildSceneDocument(options, {sim});
   const Json joints = ReadJsonFile(sim + "/joints.json");
   const Json verdict = ReadJsonFile(sim + "/verdict.json");
-  const auto model = robot::LoadRobotModel("puma560");
+  // The program ran the bare Puma with the simulator's on-off gripper: a tool 15 cm out along z.
+  auto model = robot::LoadRobotModel("puma560");
+  model.flange_from_tool.translation().z() += robot::ProgramSimOptions{}.bare_arm_gripper_length_m;
   const Eigen::Isometry3d base = PoseFromJson(verdict["world_from_base"], "verdict");
   const auto links = InLayer(doc, "robot");
-  ASSERT_GE(links.size(), 3u);  // the Puma 560 has zero-length DH links: no capsule there
+  // The Puma 560 has zero-length DH links (no capsule there); the gripper stub is link 7.
+  ASSERT_GE(links.size(), 4u);
+  ASSERT_NE(FindById(doc["nodes"], "robot/sim/link 7"), nullptr);
   const auto clock =
       DecodeNumbers(doc["clocks"].at((*links[0])["track"]["clock"].get<std::string>()));
   const auto t = joints["t"].get<std::vector<double>>();
@@ -300,6 +305,82 @@ TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {
   EXPECT_GT(clock.size(), 100u);
   EXPECT_DOUBLE_EQ(clock.front(), t.front());
   EXPECT_DOUBLE_EQ(clock.back(), t.back());
+}
+
+TEST(ViewerSimulationDocument, FailingWaypointsRedAtTheToolCollidingLinksHighlighted) {
+  const std::string sim = testing::CollidingSimulation();
+  ASSERT_FALSE(sim.empty());
+  ViewOptions options;
+  options.scene_path = testing::kCh3Exp1Scene;
+  const Json doc = BuildSceneDocument(options, {sim});
+  const Json verdict = ReadJsonFile(sim + "/verdict.json");
+  const Json joints = ReadJsonFile(sim + "/joints.json");
+  ASSERT_FALSE(verdict["passed"].get<bool>());
+  const auto& failed = verdict["failed_steps"];
+  ASSERT_GT(failed.size(), 0u);
+  ASSERT_EQ(doc["markers"].size(), failed.size());
+  const auto model = robot::LoadRobotModel("puma560");
+  robot::SimulateOptions placement;
+  placement.base_y_m = 0.5;
+  placement.base_z_m = 0.4;
+  placement.base_yaw_deg = -90;
+  const Eigen::Isometry3d base = placement.WorldFromBase();
+  std::map<std::string, size_t> collisions_of;
+  for (size_t k = 0; k < failed.size(); ++k) {
+    const size_t i = failed[k]["index"];
+    const auto row = joints["q"][i].get<std::vector<double>>();
+    const Eigen::Vector3d tool =
+        base *
+        robot::ForwardKinematics(model, Eigen::Map<const Eigen::VectorXd>(row.data(), row.size()))
+            .translation();
+    const auto p = doc["markers"][k]["position_m"].get<std::vector<double>>();
+    EXPECT_LT((Eigen::Vector3d(p[0], p[1], p[2]) - tool).norm(), 1e-9) << i;
+    EXPECT_EQ(doc["markers"][k]["color"], "#ff0000");
+    const std::string problem = failed[k]["problem"];
+    const size_t at = problem.find(" collides with ");
+    if (at != std::string::npos) ++collisions_of[problem.substr(0, at)];
+  }
+  ASSERT_FALSE(collisions_of.empty());
+  for (const Json* node : InLayer(doc, "robot")) {
+    const std::string part = (*node)["info"]["part"];
+    EXPECT_EQ((*node)["highlights"].size(), collisions_of[part]) << part;
+    for (const auto& h : (*node)["highlights"]) EXPECT_EQ(h["color"], "#ff0000");
+  }
+  // The scene of --scene is drawn with the robot.
+  EXPECT_EQ(InLayer(doc, "objects").size(), 5u);
+}
+
+TEST(ViewerMobileDocument, BaseFollowsThePlanAndTheMapIsDrawn) {
+  const std::string path = testing::MobilePlan();
+  ASSERT_FALSE(path.empty());
+  const Json doc = BuildSceneDocument(ViewOptions{}, {path});
+  const Json plan = ReadJsonFile(path);
+  const Json* base = FindById(doc["nodes"], "robot/plan/base");
+  ASSERT_NE(base, nullptr);
+  const double h = plan["base"]["base_from_arm"]["t"][2];
+  const auto clock = DecodeNumbers(doc["clocks"].at((*base)["track"]["clock"].get<std::string>()));
+  const auto poses = DecodeNumbers((*base)["track"]["poses"]);
+  std::map<double, Json> samples;
+  for (const auto& ph : plan["phases"]) {
+    for (const auto& p : ph["base_poses"]) samples[p["t"].get<double>()] = p;
+  }
+  size_t checked = 0;
+  for (size_t k = 0; k < clock.size(); ++k) {
+    const auto it = samples.find(clock[k]);
+    if (it == samples.end()) continue;  // an arm posture's time: the base interpolated there
+    const Json& p = it->second;
+    EXPECT_LT((PositionAt(poses, k) - Eigen::Vector3d(p["x"], p["y"], h / 2)).norm(), 1e-5)
+        << clock[k];
+    const Eigen::Vector3d x_axis = RotationAt(poses, k).normalized().toRotationMatrix().col(0);
+    const double yaw = p["yaw"];
+    EXPECT_GT(x_axis.dot(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 1 - 1e-5) << clock[k];
+    ++checked;
+  }
+  EXPECT_GT(checked, 50u);
+  size_t walls = 0;
+  for (const auto& l : doc["polylines"]) walls += l["layer"] == "floor";
+  EXPECT_GT(walls, 4u);
+  EXPECT_GE(InLayer(doc, "robot").size(), 3u);  // the base and the Manus's links
 }
 
 TEST(ViewerCurveDocument, SamplesLieOnTheCurveAndControlPointsAreTheFile) {
