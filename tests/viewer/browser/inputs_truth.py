@@ -9,6 +9,7 @@ import os
 import sqlite3
 import struct
 import sys
+import tomllib
 
 
 def pose7(blob):
@@ -119,6 +120,15 @@ def simulation(folder):
         model = json.load(f)
     links = [f"link {i + 1}" for i, q in enumerate(model["joints"])
              if math.hypot(q["a"], q["d"]) > 0 and q.get("link_radius", 0) > 0]
+    # A bare arm runs a task program with an on-off gripper stub along the flange (the
+    # simulator's tool, `bare_arm_gripper_length_m` in the folder's config.toml): one more link.
+    with open(os.path.join(folder, "config.toml"), "rb") as f:
+        config = tomllib.load(f)
+    stub = next((v["bare_arm_gripper_length_m"] for v in config.values()
+                 if isinstance(v, dict) and "bare_arm_gripper_length_m" in v),
+                config.get("bare_arm_gripper_length_m", 0))
+    if "+" not in j["robot"] and stub > 0:
+        links.append(f"link {len(model['joints']) + 1}")
     return {"robot": j["robot"], "joints": len(j["joint_names"]), "samples": len(j["t"]),
             "t_end": j["t"][-1], "passed": v["passed"], "links": links}
 
