@@ -52,6 +52,78 @@ CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::strin
   return group;
 }
 
+namespace {
+
+// `line` broken at spaces outside quotes into pieces of at most `width` characters (a longer
+// word, or an option with its value, stays whole), joined by " \\" and a newline with `indent`.
+std::string WrapCommand(const std::string& line, size_t width, const std::string& indent) {
+  std::vector<std::string> words;
+  std::string word;
+  char quote = 0;
+  for (char c : line) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == ' ') {
+      if (!word.empty()) words.push_back(word);
+      word.clear();
+      continue;
+    }
+    word += c;
+  }
+  if (!word.empty()) words.push_back(word);
+  // An option stays on one line with its value ("-o out.json", "--x -0.3").
+  auto is_option = [](const std::string& w) {
+    return w.size() > 1 && w[0] == '-' && !(w[1] >= '0' && w[1] <= '9') && w[1] != '.';
+  };
+  std::vector<std::string> units;
+  for (size_t i = 0; i < words.size(); ++i) {
+    if (is_option(words[i]) && i + 1 < words.size() && !is_option(words[i + 1])) {
+      units.push_back(words[i] + " " + words[i + 1]);
+      ++i;
+    } else {
+      units.push_back(words[i]);
+    }
+  }
+  std::string out, current;
+  for (const auto& w : units) {
+    if (!current.empty() && current.size() + 1 + w.size() + 2 > width) {
+      out += current + " \\\n" + indent;
+      current.clear();
+    }
+    current += (current.empty() ? "" : " ") + w;
+  }
+  return out + current;
+}
+
+void Examples(CLI::App* cmd, const std::string& heading, const std::vector<std::string>& commands,
+              std::string_view after, std::string_view before) {
+  std::string text(before);
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  text += heading + "\n";
+  for (const auto& c : commands) text += "  " + WrapCommand(c, 94, "      ") + "\n";
+  text += after;
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  cmd->footer(text);
+}
+
+}  // namespace
+
+void SetExamples(CLI::App* cmd, const std::vector<std::string>& commands, std::string_view after,
+                 std::string_view before) {
+  Examples(cmd, commands.size() == 1 ? "Example:" : "Examples:", commands, after, before);
+}
+
+void SetExamplesNotRun(CLI::App* cmd, std::string_view why,
+                       const std::vector<std::string>& commands, std::string_view after,
+                       std::string_view before) {
+  Examples(cmd,
+           std::string(commands.size() == 1 ? "Example" : "Examples") +
+               " (not run by the tests: " + std::string(why) + "):",
+           commands, after, before);
+}
+
 std::string ResolvedConfig(const OptionRegistry& registry, const Context& ctx, uint64_t seed) {
   std::string out = fmt::format("# resolved configuration written by pbdvr {}\n", kVersion);
   if (!ctx.argv_line.empty()) out += "# command: " + ctx.argv_line + "\n";

@@ -58,6 +58,21 @@ struct StageFlags {
 // registration`).
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description);
 
+// The one way a command shows its worked examples in --help: an "Example:" (one command) or
+// "Examples:" section of `commands`, shell command lines starting with `pbdvr`, each indented
+// by two spaces and wrapped with " \\" continuation lines; `before` and `after` are free text
+// around it. They run as written, in order, from the repository root (or an empty folder that
+// sees its datasets/ and experiments/): they make every file they read or read one the
+// repository ships. tests/cli/examples_test.cc runs every command's examples that way.
+void SetExamples(CLI::App* cmd, const std::vector<std::string>& commands,
+                 std::string_view after = "", std::string_view before = "");
+// The same for the few commands whose examples need what a test cannot give (a person wearing
+// the glove, minutes of work): the section is "Example (not run by the tests: WHY):", and
+// examples_test.cc lists these commands by name.
+void SetExamplesNotRun(CLI::App* cmd, std::string_view why,
+                       const std::vector<std::string>& commands, std::string_view after = "",
+                       std::string_view before = "");
+
 // The resolved configuration of a run, with the version and command line as a comment header.
 std::string ResolvedConfig(const OptionRegistry& registry, const Context& ctx,
                            uint64_t seed_or_zero = 0);
