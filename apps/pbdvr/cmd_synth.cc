@@ -51,17 +51,16 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       "synth",
       "Synthetic sessions from the human motion and device models: 'pbdvr synth list' shows "
       "the generators, 'pbdvr synth NAME --seed S -o OUT' runs one");
-  cmd->footer(
-      "Examples:\n"
-      "  pbdvr synth list\n"
-      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db\n"
-      "  pbdvr synth cohort --subjects 5 --sessions-per-subject 4 --seed 1 -o /tmp/study");
+  SetExamples(cmd, {"pbdvr synth list", "pbdvr synth ch4-exp1 --seed 1 -o a.db",
+                    "pbdvr synth ch6-session --seed 3 --subject s07 -o s07.db",
+                    "pbdvr synth cohort --subjects 5 --sessions-per-subject 4 --seed 1 -o study"});
   struct State {
     std::string name;
     std::string seed = "1";
     std::string out;
     bool overwrite = false;
     int subjects = 0, sessions_per_subject = 0;
+    std::string subject;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("NAME", st->name, "generator name, or 'list' (also LIST)")->required();
@@ -75,6 +74,8 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
   cmd->add_option("--sessions-per-subject", st->sessions_per_subject,
                   "study generators (cohort): sessions per subject")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--subject", st->subject,
+                  "per-subject generators (ch6-session): the subject id of the session");
   cmd->callback([st] {
     if (st->name == "list" || st->name == "LIST") {
       PrintList();
@@ -90,6 +91,10 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       throw UsageError("synth " + st->name +
                        ": --subjects / --sessions-per-subject apply to study generators only");
     }
+    if (!st->subject.empty() && !generator.per_subject) {
+      throw UsageError("synth " + st->name + ": --subject applies to per-subject generators only");
+    }
+    request.subject = st->subject;
     request.subjects = st->subjects;
     request.sessions_per_subject = st->sessions_per_subject;
     if (!request.overwrite && std::filesystem::exists(request.out)) {

@@ -65,7 +65,8 @@ std::string WriteSession(const GeneratorRequest& r) {
   session::WriterOptions wo;
   wo.overwrite = r.overwrite;
   auto w = session::SessionWriter::Create(r.out, wo);
-  w->SetMeta("subject", sim.trials.front().subject);
+  const std::string subject = r.subject.empty() ? sim.trials.front().subject : r.subject;
+  w->SetMeta("subject", subject);
   w->SetMeta("experiment", "1");
   w->SetMeta("notes", "synthetic: pbdvr synth ch6-session (thesis chapter 6, experiment 1)");
   w->AddObject({"peg", "graspable", "cylinder",
@@ -119,7 +120,7 @@ std::string WriteSession(const GeneratorRequest& r) {
   }
   w->Close();
   return fmt::format("ch6-session: subject {}, {} attempts at I_D 5.81 and 6.23 written to {}",
-                     sim.trials.front().subject, attempts, r.out);
+                     subject, attempts, r.out);
 }
 
 }  // namespace
@@ -140,8 +141,9 @@ std::vector<Generator> Ch6FixturesGenerators() {
        [](const GeneratorRequest& r) { return WriteTrials(r, 3); }},
       {"ch6-session", "session",
        "one experiment-1 subject at I_D 5.81 and 6.23 as a session (grasp/release, poses, "
-       "fixture events)",
-       [](const GeneratorRequest& r) { return WriteSession(r); }},
+       "fixture events; --subject names the subject)",
+       [](const GeneratorRequest& r) { return WriteSession(r); }, /*sized=*/false,
+       /*per_subject=*/true},
   };
 }
 

@@ -16,6 +16,9 @@ struct GeneratorRequest {
   // Study generators only (Generator::sized): 0 = the generator's default.
   int subjects = 0;              // --subjects N
   int sessions_per_subject = 0;  // --sessions-per-subject K
+  // Per-subject generators only (Generator::per_subject): the subject id written to the
+  // session's meta; empty = the generator's default.
+  std::string subject;  // --subject ID
 };
 
 struct Generator {
@@ -24,7 +27,8 @@ struct Generator {
   std::string description;  // one line for `pbdvr synth LIST`
   // Writes the output atomically (temp then rename); returns a one-line summary.
   std::function<std::string(const GeneratorRequest&)> run;
-  bool sized = false;  // takes --subjects / --sessions-per-subject (a whole study)
+  bool sized = false;        // takes --subjects / --sessions-per-subject (a whole study)
+  bool per_subject = false;  // takes --subject (one subject's session)
 };
 
 const std::vector<Generator>& Generators();
