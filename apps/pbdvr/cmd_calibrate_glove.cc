@@ -38,7 +38,10 @@ void AddCommands_calibrate_glove(CLI::App& app, Context& ctx) {
   cmd->add_flag("--overwrite", st->overwrite, "replace an existing calibration file");
   st->options.Describe(st->registry, "calibrate");
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
-  cmd->footer("Example:\n  pbdvr calibrate glove --glove /dev/ttyUSB0 -o me.json");
+  SetExamplesNotRun(cmd, "needs a CyberGlove on a hand held in six postures",
+                    {"pbdvr calibrate glove --glove /dev/ttyUSB0 -o me.json"},
+                    "The emulator (pbdvr emulate cyberglove) cannot hold the postures, so its "
+                    "calibration fails.");
   cmd->callback([st] {
     st->binding->Resolve();
     if (const std::string p = st->options.Check(); !p.empty()) throw UsageError(p);

@@ -15,14 +15,24 @@ namespace pbdvr::cli {
 void AddCommands_calibrate_registration(CLI::App& app, Context& ctx) {
   auto* group =
       GetOrAddGroup(app, "calibrate", "Calibrations: glove sensors, tracker registration");
+  SetExamples(
+      group,
+      {"pbdvr calibrate registration datasets/examples/registration_pairs.csv -o registration.json",
+       "pbdvr synth ch3-exp2 --seed 1 -o take.db",
+       "pbdvr grasping take.db --registration registration.json --scene "
+       "datasets/scenes/ch3-exp2.json --recompute -o take_world.db"},
+      "Glove calibration needs the glove on a hand: pbdvr calibrate glove --help.");
   auto* cmd = group->add_subcommand(
       "registration",
       "world_from_transmitter from point pairs (CSV tracker_x,tracker_y,tracker_z,world_x,"
       "world_y,world_z, metres) by least squares; residuals reported");
-  cmd->footer(
-      "Example:\n  pbdvr calibrate registration points.csv -o registration.json\n"
-      "Exit status 1 also when the RMS residual exceeds registration.max_rms_residual_m "
-      "(the file is written).");
+  SetExamples(
+      cmd,
+      {"pbdvr calibrate registration datasets/examples/registration_pairs.csv -o registration.json",
+       "pbdvr calibrate registration datasets/examples/registration_pairs.csv "
+       "--registration.max_rms_residual_m 0.002 -o checked.json"},
+      "Exit status 1 also when the RMS residual exceeds registration.max_rms_residual_m (the "
+      "file\nis written). `pbdvr grasping` and `pbdvr tasks` take the result with --registration.");
   struct State {
     std::string in, out;
     hand::RegistrationOptions options;

@@ -69,10 +69,14 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   st->options.glove.Describe(st->registry, "glove");
   st->options.tracker.Describe(st->registry, "tracker");
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
-  cmd->footer(
-      "Example:\n"
-      "  pbdvr emulate cyberglove --link /tmp/glove & pbdvr emulate fastrak --link /tmp/tracker &\n"
-      "  pbdvr capture --glove /tmp/glove --tracker /tmp/tracker --duration 10 -o /tmp/s.db");
+  SetExamples(cmd,
+              {"pbdvr emulate cyberglove --link glove --duration 4 & pbdvr emulate fastrak --link "
+               "tracker --duration 4 & sleep 1; pbdvr capture --glove glove --tracker tracker "
+               "--duration 1 -o take.db",
+               "pbdvr validate take.db"},
+              "",
+              "With the emulators on pseudo-terminals (real devices: --glove /dev/ttyUSB0 "
+              "--tracker /dev/ttyUSB1):");
   cmd->callback([st, &ctx] {
     st->binding->Resolve();
     auto& o = st->options;

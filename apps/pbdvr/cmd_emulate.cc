@@ -198,6 +198,12 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(
       app, "emulate",
       "Emulate a CyberGlove or FASTRAK on a pseudo-terminal (real protocol, rates and faults)");
+  SetExamples(group,
+              {"pbdvr emulate cyberglove --link glove --duration 4 --garbage-rate 0.01 & pbdvr "
+               "emulate fastrak --link tracker --duration 4 --drop-rate 0.01 & sleep 1; pbdvr "
+               "capture --glove glove --tracker tracker --duration 1 -o faulty.db",
+               "pbdvr info faulty.db"},
+              "Without --duration an emulator runs until Ctrl-C.");
   {
     auto a = std::make_shared<EmulateArgs>();
     auto* cmd = group->add_subcommand("cyberglove", "Emulate a CyberGlove / CyberTouch");
@@ -210,8 +216,11 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
                     "protocol variants: ack3 (3-byte acknowledgements), caret-stop (stops on the "
                     "text ^c), caret-reboot (answers a reboot with the text ^R)");
     cmd->add_option("--reboot-delay", a->reboot_delay_s, "time a reboot takes, s");
-    cmd->footer(
-        "Example:\n  pbdvr emulate cyberglove --link /tmp/glove --sensors 18 --garbage-rate 0.01");
+    SetExamples(
+        cmd,
+        {"pbdvr emulate cyberglove --link glove --sensors 18 --garbage-rate 0.01 --duration 3 & "
+         "sleep 1; pbdvr capture --glove glove --glove-sensors 18 --duration 1 -o glove.db"},
+        "Without --duration it runs until Ctrl-C.");
     cmd->callback([a] {
       devices::CyberGloveEmulatorOptions o;
       devices::GloveSource source;
@@ -246,7 +255,10 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
     AddCommonOptions(cmd, *a);
     cmd->add_option("--stations", a->stations, "receivers plugged in (1..4)");
     cmd->add_option("--variant", a->variants, "protocol variants (none for the FASTRAK)");
-    cmd->footer("Example:\n  pbdvr emulate fastrak --link /tmp/tracker --stations 2");
+    SetExamples(cmd,
+                {"pbdvr emulate fastrak --link tracker --stations 2 --duration 3 & sleep 1; pbdvr "
+                 "capture --tracker tracker --stations 2 --duration 1 -o tracker.db"},
+                "Without --duration it runs until Ctrl-C.");
     cmd->callback([a] {
       if (!a->variants.empty()) throw UsageError("the FASTRAK emulator has no protocol variants");
       devices::FastrakEmulatorOptions o;

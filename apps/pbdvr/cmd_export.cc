@@ -16,16 +16,17 @@ void AddCommands_export(CLI::App& app, Context& ctx) {
       "export",
       "Write a session's data as CSV (demos, tracker, glove, events), or a session, a learn or "
       "simulate output folder or a trajectory JSON as MCAP with ROS 2 messages");
-  cmd->footer(
-      "CSV: demos demo,t,x,y,z (grasped object between grasp and release); tracker\n"
-      "device_id,station,t,x,y,z,qw,qx,qy,qz; glove device_id,t,a0..; events "
-      "t,kind,object,data_json.\n"
-      "MCAP: topics and message types are listed in datasets/README.md (\"MCAP export\");\n"
-      "open the file in Foxglove, or with rosbag2's MCAP storage (ros2 bag info take.mcap).\n"
-      "Examples:\n"
-      "  pbdvr synth ch3-exp2 --seed 1 -o /tmp/take.db\n"
-      "  pbdvr export /tmp/take.db --what demos -o /tmp/take_demos.csv\n"
-      "  pbdvr export /tmp/take.db --what mcap -o /tmp/take.mcap");
+  SetExamples(cmd,
+              {"pbdvr synth ch4-exp1 --seed 1 -o take.db",
+               "pbdvr export take.db --what demos -o take_demos.csv",
+               "pbdvr export take.db --what glove -o take_glove.csv",
+               "pbdvr export take.db --what mcap -o take.mcap"},
+              "",
+              "CSV: demos demo,t,x,y,z (grasped object between grasp and release); "
+              "tracker\ndevice_id,station,t,x,y,z,qw,qx,qy,qz; glove device_id,t,a0..; events "
+              "t,kind,object,data_json.\nMCAP: topics and message types are listed in "
+              "datasets/README.md (\"MCAP export\");\nopen the file in Foxglove, or with rosbag2's "
+              "MCAP storage (ros2 bag info take.mcap).");
   struct State : StageFlags<exporter::McapExportOptions> {
     std::string path, what = "demos", out;
   };

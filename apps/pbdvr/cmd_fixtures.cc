@@ -63,15 +63,18 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
   auto* group = GetOrAddGroup(app, "fixtures",
                               "Virtual fixtures (thesis ch. 6): peg-in-hole trials, completion "
                               "times, error rates, ANOVA, Fitts' law");
+  SetExamples(group, {"pbdvr synth ch6-exp2 --seed 1 -o trials.csv",
+                      "pbdvr fixtures analyze trials.csv -o analysis",
+                      "pbdvr fixtures fitts trials.csv -o fitts.csv"});
   {
     auto* cmd = group->add_subcommand(
         "trials",
         "Peg-in-hole trials CSV from sessions: attempts from grasp to release of the peg, "
         "success from the peg and container poses, condition from trial_start/fixture_on");
-    cmd->footer(
-        "Examples:\n  pbdvr fixtures trials s01.db s02.db -o trials.csv\n"
-        "  pbdvr synth ch6-session --seed 1 -o /tmp/f/s1.db && pbdvr fixtures trials /tmp/f -o "
-        "/tmp/trials.csv");
+    SetExamples(cmd, {"pbdvr synth ch6-session --seed 1 --subject s01 -o sessions/s01.db",
+                      "pbdvr synth ch6-session --seed 2 --subject s02 -o sessions/s02.db",
+                      "pbdvr fixtures trials sessions/s01.db sessions/s02.db -o trials.csv",
+                      "pbdvr fixtures trials sessions -o trials_of_folder.csv"});
     struct State : StageFlags<SessionTrialsOptions> {
       InputArgs inputs;
       std::vector<std::string> sessions;
@@ -130,7 +133,8 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
         "analyze",
         "Completion times, error rates (tables 6.2-6.7), ANOVA per difficulty, relative "
         "improvement (fig. 6.5) and best fixture per subject (fig. 6.6) of a trials CSV");
-    cmd->footer("Example:\n  pbdvr fixtures analyze trials.csv -o analysis/");
+    SetExamples(cmd, {"pbdvr synth ch6-exp1 --seed 1 -o trials.csv",
+                      "pbdvr fixtures analyze trials.csv -o analysis"});
     struct State : StageFlags<AnalysisOptions> {
       std::string in, out;
     };
@@ -162,11 +166,10 @@ void AddCommands_fixtures(CLI::App& app, Context& ctx) {
         "fitts",
         "Fitts' law regressions T = a + b I_D (tables 6.8, 6.9) for every experiment, fixture "
         "and measure, from a trials CSV or a summary CSV");
-    cmd->footer(
-        "Examples:\n"
-        "  pbdvr fixtures fitts datasets/thesis/ch6_table6_2_exp1_times.csv --max-id 6.81 "
-        "-o fitts.csv\n"
-        "  pbdvr fixtures fitts trials.csv -o fitts.csv");
+    SetExamples(cmd, {"pbdvr fixtures fitts datasets/thesis/ch6_table6_2_exp1_times.csv --max-id "
+                      "6.81 -o fitts.csv",
+                      "pbdvr synth ch6-exp1 --seed 1 -o trials.csv",
+                      "pbdvr fixtures fitts trials.csv -o fitts_trials.csv"});
     struct State : StageFlags<FittsOptions> {
       std::string in, out;
     };

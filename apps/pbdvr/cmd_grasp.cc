@@ -104,15 +104,21 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
   auto* group = GetOrAddGroup(app, "grasp",
                               "Grasp analysis (thesis ch. 5): classify, evaluate, map to a "
                               "Barrett hand, plan pregrasps");
+  SetExamples(group,
+              {"pbdvr synth ch5-grasp --seed 1 -o g5",
+               "pbdvr grasp train g5/training.csv --grasp.train_subject e1 -o e1.json",
+               "pbdvr grasp classify --train e1.json --test g5/postures.csv -o predictions.csv",
+               "pbdvr grasp evaluate predictions.csv -o eval"});
   {
     auto* cmd = group->add_subcommand(
         "postures",
         "Grasp postures CSV from sessions: glove angles, contacts and contact "
         "normals (hand frame) at each grasp event");
-    cmd->footer(
-        "Sessions: files, folders (--recursive), quoted glob patterns or a manifest CSV.\n"
-        "Example:\n  pbdvr synth ch5-grasp --seed 1 -o /tmp/g5 && pbdvr grasp postures "
-        "/tmp/g5/demo.db -o /tmp/g5/postures_again.csv");
+    SetExamples(cmd,
+                {"pbdvr synth ch5-grasp --seed 1 -o g5",
+                 "pbdvr grasp postures g5/demo.db -o postures_again.csv"},
+                "",
+                "Sessions: files, folders (--recursive), quoted glob patterns or a manifest CSV.");
     struct State : StageFlags<SessionPostureOptions> {
       InputArgs inputs;
       std::vector<std::string> sessions;
@@ -144,10 +150,10 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "train",
         "Grasp model from labelled postures: joint selection by variance analysis "
         "(figure 5.3) and one pattern per grasp");
-    cmd->footer(
-        "Examples:\n  pbdvr grasp train training.csv --grasp.train_subject e1 -o e1.json\n"
-        "  pbdvr grasp train datasets/taxonomies/example_postures.csv --grasp.taxonomy "
-        "datasets/taxonomies/cutkosky16.json --grasp.features all -o /tmp/c16.json");
+    SetExamples(cmd, {"pbdvr synth ch5-grasp --seed 1 -o g5",
+                      "pbdvr grasp train g5/training.csv --grasp.train_subject e1 -o e1.json",
+                      "pbdvr grasp train datasets/taxonomies/example_postures.csv --grasp.taxonomy "
+                      "datasets/taxonomies/cutkosky16.json --grasp.features all -o c16.json"});
     struct State : StageFlags<GraspTrainOptions> {
       std::string in, out;
       AngleFlags angles;
@@ -173,14 +179,16 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "classify",
         "Classify grasp postures: nearest-neighbour ranking of the grasp patterns, "
         "then the contact heuristics of table 5.1");
-    cmd->footer(
-        "Examples:\n"
-        "  pbdvr grasp classify --train e1.json --test postures.csv -o predictions.csv\n"
-        "  pbdvr grasp classify --train training.csv --test postures.csv --no-heuristics "
-        "--features all -o p.csv\n"
-        "  pbdvr grasp classify --train datasets/taxonomies/example_postures.csv --test "
-        "datasets/taxonomies/example_postures.csv --grasp.taxonomy "
-        "datasets/taxonomies/cutkosky16.json --features all --grasp.patterns all -o /tmp/p.csv");
+    SetExamples(
+        cmd,
+        {"pbdvr synth ch5-grasp --seed 1 -o g5",
+         "pbdvr grasp train g5/training.csv --grasp.train_subject e1 -o e1.json",
+         "pbdvr grasp classify --train e1.json --test g5/postures.csv -o predictions.csv",
+         "pbdvr grasp classify --train g5/training.csv --test g5/postures.csv --no-heuristics "
+         "--features all -o p.csv",
+         "pbdvr grasp classify --train datasets/taxonomies/example_postures.csv --test "
+         "datasets/taxonomies/example_postures.csv --grasp.taxonomy "
+         "datasets/taxonomies/cutkosky16.json --features all --grasp.patterns all -o c16.csv"});
     struct State : StageFlags<GraspClassifyOptions> {
       std::string train, test, out;
       bool no_heuristics = false;
@@ -220,11 +228,16 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "evaluate",
         "Confusion matrix and recognition rates (tables 5.2/5.3) of a predictions "
         "CSV, as CSV, Markdown and LaTeX");
-    cmd->footer(
-        "Examples:\n  pbdvr grasp evaluate predictions.csv -o eval/\n"
-        "  after the second example of grasp classify (a custom taxonomy):\n"
-        "  pbdvr grasp evaluate /tmp/p.csv --grasp.taxonomy datasets/taxonomies/cutkosky16.json "
-        "-o /tmp/eval");
+    SetExamples(
+        cmd,
+        {"pbdvr synth ch5-grasp --seed 1 -o g5",
+         "pbdvr grasp classify --train g5/training.csv --test g5/postures.csv -o predictions.csv",
+         "pbdvr grasp evaluate predictions.csv -o eval",
+         "pbdvr grasp classify --train datasets/taxonomies/example_postures.csv --test "
+         "datasets/taxonomies/example_postures.csv --grasp.taxonomy "
+         "datasets/taxonomies/cutkosky16.json --features all --grasp.patterns all -o c16.csv",
+         "pbdvr grasp evaluate c16.csv --grasp.taxonomy datasets/taxonomies/cutkosky16.json -o "
+         "eval16"});
     auto in = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto taxonomy_file = std::make_shared<std::string>();
@@ -257,9 +270,10 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "map",
         "Per-user Barrett grasp database: each (grouped) grasp label with its 4 Barrett "
         "joint values from the proportional joint map");
-    cmd->footer(
-        "Example:\n  pbdvr grasp map training.csv -o grasp_db.json --barrett "
-        "datasets/grasp/barrett.json");
+    SetExamples(
+        cmd,
+        {"pbdvr synth ch5-grasp --seed 1 -o g5",
+         "pbdvr grasp map g5/training.csv -o grasp_db.json --barrett datasets/grasp/barrett.json"});
     auto in = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto barrett = std::make_shared<std::string>();
@@ -290,7 +304,8 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
         "Pregrasp plan from a session: the approach path to a grasp fitted with the "
         "error-bounded NURBS, hand orientation from the tracker, Barrett preshape at "
         "90% of the demonstrated flexion (Cartesian; no arm IK)");
-    cmd->footer("Example:\n  pbdvr grasp pregrasp demo.db -o plan.json --fit.tolerance 0.005");
+    SetExamples(cmd, {"pbdvr synth ch5-grasp --seed 1 -o g5",
+                      "pbdvr grasp pregrasp g5/demo.db -o plan.json --fit.tolerance 0.005"});
     struct State : StageFlags<PregraspOptions> {
       std::string session, out;
     };

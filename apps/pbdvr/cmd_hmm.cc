@@ -63,6 +63,13 @@ void AddTrain(CLI::App* group) {
   auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand(
       "train", "train an HMM by Baum-Welch on every sequence of a sequences CSV");
+  SetExamples(cmd,
+              {"pbdvr hmm train --sequences datasets/examples/sequences.csv --states 10 --mixtures "
+               "2 -o model.json",
+               "pbdvr hmm train --sequences datasets/examples/sequences.csv --states 4 --topology "
+               "ergodic --seed 2 --convergence convergence.csv -o ergodic.json"},
+              "datasets/examples/sequences.csv: 12 demonstrations of ch4-exp4 as seq,x,y,z "
+              "(datasets/README.md).");
   st->options.Describe(st->registry, "hmm");
   st->registry.Alias("hmm.states", "states");
   st->registry.Alias("hmm.mixtures", "mixtures");
@@ -133,6 +140,10 @@ void AddScore(CLI::App* group) {
   auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand(
       "score", "log P(O | lambda) of every sequence by the forward algorithm");
+  SetExamples(cmd, {"pbdvr hmm train --sequences datasets/examples/sequences.csv --states 10 "
+                    "--mixtures 2 -o model.json",
+                    "pbdvr hmm score --model model.json --sequences "
+                    "datasets/examples/sequences.csv -o scores.csv"});
   cmd->add_option("--model", st->model, "model JSON (Gaussian-mixture or discrete)")->required();
   cmd->add_option("--sequences", st->sequences, "sequences CSV: seq,o1,o2,...")->required();
   cmd->add_option("-o,--output", st->output, "scores CSV to write: seq,loglik")->required();
@@ -178,6 +189,10 @@ void AddViterbi(CLI::App* group) {
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand("viterbi", "most likely state path of every sequence");
+  SetExamples(cmd, {"pbdvr hmm train --sequences datasets/examples/sequences.csv --states 10 "
+                    "--mixtures 2 -o model.json",
+                    "pbdvr hmm viterbi --model model.json --sequences "
+                    "datasets/examples/sequences.csv -o paths.csv"});
   cmd->add_option("--model", st->model, "model JSON (Gaussian-mixture or discrete)")->required();
   cmd->add_option("--sequences", st->sequences, "sequences CSV: seq,o1,o2,...")->required();
   cmd->add_option("-o,--output", st->output, "path CSV to write: seq,t,state (t from 0)")
@@ -219,6 +234,13 @@ void AddViterbi(CLI::App* group) {
 
 void AddCommands_hmm(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(app, "hmm", "hidden Markov models: train, score, viterbi");
+  SetExamples(
+      group,
+      {"pbdvr hmm train --sequences datasets/examples/sequences.csv --states 5 -o model.json",
+       "pbdvr hmm score --model model.json --sequences datasets/examples/sequences.csv -o "
+       "scores.csv",
+       "pbdvr hmm viterbi --model model.json --sequences datasets/examples/sequences.csv -o "
+       "paths.csv"});
   AddTrain(group);
   AddScore(group);
   AddViterbi(group);

@@ -30,13 +30,14 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "demos",
         "Demonstrations (the grasped object's path between each grasp and release, eq. 2.3) "
         "from sessions or demonstrations CSVs, as one demo,t,x,y,z CSV");
-    cmd->footer(
-        "Examples:\n  pbdvr demos a.db b.db -o demos.csv\n"
-        "  pbdvr demos datasets/manifests/kinesthetic-3d.csv --rate-hz 97 -o /tmp/k.csv\n"
-        "  pbdvr demos datasets/examples/pick-box-mm.csv --units mm "
-        "--columns demo=trial,t=time,x=px,y=py,z=pz -o /tmp/box.csv\n"
-        "Output columns: demo,t,x,y,z (m, s), source when demo ids repeat across inputs, then "
-        "the manifest's label columns.");
+    SetExamples(cmd,
+                {"pbdvr synth ch4-exp1 --seed 1 -o a.db", "pbdvr synth ch4-exp1 --seed 2 -o b.db",
+                 "pbdvr demos a.db b.db -o demos.csv",
+                 "pbdvr demos datasets/manifests/kinesthetic-3d.csv --rate-hz 97 -o k3d.csv",
+                 "pbdvr demos datasets/examples/pick-box-mm.csv --units mm --columns "
+                 "demo=trial,t=time,x=px,y=py,z=pz -o box.csv"},
+                "Output columns: demo,t,x,y,z (m, s), source when demo ids repeat across inputs, "
+                "then the\nmanifest's label columns.");
     struct State {
       InputArgs inputs;
       std::string out;
@@ -69,10 +70,12 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "Average-link hierarchical clustering of demonstrations (thesis 4.3.1, eq. 4.1-4.2): "
         "distance filter, equalization, distance matrix, merge until --threshold or "
         "--num-clusters");
-    cmd->footer(
-        "Example:\n  pbdvr cluster demos.csv --threshold 0.05 -o clusters.csv --linkage Z.csv\n"
-        "clusters.csv: demo,cluster (clusters numbered 1.. by their first demo). Z.csv: SciPy\n"
-        "linkage matrix left,right,distance,size (0-based ids, merged clusters m, m+1, ...).");
+    SetExamples(cmd,
+                {"pbdvr synth ch4-exp4 --seed 1 -o demos.csv",
+                 "pbdvr cluster demos.csv --threshold 0.05 -o clusters.csv --linkage Z.csv"},
+                "clusters.csv: demo,cluster (clusters numbered 1.. by their first demo). Z.csv: "
+                "SciPy\nlinkage matrix left,right,distance,size (0-based ids, merged clusters m, "
+                "m+1, ...).");
     struct State {
       InputArgs inputs;
       std::string out, linkage;
@@ -115,14 +118,14 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "Trajectory learning (thesis algorithm 4): cluster the demonstrations, select the n most "
         "consistent of each cluster by HMM likelihood, fit one NURBS per cluster and write one "
         "robot-ready trajectory per cluster");
-    cmd->footer(
-        "Example:\n  pbdvr synth ch4-exp4 --seed 1 -o /tmp/d.csv\n"
-        "  pbdvr learn /tmp/d.csv --config experiments/ch4-exp4.toml -o /tmp/learn\n"
-        "  pbdvr learn datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o /tmp/box\n"
+    SetExamples(
+        cmd,
+        {"pbdvr synth ch4-exp4 --seed 1 -o demos.csv",
+         "pbdvr learn demos.csv --config experiments/ch4-exp4.toml -o learned",
+         "pbdvr learn datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box"},
         "Writes clusters.csv, linkage.csv, selection.csv (table 4.1), convergence.csv (figure "
-        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml and summary.json. A manifest's "
-        "label columns\n(subject, condition, ...) end every row of clusters.csv and "
-        "selection.csv.");
+        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml and summary.json. A manifest's label "
+        "columns\n(subject, condition, ...) end every row of clusters.csv and selection.csv.");
     struct State {
       InputArgs inputs;
       std::string out;

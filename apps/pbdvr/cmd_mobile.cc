@@ -36,6 +36,11 @@ std::string TableInRegion(const robot::FloorMap& map, const std::string& region_
 void AddCommands_mobile(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(
       app, "mobile", "Mobile manipulation: the Manus arm on the Nomad 200 base (thesis 3.2)");
+  SetExamples(group,
+              {"pbdvr synth ch3-mobile -o mobile",
+               "pbdvr mobile plan --map two_rooms --via mobile/approach_via.csv --object blue_cube "
+               "-o approach.json"},
+              "(The approach phase only; `pbdvr mobile plan --help` adds the release.)");
   auto* cmd = group->add_subcommand(
       "plan",
       "Plan Algorithm 2 of thesis 3.2: the base follows a NURBS through the via points (equal "
@@ -44,15 +49,14 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
       "at the table edge facing the object; the arm folds out, reaches the object by IK, "
       "grasps, folds in; then the same towards the release table. Exit 0 on pass, 1 naming the "
       "failing step");
-  cmd->footer(
-      "Via CSV: header x,y (m, world frame); the first approach point is the start position.\n"
-      "Writes plan.json (format in datasets/README.md \"Mobile plans\"); a failed plan writes\n"
-      "nothing unless --write-failed.\n"
-      "Example:\n"
-      "  pbdvr synth ch3-mobile -o /tmp/mobile\n"
-      "  pbdvr mobile plan --map two_rooms --via /tmp/mobile/approach_via.csv \\\n"
-      "      --object blue_cube --release-via /tmp/mobile/release_via.csv \\\n"
-      "      --release-table table_a1 -o /tmp/mobile/plan.json");
+  SetExamples(cmd,
+              {"pbdvr synth ch3-mobile -o mobile",
+               "pbdvr mobile plan --map two_rooms --via mobile/approach_via.csv --object blue_cube "
+               "--release-via mobile/release_via.csv --release-table table_a1 -o mobile/plan.json"},
+              "",
+              "Via CSV: header x,y (m, world frame); the first approach point is the start "
+              "position.\nWrites plan.json (format in datasets/README.md \"Mobile plans\"); a "
+              "failed plan writes\nnothing unless --write-failed.");
   struct State {
     std::string map, via, object, release_via, release_table, release_region, out;
     std::string base = "nomad200";

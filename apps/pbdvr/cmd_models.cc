@@ -16,12 +16,13 @@ void AddCommands_models(CLI::App& app, Context& ctx) {
       "robot-model",
       "Load a robot model (DH JSON, URDF, or ARM+GRIPPER) and report its joints, tool pose, "
       "link frames, collision capsules and fingertips at a joint vector");
-  cmd->footer(
-      "Joint values in degrees (metres for prismatic joints), default: mid-range of the limits.\n"
-      "Writes the model as JSON with -o (link frames base_from_link_0..n then the tool).\n"
-      "Examples:\n"
-      "  pbdvr robot-model puma560+barrett --q 0,45,-90,0,30,0 --closure 0.5 -o /tmp/m.json\n"
-      "  pbdvr robot-model datasets/robots/puma560.urdf --urdf.tip link6");
+  SetExamples(
+      cmd,
+      {"pbdvr robot-model puma560+barrett --q 0,45,-90,0,30,0 --closure 0.5 -o m.json",
+       "pbdvr robot-model datasets/robots/puma560.urdf --urdf.tip link6"},
+      "",
+      "Joint values in degrees (metres for prismatic joints), default: mid-range of the "
+      "limits.\nWrites the model as JSON with -o (link frames base_from_link_0..n then the tool).");
   struct State {
     std::string robot, out;
     std::vector<double> q_deg;

@@ -100,13 +100,11 @@ void AddFit(CLI::App* group) {
   st->inputs.Add(cmd, "points", "demonstrations CSV(s) (demo,t,x,y,z) or session(s)");
   st->positions.AddFlags(cmd);
   cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
-  cmd->footer(
-      "Examples:\n"
-      "  pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --order arclength "
-      "--method lsq --control-points 12 -o /tmp/box.json\n"
-      "  pbdvr nurbs fit datasets/examples/pick-box-mm.csv --units mm "
-      "--columns demo=trial,t=time,x=px,y=py,z=pz --order arclength --method lsq "
-      "--control-points 12 -o /tmp/mm.json");
+  SetExamples(cmd, {"pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --order "
+                    "arclength --method lsq --control-points 12 -o box.json",
+                    "pbdvr nurbs fit datasets/examples/pick-box-mm.csv --units mm --columns "
+                    "demo=trial,t=time,x=px,y=py,z=pz --order arclength --method lsq "
+                    "--control-points 12 -o mm.json"});
   cmd->callback([st] {
     st->binding->Resolve();
     st->positions.Resolve();
@@ -155,6 +153,11 @@ void AddEval(CLI::App* group) {
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand("eval", "evaluate a curve (and derivatives) to CSV");
+  SetExamples(cmd,
+              {"pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --method lsq "
+               "--control-points 12 -o box.json",
+               "pbdvr nurbs eval box.json --samples 100 --derivatives 2 -o points.csv"},
+              "Columns u,x,y,z, then d1x,d1y,d1z,... with --derivatives.");
   cmd->add_option("curve", st->curve, "curve JSON")->required();
   auto* samples = cmd->add_option("--samples", st->samples,
                                   "K parameters evenly spaced over the domain, ends included");
@@ -217,10 +220,16 @@ void AddEdit(CLI::App* group) {
   auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand(
       "edit", "move control points (local modification, thesis experiment 3)");
+  SetExamples(cmd,
+              {"pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --method lsq "
+               "--control-points 12 -o box.json",
+               "pbdvr nurbs edit box.json --move 5 0 0 0.02 --move 6 0 0 0.02 -o box_raised.json",
+               "pbdvr nurbs info box_raised.json"});
   cmd->add_option("curve", st->curve, "curve JSON")->required();
   cmd->add_option("--move", st->moves,
                   "INDEX DX DY DZ: move control point INDEX by (m); repeatable")
       ->expected(4)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->required();
   cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
   cmd->callback([st] {
@@ -261,6 +270,9 @@ void AddEdit(CLI::App* group) {
 void AddInfo(CLI::App* group) {
   auto curve = std::make_shared<std::string>();
   CLI::App* cmd = group->add_subcommand("info", "degree, control points, knots, length, curvature");
+  SetExamples(cmd, {"pbdvr nurbs fit datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 --method "
+                    "errbound --tolerance 0.01 -o box.json",
+                    "pbdvr nurbs info box.json"});
   cmd->add_option("curve", *curve, "curve JSON")->required();
   cmd->callback([curve] {
     const nurbs::Curve c = nurbs::ReadCurveJson(*curve);
@@ -363,14 +375,17 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
                   "accelerations first, and written only when the robot follows the trajectory")
       ->needs("--robot")
       ->check(CLI::IsMember({"ros2-yaml", "urscript", "csv-joints"}));
-  cmd->footer(
-      "Examples:\n"
-      "  pbdvr trajectory curve.json --speed 0.1 --max-accel 0.5 -o traj.json\n"
-      "  pbdvr trajectory curve.json --robot puma560 --simulate.base_x_m -0.5 -o traj.json\n"
-      "  pbdvr trajectory curve.json --robot ur5e --export urscript --export ros2-yaml -o t.json\n"
-      "With --robot the JSON gains \"robot\" (joint names, t, q, verdict) as `pbdvr simulate`\n"
-      "writes it; a trajectory the robot cannot follow is still written, with a warning and\n"
-      "exit status 1 so that scripts notice.");
+  SetExamples(cmd,
+              {"pbdvr synth ch4-exp1 --seed 1 -o a.db", "pbdvr demos a.db -o demos.csv",
+               "pbdvr nurbs fit demos.csv --method errbound --tolerance 0.005 -o curve.json",
+               "pbdvr trajectory curve.json --speed 0.1 --max-accel 0.5 -o traj.json",
+               "pbdvr trajectory curve.json --robot puma560+parallel_jaw --simulate.base_x_m -0.3 "
+               "--simulate.base_z_m -0.2 -o traj_puma.json",
+               "pbdvr trajectory curve.json --robot ur5e --export urscript --export ros2-yaml -o "
+               "traj_ur5e.json"},
+              "With --robot the JSON gains \"robot\" (joint names, t, q, verdict) as `pbdvr "
+              "simulate`\nwrites it; a trajectory the robot cannot follow is still written, with a "
+              "warning and\nexit status 1 so that scripts notice.");
   cmd->callback([st, &ctx] {
     st->binding->Resolve();
     if (std::string why = st->options.Check(); !why.empty()) throw UsageError(why);
@@ -434,6 +449,11 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
 
 void AddCommands_nurbs(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(app, "nurbs", "NURBS curves: fit, evaluate, edit, inspect");
+  SetExamples(
+      group,
+      {"pbdvr synth ch4-exp4 --seed 1 -o demos.csv",
+       "pbdvr nurbs fit demos.csv --method errbound --degree 3 --tolerance 0.005 -o curve.json",
+       "pbdvr nurbs info curve.json", "pbdvr nurbs eval curve.json --samples 50 -o points.csv"});
   group->require_subcommand(1);
   AddFit(group);
   AddEval(group);

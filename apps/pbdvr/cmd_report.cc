@@ -10,11 +10,17 @@ namespace pbdvr::cli {
 
 void AddCommands_report(CLI::App& app, Context& ctx) {
   auto* group = GetOrAddGroup(app, "report", "Regenerate reports");
+  SetExamplesNotRun(group,
+                    "the full report runs minutes; the quick one is pbdvr report thesis --help's",
+                    {"pbdvr report thesis -o reports/thesis"},
+                    "scripts/demo.sh builds pbdvr and runs it; start at reports/thesis/README.md.");
   auto* cmd = group->add_subcommand(
       "thesis",
       "Regenerate every table and figure of the thesis that pbdvr can (synthetic data "
       "from fixed seeds, thesis numbers beside ours) into a folder with an index");
-  cmd->footer("Example:\n  pbdvr report thesis -o reports/thesis");
+  SetExamples(cmd, {"pbdvr report thesis --quick -o thesis-quick"},
+              "The full report (about 100 s on 2 cores; scripts/demo.sh runs it): pbdvr report "
+              "thesis -o reports/thesis");
   auto out = std::make_shared<std::string>();
   auto options = std::make_shared<report::ReportOptions>();
   cmd->add_option("-o,--output", *out, "report folder (replaced atomically)")->required();

@@ -46,22 +46,26 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
       "and the carried object with the scene, attach preconditions. Exit 0 on pass, 1 on fail "
       "naming the first failing waypoint or basic task. --repair replans the colliding sections "
       "of a trajectory (OMPL RRT-Connect, NURBS refit)");
-  cmd->footer(
-      "Writes DIR/joints.csv (t,<joints>), DIR/joints.json, DIR/verdict.json and, for a task\n"
-      "program, DIR/steps.csv (one row per basic task); with --repair also\n"
-      "DIR/repaired_trajectory.json (the verdict is then the repaired trajectory's and\n"
-      "DIR/original_verdict.json the original's).\n"
-      "A program is simulated in its workspace (datasets/scenes/<workspace>.json) unless --scene\n"
-      "is given; ch3-* workspaces put the robot base at the documented placement "
-      "(program.placement).\n"
-      "A bare arm gets a 15 cm on-off gripper (program.bare_arm_gripper_length_m).\n"
-      "Position-only trajectory waypoints are followed with the tool pointing down; a pregrasp\n"
-      "plan (pbdvr grasp pregrasp) with the demonstrated hand orientation (tool z into the palm).\n"
-      "Examples:\n"
-      "  pbdvr tasks demo.db --workspace datasets/scenes/ch3-exp1.json -o program.json\n"
-      "  pbdvr simulate program.json --robot puma560+barrett -o /tmp/sim\n"
-      "  pbdvr simulate traj.json --robot puma560 --scene scene.json --repair \\\n"
-      "      --simulate.base_x_m -0.5 -o /tmp/repaired");
+  SetExamples(
+      cmd,
+      {"pbdvr synth ch3-exp1 --seed 1 -o c1.db",
+       "pbdvr tasks c1.db --workspace datasets/scenes/ch3-exp1.json -o program.json",
+       "pbdvr simulate program.json --robot puma560+barrett -o sim",
+       "pbdvr synth ch4-exp3 --seed 1 -o e3",
+       "pbdvr nurbs fit e3/demo.csv --method lsq --control-points 9 -o e3/curve.json",
+       "pbdvr trajectory e3/curve.json --speed 0.1 --max-accel 0.5 -o e3/traj.json",
+       "pbdvr simulate e3/traj.json --robot puma560+parallel_jaw --simulate.base_x_m -0.3 "
+       "--simulate.base_z_m -0.2 --scene datasets/scenes/ch4-exp3.json --repair -o repaired"},
+      "(The last one: experiment 3 of chapter 4, a path through a box, replanned around it.)",
+      "Writes DIR/joints.csv (t,<joints>), DIR/joints.json, DIR/verdict.json and, for a "
+      "task\nprogram, DIR/steps.csv (one row per basic task); with --repair "
+      "also\nDIR/repaired_trajectory.json (the verdict is then the repaired trajectory's "
+      "and\nDIR/original_verdict.json the original's).\nA program is simulated in its workspace "
+      "(datasets/scenes/<workspace>.json) unless --scene\nis given; ch3-* workspaces put the robot "
+      "base at the documented placement (program.placement).\nA bare arm gets a 15 cm on-off "
+      "gripper (program.bare_arm_gripper_length_m).\nPosition-only trajectory waypoints are "
+      "followed with the tool pointing down; a pregrasp\nplan (pbdvr grasp pregrasp) with the "
+      "demonstrated hand orientation (tool z into the palm).");
   struct State {
     std::string input, robot = "puma560", scene_path, out;
     bool repair = false;

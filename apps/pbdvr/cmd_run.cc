@@ -123,7 +123,7 @@ void AddCommands_run(CLI::App& app, Context& ctx) {
       "run",
       "Run an experiment file: each step of [experiment] steps is a pbdvr command line; "
       "{out} is the output folder, {config} the experiment file, {source} the source tree");
-  cmd->footer("Example:\n  pbdvr run experiments/ch4-exp4.toml -o /tmp/ch4-exp4");
+  SetExamples(cmd, {"pbdvr run experiments/ch4-exp4.toml -o ch4-exp4"});
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("EXPERIMENT", *config, "experiment TOML file")

@@ -44,9 +44,8 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
         "info",
         "One-screen summary of a session file; with several files, a folder or a manifest, one "
         "line per file and a total");
-    cmd->footer(
-        "Examples:\n  pbdvr synth ch4-exp1 --seed 1 -o /tmp/s/a.db && pbdvr info /tmp/s/a.db\n"
-        "  pbdvr synth ch4-exp1 --seed 2 -o /tmp/s/b.db && pbdvr info /tmp/s");
+    SetExamples(cmd, {"pbdvr synth ch4-exp1 --seed 1 -o s/a.db", "pbdvr info s/a.db",
+                      "pbdvr synth ch4-exp1 --seed 2 -o s/b.db", "pbdvr info s"});
     auto in = std::make_shared<InputArgs>();
     in->Add(cmd, "SESSION", "session file(s) (.db)");
     cmd->callback([in] {
@@ -71,10 +70,9 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
         "quaternions, gaps, event pairing. Exit 0 when clean, 1 otherwise. One file: one "
         "line per problem; several files, a folder or a manifest: one line per file and a "
         "total");
-    cmd->footer(
-        "Examples:\n  pbdvr synth ch4-exp1 --seed 1 -o /tmp/s/a.db\n"
-        "  pbdvr validate /tmp/s/a.db --validate.max_gap_s 0.1\n"
-        "  pbdvr validate /tmp/s --recursive");
+    SetExamples(cmd,
+                {"pbdvr synth ch4-exp1 --seed 1 -o s/a.db",
+                 "pbdvr validate s/a.db --validate.max_gap_s 0.1", "pbdvr validate s --recursive"});
     struct State {
       InputArgs inputs;
       session::ValidateOptions options;
@@ -129,19 +127,18 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
         "Build a session from plain-text CSV: demonstrations (demo,t,x,y,z; t optional), "
         "or tracker / glove / events CSV as written by export; or demonstrations from one "
         "MATLAB (.mat) or NumPy (.npy, .npz) file");
-    cmd->footer(
-        "Examples:\n"
-        "  pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o /tmp/box.db\n"
-        "  pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o /tmp/2d.db\n"
-        "  pbdvr import datasets/examples/pick-box-mm.csv --units mm "
-        "--columns demo=trial,t=time,x=px,y=py,z=pz -o /tmp/mm.db\n"
-        "  pbdvr export /tmp/box.db --what tracker -o /tmp/csv/tracker.csv && "
-        "pbdvr export /tmp/box.db --what events -o /tmp/csv/events.csv && "
-        "pbdvr import /tmp/csv -o /tmp/again.db\n"
-        "  pbdvr import datasets/arrays/example_demos.mat --units mm -o /tmp/arr.db\n"
-        "    (MATLAB .mat v5/v7/v7.3, NumPy .npy/.npz: layouts in datasets/README.md)\n"
-        "Positions are read in --units (m) and refused when they cannot be metres of a "
-        "human\ndemonstration (span over 10 m or 95th-percentile speed over 10 m/s).");
+    SetExamples(
+        cmd,
+        {"pbdvr import datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box.db",
+         "pbdvr import datasets/kinesthetic-3d/2D_multi-behavior.csv --planar -o 2d.db",
+         "pbdvr import datasets/examples/pick-box-mm.csv --units mm --columns "
+         "demo=trial,t=time,x=px,y=py,z=pz -o mm.db",
+         "pbdvr export box.db --what tracker -o csv/tracker.csv && pbdvr export box.db --what "
+         "events -o csv/events.csv && pbdvr import csv -o again.db",
+         "pbdvr import datasets/arrays/example_demos.mat --units mm -o arr.db"},
+        "MATLAB .mat v5/v7/v7.3 and NumPy .npy/.npz layouts: datasets/README.md.\nPositions are "
+        "read in --units (m) and refused when they cannot be metres of a human\ndemonstration "
+        "(span over 10 m or 95th-percentile speed over 10 m/s).");
     struct State {
       InputArgs inputs;
       std::string out;

@@ -35,8 +35,10 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
         "grasping",
         "Virtual grasping over a session (thesis 3.1.1): hand-object contacts (FCL), grasp and "
         "release events and object poses, written to a new session");
-    cmd->footer(
-        "Example:\n  pbdvr grasping demo.db --scene datasets/scenes/ch3-exp1.json -o demo2.db\n"
+    SetExamples(
+        cmd,
+        {"pbdvr synth ch3-exp1 --seed 1 -o c1.db",
+         "pbdvr grasping c1.db --scene datasets/scenes/ch3-exp1.json --recompute -o c1_grasps.db"},
         "A session that already has grasp events keeps them unless --recompute.");
     struct State {
       std::string in, out, scene, registration;
@@ -109,11 +111,12 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
         "tasks",
         "Task recognition and robot program (thesis 3.1.2-3.1.3): high-level tasks at each "
         "release, decomposed into the basic tasks of table 3.1");
-    cmd->footer(
-        "Example:\n  pbdvr tasks demo.db -o program.json   (also writes program.txt)\n"
-        "  pbdvr tasks demo.db --workspace other_layout.json -o program.json\n"
-        "Exit status 1 also when an operation could not be interpreted (the program is written, "
-        "status \"incomplete\").");
+    SetExamples(cmd,
+                {"pbdvr synth ch3-exp2 --seed 1 -o c3.db", "pbdvr tasks c3.db -o program.json",
+                 "pbdvr tasks c3.db --recompute --workspace datasets/scenes/ch3-exp2.json -o "
+                 "program2.json"},
+                "Writes program.txt beside program.json. Exit status 1 also when an operation "
+                "could not be\ninterpreted (the program is written, status \"incomplete\").");
     struct State {
       std::string in, out, listing, scene, workspace, registration;
       bool recompute = false;

@@ -176,12 +176,12 @@ void AddInit(CLI::App* group) {
       "Set up a study folder for the batch workflow (workflow/Snakefile): manifest.csv, "
       "config.yaml and a Snakefile including the workflow, from a folder of sessions (or its "
       "manifest.csv) or a manifest CSV");
-  cmd->footer(
-      "Example (then: cd /tmp/study-run && snakemake -j 2):\n"
-      "  pbdvr synth cohort --subjects 3 --sessions-per-subject 3 -o /tmp/study --overwrite\n"
-      "  pbdvr workflow init /tmp/study-run --sessions /tmp/study --overwrite\n"
-      "Manifest: path,subject,condition,session,kind (paths relative to the manifest; kind is\n"
-      "routes|grasps|fixtures, read from the sessions when absent).");
+  SetExamples(cmd,
+              {"pbdvr synth cohort --subjects 3 --sessions-per-subject 3 --seed 1 -o study",
+               "pbdvr workflow init study-run --sessions study"},
+              "Then: cd study-run && snakemake -j 2 (workflow/README.md).\nManifest: "
+              "path,subject,condition,session,kind (paths relative to the manifest; kind "
+              "is\nroutes|grasps|fixtures, read from the sessions when absent).");
   struct State {
     std::string dir, sessions, workflow_dir = PBDVR_SOURCE_DIR "/workflow";
     bool overwrite = false;
@@ -258,12 +258,10 @@ void AddInspect(CLI::App* group) {
       "inspect",
       "Validate a session (as `pbdvr validate`) and write its summary (as `pbdvr info`) as "
       "JSON; a session with problems is an error (exit 1, nothing written)");
-  cmd->footer(
-      "Example:\n"
-      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db --overwrite && "
-      "pbdvr workflow inspect /tmp/a.db -o /tmp/a.json\n"
-      "JSON: session, schema_version, meta, kind, duration_s, devices (kind, model, rate_hz,\n"
-      "samples), events (count per kind), objects, gaps, valid (true).");
+  SetExamples(cmd,
+              {"pbdvr synth ch4-exp1 --seed 1 -o a.db", "pbdvr workflow inspect a.db -o a.json"},
+              "JSON: session, schema_version, meta, kind, duration_s, devices (kind, model, "
+              "rate_hz,\nsamples), events (count per kind), objects, gaps, valid (true).");
   struct State : StageFlags<session::ValidateOptions> {
     std::string path, out;
   };
@@ -293,6 +291,11 @@ void AddCommands_workflow(CLI::App& app, Context& ctx) {
       GetOrAddGroup(app, "workflow",
                     "Batch reprocessing of a study with Snakemake (workflow/README.md): set up a "
                     "study folder, inspect sessions, study tables, sweep comparisons");
+  SetExamples(group,
+              {"pbdvr synth cohort --subjects 3 --sessions-per-subject 3 --seed 1 -o study",
+               "pbdvr workflow init study-run --sessions study",
+               "pbdvr workflow inspect study/sessions/s01_1_routes.db -o s01_1.json"},
+              "Then: cd study-run && snakemake -j 2 (workflow/README.md).");
   AddInit(group);
   AddInspect(group);
   (void)ctx;

@@ -143,13 +143,15 @@ void AddTables(CLI::App* group) {
       "Study tables from the workflow's per-session outputs: per subject and per condition "
       "(sessions, demonstrations, grasp recognition, peg-in-hole success) as CSV, Markdown, "
       "LaTeX");
-  cmd->footer(
-      "Example (after the `pbdvr workflow init --help` example and cd /tmp/study-run &&\n"
-      "snakemake -j 2):\n"
-      "  pbdvr workflow tables --manifest /tmp/study-run/manifest.csv \\\n"
-      "    --results /tmp/study-run/results/sessions -o /tmp/tables\n"
-      "Reads results/<session stem>/info.json and demos.csv | postures.csv | trials.csv by the\n"
-      "manifest's kind; writes subjects.{csv,md,tex} and conditions.{csv,md,tex}.");
+  SetExamples(
+      cmd,
+      {"pbdvr synth cohort --subjects 1 --sessions-per-subject 1 --seed 1 -o study",
+       "pbdvr workflow inspect study/sessions/s01_1_routes.db -o results/s01_1_routes/info.json",
+       "pbdvr demos study/sessions/s01_1_routes.db -o results/s01_1_routes/demos.csv",
+       "pbdvr workflow tables --manifest study/manifest.csv --results results -o tables"},
+      "Reads results/<session stem>/info.json and demos.csv | postures.csv | trials.csv by "
+      "the\nmanifest's kind (the per-session steps of the Snakefile, here by hand); "
+      "writes\nsubjects.{csv,md,tex} and conditions.{csv,md,tex}.");
   struct State {
     std::string manifest, results, out;
     std::vector<std::string> predictions;
@@ -244,12 +246,14 @@ void AddCompare(CLI::App* group) {
       "compare",
       "Comparison table of a parameter sweep: one row per learn output folder, named by its "
       "parent folder KEY=VALUE,KEY=VALUE (as the workflow's sweep writes them)");
-  cmd->footer(
-      "Example (after the `pbdvr workflow init --help` example and cd /tmp/study-run &&\n"
-      "snakemake -j 2, whose config has a sweep):\n"
-      "  pbdvr workflow compare /tmp/study-run/results/sweep/*/learn -o /tmp/comparison\n"
-      "Columns: the swept keys, demos, clusters, converged, trajectories, control_points,\n"
-      "length_m (means over trajectories), max_fit_error_m. Writes comparison.{csv,md,tex}.");
+  SetExamples(cmd,
+              {"pbdvr synth ch4-exp4 --seed 1 -o demos.csv",
+               "pbdvr learn demos.csv --hmm.states 8 -o sweep/hmm.states=8/learn",
+               "pbdvr learn demos.csv --hmm.states 10 -o sweep/hmm.states=10/learn",
+               "pbdvr workflow compare sweep/*/learn -o comparison"},
+              "(The folders a sweep of the workflow writes, here by hand.) Columns: the swept "
+              "keys, demos,\nclusters, converged, trajectories, control_points, length_m (means "
+              "over trajectories),\nmax_fit_error_m. Writes comparison.{csv,md,tex}.");
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("LEARN_DIR", *dirs, "learn output folders .../KEY=VALUE,.../learn")->required();

@@ -28,9 +28,8 @@ int main(int argc, char** argv) {
       "pbdvr"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(kVersion));
-  app.footer(
-      "Example:\n"
-      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db && pbdvr info /tmp/a.db\n"
+  cli::SetExamples(
+      &app, {"pbdvr synth ch4-exp4 --seed 1 -o demos.csv", "pbdvr learn demos.csv -o learned"},
       "Exit status: 0 success, 1 bad input or problems found, 2 usage error.");
   // Global, and accepted after the command too (fallthrough): `pbdvr learn ... --threads 2`.
   // Applied as soon as it is parsed, before any command's callback runs.
