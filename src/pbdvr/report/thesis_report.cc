@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -170,13 +171,31 @@ std::string BuildThesisReport(const std::string& out_dir, const ReportOptions& o
   ThesisReport report(dir, options);
   const auto& chapters = Chapters();
   {
+    // On a terminal: chapters done of all, elapsed time, and the chapters being built.
     Progress progress("report", chapters.size());
     std::mutex progress_mutex;
+    std::set<size_t> running;
+    size_t done = 0;
+    auto update = [&] {
+      std::string names;
+      for (size_t c : running) {
+        const std::string& n = chapters[c].name;
+        names += (names.empty() ? "building " : ", ") + n.substr(0, n.find(':'));
+      }
+      progress.Set(done, names);
+    };
     std::vector<ThesisReport> parts(chapters.size(), ThesisReport(dir, options));
     ParallelFor(chapters.size(), [&](size_t c) {
+      {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        running.insert(c);
+        update();
+      }
       chapters[c].build(parts[c]);
       const std::lock_guard<std::mutex> lock(progress_mutex);
-      progress.Tick();
+      running.erase(c);
+      ++done;
+      update();
     });
     for (const auto& part : parts) report.Absorb(part);
   }
