@@ -20,20 +20,18 @@
 // their own process group (background jobs of a line are stopped when it ends), stdin from
 // /dev/null, a time limit each.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
-
-#include <fcntl.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -43,6 +41,8 @@ extern char** environ;
 #include <gtest/gtest.h>
 
 #include "cli_util.h"
+
+extern char** environ;  // the environment the examples inherit (PATH changed)
 
 namespace pbdvr::testing {
 namespace {
@@ -267,26 +267,37 @@ struct Page {
   std::string not_run;  // why its examples are not run, or empty
 };
 
+// Every page of the command tree, level by level (pbdvr, its commands, their subcommands),
+// each level's --help texts read two at a time.
 std::vector<Page> WalkHelp() {
   std::vector<Page> pages;
-  std::vector<std::vector<std::string>> todo = {{}};
-  while (!todo.empty()) {
-    const auto words = todo.front();
-    todo.erase(todo.begin());
-    auto args = words;
-    args.push_back("--help");
-    const RunResult r = RunPbdvr(args);
-    std::string path;
-    for (const auto& w : words) path += (path.empty() ? "" : " ") + w;
-    EXPECT_EQ(r.exit_code, 0) << "pbdvr " << path << " --help: " << r.err;
-    const HelpSection section = HelpExamples(r.out);
-    pages.push_back({path, section.commands, section.not_run});
-    size_t at = 0;
-    for (const auto& sub : Subcommands(r.out)) {
-      auto next = words;
-      next.push_back(sub);
-      todo.insert(todo.begin() + static_cast<long>(at++), next);  // depth first, in order
+  std::vector<std::vector<std::string>> level = {{}};
+  while (!level.empty()) {
+    std::vector<RunResult> helps(level.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t k; (k = next++) < level.size();) {
+        auto args = level[k];
+        args.push_back("--help");
+        helps[k] = RunPbdvr(args);
+      }
+    };
+    std::thread a(worker), b(worker);
+    a.join();
+    b.join();
+    std::vector<std::vector<std::string>> below;
+    for (size_t k = 0; k < level.size(); ++k) {
+      std::string path;
+      for (const auto& w : level[k]) path += (path.empty() ? "" : " ") + w;
+      EXPECT_EQ(helps[k].exit_code, 0) << "pbdvr " << path << " --help: " << helps[k].err;
+      const HelpSection section = HelpExamples(helps[k].out);
+      pages.push_back({path, section.commands, section.not_run});
+      for (const auto& sub : Subcommands(helps[k].out)) {
+        below.push_back(level[k]);
+        below.back().push_back(sub);
+      }
     }
+    level = below;
   }
   return pages;
 }
