@@ -17,11 +17,11 @@ void AddCommands_calibrate_registration(CLI::App& app, Context& ctx) {
       GetOrAddGroup(app, "calibrate", "Calibrations: glove sensors, tracker registration");
   SetExamples(
       group,
-      {"pbdvr calibrate registration datasets/examples/registration_pairs.csv -o registration.json",
-       "pbdvr synth ch3-exp2 --seed 1 -o take.db",
-       "pbdvr grasping take.db --registration registration.json --scene "
-       "datasets/scenes/ch3-exp2.json --recompute -o take_world.db"},
-      "Glove calibration needs the glove on a hand: pbdvr calibrate glove --help.");
+      {"pbdvr calibrate registration datasets/examples/registration_pairs.csv -o "
+       "registration.json"},
+      "The registration takes a capture's tracker frame into its scene's (--registration of\n"
+      "pbdvr grasping and pbdvr tasks). Glove calibration needs the glove on a hand: pbdvr\n"
+      "calibrate glove --help.");
   auto* cmd = group->add_subcommand(
       "registration",
       "world_from_transmitter from point pairs (CSV tracker_x,tracker_y,tracker_z,world_x,"
