@@ -88,6 +88,27 @@ TEST(FixturesCli, TwoSessionsOfOneSubjectNameTheSessions) {
   EXPECT_FALSE(Exists(tmp.Path("t.csv")));
 }
 
+// `synth ch6-session --subject` names the session's subject: two subjects, one trials file.
+TEST(FixturesCli, SessionsOfTwoSubjectsMakeOneTrialsFile) {
+  TempDir tmp;
+  for (const char* subject : {"s01", "s02"}) {
+    const auto r = RunPbdvr({"synth", "ch6-session", "--seed", subject[2] == '1' ? "1" : "2",
+                             "--subject", subject, "-o", tmp.Path(std::string(subject) + ".db")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(std::string("subject ") + subject), std::string::npos) << r.out;
+  }
+  const auto r = RunPbdvr(
+      {"fixtures", "trials", tmp.Path("s01.db"), tmp.Path("s02.db"), "-o", tmp.Path("t.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string trials = ReadText(tmp.Path("t.csv"));
+  EXPECT_NE(trials.find(",s01,"), std::string::npos) << trials.substr(0, 300);
+  EXPECT_NE(trials.find(",s02,"), std::string::npos) << trials.substr(0, 300);
+  // Only per-subject generators take it.
+  EXPECT_EQ(RunPbdvr({"synth", "ch4-exp1", "--subject", "s01", "-o", tmp.Path("a.db")}).exit_code,
+            2);
+  EXPECT_FALSE(Exists(tmp.Path("a.db")));
+}
+
 TEST(FixturesCli, BadInputOneLineNoOutput) {
   TempDir tmp;
   struct Case {

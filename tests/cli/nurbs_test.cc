@@ -86,6 +86,15 @@ TEST(NurbsCli, FitEvalEditInfoTrajectory) {
     }
   }
 
+  // --move is repeatable: two control points in one edit.
+  r = RunPbdvr({"nurbs", "edit", dir.Path("lsq.json"), "--move", "3", "0", "0", "0.05", "--move",
+                "4", "0.01", "0", "0", "-o", dir.Path("edited2.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto edited2 = nlohmann::json::parse(ReadText(dir.Path("edited2.json")));
+  EXPECT_EQ(edited2["control_points"][3], edited["control_points"][3]);
+  EXPECT_NEAR(edited2["control_points"][4][0].get<double>(),
+              curve["control_points"][4][0].get<double>() + 0.01, 1e-12);
+
   r = RunPbdvr({"nurbs", "info", dir.Path("lsq.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("degree            3"), std::string::npos) << r.out;
