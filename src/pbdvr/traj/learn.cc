@@ -231,8 +231,11 @@ LearnResult RunLearn(const LearnOptions& options,
   progress.Set(0, "clustering");
   r.clusters = RunClusterStage(options.clustering, demos);
   progress.Set(1, "HMM selection");
-  r.selection = SelectConsistent(options.select, options.features, r.clusters.equalized,
-                                 r.clusters.clustering.labels);
+  r.selection = SelectConsistent(
+      options.select, options.features, r.clusters.equalized, r.clusters.clustering.labels,
+      [&](size_t done, size_t total) {
+        progress.Set(1, fmt::format("HMM selection, {} of {} clusters", done, total));
+      });
   progress.Set(2, "NURBS fit");
   if (options.fit_trajectories) {
     // One independent fit per cluster, each into its own slot (the first failing cluster's

@@ -74,7 +74,8 @@ void SelectionOptions::Describe(OptionRegistry& registry, std::string_view secti
 
 SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureOptions& features,
                                  const std::vector<Eigen::MatrixXd>& demos,
-                                 const std::vector<int>& labels) {
+                                 const std::vector<int>& labels,
+                                 const std::function<void(size_t, size_t)>& on_cluster) {
   for (const std::string& problem :
        {options.Check(), features.stft.Check(), features.vq.Check(), features.hmm.Check()}) {
     if (!problem.empty()) Fail("{}", problem);
@@ -114,6 +115,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
 
   int trained = 0, skipped = 0;
   for (size_t c = 0; c < members.size(); ++c) {
+    if (on_cluster) on_cluster(c, members.size());
     ClusterSelection sel;
     sel.cluster = static_cast<int>(c) + 1;
     const std::vector<int>& idx = members[c];
@@ -168,6 +170,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
     ++trained;
     result.clusters.push_back(std::move(sel));
   }
+  if (on_cluster) on_cluster(members.size(), members.size());
   result.summary = fmt::format(
       "{} mode: {} frames per demo, codebooks of {} code words; {} cluster(s) trained, {} "
       "skipped (fewer than n = {})",

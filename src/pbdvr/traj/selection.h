@@ -15,6 +15,7 @@
 //   discrete    the same symbols, one categorical emission per axis, product over the axes.
 //   continuous  the magnitude spectra themselves (3 x bins values), Gaussian mixtures.
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,9 +74,11 @@ struct SelectionResult {
 
 // `demos`: equalized demonstrations, each N x 3 (metres); `labels`: 1-based cluster of each.
 // Throws pbdvr::Error for invalid options, demos shorter than one STFT window, fewer STFT
-// frames than HMM states, or labels that do not match the demos.
+// frames than HMM states, or labels that do not match the demos. `on_cluster(done, total)`, when
+// given, is called on the calling thread as the clusters are done (for a progress line).
 SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureOptions& features,
                                  const std::vector<Eigen::MatrixXd>& demos,
-                                 const std::vector<int>& labels);
+                                 const std::vector<int>& labels,
+                                 const std::function<void(size_t, size_t)>& on_cluster = {});
 
 }  // namespace pbdvr::traj
