@@ -38,7 +38,12 @@ void AddCommands_calibrate_glove(CLI::App& app, Context& ctx) {
   cmd->add_flag("--overwrite", st->overwrite, "replace an existing calibration file");
   st->options.Describe(st->registry, "calibrate");
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
-  cmd->footer("Example:\n  pbdvr calibrate glove --glove /dev/ttyUSB0 -o me.json");
+  SetExamples(cmd,
+              {"pbdvr emulate cyberglove --link glove --postures --duration 12 & sleep 1; "
+               "pbdvr calibrate glove --glove glove -o me.json"},
+              "With a real glove: --glove /dev/ttyUSB0, and press Enter once each posture is "
+              "held. The emulator's --postures holds them for 1.5 s each, this command's "
+              "settle_s + hold_s (docs/capture.md).");
   cmd->callback([st] {
     st->binding->Resolve();
     if (const std::string p = st->options.Check(); !p.empty()) throw UsageError(p);

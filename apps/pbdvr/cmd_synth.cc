@@ -51,11 +51,9 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       "synth",
       "Synthetic sessions from the human motion and device models: 'pbdvr synth list' shows "
       "the generators, 'pbdvr synth NAME --seed S -o OUT' runs one");
-  cmd->footer(
-      "Examples:\n"
-      "  pbdvr synth list\n"
-      "  pbdvr synth ch4-exp1 --seed 1 -o /tmp/a.db\n"
-      "  pbdvr synth cohort --subjects 5 --sessions-per-subject 4 --seed 1 -o /tmp/study");
+  SetExamples(cmd, {"pbdvr synth list", "pbdvr synth ch4-exp1 --seed 1 -o a.db",
+                    "pbdvr synth ch6-session --seed 3 --subject s07 -o s07.db",
+                    "pbdvr synth cohort --subjects 5 --sessions-per-subject 4 --seed 1 -o study"});
   struct State {
     std::string name;
     std::string seed = "1";
@@ -63,6 +61,7 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
     bool overwrite = false;
     int subjects = 0, sessions_per_subject = 0;
     std::string from;
+    std::string subject;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("NAME", st->name, "generator name, or 'list' (also LIST)")->required();
@@ -79,6 +78,8 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
   cmd->add_option("--from", st->from,
                   "generators that measure a session (registration-pairs): that session")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--subject", st->subject,
+                  "per-subject generators (ch6-session): the subject id of the session");
   cmd->callback([st] {
     if (st->name == "list" || st->name == "LIST") {
       PrintList();
@@ -98,6 +99,10 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       throw UsageError("synth " + st->name + ": --from applies to registration-pairs only");
     }
     request.from = st->from;
+    if (!st->subject.empty() && !generator.per_subject) {
+      throw UsageError("synth " + st->name + ": --subject applies to per-subject generators only");
+    }
+    request.subject = st->subject;
     request.subjects = st->subjects;
     request.sessions_per_subject = st->sessions_per_subject;
     if (!request.overwrite && std::filesystem::exists(request.out)) {

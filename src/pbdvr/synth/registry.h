@@ -18,6 +18,9 @@ struct GeneratorRequest {
   int sessions_per_subject = 0;  // --sessions-per-subject K
   // Generators that measure an existing session (Generator::needs_session): --from SESSION.
   std::string from;
+  // Per-subject generators only (Generator::per_subject): the subject id written to the
+  // session's meta; empty = the generator's default.
+  std::string subject;  // --subject ID
 };
 
 struct Generator {
@@ -27,6 +30,7 @@ struct Generator {
   // Writes the output atomically (temp then rename); returns a one-line summary.
   std::function<std::string(const GeneratorRequest&)> run;
   bool sized = false;          // takes --subjects / --sessions-per-subject (a whole study)
+  bool per_subject = false;    // takes --subject (one subject's session)
   bool needs_session = false;  // takes --from SESSION (measures that session's set-up)
 };
 
