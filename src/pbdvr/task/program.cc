@@ -7,6 +7,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/time.h"
 
 namespace pbdvr::task {
 namespace {
@@ -17,8 +18,6 @@ BasicTask Op(BasicOp op, std::string arg) {
   t.arg = std::move(arg);
   return t;
 }
-
-double Seconds(int64_t t_ns) { return static_cast<double>(t_ns) * 1e-9; }
 
 Eigen::Isometry3d WithYaw(const Eigen::Isometry3d& p, double yaw) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -178,8 +177,8 @@ Json ProgramToJson(const Program& p) {
                      {"type", std::string(TaskTypeName(s.task.type))},
                      {"object", s.task.object},
                      {"target", s.task.target},
-                     {"grasp_t_s", Seconds(s.task.grasp_t_ns)},
-                     {"release_t_s", Seconds(s.task.release_t_ns)},
+                     {"grasp_t_s", NsToSeconds(s.task.grasp_t_ns)},
+                     {"release_t_s", NsToSeconds(s.task.release_t_ns)},
                      {"demonstrated",
                       {{"pick_pose", PoseToJson(s.task.pick_pose)},
                        {"place_pose", PoseToJson(s.task.place_pose)},
@@ -192,7 +191,7 @@ Json ProgramToJson(const Program& p) {
   for (const auto& i : p.issues) {
     issues.push_back({{"kind", std::string(IssueKindName(i.kind))},
                       {"object", i.object},
-                      {"t_s", Seconds(i.t_ns)},
+                      {"t_s", NsToSeconds(i.t_ns)},
                       {"failure", IsFailure(i.kind)},
                       {"message", i.message}});
   }
@@ -223,7 +222,7 @@ std::string ProgramListing(const Program& p) {
     out += fmt::format("\n{}. {}({}{}) demonstrated {:.2f}-{:.2f} s\n", k + 1,
                        TaskTypeName(s.task.type), s.task.object,
                        s.task.target.empty() ? "" : ", " + s.task.target,
-                       Seconds(s.task.grasp_t_ns), Seconds(s.task.release_t_ns));
+                       NsToSeconds(s.task.grasp_t_ns), NsToSeconds(s.task.release_t_ns));
     for (size_t i = 0; i < s.basic.size(); ++i) {
       const BasicTask& b = s.basic[i];
       std::string value;

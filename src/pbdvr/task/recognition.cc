@@ -9,6 +9,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/time.h"
 
 namespace pbdvr::task {
 namespace {
@@ -16,8 +17,6 @@ namespace {
 using scene::Role;
 using scene::SceneObject;
 using scene::Shape;
-
-double Seconds(int64_t t_ns) { return static_cast<double>(t_ns) * 1e-9; }
 
 class PoseTimeline {
  public:
@@ -173,7 +172,7 @@ RecognitionResult RecogniseTasks(const RecognitionOptions& options,
     const auto& e = demo.events[i];
     if (e.kind != "grasp" && e.kind != "release") continue;
     const std::string where =
-        fmt::format("event {} ({} at t = {:.3f} s)", i + 1, e.kind, Seconds(e.t_ns));
+        fmt::format("event {} ({} at t = {:.3f} s)", i + 1, e.kind, NsToSeconds(e.t_ns));
     if (e.t_ns < last_t) Fail("{}: events are not in time order", where);
     last_t = e.t_ns;
     const SceneObject& o = scene.Require(e.object, where);
@@ -192,7 +191,7 @@ RecognitionResult RecogniseTasks(const RecognitionOptions& options,
   for (size_t i = 0; i < events.size(); ++i) {
     const session::Event& e = *events[i];
     const std::string where =
-        fmt::format("{} of '{}' at t = {:.3f} s", e.kind, e.object, Seconds(e.t_ns));
+        fmt::format("{} of '{}' at t = {:.3f} s", e.kind, e.object, NsToSeconds(e.t_ns));
     if (e.kind == "grasp") {
       if (!held.empty()) Fail("{}: '{}' is still held", where, held);
       held = e.object;
@@ -225,7 +224,7 @@ RecognitionResult RecogniseTasks(const RecognitionOptions& options,
     if (!place.supported) {
       const bool regrasp = i + 1 < events.size() && events[i + 1]->kind == "grasp" &&
                            events[i + 1]->object == e.object &&
-                           Seconds(events[i + 1]->t_ns - e.t_ns) <= options.regrasp_window_s;
+                           NsToSeconds(events[i + 1]->t_ns - e.t_ns) <= options.regrasp_window_s;
       const double speed = HandSpeed(e);
       const double clearance = z - scene.Require(e.object, "").HalfHeight() - scene.table_z_m();
       if (regrasp) {
@@ -235,7 +234,7 @@ RecognitionResult RecogniseTasks(const RecognitionOptions& options,
              fmt::format("{}: released {:.3f} m above the table with no support "
                          "and regrasped {:.2f} s later: merged with the next "
                          "release",
-                         where, clearance, Seconds(events[i + 1]->t_ns - e.t_ns))});
+                         where, clearance, NsToSeconds(events[i + 1]->t_ns - e.t_ns))});
       } else if (speed > options.drop_speed_m_s) {
         result.issues.push_back(
             {IssueKind::kDropped, e.object, e.t_ns,
