@@ -41,7 +41,7 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/version.
 # Modules, bottom-up (DESIGN.md). A module may use only those listed before it; the
 # dependency edges themselves are declared in each module's CMakeLists.txt.
 set(PBDVR_MODULES core session devices capture signal hmm nurbs traj hand scene task robot
-                  grasp stats fixtures export bridge synth report)
+                  grasp stats guidance export bridge synth report)
 # Development aid: -DPBDVR_ONLY="core;session" builds just those modules, and
 # -DPBDVR_ONLY_COMMANDS="session;run" just those CLI groups (and their CLI tests).
 set(PBDVR_ONLY "" CACHE STRING "Build only these modules (empty: all)")

@@ -14,7 +14,7 @@ set_target_properties(pbdvr_python PROPERTIES
 target_include_directories(pbdvr_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(pbdvr_python PRIVATE pbdvr_session pbdvr_signal pbdvr_hmm pbdvr_nurbs
                                            pbdvr_traj pbdvr_robot pbdvr_grasp pbdvr_stats
-                                           pbdvr_fixtures)
+                                           pbdvr_guidance)
 # The static libraries' symbols stay inside the module (hidden), so two extension modules
 # built from pbdvr never clash and the linker may bind them locally.
 target_link_options(pbdvr_python PRIVATE -Wl,--exclude-libs,ALL)
@@ -23,7 +23,7 @@ target_link_options(pbdvr_python PRIVATE -Wl,--exclude-libs,ALL)
 # (and theirs) are built with -fPIC when the module is built (same compile time, and the CLI
 # and tests link the same objects; Debian's default -fPIE objects cannot go into a .so, their
 # thread_local and extern data accesses use executable-only relocations).
-foreach(m core session hand signal hmm nurbs traj scene task robot grasp stats fixtures)
+foreach(m core session hand signal hmm nurbs traj scene task robot grasp stats guidance)
   if(TARGET pbdvr_${m})
     set_target_properties(pbdvr_${m} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()

@@ -14,16 +14,16 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/progress.h"
-#include "pbdvr/fixtures/analysis.h"
-#include "pbdvr/fixtures/fitts.h"
-#include "pbdvr/fixtures/session_trials.h"
+#include "pbdvr/guidance/analysis.h"
+#include "pbdvr/guidance/fitts.h"
+#include "pbdvr/guidance/session_trials.h"
 #include "pbdvr/report/table.h"
 #include "pbdvr/session/inputs.h"
 
 namespace pbdvr::cli {
 namespace {
 
-using namespace pbdvr::fixtures;
+using namespace pbdvr::guidance;
 
 report::Table ToReportTable(const TextTable& t) {
   report::Table r;

@@ -17,7 +17,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/fixtures/trials.h"
+#include "pbdvr/guidance/trials.h"
 #include "pbdvr/grasp/evaluation.h"
 #include "pbdvr/grasp/postures.h"
 #include "pbdvr/report/table.h"
@@ -71,7 +71,7 @@ void AddDemos(const std::string& path, Tally& t) {
 }
 
 void AddTrials(const std::string& path, Tally& t) {
-  for (const auto& trial : fixtures::ReadTrialsCsv(path)) {
+  for (const auto& trial : guidance::ReadTrialsCsv(path)) {
     ++t.attempts;
     if (trial.success) {
       ++t.successes;

@@ -7,7 +7,7 @@
 #include "common.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/fixtures/fitts.h"
+#include "pbdvr/guidance/fitts.h"
 #include "pbdvr/grasp/classifier.h"
 #include "pbdvr/grasp/evaluation.h"
 #include "pbdvr/grasp/postures.h"
@@ -245,10 +245,10 @@ void BindStats(py::module_& m) {
   m.def(
       "fitts",
       [](const std::string& path, double max_id) {
-        fixtures::FittsOptions o;
+        guidance::FittsOptions o;
         o.max_id = max_id;
         RequireValid(o.Check());
-        const auto r = fixtures::FitFitts(o, fixtures::ReadFittsInput(path));
+        const auto r = guidance::FitFitts(o, guidance::ReadFittsInput(path));
         py::list rows;
         for (const auto& row : r.rows) {
           py::dict d = LineDict(row.fit);

@@ -14,8 +14,8 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
-#include "pbdvr/fixtures/session_trials.h"
-#include "pbdvr/fixtures/simulation.h"
+#include "pbdvr/guidance/session_trials.h"
+#include "pbdvr/guidance/simulation.h"
 #include "pbdvr/grasp/session_postures.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/inspect.h"
@@ -169,8 +169,8 @@ TEST(Cohort, GraspsCarryTheChapter5LabelsInOrder) {
   }
 }
 
-void CheckTrials(const std::vector<fixtures::Trial>& got,
-                 const std::vector<fixtures::Trial>& expected, const CohortSession& s) {
+void CheckTrials(const std::vector<guidance::Trial>& got,
+                 const std::vector<guidance::Trial>& expected, const CohortSession& s) {
   ASSERT_EQ(got.size(), expected.size()) << s.path;
   ASSERT_GT(expected.size(), 15u);  // 2 levels x at least 2 fixtures x at least 4 attempts
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -191,15 +191,15 @@ TEST(Cohort, FixtureTrialsAreTheSimulatedOutcomes) {
   for (const auto& s : PlanCohort(o)) {
     if (s.kind != "fixtures") continue;
     experiments.push_back(s.experiment);
-    const auto result = fixtures::TrialsFromSession({}, t.Path("s/" + s.path));
+    const auto result = guidance::TrialsFromSession({}, t.Path("s/" + s.path));
     Rng rng(s.seed);
-    fixtures::SimulationOptions sim;
+    guidance::SimulationOptions sim;
     sim.experiment = s.experiment;
     sim.subjects = s.experiment == 3 ? 2 : 1;  // experiment 3 splits its subjects in two
     sim.random_seed = rng.NextU64();
-    std::vector<fixtures::Trial> expected;
+    std::vector<guidance::Trial> expected;
     std::set<double> levels;
-    const auto trials = fixtures::SimulateExperiment(sim).trials;
+    const auto trials = guidance::SimulateExperiment(sim).trials;
     for (const auto& trial : trials) {
       if (trial.subject != trials.front().subject) continue;
       if (!levels.count(trial.id) && levels.size() == 2) break;

@@ -1,7 +1,7 @@
 // Chapter 6 of the regenerated report: the evaluation of virtual fixtures. Tables 6.8 and 6.9
 // are recomputed from the thesis's own published means (tables 6.2 and 6.3, entered in
 // datasets/thesis/); every other table and figure comes from the synthetic experiments
-// `ch6-exp1..3` (pbdvr::fixtures::SimulateExperiment) run through the same analysis as real
+// `ch6-exp1..3` (pbdvr::guidance::SimulateExperiment) run through the same analysis as real
 // trials, with the thesis's numbers beside ours.
 
 #include <cmath>
@@ -14,17 +14,17 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
-#include "pbdvr/fixtures/analysis.h"
-#include "pbdvr/fixtures/fitts.h"
-#include "pbdvr/fixtures/peg_in_hole.h"
-#include "pbdvr/fixtures/simulation.h"
+#include "pbdvr/guidance/analysis.h"
+#include "pbdvr/guidance/fitts.h"
+#include "pbdvr/guidance/peg_in_hole.h"
+#include "pbdvr/guidance/simulation.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/stats/descriptive.h"
 
 namespace pbdvr::report {
 namespace {
 
-using namespace pbdvr::fixtures;
+using namespace pbdvr::guidance;
 
 const std::string kThesisDir = std::string(PBDVR_SOURCE_DIR) + "/datasets/thesis/";
 

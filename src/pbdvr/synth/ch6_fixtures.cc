@@ -1,5 +1,5 @@
 // Generators of thesis chapter 6 (virtual fixtures): ch6-exp1, ch6-exp2, ch6-exp3 write the
-// trials CSV of the three peg-in-hole experiments (pbdvr::fixtures::SimulateExperiment, the
+// trials CSV of the three peg-in-hole experiments (pbdvr::guidance::SimulateExperiment, the
 // protocol and subject performance model documented in datasets/README.md); ch6-session writes
 // one subject's experiment 1 as a session (grasp/release events, peg and container poses,
 // fixture_on/off events) for `pbdvr fixtures trials`.
@@ -16,8 +16,8 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
-#include "pbdvr/fixtures/peg_in_hole.h"
-#include "pbdvr/fixtures/simulation.h"
+#include "pbdvr/guidance/peg_in_hole.h"
+#include "pbdvr/guidance/simulation.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/registry.h"
 
@@ -34,12 +34,12 @@ void CheckOut(const GeneratorRequest& r, const std::string& name) {
 std::string WriteTrials(const GeneratorRequest& r, int experiment) {
   const std::string name = fmt::format("ch6-exp{}", experiment);
   CheckOut(r, name);
-  fixtures::SimulationOptions options;
+  guidance::SimulationOptions options;
   options.experiment = experiment;
   options.random_seed = r.seed;
-  const auto result = fixtures::SimulateExperiment(options);
+  const auto result = guidance::SimulateExperiment(options);
   AtomicFile out(r.out);
-  fixtures::WriteTrialsCsv(out.stream(), result.trials);
+  guidance::WriteTrialsCsv(out.stream(), result.trials);
   out.Commit();
   return fmt::format("{}: {} written to {}", name, result.summary, r.out);
 }
@@ -55,13 +55,13 @@ Eigen::Isometry3d At(const Eigen::Vector3d& p) {
 // (uniform over its disc) for a success, 1 to 2.5 tolerances away for an error.
 std::string WriteSession(const GeneratorRequest& r) {
   CheckOut(r, "ch6-session");
-  fixtures::SimulationOptions options;
+  guidance::SimulationOptions options;
   options.experiment = 1;
   options.subjects = 1;
   options.random_seed = r.seed;
-  const auto sim = fixtures::SimulateExperiment(options);
+  const auto sim = guidance::SimulateExperiment(options);
   const double peg_r = options.peg_radius_m;
-  const Eigen::Vector3d start(0.0, 0.0, 0.05), hole_centre(fixtures::kStartDistanceM, 0.0, 0.0);
+  const Eigen::Vector3d start(0.0, 0.0, 0.05), hole_centre(guidance::kStartDistanceM, 0.0, 0.0);
   session::WriterOptions wo;
   wo.overwrite = r.overwrite;
   auto w = session::SessionWriter::Create(r.out, wo);
@@ -73,7 +73,7 @@ std::string WriteSession(const GeneratorRequest& r) {
   // The container's inner radius changes with the level: each trial_start names it.
   w->AddObject({"container", "container", "container",
                 fmt::format("{{\"radius\":{},\"height\":0.08}}",
-                            fixtures::HoleRadiusForIndex(5.81, peg_r, 1.0)),
+                            guidance::HoleRadiusForIndex(5.81, peg_r, 1.0)),
                 At(hole_centre)});
   Rng rng = Rng::Derive(r.seed, 77);
   int64_t t = 1'000'000'000;
@@ -81,7 +81,7 @@ std::string WriteSession(const GeneratorRequest& r) {
   std::tuple<double, std::string> task{-1.0, ""};
   for (const auto& trial : sim.trials) {
     if (trial.id > 6.23) break;
-    const double hole = fixtures::HoleRadiusForIndex(trial.id, peg_r, 1.0);
+    const double hole = guidance::HoleRadiusForIndex(trial.id, peg_r, 1.0);
     const double tolerance = hole - peg_r;
     if (task != std::make_tuple(trial.id, trial.fixture)) {
       task = {trial.id, trial.fixture};

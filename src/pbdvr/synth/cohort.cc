@@ -15,8 +15,8 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/core/random.h"
-#include "pbdvr/fixtures/peg_in_hole.h"
-#include "pbdvr/fixtures/simulation.h"
+#include "pbdvr/guidance/peg_in_hole.h"
+#include "pbdvr/guidance/simulation.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/ch5_grasp.h"
 #include "pbdvr/synth/device_noise.h"
@@ -192,19 +192,19 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
   auto w = NewSession(path, s, "synthetic cohort: peg-in-hole trials (thesis ch. 6)");
   w->SetMeta("experiment", std::to_string(s.experiment));
   const double alpha = s.experiment == 1 ? 1.0 : 2.0;  // acceptability zone (thesis 6.3)
-  fixtures::SimulationOptions sim_options;
+  guidance::SimulationOptions sim_options;
   sim_options.experiment = s.experiment;
   sim_options.subjects = s.experiment == 3 ? 2 : 1;  // experiment 3 splits its subjects in two
   sim_options.random_seed = rng.NextU64();
-  const auto sim = fixtures::SimulateExperiment(sim_options);
+  const auto sim = guidance::SimulateExperiment(sim_options);
   const std::string& first_subject = sim.trials.front().subject;
   const double peg_r = sim_options.peg_radius_m;
-  const Eigen::Vector3d start(0.0, 0.0, 0.05), hole(fixtures::kStartDistanceM, 0.0, 0.0);
+  const Eigen::Vector3d start(0.0, 0.0, 0.05), hole(guidance::kStartDistanceM, 0.0, 0.0);
   w->AddObject({"peg", "graspable", "cylinder",
                 fmt::format("{{\"radius\":{},\"height\":0.1}}", peg_r), At(start)});
   w->AddObject({"container", "container", "container",
                 fmt::format("{{\"radius\":{},\"height\":0.08}}",
-                            fixtures::HoleRadiusForIndex(sim.trials.front().id, peg_r, alpha)),
+                            guidance::HoleRadiusForIndex(sim.trials.front().id, peg_r, alpha)),
                 At(hole)});
   int64_t t = 1'000'000'000;
   std::pair<double, std::string> task{-1.0, ""};
@@ -215,7 +215,7 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
       if (levels.size() == 2) break;
       levels.push_back(trial.id);
     }
-    const double hole_r = fixtures::HoleRadiusForIndex(trial.id, peg_r, alpha);
+    const double hole_r = guidance::HoleRadiusForIndex(trial.id, peg_r, alpha);
     if (task != std::make_pair(trial.id, trial.fixture)) {
       task = {trial.id, trial.fixture};
       w->AddEvent({t, "trial_start", "",

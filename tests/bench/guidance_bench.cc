@@ -2,13 +2,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include "pbdvr/fixtures/analysis.h"
-#include "pbdvr/fixtures/fitts.h"
-#include "pbdvr/fixtures/simulation.h"
+#include "pbdvr/guidance/analysis.h"
+#include "pbdvr/guidance/fitts.h"
+#include "pbdvr/guidance/simulation.h"
 
 namespace {
 
-using namespace pbdvr::fixtures;
+using namespace pbdvr::guidance;
 
 void BM_SimulateExperiment1(benchmark::State& state) {
   SimulationOptions o;
