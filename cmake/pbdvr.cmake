@@ -37,6 +37,7 @@ endfunction()
 
 # pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
 #   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
+#   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders).
 function(pbdvr_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT PBDVR_BUILD_TESTS)
@@ -47,7 +48,7 @@ function(pbdvr_add_test name)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} pbdvr_testing GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PBDVR_BINARY="$<TARGET_FILE:pbdvr>")

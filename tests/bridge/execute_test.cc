@@ -15,6 +15,7 @@
 
 #include "pbdvr/bridge/execute.h"
 #include "pbdvr/core/json.h"
+#include "testing/temp_dir.h"
 
 extern char** environ;
 
@@ -68,23 +69,22 @@ class ServerProcess {
 class Execute : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("pbdvr-bridge-" + std::to_string(getpid()));
-    fs::create_directories(dir_);
+    dir_ = std::make_unique<pbdvr::testing::TempDir>();
     ASSERT_EQ(RunCli({"synth", "ch3-exp1", "--seed", "1", "-o", Path("c1.db")}), 0);
     ASSERT_EQ(RunCli({"tasks", Path("c1.db"), "--workspace", "datasets/scenes/ch3-exp1.json", "-o",
                       Path("program.json")}),
               0);
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
-  static std::string Path(const std::string& n) { return (dir_ / n).string(); }
-  static fs::path dir_;
+  static void TearDownTestSuite() { dir_.reset(); }
+  static std::string Path(const std::string& n) { return dir_->Path(n); }
+  static std::unique_ptr<pbdvr::testing::TempDir> dir_;
 };
-fs::path Execute::dir_;
+std::unique_ptr<pbdvr::testing::TempDir> Execute::dir_;
 
 TEST_F(Execute, TheRobotEndsWhereSimulateEnds) {
   ASSERT_EQ(RunCli({"simulate", Path("program.json"), "--robot", "puma560", "-o", Path("sim")}), 0);
   const Json joints = ReadJsonFile(Path("sim/joints.json"));
-  ServerProcess server(dir_.string(), "40");  // the program's ~2 minutes in a few seconds
+  ServerProcess server(dir_->dir(), "40");  // the program's ~2 minutes in a few seconds
   ASSERT_GT(server.port(), 0);
   const std::string at = "127.0.0.1:" + std::to_string(server.port());
   ASSERT_EQ(RunCli({"execute", Path("program.json"), "--robot", "puma560", "--robot-server", at}),
@@ -97,7 +97,7 @@ TEST_F(Execute, TheRobotEndsWhereSimulateEnds) {
 }
 
 TEST_F(Execute, AProgramThatFailsSimulationIsNeverSent) {
-  ServerProcess server(dir_.string());
+  ServerProcess server(dir_->dir());
   const std::string at = "127.0.0.1:" + std::to_string(server.port());
   // The base 5 m away: nothing is reachable.
   EXPECT_EQ(RunCli({"execute", Path("program.json"), "--robot", "puma560", "--robot-server", at,
@@ -108,7 +108,7 @@ TEST_F(Execute, AProgramThatFailsSimulationIsNeverSent) {
 }
 
 TEST_F(Execute, KillingTheClientStopsTheRobot) {
-  ServerProcess server(dir_.string());
+  ServerProcess server(dir_->dir());
   const std::string at = "127.0.0.1:" + std::to_string(server.port());
   pid_t client = fork();
   if (client == 0) {

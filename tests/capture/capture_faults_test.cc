@@ -19,6 +19,7 @@
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::capture {
 namespace {
@@ -30,15 +31,8 @@ using devices::SentRecord;
 
 class CaptureFaults : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = "/tmp/pbdvr-capfaults-" + std::to_string(::getpid()) + "-" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string dir_;
+  std::string Path(const std::string& name) const { return dir_.Path(name); }
+  pbdvr::testing::TempDir dir_;
 };
 
 std::vector<SentRecord> Intact(const std::vector<SentRecord>& sent) {

@@ -15,6 +15,7 @@
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::capture {
 namespace {
@@ -24,13 +25,7 @@ using devices::FastrakEmulator;
 
 class CaptureTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = "/tmp/pbdvr-capture-" + std::to_string(::getpid()) + "-" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string Path(const std::string& name) const { return dir_.Path(name); }
 
   CaptureOptions Options(const CyberGloveEmulator* glove, const FastrakEmulator* tracker,
                          double duration_s) {
@@ -40,7 +35,7 @@ class CaptureTest : public ::testing::Test {
     o.duration_s = duration_s;
     return o;
   }
-  std::string dir_;
+  pbdvr::testing::TempDir dir_;
 };
 
 void ExpectValid(const std::string& path) {

@@ -10,6 +10,7 @@
 
 #include "pbdvr/core/random.h"
 #include "pbdvr/devices/emulator.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::capture {
 namespace {
@@ -121,7 +122,7 @@ TEST(GloveCalibration, GuidedSessionOverTheEmulator) {
   std::atomic<size_t> current{0};
   const auto& postures = StandardPostures();
   devices::CyberGloveEmulator emu(
-      "/tmp/pbdvr-calib-" + std::to_string(::getpid()), {}, {},
+      pbdvr::testing::SuiteTempPath("calibration", "glove"), {}, {},
       [&](int64_t) { return cg::AnglesToRaw(postures[current].angles_rad, truth); });
   emu.Start();
   devices::CyberGloveDriver driver(emu.port(), {});
@@ -143,8 +144,8 @@ TEST(GloveCalibration, GuidedSessionOverTheEmulator) {
 }
 
 TEST(GloveCalibration, FileRoundTripAndBadFiles) {
-  const std::string dir = "/tmp/pbdvr-calibfile-" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
+  const pbdvr::testing::TempDir tmp;
+  const std::string dir = tmp.dir();
   const cg::Calibration c = TrueCalibration(18, 2);
   WriteGloveCalibration(dir + "/c.json", c);
   const cg::Calibration back = ReadGloveCalibration(dir + "/c.json");
@@ -172,7 +173,6 @@ TEST(GloveCalibration, FileRoundTripAndBadFiles) {
   EXPECT_NE(
       bad(head + R"("sensors":18,"offset":)" + zeros + R"(,"gain":)" + zeros + "}").find("gain[0]"),
       std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -48,36 +48,4 @@ RunResult RunPbdvr(const std::vector<std::string>& args) {
   return r;
 }
 
-TempDir::TempDir() {
-  char tpl[] = "/tmp/pbdvr-test-XXXXXX";
-  if (!::mkdtemp(tpl)) throw std::runtime_error("mkdtemp failed");
-  dir_ = tpl;
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(dir_, ec);
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool Exists(const std::string& path) { return fs::exists(path); }
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 }  // namespace pbdvr::testing

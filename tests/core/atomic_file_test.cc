@@ -5,17 +5,18 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr {
 namespace {
 namespace fs = std::filesystem;
 
+// `name` in a new empty folder (the previous call's folder is removed).
 fs::path Fresh(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("pbdvr-atomic-" + std::to_string(::getpid())) / name;
-  fs::remove_all(p.parent_path());
-  fs::create_directories(p.parent_path());
-  return p;
+  static std::unique_ptr<pbdvr::testing::TempDir> dir;
+  dir.reset();
+  dir = std::make_unique<pbdvr::testing::TempDir>();
+  return dir->Path(name);
 }
 
 TEST(AtomicFile, NothingAppearsUntilCommit) {

@@ -13,6 +13,7 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr {
 namespace {
@@ -20,13 +21,8 @@ namespace fs = std::filesystem;
 
 class RegularFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pbdvr-regular-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  std::string Path(const std::string& name) const { return dir_.Path(name); }
+  pbdvr::testing::TempDir dir_;
 };
 
 // The message of the Error `f` throws ("" when it does not throw).

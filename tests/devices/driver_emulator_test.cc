@@ -12,12 +12,13 @@
 #include "pbdvr/devices/cyberglove_driver.h"
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/devices/fastrak_driver.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::devices {
 namespace {
 
 std::string LinkPath(const std::string& name) {
-  return "/tmp/pbdvr-devtest-" + std::to_string(::getpid()) + "-" + name;
+  return pbdvr::testing::SuiteTempPath("devices", name);
 }
 
 template <class Driver, class Rec>

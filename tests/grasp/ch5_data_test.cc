@@ -10,6 +10,7 @@
 #include "pbdvr/grasp/pregrasp.h"
 #include "pbdvr/grasp/session_postures.h"
 #include "pbdvr/synth/ch5_grasp.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::grasp {
 namespace {
@@ -103,7 +104,8 @@ TEST(Ch5GraspData, Experiment532ShapeLikeTheThesis) {
 }
 
 TEST(Ch5GraspData, DemoSessionGivesPosturesAndPregrasp) {
-  const std::string path = ::testing::TempDir() + "/ch5_demo.db";
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("ch5_demo.db");
   std::filesystem::remove(path);
   synth::WriteCh5GraspDemoSession(path, 3);
   const auto postures = PosturesFromSession({}, path);

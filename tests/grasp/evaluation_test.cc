@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "pbdvr/core/error.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::grasp {
 namespace {
@@ -75,7 +76,8 @@ TEST(GraspEvaluation, ConfusionCountsPredictions) {
 }
 
 TEST(GraspEvaluation, PredictionsCsvRoundTripAndErrors) {
-  const std::string path = ::testing::TempDir() + "/pred.csv";
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("pred.csv");
   std::vector<Prediction> p = {{"a", 1, 3, 3}, {"b", 7, 11, 5}};
   { std::ofstream(path) << PredictionsToCsv(p); }
   const auto back = ReadPredictionsCsv(path);

@@ -8,6 +8,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::hand {
 namespace {
@@ -70,7 +71,8 @@ TEST(Registration, DegenerateInputThrows) {
 }
 
 TEST(Registration, CsvColumnsAreChecked) {
-  const std::string path = ::testing::TempDir() + "/pairs_bad.csv";
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("pairs_bad.csv");
   std::ofstream(path) << "tracker_x,tracker_y,tracker_z,world_x,world_y\n1,2,3,4,5\n";
   EXPECT_THROW(ReadPointPairs(path), Error);
   std::ofstream(path) << "tracker_x,tracker_y,tracker_z,world_x,world_y,world_z\n1,2,3,4,5,6\n";

@@ -9,6 +9,7 @@
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "test_curves.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::nurbs {
 namespace {
@@ -23,11 +24,10 @@ TEST(CurveJson, RoundTripIsExact) {
     EXPECT_EQ(d.control_points(), c.control_points());
     EXPECT_EQ(d.weights(), c.weights());
   }
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "pbdvr_nurbs_io_test.json").string();
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("c.json");
   WriteCurveJson(path, testing::FullCircle(1.0));
   EXPECT_NEAR(ReadCurveJson(path).Evaluate(0.3).norm(), 1.0, 1e-13);
-  std::remove(path.c_str());
 }
 
 TEST(CurveJson, ErrorsNameTheKey) {

@@ -4,13 +4,14 @@
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/report/thesis_report.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::report {
 namespace {
 
 TEST(ThesisReport, IndexListsEveryExpectedItemWithItsStatus) {
-  const auto dir = std::filesystem::temp_directory_path() / "pbdvr-report-index-test";
-  AtomicDir out(dir.string());
+  const pbdvr::testing::TempDir dir;
+  AtomicDir out(dir.Path("report"));
   ThesisReport r(out, {});
   Item done = ExpectedItems().front();
   done.regenerated = true;

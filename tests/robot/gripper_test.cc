@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
 namespace {
@@ -143,10 +144,8 @@ TEST(Gripper, SegmentsCoverPalmAndEveryFingerLink) {
 TEST(Gripper, BadGripperFilesAreClearErrors) {
   EXPECT_THROW(LoadGripper("no-such-gripper"), UsageError);
   EXPECT_THROW(LoadGripper("puma560"), UsageError);  // an arm, not a gripper
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("pbdvr-gripper-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "g.json").string();
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("g.json");
   const std::string ok_palm = R"("palm": {"a": [0,0,0], "b": [0,0,0.01], "radius": 0.02})";
   const std::string tcp = R"("flange_from_tcp": {"t": [0,0,0.1], "q": [1,0,0,0]})";
   for (

@@ -7,6 +7,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/random.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
 namespace {
@@ -228,7 +229,8 @@ TEST(Kinematics, UnreachableTargetIsReportedNotFaked) {
 
 TEST(Model, BadModelsAreClearErrors) {
   EXPECT_THROW(LoadRobotModel("no-such-robot"), UsageError);
-  const std::string path = "/tmp/pbdvr-bad-robot.json";
+  const pbdvr::testing::TempDir dir;
+  const std::string path = dir.Path("bad-robot.json");
   std::ofstream(path)
       << R"({"joints": [{"a": 0, "alpha_deg": 0, "d": 0, "lower": 10, "upper": -10}]})";
   EXPECT_THROW(LoadRobotModel(path), Error);

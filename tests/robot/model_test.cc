@@ -11,6 +11,7 @@
 #include "pbdvr/core/random.h"
 #include "pbdvr/robot/capsules.h"
 #include "pbdvr/robot/kinematics.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
 namespace {
@@ -22,10 +23,7 @@ Eigen::VectorXd RandomQ(const RobotModel& m, Rng& rng) {
 }
 
 std::string ScratchFile(const std::string& name, const std::string& text) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("pbdvr-model-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = pbdvr::testing::SuiteTempPath("model", name);
   std::ofstream(path) << text;
   return path;
 }

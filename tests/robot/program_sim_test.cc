@@ -8,43 +8,19 @@
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/task/program.h"
+#include "testing/scenes.h"
 
 namespace pbdvr::robot {
 namespace {
 
-scene::SceneObject Box(const std::string& name, scene::Role role, const Eigen::Vector3d& size,
-                       const Eigen::Vector3d& centre) {
-  scene::SceneObject o;
-  o.name = name;
-  o.role = role;
-  o.shape = scene::Shape::kBox;
-  o.size_m = size;
-  o.world_from_object.translation() = centre;
-  return o;
-}
+using testing::At;
 
 // A 2 m table at z = 0 in front of a Puma standing at the origin; boxes a and b 5 cm wide.
 scene::Scene TinyScene() {
-  scene::Scene s;
-  s.name = "tiny";
-  s.source = "tiny.json";
-  scene::SceneObject table;
-  table.name = "table";
-  table.role = scene::Role::kTable;
-  table.shape = scene::Shape::kPlane;
-  table.size_m = Eigen::Vector3d(2, 2, 0);
-  s.objects.push_back(table);
   const Eigen::Vector3d cube(0.05, 0.05, 0.05);
-  s.objects.push_back(Box("a", scene::Role::kGraspable, cube, {0.5, -0.1, 0.025}));
-  s.objects.push_back(Box("b", scene::Role::kGraspable, cube, {0.5, 0.1, 0.025}));
-  return s;
-}
-
-Eigen::Isometry3d At(double x, double y, double z, double yaw = 0.0) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  t.translation() = Eigen::Vector3d(x, y, z);
-  return t;
+  return testing::MakeScene(
+      "tiny", {testing::Table(0.0, 2.0, 2.0), testing::Box("a", cube, {0.5, -0.1, 0.025}),
+               testing::Box("b", cube, {0.5, 0.1, 0.025})});
 }
 
 // Task 1: a onto the table at (0.4, -0.25), turned by 30 deg; task 2: b onto a.
@@ -130,7 +106,7 @@ TEST(ProgramSim, PlaceInsideAnObstacleFailsAtTheDescent) {
   scene::Scene s = TinyScene();
   // A 10 cm block where a is to be placed; lower than the transport plane.
   s.objects.push_back(
-      Box("block", scene::Role::kObstacle, {0.1, 0.1, 0.1}, Eigen::Vector3d(0.4, -0.25, 0.05)));
+      testing::Box("block", {0.1, 0.1, 0.1}, {0.4, -0.25, 0.05}, scene::Role::kObstacle));
   const auto r = RunSim(s, Program(s, TwoTasks()));
   ASSERT_FALSE(r.passed);
   EXPECT_EQ(r.failing_step.rfind("task 1 step 7 Move_z(TABLE): ", 0), 0u) << r.failing_step;
@@ -157,8 +133,8 @@ TEST(ProgramSim, CarriedObjectHittingAnObstacleInTransportIsDetected) {
   scene::Scene s = TinyScene();
   // A pillar on the way from a's pick to its place whose top is 1.5 cm above the transport
   // plane of a's bottom (TOP = 0.25 m) but below the arm.
-  s.objects.push_back(Box("pillar", scene::Role::kObstacle, {0.03, 0.03, 0.265},
-                          Eigen::Vector3d(0.45, -0.175, 0.1325)));
+  s.objects.push_back(
+      testing::Box("pillar", {0.03, 0.03, 0.265}, {0.45, -0.175, 0.1325}, scene::Role::kObstacle));
   const auto r = RunSim(s, Program(s, TwoTasks()));
   ASSERT_FALSE(r.passed);
   EXPECT_EQ(r.failing_step.rfind("task 1 step 6 Move_xy(x_f, y_f): ", 0), 0u) << r.failing_step;

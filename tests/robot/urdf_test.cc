@@ -13,15 +13,13 @@
 #include "pbdvr/core/random.h"
 #include "pbdvr/robot/capsules.h"
 #include "pbdvr/robot/kinematics.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
 namespace {
 
 std::string ScratchFile(const std::string& name, const std::string& text) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("pbdvr-urdf-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = pbdvr::testing::SuiteTempPath("urdf", name);
   std::ofstream(path) << text;
   return path;
 }

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/scene/contacts.h"
-#include "test_scenes.h"
+#include "testing/scenes.h"
 
 namespace pbdvr::scene {
 namespace {

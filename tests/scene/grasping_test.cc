@@ -8,7 +8,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/hand/postures.h"
-#include "test_scenes.h"
+#include "testing/scenes.h"
 
 namespace pbdvr::scene {
 namespace {

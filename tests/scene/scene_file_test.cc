@@ -3,7 +3,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/scene/scene.h"
-#include "test_scenes.h"
+#include "testing/scenes.h"
 
 namespace pbdvr::scene {
 namespace {

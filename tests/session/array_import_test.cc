@@ -15,7 +15,7 @@
 #include <zip.h>
 
 #include "pbdvr/core/error.h"
-#include "temp_path.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::session {
 namespace {

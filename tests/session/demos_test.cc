@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_path.h"
+#include "testing/temp_dir.h"
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/plain_text.h"

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "temp_path.h"
+#include "testing/temp_dir.h"
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/demos.h"

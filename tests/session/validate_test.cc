@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_path.h"
+#include "testing/temp_dir.h"
 
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"

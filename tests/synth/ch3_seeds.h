@@ -18,14 +18,15 @@
 #include "pbdvr/synth/registry.h"
 #include "pbdvr/task/demonstration.h"
 #include "pbdvr/task/recognition.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::synth::testing {
 
 // Empty when the session of `experiment` ("ch3-exp2") and `seed` is recognised as its ground
 // truth; else what went wrong, in one line.
 inline std::string Ch3Mismatch(const std::string& experiment, uint64_t seed) {
-  const std::string path =
-      ::testing::TempDir() + "/seeds_" + experiment + "_" + std::to_string(seed) + ".db";
+  const std::string path = pbdvr::testing::SuiteTempPath(
+      "ch3-seeds", "seeds_" + experiment + "_" + std::to_string(seed) + ".db");
   std::filesystem::remove(path);
   GeneratorRequest req;
   req.seed = seed;

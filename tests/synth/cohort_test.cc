@@ -6,6 +6,7 @@
 #include "pbdvr/synth/cohort.h"
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -14,22 +15,22 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/grasp/session_postures.h"
 #include "pbdvr/guidance/session_trials.h"
 #include "pbdvr/guidance/simulation.h"
-#include "pbdvr/grasp/session_postures.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/ch5_grasp.h"
 #include "pbdvr/synth/registry.h"
-#include "temp_dir.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::synth {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::Bytes;
-using testing::Temp;
+using pbdvr::testing::ReadText;
+using pbdvr::testing::TempDir;
 
 CohortOptions Small(int subjects, int sessions, uint64_t seed = 7) {
   CohortOptions o;
@@ -80,7 +81,7 @@ TEST(CohortPlan, Check) {
 }
 
 TEST(Cohort, SameSeedSameBytesAndManifestMatchesTheSessions) {
-  Temp a, b, c;
+  TempDir a, b, c;
   WriteCohort(Small(3, 2), a.Path("study"), false);
   WriteCohort(Small(3, 2), b.Path("study"), false);
   WriteCohort(Small(3, 2, 8), c.Path("study"), false);
@@ -91,8 +92,8 @@ TEST(Cohort, SameSeedSameBytesAndManifestMatchesTheSessions) {
   int differ = 0;
   for (size_t i = 0; i < m.num_rows(); ++i) {
     const std::string rel = "study/" + m.Text(i, 0);
-    EXPECT_EQ(Bytes(a.Path(rel)), Bytes(b.Path(rel))) << rel;
-    differ += Bytes(a.Path(rel)) != Bytes(c.Path(rel));
+    EXPECT_EQ(ReadText(a.Path(rel)), ReadText(b.Path(rel))) << rel;
+    differ += ReadText(a.Path(rel)) != ReadText(c.Path(rel));
     const auto meta = session::SessionReader(a.Path(rel)).Meta();
     EXPECT_EQ(meta.at("subject"), m.Text(i, 1));
     EXPECT_EQ(meta.at("condition"), m.Text(i, 2));
@@ -102,7 +103,7 @@ TEST(Cohort, SameSeedSameBytesAndManifestMatchesTheSessions) {
     EXPECT_TRUE(session::ValidateSession(a.Path(rel), {}).empty()) << rel;
   }
   EXPECT_EQ(differ, 6);
-  EXPECT_EQ(Bytes(a.Path("study/manifest.csv")), Bytes(b.Path("study/manifest.csv")));
+  EXPECT_EQ(ReadText(a.Path("study/manifest.csv")), ReadText(b.Path("study/manifest.csv")));
   // An existing folder is kept unless overwrite.
   EXPECT_THROW(WriteCohort(Small(3, 2), a.Path("study"), false), Error);
 }
@@ -115,7 +116,7 @@ const CohortSession& First(const std::vector<CohortSession>& plan, const std::st
 }
 
 TEST(Cohort, RoutesAreThePickAndPlaceOfChapter4) {
-  Temp t;
+  TempDir t;
   CohortOptions o = Small(1, 3);
   o.demos_per_route = 2;
   WriteCohort(o, t.Path("s"), false);
@@ -140,7 +141,7 @@ TEST(Cohort, RoutesAreThePickAndPlaceOfChapter4) {
 }
 
 TEST(Cohort, GraspsCarryTheChapter5LabelsInOrder) {
-  Temp t;
+  TempDir t;
   CohortOptions o = Small(2, 3);
   o.grasps_per_session = 2;
   WriteCohort(o, t.Path("s"), false);
@@ -184,7 +185,7 @@ void CheckTrials(const std::vector<guidance::Trial>& got,
 }
 
 TEST(Cohort, FixtureTrialsAreTheSimulatedOutcomes) {
-  Temp t;
+  TempDir t;
   const CohortOptions o = Small(1, 9);
   WriteCohort(o, t.Path("s"), false);
   std::vector<int> experiments;
@@ -213,7 +214,7 @@ TEST(Cohort, FixtureTrialsAreTheSimulatedOutcomes) {
 }
 
 TEST(Cohort, RegisteredWithItsSizes) {
-  Temp t;
+  TempDir t;
   GeneratorRequest r;
   r.seed = 3;
   r.out = t.Path("c");

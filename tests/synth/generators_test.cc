@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -13,15 +14,15 @@
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/registry.h"
-#include "temp_dir.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::synth {
 namespace {
 
 namespace fs = std::filesystem;
 
-using testing::Bytes;
-using testing::Temp;
+using pbdvr::testing::ReadText;
+using pbdvr::testing::TempDir;
 
 std::string RunGenerator(const std::string& name, uint64_t seed, const std::string& out) {
   GeneratorRequest request;
@@ -76,7 +77,7 @@ bool Overlap(const Aabb& a, const Aabb& b) {
 }
 
 TEST(Ch4Exp1, OneDemonstrationPastTheObstacles) {
-  Temp tmp;
+  TempDir tmp;
   for (uint64_t seed = 1; seed <= 8; ++seed) {
     const std::string path = tmp.Path("e" + std::to_string(seed) + ".db");
     const std::string summary = RunGenerator("ch4-exp1", seed, path);
@@ -124,7 +125,7 @@ TEST(Ch4Exp1, OneDemonstrationPastTheObstacles) {
 }
 
 TEST(Reach, EightReachesBetweenRandomPoints) {
-  Temp tmp;
+  TempDir tmp;
   const std::string path = tmp.Path("r.db");
   RunGenerator("reach", 4, path);
   session::SessionReader s(path);
@@ -156,23 +157,23 @@ TEST(Reach, EightReachesBetweenRandomPoints) {
 }
 
 TEST(Generators, DeterministicForTheSeed) {
-  Temp tmp;
+  TempDir tmp;
   for (const std::string name : {"reach", "ch4-exp1"}) {
     RunGenerator(name, 7, tmp.Path(name + "_a.db"));
     RunGenerator(name, 7, tmp.Path(name + "_b.db"));
     RunGenerator(name, 8, tmp.Path(name + "_c.db"));
-    const std::string a = Bytes(tmp.Path(name + "_a.db"));
-    EXPECT_EQ(a, Bytes(tmp.Path(name + "_b.db"))) << name;
-    EXPECT_NE(a, Bytes(tmp.Path(name + "_c.db"))) << name;
+    const std::string a = ReadText(tmp.Path(name + "_a.db"));
+    EXPECT_EQ(a, ReadText(tmp.Path(name + "_b.db"))) << name;
+    EXPECT_NE(a, ReadText(tmp.Path(name + "_c.db"))) << name;
   }
 }
 
 TEST(Generators, ExistingOutputIsAnError) {
-  Temp tmp;
+  TempDir tmp;
   const std::string path = tmp.Path("x.db");
   std::ofstream(path) << "keep";
   EXPECT_THROW(RunGenerator("ch4-exp1", 1, path), Error);
-  EXPECT_EQ(Bytes(path), "keep");
+  EXPECT_EQ(ReadText(path), "keep");
   GeneratorRequest request;
   request.seed = 1;
   request.out = path;

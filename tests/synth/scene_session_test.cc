@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
-#include "temp_dir.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::synth {
 namespace {
@@ -18,8 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = 3.141592653589793 / 180.0;
 
-using testing::Bytes;
-using testing::Temp;
+using pbdvr::testing::ReadText;
+using pbdvr::testing::TempDir;
 
 SceneSetup BoxSetup() {
   SceneSetup setup;
@@ -58,7 +59,7 @@ TEST(HandPosture, SizesAndEnds) {
 }
 
 TEST(SceneSession, ContentsFollowTheModels) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   Rng rng(3);
   const auto demo = MakePickAndPlace(BoxPick(), setup, rng);
@@ -140,7 +141,7 @@ TEST(SceneSession, ContentsFollowTheModels) {
 }
 
 TEST(SceneSession, DroppedRecordsLeaveGaps) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   Rng rng(5);
   const auto demo = MakePickAndPlace(BoxPick(), setup, rng);
@@ -174,7 +175,7 @@ TEST(SceneSession, DroppedRecordsLeaveGaps) {
 }
 
 TEST(SceneSession, SeveralDemonstrationsResetTheWorkspace) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   Rng rng(8);
   std::vector<Demonstration> demos;
@@ -209,13 +210,13 @@ TEST(SceneSession, SeveralDemonstrationsResetTheWorkspace) {
 }
 
 TEST(SceneSession, SameSeedSameBytes) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   auto write = [&](uint64_t seed, const std::string& name) {
     Rng rng(seed);
     const auto demo = MakePickAndPlace(BoxPick(), setup, rng);
     WriteSceneSession(tmp.Path(name), false, setup, {demo}, {}, seed);
-    return Bytes(tmp.Path(name));
+    return ReadText(tmp.Path(name));
   };
   const std::string a = write(11, "a.db"), b = write(11, "b.db"), c = write(12, "c.db");
   EXPECT_FALSE(a.empty());
@@ -224,7 +225,7 @@ TEST(SceneSession, SameSeedSameBytes) {
 }
 
 TEST(SceneSession, FailuresLeaveNothingBehind) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   Rng rng(1);
   const auto demo = MakePickAndPlace(BoxPick(), setup, rng);
@@ -232,9 +233,9 @@ TEST(SceneSession, FailuresLeaveNothingBehind) {
   const std::string existing = tmp.Path("exists.db");
   std::ofstream(existing) << "keep";
   EXPECT_THROW(WriteSceneSession(existing, false, setup, {demo}, {}, 1), Error);
-  EXPECT_EQ(Bytes(existing), "keep");
+  EXPECT_EQ(ReadText(existing), "keep");
   WriteSceneSession(existing, true, setup, {demo}, {}, 1);
-  EXPECT_NE(Bytes(existing), "keep");
+  EXPECT_NE(ReadText(existing), "keep");
 
   Demonstration bad = demo;
   bad.grasps[0].object = "nothing";
@@ -251,7 +252,7 @@ TEST(SceneSession, FailuresLeaveNothingBehind) {
   EXPECT_THROW(WriteSceneSession(tmp.Path("bad3.db"), false, setup, {demo}, options, 1), Error);
   EXPECT_THROW(WriteSceneSession(tmp.Path("bad4.db"), false, setup, {}, {}, 1), Error);
   std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(tmp.dir)) left.push_back(e.path().filename());
+  for (const auto& e : fs::directory_iterator(tmp.dir())) left.push_back(e.path().filename());
   EXPECT_EQ(left, std::vector<std::string>{"exists.db"});
 
   PickAndPlace wrong = BoxPick();
@@ -260,7 +261,7 @@ TEST(SceneSession, FailuresLeaveNothingBehind) {
 }
 
 TEST(SceneSession, EighteenSensorGlove) {
-  Temp tmp;
+  TempDir tmp;
   const SceneSetup setup = BoxSetup();
   Rng rng(2);
   const auto demo = MakePickAndPlace(BoxPick(), setup, rng);

@@ -13,13 +13,14 @@
 #include "pbdvr/task/demonstration.h"
 #include "pbdvr/task/program.h"
 #include "pbdvr/task/recognition.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::task {
 namespace {
 
 std::string Generate(int e, uint64_t seed) {
-  const std::string path =
-      ::testing::TempDir() + "/ch3_exp" + std::to_string(e) + "_" + std::to_string(seed) + ".db";
+  const std::string path = pbdvr::testing::SuiteTempPath(
+      "ch3", "ch3_exp" + std::to_string(e) + "_" + std::to_string(seed) + ".db");
   std::filesystem::remove(path);
   synth::GeneratorRequest req;
   req.seed = seed;

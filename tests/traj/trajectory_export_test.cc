@@ -9,6 +9,7 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/traj/trajectory_export.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::traj {
 namespace {
@@ -130,12 +131,12 @@ TEST(TrajectoryExport, FilesAndErrors) {
   std::ostringstream csv;
   WriteTrajectoryCsv(csv, t);
   EXPECT_EQ(csv.str().substr(0, 17), "t,x,y,z,vx,vy,vz\n");
-  const auto dir = std::filesystem::temp_directory_path() / "pbdvr_traj_export_test";
-  std::filesystem::create_directories(dir);
-  WriteTrajectoryFiles(t, (dir / "t.json").string());
-  EXPECT_TRUE(std::filesystem::exists(dir / "t.json"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "t.csv"));
-  std::filesystem::remove_all(dir);
+  {
+    const pbdvr::testing::TempDir dir;
+    WriteTrajectoryFiles(t, dir.Path("t.json"));
+    EXPECT_TRUE(std::filesystem::exists(dir.Path("t.json")));
+    EXPECT_TRUE(std::filesystem::exists(dir.Path("t.csv")));
+  }
 
   TrajectoryExportOptions bad;
   bad.speed_m_s = -1;
