@@ -51,53 +51,44 @@ std::string CyberGloveDriver::Fail(std::string_view why) const {
 
 std::string CyberGloveDriver::Transact(std::string_view command, std::string_view prefix,
                                        size_t min_size) {
-  port_->Write(command);
-  std::string buf;
-  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(options_.reply_timeout_s * 1e9);
-  uint8_t chunk[256];
-  while (MonotonicNs() < deadline) {
-    const size_t n = port_->Read(chunk, sizeof chunk, 20);
-    buf.append(reinterpret_cast<const char*>(chunk), n);
-    const size_t start = buf.find(prefix);
-    if (start == std::string::npos) continue;
-    for (size_t z = start + prefix.size(); z < buf.size(); ++z) {
-      if (buf[z] != '\0') continue;
-      const std::string reply = buf.substr(start, z - start);
-      // An error code right after the prefix ("?Xe?") ends the reply early.
-      if (reply.size() >= prefix.size() + 2 && reply[prefix.size()] == 'e' &&
-          z - start < min_size) {
-        return reply;
-      }
-      if (z - start >= min_size) return reply;
-    }
-  }
-  return {};
+  const auto reply = port_->Ask(
+      command, options_.reply_timeout_s, [&](std::string& buf) -> std::optional<std::string> {
+        const size_t start = buf.find(prefix);
+        if (start == std::string::npos) return std::nullopt;
+        for (size_t z = start + prefix.size(); z < buf.size(); ++z) {
+          if (buf[z] != '\0') continue;
+          std::string r = buf.substr(start, z - start);
+          // An error code right after the prefix ("?Xe?") ends the reply early.
+          if (r.size() >= prefix.size() + 2 && r[prefix.size()] == 'e' && z - start < min_size) {
+            return r;
+          }
+          if (z - start >= min_size) return r;
+        }
+        return std::nullopt;
+      });
+  return reply.value_or("");
 }
 
 void CyberGloveDriver::Setting(std::string_view command, char letter, std::string_view what) {
   const char upper = static_cast<char>(std::toupper(static_cast<unsigned char>(letter)));
   const char lower = static_cast<char>(std::tolower(static_cast<unsigned char>(letter)));
-  port_->Write(command);
-  std::string buf;
-  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(options_.reply_timeout_s * 1e9);
-  uint8_t chunk[64];
-  while (MonotonicNs() < deadline) {
-    const size_t n = port_->Read(chunk, sizeof chunk, 20);
-    buf.append(reinterpret_cast<const char*>(chunk), n);
-    const size_t z = buf.find('\0');
-    if (z == std::string::npos) continue;
-    const std::string reply = buf.substr(0, z);
-    buf.erase(0, z + 1);
-    const size_t e = reply.find('e');
-    if (e != std::string::npos && e + 1 < reply.size() &&
-        (e == 0 || reply[0] == upper || reply[0] == lower)) {
-      Fail(fmt::format("refused {}: {}", what, cg::DescribeError(reply[e + 1])));
-    }
-    if (!reply.empty() && (reply[0] == upper || reply[0] == lower)) {
-      identity_.ack_bytes = reply.size() >= 2 ? 3 : 2;
-      return;
-    }
-    // Something else (a stray fragment): keep looking for the acknowledgement.
+  const auto ack = port_->Ask(
+      command, options_.reply_timeout_s, [&](std::string& buf) -> std::optional<std::string> {
+        const size_t z = buf.find('\0');
+        if (z == std::string::npos) return std::nullopt;
+        std::string reply = buf.substr(0, z);
+        buf.erase(0, z + 1);
+        const size_t e = reply.find('e');
+        if (e != std::string::npos && e + 1 < reply.size() &&
+            (e == 0 || reply[0] == upper || reply[0] == lower)) {
+          Fail(fmt::format("refused {}: {}", what, cg::DescribeError(reply[e + 1])));
+        }
+        if (!reply.empty() && (reply[0] == upper || reply[0] == lower)) return reply;
+        return std::nullopt;  // something else (a stray fragment): keep looking
+      });
+  if (ack) {
+    identity_.ack_bytes = ack->size() >= 2 ? 3 : 2;
+    return;
   }
   Fail(fmt::format("no acknowledgement of {} within {} s", what, options_.reply_timeout_s));
 }
@@ -258,17 +249,14 @@ void CyberGloveDriver::SetActuators(const std::array<uint8_t, 6>& amplitudes) {
 
 void CyberGloveDriver::Reboot(double timeout_s) {
   if (!port_) Fail("port is not open");
-  port_->Write(std::string(1, static_cast<char>(cg::kCtrlR)));
-  std::string buf;
-  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
-  uint8_t chunk[64];
-  while (MonotonicNs() < deadline) {
-    const size_t n = port_->Read(chunk, sizeof chunk, 50);
-    buf.append(reinterpret_cast<const char*>(chunk), n);
-    if (buf.find("\x12\r\n", 0) != std::string::npos || buf.find("^R\r\n") != std::string::npos) {
-      if (buf.find('\0') != std::string::npos) return;
-    }
-  }
+  const auto answer = port_->Ask(std::string(1, static_cast<char>(cg::kCtrlR)), timeout_s,
+                                 [](std::string& buf) -> std::optional<std::string> {
+                                   const bool crlf = buf.find("\x12\r\n", 0) != std::string::npos ||
+                                                     buf.find("^R\r\n") != std::string::npos;
+                                   if (crlf && buf.find('\0') != std::string::npos) return buf;
+                                   return std::nullopt;
+                                 });
+  if (answer) return;
   Fail(fmt::format("no answer to the reboot command within {} s", timeout_s));
 }
 

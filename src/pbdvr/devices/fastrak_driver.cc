@@ -56,21 +56,18 @@ void FastrakDriver::Fail(std::string_view why) const {
 }
 
 std::string FastrakDriver::Query(std::string_view command, std::string_view prefix, size_t size) {
-  port_->Write(command);
-  std::string buf;
-  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(options_.reply_timeout_s * 1e9);
-  uint8_t chunk[256];
-  while (MonotonicNs() < deadline) {
-    const size_t n = port_->Read(chunk, sizeof chunk, 20);
-    buf.append(reinterpret_cast<const char*>(chunk), n);
-    for (size_t start = buf.find(prefix); start != std::string::npos;
-         start = buf.find(prefix, start + 1)) {
-      if (buf.size() - start < size) break;
-      const std::string line = buf.substr(start, size);
-      if (line.size() >= 2 && line.compare(line.size() - 2, 2, "\r\n") == 0) return line;
-    }
-  }
-  return {};
+  const auto line = port_->Ask(command, options_.reply_timeout_s,
+                               [&](std::string& buf) -> std::optional<std::string> {
+                                 for (size_t start = buf.find(prefix); start != std::string::npos;
+                                      start = buf.find(prefix, start + 1)) {
+                                   if (buf.size() - start < size) break;
+                                   std::string l = buf.substr(start, size);
+                                   if (l.size() >= 2 && l.compare(l.size() - 2, 2, "\r\n") == 0)
+                                     return l;
+                                 }
+                                 return std::nullopt;
+                               });
+  return line.value_or("");
 }
 
 void FastrakDriver::Identify() {

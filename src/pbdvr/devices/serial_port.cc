@@ -132,6 +132,20 @@ void SerialPort::Write(std::string_view bytes) {
   }
 }
 
+std::optional<std::string> SerialPort::Ask(std::string_view command, double timeout_s,
+                                           const ReplyMatcher& reply) {
+  Write(command);
+  std::string buffer;
+  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(timeout_s * 1e9);
+  uint8_t chunk[256];
+  while (MonotonicNs() < deadline) {
+    const size_t n = Read(chunk, sizeof chunk, 20);
+    buffer.append(reinterpret_cast<const char*>(chunk), n);
+    if (std::optional<std::string> r = reply(buffer)) return r;
+  }
+  return std::nullopt;
+}
+
 size_t SerialPort::Drain(int quiet_ms, int max_ms) {
   uint8_t buf[512];
   size_t total = 0;

@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -42,6 +44,13 @@ class SerialPort {
   // Discards input until the line has been quiet for quiet_ms (at most max_ms in all);
   // returns the number of bytes discarded.
   size_t Drain(int quiet_ms, int max_ms);
+  // The devices' request and reply: writes `command`, then reads for up to timeout_s and after
+  // each read hands everything read so far to `reply`, which returns the reply once it is
+  // complete (and may erase from the buffer what it has passed over, or throw on an error
+  // answer). Returns that reply, or nullopt when none came in time.
+  using ReplyMatcher = std::function<std::optional<std::string>(std::string& buffer)>;
+  std::optional<std::string> Ask(std::string_view command, double timeout_s,
+                                 const ReplyMatcher& reply);
   const std::string& path() const { return path_; }
 
  private:
