@@ -62,26 +62,21 @@ enum class TrainStatus { kConverged, kMaxIterations };
 // loglik_history[k] = sum over sequences of log P(O | lambda_k), lambda_0 the initial model
 // and lambda_k the model after k re-estimations (figure 4.12 of the thesis); it has
 // iterations + 1 entries and the returned model is lambda_iterations.
-struct GmmTrainResult {
-  GaussianMixtureHmm model;
+template <typename Model>
+struct TrainResult {
+  Model model;
   std::vector<double> loglik_history;
   int iterations = 0;
   TrainStatus status = TrainStatus::kMaxIterations;
   std::string message;
   std::string summary;
+  // Restarts (Gaussian mixtures; a discrete model has one start, 0).
   int start = 0;              // the start whose run was kept (0 .. restarts - 1)
   double start_loglik = 0.0;  // training log-likelihood of the segmental k-means start 0
   std::vector<double> final_loglik_per_start;  // after Baum-Welch, per start (train only)
 };
-
-struct DiscreteTrainResult {
-  DiscreteHmm model;
-  std::vector<double> loglik_history;
-  int iterations = 0;
-  TrainStatus status = TrainStatus::kMaxIterations;
-  std::string message;
-  std::string summary;
-};
+using GmmTrainResult = TrainResult<GaussianMixtureHmm>;
+using DiscreteTrainResult = TrainResult<DiscreteHmm>;
 
 // Throws pbdvr::Error (naming the 0-based sequence) when there is no sequence, a sequence has
 // fewer frames than states, column counts differ, or a value is not finite.
