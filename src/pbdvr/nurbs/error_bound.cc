@@ -108,16 +108,8 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
   internal::RequireFinite(points, "error-bounded fit");
   if (points.size() < 2)
     Fail("error-bounded fit: at least 2 points are needed (got {})", points.size());
-  std::vector<double> params;
-  if (given_params.empty()) {
-    params = ParameterizePoints(points, options.parameterization);
-  } else {
-    internal::RequireParams(points, given_params);
-    params = given_params;
-    bool distinct = false;
-    for (const auto& q : points) distinct = distinct || (q - points[0]).norm() > 0.0;
-    if (!distinct) Fail("curve fit: all {} points coincide", points.size());
-  }
+  std::vector<double> params =
+      internal::ResolveParams(points, given_params, options.parameterization);
   const double tol = options.tolerance_m;
   const int p_final = options.degree;
   std::vector<double> errors;

@@ -1,6 +1,7 @@
 #pragma once
 // Internal pieces shared by the fitting algorithms.
 
+#include <string>
 #include <vector>
 
 #include "pbdvr/nurbs/curve.h"
@@ -11,6 +12,10 @@ namespace pbdvr::nurbs::internal {
 void RequireFinite(const Points& points, const char* what);
 // Throws unless params match points, are finite, non-decreasing, start at 0 and end at 1.
 void RequireParams(const Points& points, const std::vector<double>& params);
+// The fits' parameters: `given` when not empty (checked, and the points must not all
+// coincide), else the points parameterized by `parameterization`.
+std::vector<double> ResolveParams(const Points& points, const std::vector<double>& given,
+                                  const std::string& parameterization);
 
 // Least-squares fit with a given clamped knot vector on [0, 1]: C(0) = Q0, C(1) = Qm and the
 // rest in the least-squares sense (P&T 9.4.1), banded normal equations through SimplicialLDLT.

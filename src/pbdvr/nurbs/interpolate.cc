@@ -34,6 +34,16 @@ void RequireParams(const Points& points, const std::vector<double>& params) {
   }
 }
 
+std::vector<double> ResolveParams(const Points& points, const std::vector<double>& given,
+                                  const std::string& parameterization) {
+  if (given.empty()) return ParameterizePoints(points, parameterization);
+  RequireParams(points, given);
+  bool distinct = false;
+  for (const auto& q : points) distinct = distinct || (q - points[0]).norm() > 0.0;
+  if (!distinct) Fail("curve fit: all {} points coincide", points.size());
+  return given;
+}
+
 }  // namespace internal
 
 std::vector<double> ParameterizePoints(const Points& points, std::string_view method) {

@@ -225,16 +225,8 @@ FitResult FitLeastSquares(const LeastSquaresOptions& options, const Points& poin
     Fail("least-squares fit: {} points are fewer than the {} control points", points.size(),
          options.num_control_points);
   }
-  std::vector<double> params;
-  if (given_params.empty()) {
-    params = ParameterizePoints(points, options.parameterization);
-  } else {
-    internal::RequireParams(points, given_params);
-    params = given_params;
-    bool distinct = false;
-    for (const auto& q : points) distinct = distinct || (q - points[0]).norm() > 0.0;
-    if (!distinct) Fail("curve fit: all {} points coincide", points.size());
-  }
+  std::vector<double> params =
+      internal::ResolveParams(points, given_params, options.parameterization);
   const int p = options.degree;
   std::vector<double> knots =
       options.knot_placement == "piegl"
