@@ -40,15 +40,33 @@ AnyModel ReadAnyModel(const std::string& path) {
   return m;
 }
 
-// Reads the sequences and checks them against the model's observation width.
-hmm::SequenceSet ReadSequencesFor(const AnyModel& m, const std::string& path) {
-  hmm::SequenceSet set = hmm::ReadSequencesCsv(path);
-  const int want = m.discrete ? m.disc.num_streams() : m.gmm.dim;
-  if (set.dim() != want) {
-    Fail("{}: {} observation columns, but the model expects {}", path, set.dim(), want);
+// A model and the sequences to decode with it (score, viterbi): read, checked against the
+// model's observation width and, for a discrete model, turned into symbols.
+struct ModelAndSequences {
+  AnyModel m;
+  hmm::SequenceSet set;
+  std::vector<Eigen::MatrixXi> symbols;  // discrete models only
+  std::string sequences_path;
+
+  ModelAndSequences(const std::string& model_path, const std::string& path)
+      : m(ReadAnyModel(model_path)), set(hmm::ReadSequencesCsv(path)), sequences_path(path) {
+    const int want = m.discrete ? m.disc.num_streams() : m.gmm.dim;
+    if (set.dim() != want) {
+      Fail("{}: {} observation columns, but the model expects {}", path, set.dim(), want);
+    }
+    if (m.discrete) symbols = hmm::ToSymbols(set, path);
   }
-  return set;
-}
+  // f(model, sequence k) with either kind of model; an error names the sequence and its line.
+  template <typename F>
+  auto Run(size_t k, F f) const {
+    try {
+      return m.discrete ? f(m.disc, symbols[k]) : f(m.gmm, set.sequences[k]);
+    } catch (const Error& e) {
+      FailAt(sequences_path, set.first_lines[k], "seq",
+             fmt::format("sequence '{}': {}", set.ids[k], e.what()));
+    }
+  }
+};
 
 // log P(O | lambda) as CSV text: "-inf" for an impossible sequence (never printed as a number).
 std::string LoglikText(double v) { return std::isfinite(v) ? FormatNumber(v) : "-inf"; }
@@ -137,10 +155,8 @@ void AddScore(CLI::App* group) {
   cmd->add_option("--sequences", st->sequences, "sequences CSV: seq,o1,o2,...")->required();
   cmd->add_option("-o,--output", st->output, "scores CSV to write: seq,loglik")->required();
   cmd->callback([st] {
-    const AnyModel m = ReadAnyModel(st->model);
-    const hmm::SequenceSet set = ReadSequencesFor(m, st->sequences);
-    const std::vector<Eigen::MatrixXi> symbols =
-        m.discrete ? hmm::ToSymbols(set, st->sequences) : std::vector<Eigen::MatrixXi>{};
+    const ModelAndSequences in(st->model, st->sequences);
+    const hmm::SequenceSet& set = in.set;
     AtomicFile out(st->output);
     CsvWriter csv(out.stream());
     csv.Row({"seq", "loglik"});
@@ -148,14 +164,8 @@ void AddScore(CLI::App* group) {
     std::string best_id;
     int impossible = 0;
     for (size_t k = 0; k < set.sequences.size(); ++k) {
-      double ll = 0.0;
-      try {
-        ll = m.discrete ? hmm::LogLikelihood(m.disc, symbols[k])
-                        : hmm::LogLikelihood(m.gmm, set.sequences[k]);
-      } catch (const Error& e) {
-        FailAt(st->sequences, set.first_lines[k], "seq",
-               fmt::format("sequence '{}': {}", set.ids[k], e.what()));
-      }
+      const double ll =
+          in.Run(k, [](const auto& model, const auto& o) { return hmm::LogLikelihood(model, o); });
       if (!std::isfinite(ll)) ++impossible;
       if (ll > best || best_id.empty()) {
         best = ll;
@@ -183,22 +193,15 @@ void AddViterbi(CLI::App* group) {
   cmd->add_option("-o,--output", st->output, "path CSV to write: seq,t,state (t from 0)")
       ->required();
   cmd->callback([st] {
-    const AnyModel m = ReadAnyModel(st->model);
-    const hmm::SequenceSet set = ReadSequencesFor(m, st->sequences);
-    const std::vector<Eigen::MatrixXi> symbols =
-        m.discrete ? hmm::ToSymbols(set, st->sequences) : std::vector<Eigen::MatrixXi>{};
+    const ModelAndSequences in(st->model, st->sequences);
+    const hmm::SequenceSet& set = in.set;
     AtomicFile out(st->output);
     CsvWriter csv(out.stream());
     csv.Row({"seq", "t", "state"});
     size_t steps = 0;
     for (size_t k = 0; k < set.sequences.size(); ++k) {
-      hmm::ViterbiResult v;
-      try {
-        v = m.discrete ? hmm::Viterbi(m.disc, symbols[k]) : hmm::Viterbi(m.gmm, set.sequences[k]);
-      } catch (const Error& e) {
-        FailAt(st->sequences, set.first_lines[k], "seq",
-               fmt::format("sequence '{}': {}", set.ids[k], e.what()));
-      }
+      const hmm::ViterbiResult v =
+          in.Run(k, [](const auto& model, const auto& o) { return hmm::Viterbi(model, o); });
       if (!std::isfinite(v.log_prob)) {
         FailAt(st->sequences, set.first_lines[k], "seq",
                fmt::format("sequence '{}' has probability 0 under the model: no state path",
