@@ -10,27 +10,12 @@
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/synth/ch3_assembly.h"
 #include "pbdvr/task/program.h"
+#include "testing/repair_case.h"
 
 namespace pbdvr::robot {
 namespace {
 
-scene::SceneObject Box(const std::string& name, scene::Role role, const Eigen::Vector3d& size,
-                       const Eigen::Vector3d& centre) {
-  scene::SceneObject o;
-  o.name = name;
-  o.role = role;
-  o.shape = size.z() == 0 ? scene::Shape::kPlane : scene::Shape::kBox;
-  o.size_m = size;
-  o.world_from_object.translation() = centre;
-  return o;
-}
-
-scene::Scene BoxScene() {
-  scene::Scene s;
-  s.objects.push_back(Box("table", scene::Role::kTable, {2, 2, 0}, {0, 0, 0}));
-  s.objects.push_back(Box("obstacle", scene::Role::kObstacle, {0.08, 0.08, 0.16}, {0.5, 0, 0.08}));
-  return s;
-}
+using testing::BoxScene;
 
 // A tool-down circle of 500 waypoints (centre (0.5, 0, 0.3) m, radius 0.15 m, 10 s).
 std::vector<TimedPose> Circle() {
@@ -82,14 +67,8 @@ void BM_SimulateProgramCh3Exp1(benchmark::State& state) {
 BENCHMARK(BM_SimulateProgramCh3Exp1)->Unit(benchmark::kMillisecond);
 
 void BM_RepairThroughABox(benchmark::State& state) {
-  nurbs::InterpolationOptions o;
-  const nurbs::Curve c = nurbs::Interpolate(o, {{0.5, -0.25, 0.1},
-                                                {0.52, -0.12, 0.11},
-                                                {0.5, 0, 0.1},
-                                                {0.48, 0.12, 0.11},
-                                                {0.5, 0.25, 0.1}});
-  traj::TrajectoryExportOptions timing;
-  timing.sample_period_s = 0.05;
+  const nurbs::Curve c = testing::PathThroughBox();
+  const traj::TrajectoryExportOptions timing = testing::RepairTiming();
   const RobotModel puma = LoadRobotModel("puma560");
   const scene::Scene s = BoxScene();
   for (auto _ : state) {

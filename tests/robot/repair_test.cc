@@ -5,44 +5,14 @@
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
+#include "testing/repair_case.h"
 
 namespace pbdvr::robot {
 namespace {
 
-// A table at z = 0 and an 8 x 8 x 16 cm box at (0.5, 0, 0.08) in front of a Puma at the origin.
-scene::Scene BoxScene(const Eigen::Vector3d& box_centre = {0.5, 0.0, 0.08}) {
-  scene::Scene s;
-  s.name = "repair";
-  scene::SceneObject table;
-  table.name = "table";
-  table.role = scene::Role::kTable;
-  table.shape = scene::Shape::kPlane;
-  table.size_m = Eigen::Vector3d(2, 2, 0);
-  s.objects.push_back(table);
-  scene::SceneObject box;
-  box.name = "obstacle";
-  box.role = scene::Role::kObstacle;
-  box.shape = scene::Shape::kBox;
-  box.size_m = Eigen::Vector3d(0.08, 0.08, 0.16);
-  box.world_from_object.translation() = box_centre;
-  s.objects.push_back(box);
-  return s;
-}
-
-// A learned-looking path across the workspace at 10 cm height, through the box.
-nurbs::Curve Path(const Eigen::Vector3d& start = {0.5, -0.25, 0.1}) {
-  nurbs::InterpolationOptions o;
-  return nurbs::Interpolate(
-      o, {start, {0.52, -0.12, 0.11}, {0.5, 0.0, 0.1}, {0.48, 0.12, 0.11}, {0.5, 0.25, 0.1}});
-}
-
-traj::TrajectoryExportOptions Timing() {
-  traj::TrajectoryExportOptions t;
-  t.speed_m_s = 0.1;
-  t.max_accel_m_s2 = 0.5;
-  t.sample_period_s = 0.05;
-  return t;
-}
+using testing::BoxScene;
+using testing::PathThroughBox;
+using testing::RepairTiming;
 
 // Independent check: the tool sphere's distance to the box by scene::Distance directly.
 double DenseClearance(const nurbs::Curve& c, const scene::Scene& s, double radius) {
@@ -59,7 +29,7 @@ double DenseClearance(const nurbs::Curve& c, const scene::Scene& s, double radiu
 }
 
 TEST(Repair, SplitAndJoinGiveTheSameCurve) {
-  const nurbs::Curve c = Path();
+  const nurbs::Curve c = PathThroughBox();
   const auto [left, right] = SplitCurve(c, 0.37);
   EXPECT_DOUBLE_EQ(left.u_max(), 0.37);
   EXPECT_DOUBLE_EQ(right.u_min(), 0.37);
@@ -74,11 +44,11 @@ TEST(Repair, SplitAndJoinGiveTheSameCurve) {
 
 TEST(Repair, CollidingSectionIsReplannedAndTheRestKept) {
   const scene::Scene s = BoxScene();
-  const nurbs::Curve original = Path();
+  const nurbs::Curve original = PathThroughBox();
   const RobotModel puma = LoadRobotModel("puma560");
   RepairOptions options;
   ASSERT_LT(DenseClearance(original, s, options.tool_radius_m), 0.0);  // it does collide
-  const RepairResult r = RepairTrajectory(options, {}, puma, original, Timing(), s);
+  const RepairResult r = RepairTrajectory(options, {}, puma, original, RepairTiming(), s);
   ASSERT_EQ(r.status, RepairStatus::kRepaired) << r.summary;
   ASSERT_EQ(r.sections.size(), 1u);
   const RepairedSection& sec = r.sections[0];
@@ -103,7 +73,7 @@ TEST(Repair, CollidingSectionIsReplannedAndTheRestKept) {
   const SimulationResult sim = SimulateTrajectory({}, puma, w, &s);
   EXPECT_TRUE(sim.passed) << sim.failing_step;
   // Deterministic given the seed.
-  const RepairResult again = RepairTrajectory(options, {}, puma, original, Timing(), s);
+  const RepairResult again = RepairTrajectory(options, {}, puma, original, RepairTiming(), s);
   ASSERT_EQ(again.curve.num_control_points(), r.curve.num_control_points());
   for (int i = 0; i < r.curve.num_control_points(); ++i) {
     EXPECT_EQ(again.curve.control_points()[static_cast<size_t>(i)],
@@ -113,8 +83,9 @@ TEST(Repair, CollidingSectionIsReplannedAndTheRestKept) {
 
 TEST(Repair, CollisionFreeTrajectoryIsLeftUnchanged) {
   const scene::Scene s = BoxScene({0.5, 0.6, 0.08});  // the box is away from the path
-  const nurbs::Curve original = Path();
-  const RepairResult r = RepairTrajectory({}, {}, LoadRobotModel("puma560"), original, Timing(), s);
+  const nurbs::Curve original = PathThroughBox();
+  const RepairResult r =
+      RepairTrajectory({}, {}, LoadRobotModel("puma560"), original, RepairTiming(), s);
   EXPECT_EQ(r.status, RepairStatus::kUnchanged) << r.summary;
   EXPECT_TRUE(r.sections.empty());
   EXPECT_EQ(r.curve.knots(), original.knots());
@@ -123,8 +94,8 @@ TEST(Repair, CollisionFreeTrajectoryIsLeftUnchanged) {
 
 TEST(Repair, StartInsideAnObstacleCannotBeRepaired) {
   const scene::Scene s = BoxScene();
-  const RepairResult r =
-      RepairTrajectory({}, {}, LoadRobotModel("puma560"), Path({0.5, -0.01, 0.1}), Timing(), s);
+  const RepairResult r = RepairTrajectory({}, {}, LoadRobotModel("puma560"),
+                                          PathThroughBox({0.5, -0.01, 0.1}), RepairTiming(), s);
   EXPECT_EQ(r.status, RepairStatus::kFailed);
   EXPECT_NE(r.message.find("starts in collision"), std::string::npos) << r.message;
 }

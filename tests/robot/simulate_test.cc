@@ -7,6 +7,7 @@
 #include "pbdvr/core/error.h"
 
 #include "pbdvr/scene/scene.h"
+#include "testing/scenes.h"
 
 namespace pbdvr::robot {
 namespace {
@@ -52,22 +53,11 @@ TEST(Simulate, FailsOnUnreachableAndTooFastWaypoints) {
 
 TEST(Simulate, DetectsArmCollisionWithABoxOnThePath) {
   const RobotModel m = LoadRobotModel("puma560");
-  scene::Scene s;
-  scene::SceneObject table;
-  table.name = "table";
-  table.role = scene::Role::kTable;
-  table.shape = scene::Shape::kPlane;
-  table.size_m = Eigen::Vector3d(2, 2, 0);
-  s.objects.push_back(table);
+  scene::Scene s = testing::MakeScene("simulate", {testing::Table(0.0, 2.0, 2.0)});
   auto clear = SimulateTrajectory({}, m, Line(-0.2, 0.2, 4.0, 21), &s);
   EXPECT_TRUE(clear.passed) << clear.failing_step;
-  scene::SceneObject box;
-  box.name = "obstacle";
-  box.role = scene::Role::kObstacle;
-  box.shape = scene::Shape::kBox;
-  box.size_m = Eigen::Vector3d(0.1, 0.1, 0.1);
-  box.world_from_object.translation() = Eigen::Vector3d(0.5, 0.1, 0.3);  // on the path itself
-  s.objects.push_back(box);
+  s.objects.push_back(testing::Box("obstacle", {0.1, 0.1, 0.1}, {0.5, 0.1, 0.3},  // on the path
+                                   scene::Role::kObstacle));
   const auto hit = SimulateTrajectory({}, m, Line(-0.2, 0.2, 4.0, 21), &s);
   EXPECT_FALSE(hit.passed);
   EXPECT_NE(hit.failing_step.find("obstacle"), std::string::npos) << hit.failing_step;
