@@ -197,7 +197,7 @@ std::string MobilePlanOptions::Check() const {
   if (planner != "rrtconnect") return "mobile.planner must be rrtconnect";
   if (!(turning_radius_m >= 0)) return "mobile.turning_radius_m must not be negative";
   if (!(backoff_m > 0)) return "mobile.backoff_m must be positive";
-  if (!(planner_time_s > 0)) return "mobile.planner_time_s must be positive";
+  if (max_planner_iterations < 1) return "mobile.max_planner_iterations must be >= 1";
   if (planner_attempts < 1) return "mobile.planner_attempts must be at least 1";
   if (arm_steps < 1) return "mobile.arm_steps must be at least 1";
   if (!(grasp_tolerance_m > 0)) return "mobile.grasp_tolerance_m must be positive";
@@ -221,8 +221,8 @@ void MobilePlanOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.Add(s, "turning_radius_m", &turning_radius_m,
         "replanning turning radius, m (0: 1.1 x speed / turn rate)");
   r.Add(s, "backoff_m", &backoff_m, "replanned sections start this far before a collision, m");
-  r.Add(s, "planner_time_s", &planner_time_s,
-        "time limit per RRT-Connect run (3 runs per attempt), s");
+  r.Add(s, "max_planner_iterations", &max_planner_iterations,
+        "RRT-Connect iterations per run, 3 runs per attempt (deterministic, not a time limit)");
   r.Add(s, "planner_attempts", &planner_attempts, "replanning attempts per section");
   r.Add(s, "arm_steps", &arm_steps, "joint-space steps per arm motion");
   r.Add(s, "grasp_tolerance_m", &grasp_tolerance_m, "tool to object distance at the grasp, m");
@@ -348,7 +348,7 @@ NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
       rq.turning_radius_m = radius;
       rq.state_space = o.state_space;
       rq.planner = o.planner;
-      rq.time_limit_s = o.planner_time_s;
+      rq.max_planner_iterations = o.max_planner_iterations;
       rq.random_seed = o.random_seed + 7919 * static_cast<uint64_t>(attempt) + 31 * a;
       rq.bounds = bounds;
       rq.resolution_m = fine;

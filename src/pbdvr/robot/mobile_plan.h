@@ -44,14 +44,14 @@ struct MobilePlanOptions {
   // seeded sampler the result does not depend on time; RRT* needs a time or iteration budget.
   std::string planner = "rrtconnect";
   double turning_radius_m = 0.0;  // replanning turning radius; 0: 1.1 speed / turn rate
-  double backoff_m = 0.6;       // a replanned section starts and ends this far from a collision (m)
-  double planner_time_s = 1.0;  // time limit per RRT-Connect run (3 runs per attempt), s
-  int planner_attempts = 4;     // attempts per section (each backs off twice as far)
-  int arm_steps = 20;           // joint-space steps of each arm motion
-  double grasp_tolerance_m = 0.005;  // the tool must end this close to the object / goal
-  double grasp_height_m = 0.0;       // tool point above the object centre at the grasp
-  uint64_t random_seed = 1;          // OMPL sampling
-  IkOptions ik;                      // the Manus's inverse kinematics
+  double backoff_m = 0.6;  // a replanned section starts and ends this far from a collision (m)
+  int max_planner_iterations = 20000;  // per RRT-Connect run (3 runs per attempt; no timer)
+  int planner_attempts = 4;            // attempts per section (each backs off twice as far)
+  int arm_steps = 20;                  // joint-space steps of each arm motion
+  double grasp_tolerance_m = 0.005;    // the tool must end this close to the object / goal
+  double grasp_height_m = 0.0;         // tool point above the object centre at the grasp
+  uint64_t random_seed = 1;            // OMPL sampling
+  IkOptions ik;                        // the Manus's inverse kinematics
   std::string Check() const;
   void Describe(OptionRegistry& r, std::string_view section);
 };

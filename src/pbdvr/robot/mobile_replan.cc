@@ -3,18 +3,16 @@
 #include <cmath>
 #include <memory>
 
-#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/robot/ompl_rrt.h"
 
 namespace pbdvr::robot {
 namespace ob = ompl::base;
@@ -146,12 +144,9 @@ ReplanResult ReplanSection(const ReplanRequest& request) {
     *seed = Rng::Derive(request.random_seed, static_cast<uint64_t>(attempt)).NextU64();
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal, 1e-6);
-    auto planner = std::make_shared<og::RRTConnect>(si);
-    planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
-    planner->setProblemDefinition(pdef);
-    planner->setup();
+    const auto planner_seed = static_cast<std::uint_fast32_t>(*seed ^ (*seed >> 32)) | 1u;
     const ob::PlannerStatus status =
-        planner->solve(ob::timedPlannerTerminationCondition(request.time_limit_s));
+        internal::SolveRrtConnect(si, pdef, planner_seed, request.max_planner_iterations);
     if (status != ob::PlannerStatus::EXACT_SOLUTION || pdef->hasApproximateSolution()) {
       result.message = "no path found (" + status.asString() + ")";
       continue;

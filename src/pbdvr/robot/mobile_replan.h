@@ -1,14 +1,13 @@
 #pragma once
 // Non-holonomic replanning of one colliding section of a base path with OMPL: a Reeds-Shepp
-// state space and RRT-Connect. OMPL stays inside mobile_replan.cc. (Why not Dubins: see
+// state space and RRT-Connect. OMPL stays inside robot/*.cc (ompl_rrt.h). (Why not Dubins: see
 // MobilePlanOptions::state_space.)
 //
-// Determinism: OMPL's global seed can be set only once per process, so instead every plan gets
-// its own state sampler whose RNG is seeded locally from `random_seed`, the planner uses a
-// linear nearest-neighbour structure (GNAT draws random pivots from its own RNG), RRT-Connect
-// stops at its first solution (no dependence on time unless the safety limit is hit) and the
-// path is shortened by a deterministic shortcut instead of OMPL's random simplifier. When the
-// direct motion is free it is taken without planning.
+// Determinism: every plan gets its own state sampler whose RNG is seeded locally from
+// `random_seed`, the planner is internal::SolveRrtConnect (ompl_rrt.h: seeded, linear nearest
+// neighbours, bounded by iterations, never by a timer) and the path is shortened by a
+// deterministic shortcut instead of OMPL's random simplifier. When the direct motion is free it
+// is taken without planning.
 // Same request, same path, whatever was planned before in the process.
 
 #include <cstdint>
@@ -27,8 +26,8 @@ struct ReplanRequest {
   double turning_radius_m = 0.3;
   std::string state_space = "reedsshepp";  // reedsshepp
   std::string planner = "rrtconnect";      // rrtconnect
-  double time_limit_s = 2.0;  // safety limit per try; RRT-Connect normally ends much sooner
-  int tries = 3;              // RRT-Connect runs (own seeds); the shortest shortcut path wins
+  int max_planner_iterations = 20000;      // per try; RRT-Connect normally ends much sooner
+  int tries = 3;  // RRT-Connect runs (own seeds); the shortest shortcut path wins
   uint64_t random_seed = 1;
   Eigen::Vector4d bounds = Eigen::Vector4d(0, 0, 1, 1);  // min x, min y, max x, max y
   double resolution_m = 0.02;  // collision checking and output point spacing along motions

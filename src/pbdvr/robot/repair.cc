@@ -5,21 +5,19 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/robot/ompl_rrt.h"
 #include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
 
@@ -44,14 +42,6 @@ class SeededSimplifier : public og::PathSimplifier {
  public:
   SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
       : og::PathSimplifier(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-class SeededRrtConnect : public og::RRTConnect {
- public:
-  SeededRrtConnect(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
-      : og::RRTConnect(si) {
     rng_.setLocalSeed(seed);
   }
 };
@@ -230,14 +220,8 @@ std::vector<Eigen::Vector3d> Plan(const RepairOptions& options, const Checker& c
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(start, goal, 1e-9);
-  auto planner = std::make_shared<SeededRrtConnect>(si, seed32 + 1);
-  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  int iterations = 0;
-  const ob::PlannerTerminationCondition ptc(
-      [&iterations, &options] { return ++iterations > options.max_planner_iterations; });
-  const ob::PlannerStatus status = planner->solve(ptc);
+  const ob::PlannerStatus status =
+      internal::SolveRrtConnect(si, pdef, seed32 + 1, options.max_planner_iterations);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return {};
   og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
   // Partial shortcuts between random points of the path (a fixed number of attempts).
