@@ -188,4 +188,16 @@ IkResult SolveIk(const RobotModel& model, const Eigen::Isometry3d& target,
   return best;
 }
 
+Eigen::Quaterniond ToolDown() {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+}
+
+Eigen::Isometry3d ToolDownPose(const Eigen::Vector3d& p, double yaw_rad) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() =
+      (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * ToolDown()).toRotationMatrix();
+  t.translation() = p;
+  return t;
+}
+
 }  // namespace pbdvr::robot

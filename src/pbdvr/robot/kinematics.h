@@ -61,4 +61,11 @@ Eigen::MatrixXd NullSpaceProjector(const Eigen::MatrixXd& jacobian);
 IkResult SolveIk(const RobotModel& model, const Eigen::Isometry3d& target,
                  const Eigen::VectorXd& seed, const IkOptions& options, bool position_only = false);
 
+// The tool orientation used for position-only waypoints: tool z axis pointing down (-z world),
+// tool x along world x.
+Eigen::Quaterniond ToolDown();
+// The tool at p pointing down (ToolDown), turned by yaw_rad about the world z axis: the one
+// place simulation, program simulation, repair and mobile manipulation write this pose.
+Eigen::Isometry3d ToolDownPose(const Eigen::Vector3d& p, double yaw_rad = 0.0);
+
 }  // namespace pbdvr::robot

@@ -89,15 +89,6 @@ ArmStep MakeArmStep(int step, const std::string& name, const MobileBaseModel& ba
   return s;
 }
 
-Eigen::Isometry3d TopDownTool(const Eigen::Vector3d& at, double yaw_rad) {
-  Eigen::Isometry3d world_from_tool = Eigen::Isometry3d::Identity();
-  world_from_tool.linear() = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
-                                 .toRotationMatrix();
-  world_from_tool.translation() = at;
-  return world_from_tool;
-}
-
 // The region of interest: the closest free base pose at the table edge from which the arm
 // reaches `target` with the tool pointing down. *reachable tells whether IK found one; the
 // pose is then the closest free pose anyway (the arm step fails) or *free is false.
@@ -121,7 +112,7 @@ WorkPose FindWorkPose(const MobilePlanOptions& o, const FloorMap& map, const Mob
       continue;
     }
     if (!best.free) best.pose = pose, best.free = true, best.standoff_m = d;
-    const Eigen::Isometry3d world_from_tool = TopDownTool(target, pose.yaw_rad);
+    const Eigen::Isometry3d world_from_tool = ToolDownPose(target, pose.yaw_rad);
     const Eigen::Isometry3d arm_from_tool =
         WorldFromArmBase(base, pose).inverse() * world_from_tool;
     const IkResult ik = SolveIk(arm, arm_from_tool, base.ready_q, o.ik);

@@ -44,13 +44,6 @@ task::BasicOp ParseOp(const std::string& name, const std::string& where) {
        name);
 }
 
-Eigen::Isometry3d ToolPose(const Eigen::Vector3d& p, double yaw) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * ToolDown()).toRotationMatrix();
-  t.translation() = p;
-  return t;
-}
-
 // Smallest signed distance between two objects (every part pair).
 double ObjectDistance(const scene::SceneObject& a, const Eigen::Isometry3d& world_from_a,
                       const scene::SceneObject& b, const Eigen::Isometry3d& world_from_b) {
@@ -320,10 +313,10 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
     Sample s;
     s.pose.t_s = time;
     s.pose.position_m = p;
-    s.pose.orientation = Eigen::Quaterniond(ToolPose(p, yaw).linear());
+    s.pose.orientation = Eigen::Quaterniond(ToolDownPose(p, yaw).linear());
     s.step = step_index;
     s.carried = carried;
-    s.world_from_carried = ToolPose(p, yaw) * tool_from_carried;
+    s.world_from_carried = ToolDownPose(p, yaw) * tool_from_carried;
     s.state = states.size() - 1;
     s.task = task_index;
     samples.push_back(s);
@@ -409,7 +402,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                 d, object.name, options.attach_tolerance_m);
           } else {
             carried = object.name;
-            tool_from_carried = ToolPose(p, yaw).inverse() * world_from_object;
+            tool_from_carried = ToolDownPose(p, yaw).inverse() * world_from_object;
           }
           break;
         }
@@ -420,7 +413,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                             : fmt::format("the gripper holds '{}', not '{}'", carried, object.name);
           } else {
             PoseMap next = states.back();
-            next[carried] = ToolPose(p, yaw) * tool_from_carried;
+            next[carried] = ToolDownPose(p, yaw) * tool_from_carried;
             states.push_back(std::move(next));
             carried.clear();
             tool_from_carried = Eigen::Isometry3d::Identity();

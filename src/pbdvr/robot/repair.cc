@@ -46,13 +46,6 @@ class SeededSimplifier : public og::PathSimplifier {
   }
 };
 
-Eigen::Isometry3d ToolDownAt(const Eigen::Vector3d& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = ToolDown().toRotationMatrix();
-  t.translation() = p;
-  return t;
-}
-
 // The checks shared by detection, planning and verification.
 class Checker {
  public:
@@ -81,7 +74,7 @@ class Checker {
              Eigen::VectorXd* q) const {
     IkOptions ik = simulate_.ik;
     ik.restarts = restarts;
-    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownAt(p), seed, ik);
+    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownPose(p), seed, ik);
     if (q) *q = sol.q;
     if (!sol.converged) return false;
     if (!simulate_.check_collisions) return true;
@@ -98,7 +91,7 @@ class Checker {
     }
     IkOptions ik = simulate_.ik;
     ik.restarts = 2;
-    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownAt(p), seed, ik);
+    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownPose(p), seed, ik);
     if (!sol.converged) return "unreachable";
     return FindArmCollision(model_, world_from_base_, sol.q, scene_, simulate_.collision_margin_m,
                             exemptions_)

@@ -146,10 +146,6 @@ double ArmClearance(const RobotModel& model, const Eigen::Isometry3d& world_from
   return best;
 }
 
-Eigen::Quaterniond ToolDown() {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
-}
-
 std::string SimulateOptions::Check() const {
   for (double v : {base_x_m, base_y_m, base_z_m, base_yaw_deg}) {
     if (!std::isfinite(v)) return "base pose must be finite";

@@ -86,9 +86,7 @@ double ArmClearance(const RobotModel& model, const Eigen::Isometry3d& world_from
                     const Eigen::VectorXd& q, const scene::Scene& scene,
                     const CollisionExemptions& exemptions = {});
 
-// The tool orientation used for position-only waypoints: tool z axis pointing down (-z world),
-// tool x along world x.
-Eigen::Quaterniond ToolDown();
+// ToolDown() and ToolDownPose(), the orientation of position-only waypoints: kinematics.h.
 
 SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotModel& model,
                                     const std::vector<TimedPose>& waypoints,
