@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli_options.h"
+#include "cli_programs.h"
 #include "pbdvr/bridge/execute.h"
 #include "pbdvr/bridge/protocol.h"
 #include "pbdvr/bridge/robot_server.h"
@@ -99,6 +100,7 @@ void AddExecute(CLI::App& app, Context& ctx) {
     if (!robot::IsTaskProgram(input))
       Fail("{}: not a task program (pbdvr tasks writes one)", st->input);
     const robot::TaskProgram program = robot::ReadTaskProgram(input, st->input);
+    ChooseProgramPlacement(program, st->simulate, &st->program);
     const auto sim =
         robot::SimulateProgram(st->program, st->simulate, robot::LoadRobotModel(st->robot), program,
                                robot::ProgramScene(program, st->scene_path));

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "cli_options.h"
+#include "cli_programs.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -100,6 +101,7 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
       if (st->repair) throw UsageError("--repair applies to trajectories, not to task programs");
       const robot::TaskProgram program = robot::ReadTaskProgram(input, st->input);
       if (!scene) scene = robot::ProgramScene(program, "");
+      ChooseProgramPlacement(program, st->options, &st->program);
       const auto result = robot::SimulateProgram(st->program, st->options, model, program, *scene);
       AtomicDir dir(st->out);
       WriteJoints(dir, result.motion, result.model);

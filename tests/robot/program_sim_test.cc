@@ -176,7 +176,9 @@ TEST(ProgramSim, ThesisSceneWithPegInHoleRunsAtTheDocumentedPlacement) {
   stack.target_from_object = At(0, 0, 0.05);
   const TaskProgram p = Program(s, {peg, stack});
   ASSERT_EQ(p.workspace, "ch3-exp2");
-  const auto r = RunSim(s, p);
+  ProgramSimOptions at_thesis_base;
+  at_thesis_base.placement = "thesis";
+  const auto r = RunSim(s, p, at_thesis_base);
   EXPECT_TRUE(r.passed) << r.failing_step;
   EXPECT_TRUE(r.world_from_base.isApprox(ThesisBasePlacement()));
   // The peg ends on the hole axis, its bottom insertion_depth_m below the container's top.
@@ -185,10 +187,8 @@ TEST(ProgramSim, ThesisSceneWithPegInHoleRunsAtTheDocumentedPlacement) {
   EXPECT_LT((peg_at.head<2>() - c.world_from_object.translation().head<2>()).norm(), 1e-9);
   EXPECT_NEAR(peg_at.z() - s.Require("cylinder", "test").HalfHeight(),
               c.world_from_object.translation().z() + c.HalfHeight() - 0.03, 1e-9);
-  // With the placement switched off the robot stands at the world origin, under the table.
-  ProgramSimOptions options;
-  options.placement = "options";
-  EXPECT_FALSE(RunSim(s, p, options).passed);
+  // At the base options (all 0) the robot stands at the world origin, under the table.
+  EXPECT_FALSE(RunSim(s, p).passed);
 }
 
 TEST(ProgramSim, BadProgramsThrowNamingTheField) {

@@ -463,7 +463,10 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
     program.session = name;
     const robot::TaskProgram tp =
         robot::ReadTaskProgram(task::ProgramToJson(program), name + " program");
-    const robot::ProgramSimulationResult r = robot::SimulateProgram({}, {}, puma, tp, workspace);
+    robot::ProgramSimOptions at_thesis_base;
+    at_thesis_base.placement = "thesis";
+    const robot::ProgramSimulationResult r =
+        robot::SimulateProgram(at_thesis_base, {}, puma, tp, workspace);
     const std::string stem = kDir + fmt::format("ch3_exp{}", e);
     WriteFileAtomic(report.Path(stem + "_steps.csv"), robot::StepsCsv(r));
     WriteFileAtomic(report.Path(stem + "_joints.csv"), robot::JointsCsv(r.motion, r.model));
@@ -482,7 +485,7 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
       } catch (const Error&) {
         continue;  // not shipped
       }
-      const auto rh = robot::SimulateProgram({}, {}, hand_model, tp, workspace);
+      const auto rh = robot::SimulateProgram(at_thesis_base, {}, hand_model, tp, workspace);
       double c = 1e9;
       for (const auto& v : rh.steps) c = std::min(c, v.carried_clearance_m);
       t.AddRow({std::to_string(e), composed, tp.workspace, std::to_string(tp.tasks.size()),

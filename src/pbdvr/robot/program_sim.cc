@@ -230,8 +230,8 @@ std::string ProgramSimOptions::Check() const {
   for (double v : {attach_tolerance_m, contact_tolerance_m, bare_arm_gripper_length_m}) {
     if (!(v >= 0) || !std::isfinite(v)) return "program tolerances and gripper length must be >= 0";
   }
-  if (placement != "auto" && placement != "options")
-    return "program.placement must be auto or options";
+  if (placement != "options" && placement != "thesis")
+    return "program.placement must be options or thesis";
   return {};
 }
 
@@ -249,9 +249,10 @@ void ProgramSimOptions::Describe(OptionRegistry& r, std::string_view s) {
         "gripper length added along the flange z when the robot has no gripper (m)");
   r.Add(s, "yaw_before_release", &yaw_before_release,
         "turn to the place yaw during the Move_xy to the place (else literally after DetachObj)");
-  r.Add(s, "placement", &placement,
-        "robot base: auto (documented placement for ch3-* workspaces unless simulate.base_* set) "
-        "or options");
+  r.AddChoice(s, "placement", &placement, {"options", "thesis"},
+              "robot base: options (simulate.base_*) or thesis (the documented placement for the "
+              "assembly workspaces; pbdvr simulate picks it for ch3-* workspaces unless "
+              "simulate.base_* are set)");
 }
 
 Eigen::Isometry3d ThesisBasePlacement() {
@@ -276,9 +277,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
     result.model.flange_from_tool.translation().z() += options.bare_arm_gripper_length_m;
   }
   SimulateOptions sim = simulate;
-  const bool base_unset = simulate.base_x_m == 0 && simulate.base_y_m == 0 &&
-                          simulate.base_z_m == 0 && simulate.base_yaw_deg == 0;
-  if (options.placement == "auto" && base_unset && program.workspace.rfind("ch3-", 0) == 0) {
+  if (options.placement == "thesis") {
     const Eigen::Isometry3d b = ThesisBasePlacement();
     sim.base_x_m = b.translation().x();
     sim.base_y_m = b.translation().y();

@@ -91,9 +91,9 @@ struct ProgramSimOptions {
   // A bare arm (tool frame = flange) gets an on-off gripper of this length along the flange z.
   double bare_arm_gripper_length_m = 0.15;
   bool yaw_before_release = true;  // turn to θ_f during the Move_xy to the place
-  // auto: a ch3-* workspace with every simulate.base_* at 0 gets the documented placement
-  // (ThesisBasePlacement); options: always the simulate.base_* options.
-  std::string placement = "auto";
+  // options: the robot base at simulate.base_*; thesis: at ThesisBasePlacement(). Which
+  // workspaces are the thesis's is the caller's knowledge (the CLI: ch3-*), not the library's.
+  std::string placement = "options";
   std::string Check() const;
   void Describe(OptionRegistry& r, std::string_view section);
 };
