@@ -28,20 +28,6 @@ double DenseClearance(const nurbs::Curve& c, const scene::Scene& s, double radiu
   return best;
 }
 
-TEST(Repair, SplitAndJoinGiveTheSameCurve) {
-  const nurbs::Curve c = PathThroughBox();
-  const auto [left, right] = SplitCurve(c, 0.37);
-  EXPECT_DOUBLE_EQ(left.u_max(), 0.37);
-  EXPECT_DOUBLE_EQ(right.u_min(), 0.37);
-  const nurbs::Curve joined = JoinCurves({left, right});
-  for (int k = 0; k <= 100; ++k) {
-    const double u = k / 100.0;
-    EXPECT_LT((joined.Evaluate(u) - c.Evaluate(u)).norm(), 1e-12) << u;
-    const nurbs::Curve& piece = u <= 0.37 ? left : right;
-    EXPECT_LT((piece.Evaluate(u) - c.Evaluate(u)).norm(), 1e-12) << u;
-  }
-}
-
 TEST(Repair, CollidingSectionIsReplannedAndTheRestKept) {
   const scene::Scene s = BoxScene();
   const nurbs::Curve original = PathThroughBox();

@@ -100,11 +100,4 @@ traj::TrajectoryExportOptions TrajectoryTiming(const Json& trajectory, const std
 // The trajectory JSON of traj::TrajectoryToJson plus "repair": sections, clearances, seed.
 Json RepairedTrajectoryJson(const RepairResult& result, const RepairOptions& options);
 
-// Splits a curve at u (interior) into the pieces on [u_min, u] and [u, u_max] (knot insertion
-// to full multiplicity): both pieces together are the same curve.
-std::pair<nurbs::Curve, nurbs::Curve> SplitCurve(const nurbs::Curve& curve, double u);
-// Joins curves of equal degree whose domains and end points meet (the first's end is the
-// second's start): one curve, C0 at the joins.
-nurbs::Curve JoinCurves(const std::vector<nurbs::Curve>& pieces);
-
 }  // namespace pbdvr::robot
