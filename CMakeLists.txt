@@ -41,7 +41,7 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/version.
 # Modules, bottom-up (DESIGN.md). A module may use only those listed before it; the
 # dependency edges themselves are declared in each module's CMakeLists.txt.
 set(PBDVR_MODULES core session devices capture signal hmm nurbs traj hand scene task robot
-                  grasp stats fixtures export bridge viewer synth report)
+                  grasp stats guidance export bridge viewer synth report)
 # Development aid: -DPBDVR_ONLY="core;session" builds just those modules, and
 # -DPBDVR_ONLY_COMMANDS="session;run" just those CLI groups (and their CLI tests).
 set(PBDVR_ONLY "" CACHE STRING "Build only these modules (empty: all)")
@@ -80,7 +80,7 @@ if(PBDVR_BUILD_TESTS OR PBDVR_BUILD_BENCHMARKS OR PBDVR_BUILD_FUZZERS)
   file(GLOB _test_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
   foreach(d ${_test_dirs})
     get_filename_component(dn ${d} NAME)
-    if(PBDVR_ONLY AND NOT dn IN_LIST PBDVR_ONLY AND NOT dn MATCHES "^(cli|bench|fuzz)$")
+    if(PBDVR_ONLY AND NOT dn IN_LIST PBDVR_ONLY AND NOT dn MATCHES "^(cli|bench|fuzz|testing)$")
       continue()
     endif()
     if(EXISTS ${d}/CMakeLists.txt)

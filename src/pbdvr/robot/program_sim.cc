@@ -44,13 +44,6 @@ task::BasicOp ParseOp(const std::string& name, const std::string& where) {
        name);
 }
 
-Eigen::Isometry3d ToolPose(const Eigen::Vector3d& p, double yaw) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * ToolDown()).toRotationMatrix();
-  t.translation() = p;
-  return t;
-}
-
 // Smallest signed distance between two objects (every part pair).
 double ObjectDistance(const scene::SceneObject& a, const Eigen::Isometry3d& world_from_a,
                       const scene::SceneObject& b, const Eigen::Isometry3d& world_from_b) {
@@ -237,8 +230,8 @@ std::string ProgramSimOptions::Check() const {
   for (double v : {attach_tolerance_m, contact_tolerance_m, bare_arm_gripper_length_m}) {
     if (!(v >= 0) || !std::isfinite(v)) return "program tolerances and gripper length must be >= 0";
   }
-  if (placement != "auto" && placement != "options")
-    return "program.placement must be auto or options";
+  if (placement != "options" && placement != "thesis")
+    return "program.placement must be options or thesis";
   return {};
 }
 
@@ -256,9 +249,10 @@ void ProgramSimOptions::Describe(OptionRegistry& r, std::string_view s) {
         "gripper length added along the flange z when the robot has no gripper (m)");
   r.Add(s, "yaw_before_release", &yaw_before_release,
         "turn to the place yaw during the Move_xy to the place (else literally after DetachObj)");
-  r.Add(s, "placement", &placement,
-        "robot base: auto (documented placement for ch3-* workspaces unless simulate.base_* set) "
-        "or options");
+  r.AddChoice(s, "placement", &placement, {"options", "thesis"},
+              "robot base: options (simulate.base_*) or thesis (the documented placement for the "
+              "assembly workspaces; pbdvr simulate picks it for ch3-* workspaces unless "
+              "simulate.base_* are set)");
 }
 
 Eigen::Isometry3d ThesisBasePlacement() {
@@ -283,9 +277,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
     result.model.flange_from_tool.translation().z() += options.bare_arm_gripper_length_m;
   }
   SimulateOptions sim = simulate;
-  const bool base_unset = simulate.base_x_m == 0 && simulate.base_y_m == 0 &&
-                          simulate.base_z_m == 0 && simulate.base_yaw_deg == 0;
-  if (options.placement == "auto" && base_unset && program.workspace.rfind("ch3-", 0) == 0) {
+  if (options.placement == "thesis") {
     const Eigen::Isometry3d b = ThesisBasePlacement();
     sim.base_x_m = b.translation().x();
     sim.base_y_m = b.translation().y();
@@ -320,10 +312,10 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
     Sample s;
     s.pose.t_s = time;
     s.pose.position_m = p;
-    s.pose.orientation = Eigen::Quaterniond(ToolPose(p, yaw).linear());
+    s.pose.orientation = Eigen::Quaterniond(ToolDownPose(p, yaw).linear());
     s.step = step_index;
     s.carried = carried;
-    s.world_from_carried = ToolPose(p, yaw) * tool_from_carried;
+    s.world_from_carried = ToolDownPose(p, yaw) * tool_from_carried;
     s.state = states.size() - 1;
     s.task = task_index;
     samples.push_back(s);
@@ -409,7 +401,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                 d, object.name, options.attach_tolerance_m);
           } else {
             carried = object.name;
-            tool_from_carried = ToolPose(p, yaw).inverse() * world_from_object;
+            tool_from_carried = ToolDownPose(p, yaw).inverse() * world_from_object;
           }
           break;
         }
@@ -420,7 +412,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                             : fmt::format("the gripper holds '{}', not '{}'", carried, object.name);
           } else {
             PoseMap next = states.back();
-            next[carried] = ToolPose(p, yaw) * tool_from_carried;
+            next[carried] = ToolDownPose(p, yaw) * tool_from_carried;
             states.push_back(std::move(next));
             carried.clear();
             tool_from_carried = Eigen::Isometry3d::Identity();

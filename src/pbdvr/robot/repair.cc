@@ -5,21 +5,20 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/nurbs/curve_io.h"
+#include "pbdvr/nurbs/curve_split.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/robot/ompl_rrt.h"
 #include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
 
@@ -47,21 +46,6 @@ class SeededSimplifier : public og::PathSimplifier {
     rng_.setLocalSeed(seed);
   }
 };
-
-class SeededRrtConnect : public og::RRTConnect {
- public:
-  SeededRrtConnect(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
-      : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-Eigen::Isometry3d ToolDownAt(const Eigen::Vector3d& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = ToolDown().toRotationMatrix();
-  t.translation() = p;
-  return t;
-}
 
 // The checks shared by detection, planning and verification.
 class Checker {
@@ -91,7 +75,7 @@ class Checker {
              Eigen::VectorXd* q) const {
     IkOptions ik = simulate_.ik;
     ik.restarts = restarts;
-    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownAt(p), seed, ik);
+    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownPose(p), seed, ik);
     if (q) *q = sol.q;
     if (!sol.converged) return false;
     if (!simulate_.check_collisions) return true;
@@ -108,7 +92,7 @@ class Checker {
     }
     IkOptions ik = simulate_.ik;
     ik.restarts = 2;
-    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownAt(p), seed, ik);
+    const IkResult sol = SolveIk(model_, base_from_world_ * ToolDownPose(p), seed, ik);
     if (!sol.converged) return "unreachable";
     return FindArmCollision(model_, world_from_base_, sol.q, scene_, simulate_.collision_margin_m,
                             exemptions_)
@@ -230,14 +214,8 @@ std::vector<Eigen::Vector3d> Plan(const RepairOptions& options, const Checker& c
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(start, goal, 1e-9);
-  auto planner = std::make_shared<SeededRrtConnect>(si, seed32 + 1);
-  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  int iterations = 0;
-  const ob::PlannerTerminationCondition ptc(
-      [&iterations, &options] { return ++iterations > options.max_planner_iterations; });
-  const ob::PlannerStatus status = planner->solve(ptc);
+  const ob::PlannerStatus status =
+      internal::SolveRrtConnect(si, pdef, seed32 + 1, options.max_planner_iterations);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return {};
   og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
   // Partial shortcuts between random points of the path (a fixed number of attempts).
@@ -334,56 +312,6 @@ double ToolSphereClearance(const scene::Scene& scene, const Eigen::Vector3d& poi
     }
   }
   return best;
-}
-
-std::pair<nurbs::Curve, nurbs::Curve> SplitCurve(const nurbs::Curve& curve, double u) {
-  const int p = curve.degree();
-  if (!(u > curve.u_min() && u < curve.u_max())) Fail("SplitCurve: u = {} not interior", u);
-  int existing = 0;
-  for (double k : curve.knots()) existing += std::abs(k - u) < 1e-12 ? 1 : 0;
-  const nurbs::Curve c = existing < p ? curve.InsertKnot(u, p - existing) : curve;
-  const auto& knots = c.knots();
-  size_t r = 0;
-  while (r < knots.size() && !(std::abs(knots[r] - u) < 1e-12)) ++r;
-  const size_t P = static_cast<size_t>(p);
-  std::vector<double> lk(knots.begin(), knots.begin() + static_cast<long>(r + P));
-  lk.push_back(u);
-  for (double& k : lk) k = std::abs(k - u) < 1e-12 ? u : k;
-  std::vector<double> rk{u};
-  rk.insert(rk.end(), knots.begin() + static_cast<long>(r), knots.end());
-  for (double& k : rk) k = std::abs(k - u) < 1e-12 ? u : k;
-  const auto& pts = c.control_points();
-  const auto& w = c.weights();
-  nurbs::Points lp(pts.begin(), pts.begin() + static_cast<long>(r));
-  std::vector<double> lw(w.begin(), w.begin() + static_cast<long>(r));
-  nurbs::Points rp(pts.begin() + static_cast<long>(r - 1), pts.end());
-  std::vector<double> rw(w.begin() + static_cast<long>(r - 1), w.end());
-  return {nurbs::Curve(p, lk, lp, lw), nurbs::Curve(p, rk, rp, rw)};
-}
-
-nurbs::Curve JoinCurves(const std::vector<nurbs::Curve>& pieces) {
-  if (pieces.empty()) Fail("JoinCurves: no pieces");
-  const int p = pieces.front().degree();
-  std::vector<double> knots = pieces.front().knots();
-  nurbs::Points pts = pieces.front().control_points();
-  std::vector<double> w = pieces.front().weights();
-  for (size_t i = 1; i < pieces.size(); ++i) {
-    const nurbs::Curve& c = pieces[i];
-    if (c.degree() != p) Fail("JoinCurves: piece {} has degree {}, not {}", i, c.degree(), p);
-    if (std::abs(c.u_min() - knots.back()) > 1e-12) Fail("JoinCurves: piece {} domain gap", i);
-    if ((c.control_points().front() - pts.back()).norm() > 1e-9) {
-      Fail("JoinCurves: piece {} does not start where the previous one ends", i);
-    }
-    const double join = knots.back();
-    knots.pop_back();
-    for (size_t k = static_cast<size_t>(p) + 1; k < c.knots().size(); ++k) {
-      knots.push_back(c.knots()[k]);
-    }
-    (void)join;
-    pts.insert(pts.end(), c.control_points().begin() + 1, c.control_points().end());
-    w.insert(w.end(), c.weights().begin() + 1, c.weights().end());
-  }
-  return nurbs::Curve(p, knots, pts, w);
 }
 
 RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOptions& simulate,
@@ -511,13 +439,13 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
           Remapped(nurbs::Interpolate(interp, Resample(sec.path_m, count)), sec.u_start, sec.u_end);
       std::vector<nurbs::Curve> pieces;
       if (sec.u_start > repaired.u_min() + 1e-12) {
-        pieces.push_back(SplitCurve(repaired, sec.u_start).first);
+        pieces.push_back(nurbs::SplitCurve(repaired, sec.u_start).first);
       }
       pieces.push_back(middle);
       if (sec.u_end < repaired.u_max() - 1e-12) {
-        pieces.push_back(SplitCurve(repaired, sec.u_end).second);
+        pieces.push_back(nurbs::SplitCurve(repaired, sec.u_end).second);
       }
-      const nurbs::Curve candidate = JoinCurves(pieces);
+      const nurbs::Curve candidate = nurbs::JoinCurves(pieces);
       const Samples check_new = Sample(candidate, sec.u_start, sec.u_end, options.check_step_m,
                                        check, before.q[a], options.clearance_m);
       if (std::find(check_new.bad.begin(), check_new.bad.end(), true) != check_new.bad.end()) {
