@@ -14,6 +14,13 @@ option(PBDVR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PBDVR_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(PBDVR_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(PBDVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# A clean build on 2 cores spends most of its time parsing the same heavy headers (Eigen,
+# nlohmann/json, GoogleTest) once per file: compiling each target as batches of 16 files
+# roughly halves it. Names at file scope (anonymous namespaces) must therefore be unique within
+# a module (or a test binary). -DPBDVR_UNITY_BUILD=OFF for quicker rebuilds of one file.
+option(PBDVR_UNITY_BUILD "Compile each target in batches of 16 files (faster clean builds)" ON)
+set(CMAKE_UNITY_BUILD ${PBDVR_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
 
 if(PBDVR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

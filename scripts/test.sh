@@ -16,15 +16,14 @@ stamp "dependencies"
 scripts/install-deps.sh
 
 stamp "release build"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPBDVR_STRICT_SOURCES=ON > build.configure.log 2>&1 \
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
 
 stamp "test readers (npm ci)"
 npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
-# The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test): the
-# build's pbdvr_viewer_web ran npm ci already when node_modules was older than the lock file.
-npm ci --prefix apps/viewer --no-audit --no-fund > /dev/null
+# The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test) were
+# installed by the build's pbdvr_viewer_web (npm ci from apps/viewer/package-lock.json).
 
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
@@ -39,7 +38,7 @@ tests/workflow/run.sh
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   stamp "sanitizer build (ASan + UBSan, unit tests)"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
-    -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_STRICT_SOURCES=ON > build-asan.configure.log 2>&1 \
+    -DPBDVR_BUILD_BENCHMARKS=OFF > build-asan.configure.log 2>&1 \
     || { cat build-asan.configure.log; exit 1; }
   cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests
   stamp "tests (sanitizers)"

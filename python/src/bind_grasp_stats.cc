@@ -7,10 +7,10 @@
 #include "common.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/guidance/fitts.h"
 #include "pbdvr/grasp/classifier.h"
 #include "pbdvr/grasp/evaluation.h"
 #include "pbdvr/grasp/postures.h"
+#include "pbdvr/guidance/fitts.h"
 #include "pbdvr/stats/anova.h"
 #include "pbdvr/stats/descriptive.h"
 #include "pbdvr/stats/regression.h"
@@ -87,7 +87,7 @@ py::dict ClassifyBinding(const py::object& train, const std::string& test,
   return d;
 }
 
-py::dict EvaluateBinding(const py::object& label, const py::object& predicted) {
+py::dict GraspEvaluateBinding(const py::object& label, const py::object& predicted) {
   const Eigen::MatrixXi l = ToIntMatrix(py::array(label).attr("reshape")(-1, 1), "label");
   const Eigen::MatrixXi p = ToIntMatrix(py::array(predicted).attr("reshape")(-1, 1), "predicted");
   if (l.rows() != p.rows())
@@ -169,7 +169,7 @@ void BindGrasp(py::module_& m) {
         "postures CSV. Options of stage 'grasp_classify' ({'classify.heuristics': False}). "
         "Returns subject, trial, label, predicted, nearest, heuristic_changes, summary.");
   AddStage("grasp_classify", [] { return DescribeStage<GraspClassifyOptions>("classify"); });
-  m.def("grasp_evaluate", &EvaluateBinding, py::arg("label"), py::arg("predicted"),
+  m.def("grasp_evaluate", &GraspEvaluateBinding, py::arg("label"), py::arg("predicted"),
         "`pbdvr grasp evaluate`: confusion (11 x 11, rows true grasp) and rates (per grasp, "
         "power, precision, overall; rate None without trials), tables 5.2-5.3.");
 }

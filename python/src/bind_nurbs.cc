@@ -36,7 +36,7 @@ std::vector<nurbs::Points> ToDemoPoints(const py::handle& obj) {
 }
 
 // C(u) (3,) for a scalar, (n, 3) for an array of parameters.
-py::array EvaluateBinding(const Curve& c, const py::object& u) {
+py::array CurveEvaluateBinding(const Curve& c, const py::object& u) {
   if (!py::isinstance<py::array>(u) && !py::isinstance<py::sequence>(u)) {
     Eigen::VectorXd p = c.Evaluate(py::cast<double>(u));
     return Out(std::move(p));
@@ -142,9 +142,9 @@ void BindCurve(py::module_& m) {
       .def_property_readonly("is_rational", &Curve::is_rational)
       .def_property_readonly("domain",
                              [](const Curve& c) { return py::make_tuple(c.u_min(), c.u_max()); })
-      .def("evaluate", &EvaluateBinding, py::arg("u"),
+      .def("evaluate", &CurveEvaluateBinding, py::arg("u"),
            "C(u): (3,) for a scalar u, (n, 3) for an array (u clamped to the domain)")
-      .def("__call__", &EvaluateBinding, py::arg("u"))
+      .def("__call__", &CurveEvaluateBinding, py::arg("u"))
       .def("derivatives", &DerivativesBinding, py::arg("u"), py::arg("order"),
            "C, C', ..., C^(order) w.r.t. u: (order + 1, 3), or (n, order + 1, 3) for an array")
       .def("curvature", &Curve::Curvature, py::arg("u"), "|C' x C''| / |C'|^3 (1/m)")

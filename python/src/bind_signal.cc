@@ -13,12 +13,6 @@ namespace {
 
 using namespace pbdvr::signal;
 
-py::list OutList(std::vector<Eigen::MatrixXd>&& ms) {
-  py::list out;
-  for (auto& m : ms) out.append(Out(std::move(m)));
-  return out;
-}
-
 py::dict EqualizeBinding(const py::object& demos, const py::object& options) {
   const auto o = ResolveOptions<EqualizeOptions>(options, "equalize");
   RequireValid(o.Check());

@@ -80,12 +80,6 @@ std::vector<LinkageRow> ToLinkage(const py::handle& obj) {
   return rows;
 }
 
-py::list OutList(std::vector<Eigen::MatrixXd>&& ms) {
-  py::list out;
-  for (auto& m : ms) out.append(Out(std::move(m)));
-  return out;
-}
-
 py::dict ClusterDict(ClusterStageResult&& r) {
   py::dict d;
   d["demo_names"] = r.demo_names;

@@ -150,6 +150,12 @@ py::array Out(std::vector<Eigen::Vector3d>&& points) {
                              p->empty() ? nullptr : p->front().data(), Owner(p));
 }
 
+py::list OutList(std::vector<Eigen::MatrixXd>&& ms) {
+  py::list out;
+  for (auto& m : ms) out.append(Out(std::move(m)));
+  return out;
+}
+
 py::array OutInts(const std::vector<int>& v) {
   py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
   auto w = a.mutable_unchecked<1>();

@@ -42,6 +42,7 @@ py::array Out(Eigen::MatrixXd&& m);
 py::array Out(Eigen::VectorXd&& v);
 py::array Out(std::vector<double>&& v);
 py::array Out(std::vector<Eigen::Vector3d>&& points);  // (n, 3)
+py::list OutList(std::vector<Eigen::MatrixXd>&& ms);   // a list of arrays
 py::array OutInts(const std::vector<int>& v);          // int64 (small: copied)
 py::array OutInts(const std::vector<int64_t>& v);
 py::array OutInts(const Eigen::MatrixXi& m);       // int64 (rows, cols)

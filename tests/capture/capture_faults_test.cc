@@ -19,6 +19,7 @@
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/session/inspect.h"
 #include "pbdvr/session/session.h"
+#include "session_checks.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::capture {
@@ -59,10 +60,6 @@ CaptureResult CaptureUntil(const CaptureOptions& base, const std::string& path,
         for (size_t k = 0; all && k < want.size(); ++k) all = st.devices[k].samples >= want[k];
         if (all) done = true;
       });
-}
-
-void ExpectValid(const std::string& path) {
-  for (const auto& p : session::ValidateSession(path, {})) ADD_FAILURE() << p;
 }
 
 TEST_F(CaptureFaults, TheFileHoldsExactlyWhatTheDevicesSentIntact) {

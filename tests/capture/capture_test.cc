@@ -3,6 +3,7 @@
 // unplugged for good, a device that does not identify).
 
 #include "pbdvr/capture/capture.h"
+#include "session_checks.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -37,11 +38,6 @@ class CaptureTest : public ::testing::Test {
   }
   pbdvr::testing::TempDir dir_;
 };
-
-void ExpectValid(const std::string& path) {
-  const auto problems = session::ValidateSession(path, {});
-  for (const auto& p : problems) ADD_FAILURE() << p;
-}
 
 // Sample times of one device strictly increase, and none is before 0.
 template <class S>

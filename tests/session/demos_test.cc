@@ -14,10 +14,10 @@ namespace pbdvr::session {
 namespace {
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) { return testing::SuiteTempPath("demos", name); }
+std::string DemosTempPath(const std::string& name) { return testing::SuiteTempPath("demos", name); }
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string p = TempPath(name);
+  const std::string p = DemosTempPath(name);
   std::ofstream(p) << text;
   return p;
 }
@@ -29,7 +29,7 @@ TEST(Demos, CsvRoundTripThroughASession) {
   const auto demos = ReadDemonstrationsCsv(csv);
   ASSERT_EQ(demos.size(), 2u);
   EXPECT_EQ(demos[0].index, 3);
-  const std::string db = TempPath("rt.db");
+  const std::string db = DemosTempPath("rt.db");
   WriteDemonstrationsSession(db, demos, true);
   const auto back = ExtractDemonstrations(SessionReader(db));
   ASSERT_EQ(back.size(), 2u);
@@ -41,7 +41,7 @@ TEST(Demos, CsvRoundTripThroughASession) {
       EXPECT_EQ(back[k].position_m[i], demos[k].position_m[i]);
     }
   }
-  const std::string out = TempPath("out.csv");
+  const std::string out = DemosTempPath("out.csv");
   ExportCsv(db, PlainTextKind::kDemos, out);
   const auto again = ReadDemonstrationsCsv(out);
   EXPECT_EQ(again.size(), 2u);
@@ -108,7 +108,7 @@ TEST(Demos, BadCsvInputsNameTheProblem) {
 TEST(Demos, FromTrackerWithReceiverFromObjectFixedAtGrasp) {
   // The object sits 0.1 m in front of the receiver when grasped; afterwards the hand translates
   // and turns: the object must follow rigidly (eq. 2.3), through world_from_transmitter.
-  const std::string db = TempPath("tracker.db");
+  const std::string db = DemosTempPath("tracker.db");
   WriterOptions wo;
   wo.overwrite = true;
   Eigen::Isometry3d world_from_transmitter = Eigen::Isometry3d::Identity();
@@ -147,7 +147,7 @@ TEST(Demos, FromTrackerWithReceiverFromObjectFixedAtGrasp) {
 }
 
 TEST(Demos, SessionWithoutGraspsOrWithUnknownObjectIsAnError) {
-  const std::string db = TempPath("nograsp.db");
+  const std::string db = DemosTempPath("nograsp.db");
   WriterOptions wo;
   wo.overwrite = true;
   {

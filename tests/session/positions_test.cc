@@ -19,7 +19,7 @@
 namespace pbdvr::session {
 namespace {
 
-std::string Write(const std::string& name, const std::string& text) {
+std::string WriteCsv(const std::string& name, const std::string& text) {
   const std::string p = testing::SuiteTempPath("positions", name);
   std::ofstream(p) << text;
   return p;
@@ -58,7 +58,7 @@ DemoCsvOptions In(const std::string& units, const std::string& columns = "") {
 }
 
 TEST(Positions, MetresCentimetresMillimetresAndInchesReadTheSame) {
-  const auto m = ReadDemonstrationsCsv(Write("m.csv", Reaches(1)));
+  const auto m = ReadDemonstrationsCsv(WriteCsv("m.csv", Reaches(1)));
   const struct {
     const char* units;
     double per_metre;
@@ -66,7 +66,7 @@ TEST(Positions, MetresCentimetresMillimetresAndInchesReadTheSame) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.units);
     const auto other = ReadDemonstrationsCsv(
-        Write(std::string(c.units) + ".csv", Reaches(c.per_metre)), In(c.units));
+        WriteCsv(std::string(c.units) + ".csv", Reaches(c.per_metre)), In(c.units));
     ASSERT_EQ(other.size(), m.size());
     for (size_t d = 0; d < m.size(); ++d) {
       ASSERT_EQ(other[d].position_m.size(), m[d].position_m.size());
@@ -79,24 +79,25 @@ TEST(Positions, MetresCentimetresMillimetresAndInchesReadTheSame) {
 }
 
 TEST(Positions, ColumnsMapTheUsersNames) {
-  const auto m = ReadDemonstrationsCsv(Write("canon.csv", Reaches(1)));
-  const auto mapped = ReadDemonstrationsCsv(Write("theirs.csv", Reaches(1, "trial,time,px,py,pz")),
-                                            In("m", "demo=trial,t=time,x=px,y=py,z=pz"));
+  const auto m = ReadDemonstrationsCsv(WriteCsv("canon.csv", Reaches(1)));
+  const auto mapped =
+      ReadDemonstrationsCsv(WriteCsv("theirs.csv", Reaches(1, "trial,time,px,py,pz")),
+                            In("m", "demo=trial,t=time,x=px,y=py,z=pz"));
   ASSERT_EQ(mapped.size(), 3u);
   EXPECT_EQ(mapped[2].position_m, m[2].position_m);
   EXPECT_EQ(mapped[2].t_s, m[2].t_s);
   // A swap is a rename of both at once.
-  const auto swapped = ReadDemonstrationsCsv(Write("canon.csv", Reaches(1)), In("m", "x=y,y=x"));
+  const auto swapped = ReadDemonstrationsCsv(WriteCsv("canon.csv", Reaches(1)), In("m", "x=y,y=x"));
   EXPECT_EQ(swapped[1].position_m[7].x(), m[1].position_m[7].y());
   // No time column: the rate gives the times.
   DemoCsvOptions no_t = In("m", "demo=trial,x=px,y=py,z=pz");
   no_t.rate_hz = 50;
-  const std::string without_time = Write("nt.csv", "trial,px,py,pz\n0,0,0,0\n0,0.01,0,0\n");
+  const std::string without_time = WriteCsv("nt.csv", "trial,px,py,pz\n0,0,0,0\n0,0.01,0,0\n");
   EXPECT_DOUBLE_EQ(ReadDemonstrationsCsv(without_time, no_t)[0].t_s[1], 0.02);
 
-  const std::string theirs = Write("theirs.csv", Reaches(1, "trial,time,px,py,pz"));
+  const std::string theirs = WriteCsv("theirs.csv", Reaches(1, "trial,time,px,py,pz"));
   EXPECT_NE(ErrorOf(theirs, In("m", "demo=trial,x=qx")).find("no column 'qx'"), std::string::npos);
-  const std::string both = Write("both.csv", "demo,t,x,px,y,z\n0,0,0,0,0,0\n");
+  const std::string both = WriteCsv("both.csv", "demo,t,x,px,y,z\n0,0,0,0,0,0\n");
   EXPECT_NE(ErrorOf(both, In("m", "x=px")).find("also has a column 'x'"), std::string::npos);
   for (const char* bad : {"x", "w=px", "x=", "x=a,x=b"}) {
     SCOPED_TRACE(bad);
@@ -107,13 +108,13 @@ TEST(Positions, ColumnsMapTheUsersNames) {
 }
 
 TEST(Positions, MillimetresAsMetresAreRefusedWithTheFix) {
-  const std::string mm = Write("mm.csv", Reaches(1000));
+  const std::string mm = WriteCsv("mm.csv", Reaches(1000));
   const std::string e = ErrorOf(mm, {});
   EXPECT_EQ(e.rfind(mm + ": positions span ", 0), 0u) << e;
   EXPECT_NE(e.find("are they millimetres? use --units mm"), std::string::npos) << e;
   EXPECT_NE(e.find("--no-plausibility-check"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos);
-  const std::string cm = ErrorOf(Write("cm.csv", Reaches(100)), {});
+  const std::string cm = ErrorOf(WriteCsv("cm.csv", Reaches(100)), {});
   EXPECT_NE(cm.find("use --units cm"), std::string::npos) << cm;
   DemoCsvOptions anyway;
   anyway.input.plausibility_check = false;
@@ -123,7 +124,7 @@ TEST(Positions, MillimetresAsMetresAreRefusedWithTheFix) {
   for (int k = 0; k < 100; ++k) fast += fmt::format("0,{},0,0\n", 0.02 * (k % 50));
   DemoCsvOptions slow_rate;
   slow_rate.rate_hz = 1000;
-  const std::string r = ErrorOf(Write("fast.csv", fast), slow_rate);
+  const std::string r = ErrorOf(WriteCsv("fast.csv", fast), slow_rate);
   EXPECT_NE(r.find("--rate-hz"), std::string::npos) << r;
 }
 
@@ -187,7 +188,7 @@ TEST(Positions, TrackerCsvImportReadsUnitsAndIsChecked) {
     m += fmt::format("1,1,{},{:.17g},0.1,0.3,1,0,0,0\n", 0.01 * k, x);
     mm += fmt::format("1,1,{},{:.17g},100,300,1,0,0,0\n", 0.01 * k, x * 1000);
   }
-  const std::string mm_path = Write("tracker_mm.csv", mm);
+  const std::string mm_path = WriteCsv("tracker_mm.csv", mm);
   ImportOptions o;
   o.overwrite = true;
   const std::string db = testing::SuiteTempPath("positions", "tracker.db");

@@ -14,11 +14,13 @@ namespace pbdvr::session {
 namespace {
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) { return testing::SuiteTempPath("validate", name); }
+std::string ValidateTempPath(const std::string& name) {
+  return testing::SuiteTempPath("validate", name);
+}
 
 // A clean two-device session; `defect` names one flaw to seed.
 std::string MakeSession(const std::string& defect) {
-  const std::string path = TempPath(defect + ".db");
+  const std::string path = ValidateTempPath(defect + ".db");
   WriterOptions wo;
   wo.overwrite = true;
   auto w = SessionWriter::Create(path, wo);
@@ -87,7 +89,7 @@ TEST(Validate, RecordedGapExplainsAPause) {
 
 TEST(Validate, CorruptedFileIsOneProblemLine) {
   const std::string path = MakeSession("clean");
-  const std::string bad = TempPath("corrupt.db");
+  const std::string bad = ValidateTempPath("corrupt.db");
   fs::copy_file(path, bad, fs::copy_options::overwrite_existing);
   {
     std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);

@@ -515,7 +515,7 @@ MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const Mobile
     res.steps[k].name = Algorithm2StepNames()[k];
   }
   auto verdict = [&res](int step, bool ok, std::string detail) {
-    StepVerdict& v = res.steps[step - 1];
+    MobileStepVerdict& v = res.steps[step - 1];
     if (res.failed_step != 0 && step > res.failed_step) {
       v.verdict = "skipped";
       v.detail = fmt::format("not run after step {} failed", res.failed_step);

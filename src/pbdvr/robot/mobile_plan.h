@@ -105,7 +105,7 @@ struct ArmStep {
   std::string detail;
 };
 
-struct StepVerdict {
+struct MobileStepVerdict {
   int step = 0;
   std::string name;
   std::string verdict;  // pass | fail | skipped
@@ -120,8 +120,8 @@ struct MobilePlanResult {
   BasePose grasp_base_pose, release_base_pose;
   Eigen::Vector3d object_m = Eigen::Vector3d::Zero(), release_point_m = Eigen::Vector3d::Zero();
   std::vector<ArmStep> arm_steps;
-  std::vector<StepVerdict> steps;  // the 12 steps of Algorithm 2
-  std::string summary;             // one line
+  std::vector<MobileStepVerdict> steps;  // the 12 steps of Algorithm 2
+  std::string summary;                   // one line
 };
 
 // Algorithm 2 of the thesis as names, steps 1..12.

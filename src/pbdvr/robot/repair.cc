@@ -27,7 +27,6 @@ namespace {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // OMPL's uniform sampler with its own seeded generator (one per plan: deterministic).
 class SeededSampler : public ob::RealVectorStateSampler {
@@ -302,7 +301,7 @@ double ToolSphereClearance(const scene::Scene& scene, const Eigen::Vector3d& poi
       scene::MakeSphere(std::max(radius_m, 1e-4), Eigen::Isometry3d::Identity());
   Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
   at.translation() = point;
-  double best = kInf;
+  double best = std::numeric_limits<double>::infinity();
   for (const auto& o : scene.objects) {
     if (o.role == scene::Role::kTable) continue;
     for (const auto& part : scene::ConvexParts(o)) {
