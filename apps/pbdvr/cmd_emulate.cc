@@ -69,7 +69,7 @@ void AddCommonOptions(CLI::App* cmd, EmulateArgs& a) {
   cmd->add_option("--unplug-at", a.unplug_at_s, "disconnect for good at this time, s");
 }
 
-void Run(devices::Emulator& emu, const EmulateArgs& a, const std::string& what) {
+void RunEmulator(devices::Emulator& emu, const EmulateArgs& a, const std::string& what) {
   g_emulate_stop = 0;
   struct sigaction sa {};
   sa.sa_handler = OnEmulateSignal;
@@ -177,7 +177,7 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
       }
       if (const std::string p = o.Check(); !p.empty()) throw UsageError(p);
       devices::CyberGloveEmulator emu(a->link, o, Faults(*a), source);
-      Run(emu, *a, fmt::format("CyberGlove ({} sensors)", o.sensors));
+      RunEmulator(emu, *a, fmt::format("CyberGlove ({} sensors)", o.sensors));
     });
   }
   {
@@ -199,7 +199,8 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
                                           ? synth::SyntheticTrackerSource(a->seed)
                                           : synth::ReplayTrackerSource(a->replay, a->stations);
       devices::FastrakEmulator emu(a->link, o, Faults(*a), source);
-      Run(emu, *a, fmt::format("FASTRAK ({} station{})", o.stations, o.stations > 1 ? "s" : ""));
+      RunEmulator(emu, *a,
+                  fmt::format("FASTRAK ({} station{})", o.stations, o.stations > 1 ? "s" : ""));
     });
   }
   (void)ctx;

@@ -12,7 +12,7 @@
 namespace pbdvr::robot {
 namespace {
 
-Eigen::VectorXd RandomQ(const RobotModel& m, Rng& rng) {
+Eigen::VectorXd RandomJoints(const RobotModel& m, Rng& rng) {
   Eigen::VectorXd q(m.dof());
   for (int i = 0; i < m.dof(); ++i) {
     q[i] =
@@ -99,7 +99,7 @@ TEST(Kinematics, GeneralJointsReproduceTheDhMatrix) {
     const RobotModel m = LoadRobotModel(name);
     Rng rng(3);
     for (int trial = 0; trial < 20; ++trial) {
-      const Eigen::VectorXd q = RandomQ(m, rng);
+      const Eigen::VectorXd q = RandomJoints(m, rng);
       const Eigen::Isometry3d ref = DhReferenceFk(m.source, q);
       EXPECT_TRUE(ForwardKinematics(m, q).matrix().isApprox(ref.matrix(), 1e-12)) << name;
     }
@@ -126,7 +126,7 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
     const RobotModel m = LoadRobotModel(name);
     Rng rng(11);
     for (int trial = 0; trial < 5; ++trial) {
-      const Eigen::VectorXd q = RandomQ(m, rng);
+      const Eigen::VectorXd q = RandomJoints(m, rng);
       const Eigen::MatrixXd jac = Jacobian(m, q);
       const Eigen::Isometry3d t0 = ForwardKinematics(m, q);
       const double h = 1e-6;
@@ -173,7 +173,7 @@ TEST(Kinematics, GeneralJointJacobianMatchesFiniteDifferences) {
     m.joints.push_back(j);
   }
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd q = RandomQ(m, rng);
+    const Eigen::VectorXd q = RandomJoints(m, rng);
     const Eigen::MatrixXd jac = Jacobian(m, q);
     const Eigen::Isometry3d t0 = ForwardKinematics(m, q);
     const double h = 1e-6;
@@ -199,7 +199,7 @@ TEST(Kinematics, IkRoundTripsForwardKinematicsWithinLimits) {
     int solved = 0;
     const int trials = 20;
     for (int trial = 0; trial < trials; ++trial) {
-      const Eigen::VectorXd q_true = RandomQ(m, rng);
+      const Eigen::VectorXd q_true = RandomJoints(m, rng);
       const Eigen::Isometry3d target = ForwardKinematics(m, q_true);
       const IkResult r = SolveIk(m, target, m.Home(), o);
       ASSERT_EQ(r.q.size(), m.dof());

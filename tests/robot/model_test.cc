@@ -16,7 +16,7 @@
 namespace pbdvr::robot {
 namespace {
 
-Eigen::VectorXd RandomQ(const RobotModel& m, Rng& rng) {
+Eigen::VectorXd RandomConfiguration(const RobotModel& m, Rng& rng) {
   Eigen::VectorXd q(m.dof());
   for (int i = 0; i < m.dof(); ++i) q[i] = rng.Uniform(m.Lower()[i], m.Upper()[i]);
   return q;
@@ -39,7 +39,7 @@ TEST(Composition, ToolIsTheGripperTcpOnTheArmFlange) {
     EXPECT_TRUE(m.flange_from_tool.isApprox(g.flange_from_tcp));
     Rng rng(7);
     for (int trial = 0; trial < 10; ++trial) {
-      const Eigen::VectorXd q = RandomQ(arm, rng);
+      const Eigen::VectorXd q = RandomConfiguration(arm, rng);
       const Eigen::Isometry3d base_from_flange = LinkFrames(arm, q)[static_cast<size_t>(arm.dof())];
       const Eigen::Isometry3d expected = base_from_flange * g.flange_from_tcp;
       EXPECT_TRUE(ForwardKinematics(m, q).matrix().isApprox(expected.matrix(), 1e-12)) << gripper;
@@ -84,7 +84,7 @@ TEST(Composition, GripperCapsulesMoveWithTheFlange) {
   const RobotModel arm = LoadRobotModel("puma560");
   Rng rng(9);
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd q = RandomQ(m, rng);
+    const Eigen::VectorXd q = RandomConfiguration(m, rng);
     const Eigen::Isometry3d base_from_flange = LinkFrames(m, q)[6];
     const auto capsules = RobotCapsules(m, q, 0.5, 0.3);
     const auto segments = GripperSegments(*m.gripper, 0.5, 0.3);

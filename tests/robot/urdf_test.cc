@@ -18,7 +18,7 @@
 namespace pbdvr::robot {
 namespace {
 
-std::string ScratchFile(const std::string& name, const std::string& text) {
+std::string UrdfScratchFile(const std::string& name, const std::string& text) {
   const std::string path = pbdvr::testing::SuiteTempPath("urdf", name);
   std::ofstream(path) << text;
   return path;
@@ -89,7 +89,7 @@ TEST(Urdf, Puma560UrdfAgreesWithTheDhModelAtRandomJoints) {
 }
 
 TEST(Urdf, SmallChainHandComputedWithFixedJointFoldedIn) {
-  const std::string path = ScratchFile("small.urdf", SmallArm());
+  const std::string path = UrdfScratchFile("small.urdf", SmallArm());
   UrdfOptions o;
   o.default_max_velocity = 0.25;
   const RobotModel m = LoadUrdfRobot(path, o);
@@ -120,7 +120,7 @@ TEST(Urdf, TipOptionChoosesTheChainInATree) {
     <origin xyz="0 0.2 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
     <limit lower="-2" upper="2" velocity="1" effort="1"/>
   </joint>)";
-  const std::string path = ScratchFile("tree.urdf", SmallArm(branch));
+  const std::string path = UrdfScratchFile("tree.urdf", SmallArm(branch));
   const std::string e = ErrorOf(path);
   EXPECT_NE(e.find(path), std::string::npos) << e;
   EXPECT_NE(e.find("c, d"), std::string::npos) << e;  // names the leaves
@@ -154,7 +154,7 @@ TEST(Urdf, BadFilesAreOneLineErrorsNamingTheFile) {
        "<limit lower='1' upper='-1' effort='1' velocity='1'/></joint></robot>"},
   };
   for (const auto& [name, text] : cases) {
-    const std::string path = ScratchFile(name, text);
+    const std::string path = UrdfScratchFile(name, text);
     const std::string e = ErrorOf(path);
     EXPECT_NE(e.find(path), std::string::npos) << name << ": " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << name << ": " << e;
@@ -162,7 +162,7 @@ TEST(Urdf, BadFilesAreOneLineErrorsNamingTheFile) {
   EXPECT_NE(ErrorOf("/nonexistent/dir/x.urdf").find("cannot read"), std::string::npos);
   // LoadRobotModel dispatches .urdf paths to the URDF reader.
   const std::string path =
-      ScratchFile("nochain2.urdf", "<robot name='x'><link name='only'/></robot>");
+      UrdfScratchFile("nochain2.urdf", "<robot name='x'><link name='only'/></robot>");
   EXPECT_THROW(LoadRobotModel(path), Error);
 }
 

@@ -13,7 +13,7 @@ namespace pbdvr::signal {
 namespace {
 
 // k well-separated blobs in `dim` dimensions, `per` points each; labels[i] = blob of row i.
-Eigen::MatrixXd Blobs(int k, int per, int dim, uint64_t seed, Eigen::MatrixXd* centers) {
+Eigen::MatrixXd VqBlobs(int k, int per, int dim, uint64_t seed, Eigen::MatrixXd* centers) {
   Rng rng(seed);
   centers->resize(k, dim);
   for (int c = 0; c < k; ++c) {
@@ -28,7 +28,7 @@ Eigen::MatrixXd Blobs(int k, int per, int dim, uint64_t seed, Eigen::MatrixXd* c
 
 TEST(Vq, CanonicalOrderDoesNotDependOnTheSeed) {
   Eigen::MatrixXd centers;
-  const Eigen::MatrixXd p = Blobs(6, 25, 16, 5, &centers);
+  const Eigen::MatrixXd p = VqBlobs(6, 25, 16, 5, &centers);
   VqOptions opt;
   opt.codebook_size = 6;
   opt.random_seed = 1;
@@ -57,7 +57,7 @@ TEST(Vq, CanonicalOrderDoesNotDependOnTheSeed) {
 
 TEST(Vq, QuantizeIsNearestCodeword) {
   Eigen::MatrixXd centers;
-  const Eigen::MatrixXd p = Blobs(8, 10, 4, 9, &centers);
+  const Eigen::MatrixXd p = VqBlobs(8, 10, 4, 9, &centers);
   VqOptions opt;
   opt.codebook_size = 5;  // fewer code words than blobs: a genuine k-means problem
   const VqResult r = TrainCodebook(opt, p);

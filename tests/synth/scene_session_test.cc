@@ -17,7 +17,7 @@ namespace pbdvr::synth {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 3.141592653589793 / 180.0;
+constexpr double kDegToRad = 3.141592653589793 / 180.0;
 
 using pbdvr::testing::ReadText;
 using pbdvr::testing::TempDir;
@@ -54,7 +54,7 @@ TEST(HandPosture, SizesAndEnds) {
   const auto open = HandPosture(0.0, 22), closed = HandPosture(1.0, 22),
              half = HandPosture(0.5, 22);
   for (int s = 0; s < 22; ++s) EXPECT_NEAR(half[s], 0.5 * (open[s] + closed[s]), 1e-12);
-  EXPECT_GT(closed[5], open[5] + 30 * kDeg);  // index PIP flexes
+  EXPECT_GT(closed[5], open[5] + 30 * kDegToRad);  // index PIP flexes
   EXPECT_THROW(HandPosture(0.5, 20), Error);
 }
 
@@ -132,10 +132,10 @@ TEST(SceneSession, ContentsFollowTheModels) {
   const int64_t mid = (grasp_ns + release_ns) / 2;
   for (const auto& g : glove) {
     if (g.t_ns == 0) {
-      for (int k : {5, 8, 12}) EXPECT_NEAR(g.angles_rad[k], open[k], 4.5 * kDeg);
+      for (int k : {5, 8, 12}) EXPECT_NEAR(g.angles_rad[k], open[k], 4.5 * kDegToRad);
     }
     if (std::abs(g.t_ns - mid) < 4'000'000) {
-      for (int k : {5, 8, 12}) EXPECT_NEAR(g.angles_rad[k], closed[k], 4.5 * kDeg);
+      for (int k : {5, 8, 12}) EXPECT_NEAR(g.angles_rad[k], closed[k], 4.5 * kDegToRad);
     }
   }
 }

@@ -13,7 +13,7 @@
 namespace pbdvr::traj {
 namespace {
 
-std::set<std::set<int>> Partition(const std::vector<int>& labels) {
+std::set<std::set<int>> LearnPartition(const std::vector<int>& labels) {
   std::set<std::set<int>> out;
   for (const auto& m : ClusterMembers(labels)) out.insert({m.begin(), m.end()});
   return out;
@@ -27,7 +27,7 @@ TEST(Learn, Experiment4GivesTheThreeRoutesAsClustersOf5_3_4) {
   // The generator's routes are the truth: clusters {1,6,8,10,12}, {2,5,11}, {3,4,7,9}.
   std::vector<int> truth;
   for (int route : synth::Ch4Exp4Routes()) truth.push_back(route + 1);
-  EXPECT_EQ(Partition(r.clusters.clustering.labels), Partition(truth));
+  EXPECT_EQ(LearnPartition(r.clusters.clustering.labels), LearnPartition(truth));
   EXPECT_EQ(r.clusters.clustering.labels, truth);  // numbered by first member, as table 4.1
   EXPECT_EQ(r.clusters.equalized_length, 159);
   ASSERT_EQ(r.selection.clusters.size(), 3u);
@@ -64,7 +64,7 @@ TEST(Learn, DtwAndArcLengthVariantsAgreeOnExperiment4) {
   o.distance.metric = "mean";
   o.equalize.method = "arclength";
   const auto arc = RunClusterStage(o, demos);
-  EXPECT_EQ(Partition(dtw.clustering.labels), Partition(arc.clustering.labels));
+  EXPECT_EQ(LearnPartition(dtw.clustering.labels), LearnPartition(arc.clustering.labels));
   EXPECT_EQ(dtw.clustering.num_clusters, 3);
 }
 

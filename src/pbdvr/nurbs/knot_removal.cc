@@ -25,7 +25,7 @@
 namespace pbdvr::nurbs::internal {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // The span of u in window w: the one FindSpan gives on the whole curve (the window reaches the
 // ends of the domain whenever u can be at them).
@@ -144,7 +144,7 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
       ok = e <= tolerance;
       updated.push_back(e);
     }
-    if (!ok || RemoveKnotH(p, w.knots, w.pw, u, 1, kInf) != 1) {
+    if (!ok || RemoveKnotH(p, w.knots, w.pw, u, 1, kInfinity) != 1) {
       slot.blocked = true;  // until a removal nearby changes its bound or its points' errors
       continue;
     }

@@ -23,7 +23,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using PoseMap = std::map<std::string, Eigen::Isometry3d>;
 
-double FiniteNumber(const Json& j, const std::string& key, const std::string& where) {
+double FiniteValue(const Json& j, const std::string& key, const std::string& where) {
   const double v = JsonNumber(j, key, where);
   if (!std::isfinite(v)) Fail("{}: '{}' is not a finite number", where, key);
   return v;
@@ -171,8 +171,8 @@ TaskProgram ReadTaskProgram(const Json& j, const std::string& source) {
   p.source = source;
   p.workspace = RequireString(j, "workspace", source);
   const Json& env = JsonRequire(j, "environment", source);
-  p.table_z_m = FiniteNumber(env, "TABLE", source + ": environment");
-  p.top_z_m = FiniteNumber(env, "TOP", source + ": environment");
+  p.table_z_m = FiniteValue(env, "TABLE", source + ": environment");
+  p.top_z_m = FiniteValue(env, "TOP", source + ": environment");
   const Json& tasks = JsonRequire(j, "tasks", source);
   if (!tasks.is_array()) Fail("{}: 'tasks' must be a list", source);
   for (size_t k = 0; k < tasks.size(); ++k) {
@@ -198,14 +198,14 @@ TaskProgram ReadTaskProgram(const Json& j, const std::string& source) {
       if (b.contains("arg") && b["arg"].is_string()) bt.arg = b["arg"];
       switch (bt.op) {
         case task::BasicOp::kMoveXy:
-          bt.x_m = FiniteNumber(b, "x_m", w);
-          bt.y_m = FiniteNumber(b, "y_m", w);
+          bt.x_m = FiniteValue(b, "x_m", w);
+          bt.y_m = FiniteValue(b, "y_m", w);
           break;
         case task::BasicOp::kMoveZ:
-          bt.z_m = FiniteNumber(b, "z_m", w);
+          bt.z_m = FiniteValue(b, "z_m", w);
           break;
         case task::BasicOp::kRotZ:
-          bt.yaw_rad = FiniteNumber(b, "yaw_rad", w);
+          bt.yaw_rad = FiniteValue(b, "yaw_rad", w);
           break;
         default:
           if (b.contains("object") && b["object"] != task.object) {

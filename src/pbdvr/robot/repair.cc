@@ -122,8 +122,8 @@ struct Samples {
   std::vector<bool> bad;
 };
 
-Samples Sample(const nurbs::Curve& curve, double u0, double u1, double step, const Checker& check,
-               const Eigen::VectorXd& seed, double clearance) {
+Samples RepairSample(const nurbs::Curve& curve, double u0, double u1, double step,
+                     const Checker& check, const Eigen::VectorXd& seed, double clearance) {
   Samples s;
   const double length = curve.ArcLength(u0, u1);
   const int n = std::max(2, static_cast<int>(std::ceil(length / step)) + 1);
@@ -323,8 +323,8 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
   const Checker check(options, simulate, model, scene);
   RepairResult result;
   result.curve = curve;
-  const Samples before = Sample(curve, curve.u_min(), curve.u_max(), options.check_step_m, check,
-                                model.Home(), options.clearance_m);
+  const Samples before = RepairSample(curve, curve.u_min(), curve.u_max(), options.check_step_m,
+                                      check, model.Home(), options.clearance_m);
   result.min_clearance_before_m = *std::min_element(before.sphere.begin(), before.sphere.end());
   const size_t n = before.u.size();
   const double step = curve.Length() / static_cast<double>(n - 1);
@@ -445,8 +445,9 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
         pieces.push_back(nurbs::SplitCurve(repaired, sec.u_end).second);
       }
       const nurbs::Curve candidate = nurbs::JoinCurves(pieces);
-      const Samples check_new = Sample(candidate, sec.u_start, sec.u_end, options.check_step_m,
-                                       check, before.q[a], options.clearance_m);
+      const Samples check_new =
+          RepairSample(candidate, sec.u_start, sec.u_end, options.check_step_m, check, before.q[a],
+                       options.clearance_m);
       if (std::find(check_new.bad.begin(), check_new.bad.end(), true) != check_new.bad.end()) {
         continue;  // the refit cut a corner: plan again with a larger margin
       }
@@ -471,8 +472,9 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
   }
   result.status = RepairStatus::kRepaired;
   result.curve = repaired;
-  const Samples after = Sample(repaired, repaired.u_min(), repaired.u_max(), options.check_step_m,
-                               check, model.Home(), options.clearance_m);
+  const Samples after =
+      RepairSample(repaired, repaired.u_min(), repaired.u_max(), options.check_step_m, check,
+                   model.Home(), options.clearance_m);
   result.min_clearance_after_m = *std::min_element(after.sphere.begin(), after.sphere.end());
   result.trajectory = traj::ExportTrajectory(timing, repaired);
   double replaced = 0, planned = 0;

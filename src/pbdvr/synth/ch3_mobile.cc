@@ -55,7 +55,7 @@ std::vector<Eigen::Vector2d> Clicks(const std::vector<Eigen::Vector2d>& intended
   return out;
 }
 
-session::ObjectInfo Table(const std::string& name, const Eigen::Vector3d& centre) {
+session::ObjectInfo MobileTable(const std::string& name, const Eigen::Vector3d& centre) {
   session::ObjectInfo t;
   t.name = name;
   t.role = "table";
@@ -89,8 +89,8 @@ std::string RunCh3Mobile(const GeneratorRequest& request) {
   cube.size_json = R"({"x":0.05,"y":0.05,"z":0.05,"colour":"blue"})";
   const Eigen::Vector3d pick(0.35, -0.20, 0.025), place(0.35, 0.25, 0.025);
   cube.initial_pose = Eigen::Isometry3d(Eigen::Translation3d(pick));
-  setup.objects = {Table("table_b1", {0.35, -0.20, -0.02}), Table("table_a1", {0.35, 0.30, -0.02}),
-                   cube};
+  setup.objects = {MobileTable("table_b1", {0.35, -0.20, -0.02}),
+                   MobileTable("table_a1", {0.35, 0.30, -0.02}), cube};
   PickAndPlace spec;
   spec.object = "blue_cube";
   spec.object_via = {pick, {0.35, -0.15, 0.10}, {0.35, 0.0, 0.16}, {0.35, 0.20, 0.10}, place};

@@ -44,7 +44,7 @@ std::string WriteTrials(const GeneratorRequest& r, int experiment) {
   return fmt::format("{}: {} written to {}", name, result.summary, r.out);
 }
 
-Eigen::Isometry3d At(const Eigen::Vector3d& p) {
+Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = p;
   return pose;
@@ -70,12 +70,12 @@ std::string WriteSession(const GeneratorRequest& r) {
   w->SetMeta("experiment", "1");
   w->SetMeta("notes", "synthetic: pbdvr synth ch6-session (thesis chapter 6, experiment 1)");
   w->AddObject({"peg", "graspable", "cylinder",
-                fmt::format("{{\"radius\":{},\"height\":0.1}}", peg_r), At(start)});
+                fmt::format("{{\"radius\":{},\"height\":0.1}}", peg_r), PoseAt(start)});
   // The container's inner radius changes with the level: each trial_start names it.
   w->AddObject({"container", "container", "container",
                 fmt::format("{{\"radius\":{},\"height\":0.08}}",
                             guidance::HoleRadiusForIndex(5.81, peg_r, 1.0)),
-                At(hole_centre)});
+                PoseAt(hole_centre)});
   Rng rng = Rng::Derive(r.seed, 77);
   int64_t t = 1'000'000'000;
   int attempts = 0;
@@ -103,7 +103,7 @@ std::string WriteSession(const GeneratorRequest& r) {
       const double smooth = s * s * (3.0 - 2.0 * s);
       Eigen::Vector3d p = start + smooth * (release - start);
       p.z() += 0.12 * std::sin(std::numbers::pi * s);
-      w->AddObjectPose({t + duration * k / 10, "peg", At(p)});
+      w->AddObjectPose({t + duration * k / 10, "peg", PoseAt(p)});
     }
     if (trial.success && trial.fixture != "none") {
       // The aid switches on while the peg is inside the zone, just before the release.
@@ -114,7 +114,7 @@ std::string WriteSession(const GeneratorRequest& r) {
     }
     w->AddEvent({t + duration, "release", "peg", "{}"});
     // The peg goes back to the start for the next attempt.
-    w->AddObjectPose({t + duration + 300'000'000, "peg", At(start)});
+    w->AddObjectPose({t + duration + 300'000'000, "peg", PoseAt(start)});
     t += duration + 1'500'000'000;
     ++attempts;
   }

@@ -33,7 +33,7 @@ constexpr const char* kRouteNames[3] = {"A", "B", "C"};
 // Synthetic sessions carry a fixed creation time so that the same seed gives the same bytes.
 constexpr const char* kCreatedUtc = "1970-01-01T00:00:00Z";
 
-Eigen::Isometry3d At(const Eigen::Vector3d& p) {
+Eigen::Isometry3d WorldAt(const Eigen::Vector3d& p) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = p;
   return pose;
@@ -43,7 +43,7 @@ int64_t Ns(double seconds) { return static_cast<int64_t>(std::llround(seconds * 
 
 // The routes of thesis experiments 4-5 (ch4_learning.h): from (0, 0.1) to (0.6, 0.1) beside
 // the box obstacle (A), between box and cylinder (B) or beside the cylinder (C).
-std::vector<Eigen::Vector3d> RouteVia(int route) {
+std::vector<Eigen::Vector3d> CohortRouteVia(int route) {
   constexpr double kY[3] = {-0.14, 0.12, 0.38};
   const Eigen::Vector3d start(0.0, 0.1, 0.03), goal(0.6, 0.1, 0.03);
   const double y = kY[route], lift = route == 1 ? 0.16 : 0.12;
@@ -78,11 +78,11 @@ void WriteRoutes(const std::string& path, const CohortSession& s, const CohortOp
   const int64_t dev = w->AddDevice({0, "tracker", "FASTRAK", "synth", fastrak.rate_hz,
                                     R"({"stations":[1],"note":"receiver carries the box"})"});
   w->AddObject({"small_box", "graspable", "box", R"({"x":0.04,"y":0.04,"z":0.04})",
-                At(RouteVia(0).front())});
+                WorldAt(CohortRouteVia(0).front())});
   w->AddObject({"obstacle_box", "obstacle", "box", R"({"x":0.12,"y":0.12,"z":0.15})",
-                At({0.3, 0.0, 0.075})});
+                WorldAt({0.3, 0.0, 0.075})});
   w->AddObject({"obstacle_cylinder", "obstacle", "cylinder", R"({"radius":0.05,"height":0.2})",
-                At({0.3, 0.24, 0.1})});
+                WorldAt({0.3, 0.24, 0.1})});
   std::vector<int> routes;
   for (int r = 0; r < 3; ++r) routes.insert(routes.end(), o.demos_per_route, r);
   rng.Shuffle(routes);
@@ -92,11 +92,12 @@ void WriteRoutes(const std::string& path, const CohortSession& s, const CohortOp
   motion.tremor_rms_m = novice ? 0.0008 : 0.0004;
   int64_t t0 = 0;
   for (size_t k = 0; k < routes.size(); ++k) {
-    const auto truth = HumanMotionSamples(RouteVia(routes[k]), o.samples_per_demo, motion, rng);
+    const auto truth =
+        HumanMotionSamples(CohortRouteVia(routes[k]), o.samples_per_demo, motion, rng);
     int64_t first = 0, last = 0;
     for (size_t i = 0; i < truth.size(); ++i) {
       session::TrackerSample m =
-          MeasureTracker(At(truth[i].position_m), t0 + Ns(truth[i].t_s), 1, fastrak, rng);
+          MeasureTracker(WorldAt(truth[i].position_m), t0 + Ns(truth[i].t_s), 1, fastrak, rng);
       m.device_id = dev;
       w->AddTrackerSample(m);
       Eigen::Isometry3d pose = m.transmitter_from_receiver();
@@ -137,7 +138,7 @@ void WriteGrasps(const std::string& path, const CohortSession& s, const CohortOp
   const auto calib = DefaultGloveCalibration(glove_id, grasp::kNumJoints);
   for (const auto& c : calib) w->AddCalibration(c);
   const Eigen::Vector3d object_m(0.40, 0.0, 0.05);
-  w->AddObject({"object", "graspable", "sphere", R"({"radius":0.03})", At(object_m)});
+  w->AddObject({"object", "graspable", "sphere", R"({"radius":0.03})", WorldAt(object_m)});
   const Eigen::Vector3d grasp_m = object_m + Eigen::Vector3d(-0.02, 0.0, 0.06);
   const double approach_s = 0.5;
   int64_t t0 = 0;
@@ -150,7 +151,7 @@ void WriteGrasps(const std::string& path, const CohortSession& s, const CohortOp
     for (double t = 0; t <= approach_s + 1e-9; t += 1.0 / fastrak.rate_hz) {
       const double f = t / approach_s, smooth = f * f * (3 - 2 * f);
       session::TrackerSample m =
-          MeasureTracker(At(start + smooth * (grasp_m - start)), t0 + Ns(t), 1, fastrak, rng);
+          MeasureTracker(WorldAt(start + smooth * (grasp_m - start)), t0 + Ns(t), 1, fastrak, rng);
       m.device_id = tracker_id;
       w->AddTrackerSample(m);
       last = std::max(last, m.t_ns);
@@ -201,11 +202,11 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
   const double peg_r = sim_options.peg_radius_m;
   const Eigen::Vector3d start(0.0, 0.0, 0.05), hole(guidance::kStartDistanceM, 0.0, 0.0);
   w->AddObject({"peg", "graspable", "cylinder",
-                fmt::format("{{\"radius\":{},\"height\":0.1}}", peg_r), At(start)});
+                fmt::format("{{\"radius\":{},\"height\":0.1}}", peg_r), WorldAt(start)});
   w->AddObject({"container", "container", "container",
                 fmt::format("{{\"radius\":{},\"height\":0.08}}",
                             guidance::HoleRadiusForIndex(sim.trials.front().id, peg_r, alpha)),
-                At(hole)});
+                WorldAt(hole)});
   int64_t t = 1'000'000'000;
   std::pair<double, std::string> task{-1.0, ""};
   std::vector<double> levels;
@@ -239,7 +240,7 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
       const double f = k / 10.0, smooth = f * f * (3.0 - 2.0 * f);
       Eigen::Vector3d p = start + smooth * (release - start);
       p.z() += 0.12 * std::sin(std::numbers::pi * f);
-      w->AddObjectPose({t + duration * k / 10, "peg", At(p)});
+      w->AddObjectPose({t + duration * k / 10, "peg", WorldAt(p)});
     }
     if (trial.success && trial.fixture != "none") {
       const std::string type = Json{{"type", trial.fixture}}.dump();
@@ -247,7 +248,7 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
       w->AddEvent({t + duration + 1, "fixture_off", "", type});
     }
     w->AddEvent({t + duration, "release", "peg", "{}"});
-    w->AddObjectPose({t + duration + 300'000'000, "peg", At(start)});
+    w->AddObjectPose({t + duration + 300'000'000, "peg", WorldAt(start)});
     t += duration + 1'500'000'000;
   }
   w->Close();

@@ -9,7 +9,7 @@
 namespace pbdvr::synth {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
+constexpr double kPiRad = 3.141592653589793;
 constexpr int kTableStepsPerSegment = 256;  // arc-length table resolution
 constexpr int kTremorSinusoidsPerAxis = 3;
 constexpr double kWiggleCycles = 2.0;  // a wiggle lasts two oscillation periods
@@ -22,7 +22,7 @@ constexpr double kPathPerTurnM = 0.1;
 // tapering envelope, zero at both ends so the path stays continuous.
 double WiggleShape(double u) {
   if (u <= 0.0 || u >= kWiggleCycles) return 0.0;
-  return std::sin(2.0 * kPi * u) * std::exp(-u) * (1.0 - u / kWiggleCycles);
+  return std::sin(2.0 * kPiRad * u) * std::exp(-u) * (1.0 - u / kWiggleCycles);
 }
 
 // 1 / peak |WiggleShape|, so that wiggle_amplitude_m is the peak transverse displacement.
@@ -43,28 +43,28 @@ double MinimumJerk(double tau) {
   return t3 * (10.0 - 15.0 * tau + 6.0 * tau * tau);
 }
 
-bool Finite(double x) { return std::isfinite(x); }
+bool IsFinite(double x) { return std::isfinite(x); }
 
 }  // namespace
 
 std::string MotionOptions::Check() const {
-  if (!Finite(mean_speed_m_s) || mean_speed_m_s <= 0.0) return "mean_speed_m_s must be > 0";
-  if (!Finite(speed_variation) || speed_variation < 0.0 || speed_variation >= 1.0) {
+  if (!IsFinite(mean_speed_m_s) || mean_speed_m_s <= 0.0) return "mean_speed_m_s must be > 0";
+  if (!IsFinite(speed_variation) || speed_variation < 0.0 || speed_variation >= 1.0) {
     return "speed_variation must be in [0, 1)";
   }
-  if (!Finite(via_jitter_m) || via_jitter_m < 0.0) return "via_jitter_m must be >= 0";
-  if (!Finite(tremor_rms_m) || tremor_rms_m < 0.0) return "tremor_rms_m must be >= 0";
-  if (!Finite(tremor_frequency_hz) || tremor_frequency_hz <= 0.0) {
+  if (!IsFinite(via_jitter_m) || via_jitter_m < 0.0) return "via_jitter_m must be >= 0";
+  if (!IsFinite(tremor_rms_m) || tremor_rms_m < 0.0) return "tremor_rms_m must be >= 0";
+  if (!IsFinite(tremor_frequency_hz) || tremor_frequency_hz <= 0.0) {
     return "tremor_frequency_hz must be > 0";
   }
-  if (!Finite(wiggle_rate_hz) || wiggle_rate_hz < 0.0) return "wiggle_rate_hz must be >= 0";
-  if (!Finite(wiggle_amplitude_m) || wiggle_amplitude_m < 0.0) {
+  if (!IsFinite(wiggle_rate_hz) || wiggle_rate_hz < 0.0) return "wiggle_rate_hz must be >= 0";
+  if (!IsFinite(wiggle_amplitude_m) || wiggle_amplitude_m < 0.0) {
     return "wiggle_amplitude_m must be >= 0";
   }
-  if (!Finite(wiggle_frequency_hz) || wiggle_frequency_hz <= 0.0) {
+  if (!IsFinite(wiggle_frequency_hz) || wiggle_frequency_hz <= 0.0) {
     return "wiggle_frequency_hz must be > 0";
   }
-  if (!Finite(dwell_s) || dwell_s < 0.0) return "dwell_s must be >= 0";
+  if (!IsFinite(dwell_s) || dwell_s < 0.0) return "dwell_s must be >= 0";
   return {};
 }
 
@@ -171,7 +171,7 @@ MotionPath::MotionPath(const std::vector<Eigen::Vector3d>& via, const MotionOpti
       s.axis = axis;
       s.amplitude_m = amplitude;
       s.frequency_hz = options.tremor_frequency_hz * tremor_rng.Uniform(0.8, 1.2);
-      s.phase_rad = tremor_rng.Uniform(0.0, 2.0 * kPi);
+      s.phase_rad = tremor_rng.Uniform(0.0, 2.0 * kPiRad);
       tremor_.push_back(s);
     }
   }
@@ -264,7 +264,7 @@ MotionSample MotionPath::At(double t_s) const {
   const double t = out.t_s;
   for (const Sinusoid& s : tremor_) {
     out.position_m[s.axis] +=
-        s.amplitude_m * std::sin(2.0 * kPi * s.frequency_hz * t + s.phase_rad);
+        s.amplitude_m * std::sin(2.0 * kPiRad * s.frequency_hz * t + s.phase_rad);
   }
   const double norm = WiggleNormaliser();
   for (size_t i = 0; i < wiggle_t0_.size(); ++i) {
@@ -280,7 +280,7 @@ std::vector<MotionSample> HumanMotion(const std::vector<Eigen::Vector3d>& via, d
                                       const MotionOptions& options, Rng& rng,
                                       const Eigen::Quaterniond& start,
                                       const Eigen::Quaterniond& end) {
-  if (!Finite(rate_hz) || rate_hz <= 0.0) Fail("human motion: rate_hz must be > 0");
+  if (!IsFinite(rate_hz) || rate_hz <= 0.0) Fail("human motion: rate_hz must be > 0");
   const MotionPath path(via, options, rng, start, end);
   // Samples on the rate grid from 0 until the first one at or after the end (which lands on
   // the end pose, as the motion is clamped there).

@@ -14,7 +14,7 @@
 namespace pbdvr::synth {
 namespace {
 
-constexpr double kDeg = 3.141592653589793 / 180.0;
+constexpr double kDegToRad = 3.141592653589793 / 180.0;
 constexpr double kDefaultCloseS = 0.3;  // closing / opening time of the default closure
 // Fixed creation time of synthetic sessions: the same seed gives the same bytes.
 constexpr const char* kSyntheticCreatedUtc = "1970-01-01T00:00:00Z";
@@ -94,7 +94,7 @@ std::vector<double> HandPosture(double closure, int sensors) {
         std::find(std::begin(kDistal22), std::end(kDistal22), s) != std::end(kDistal22)) {
       continue;
     }
-    out.push_back(((1.0 - c) * kOpen22[s] + c * kClosed22[s]) * kDeg);
+    out.push_back(((1.0 - c) * kOpen22[s] + c * kClosed22[s]) * kDegToRad);
   }
   return out;
 }
