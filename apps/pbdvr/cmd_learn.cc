@@ -1,5 +1,6 @@
 // Trajectory learning (thesis chapter 4): `pbdvr demos`, `pbdvr cluster`, `pbdvr learn`.
 
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -20,6 +21,19 @@ void ExcludeThresholdAndCount(CLI::App* cmd) {
   CLI::Option* threshold = cmd->get_option_no_throw("--threshold");
   CLI::Option* count = cmd->get_option_no_throw("--num-clusters");
   if (threshold && count) threshold->excludes(count);
+}
+
+// inputs.txt of a learn folder: the demonstrations it was learned from, one path a line,
+// relative to the folder (so that the two can move together), after a comment line. `pbdvr
+// view FOLDER` reads them from here when no demonstrations CSV is given.
+std::string InputsList(const session::InputList& inputs, const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::weakly_canonical(fs::absolute(out_dir));
+  std::string text = "# the inputs of `pbdvr learn`, relative to this folder\n";
+  for (const auto& in : inputs.inputs) {
+    text += fs::weakly_canonical(fs::absolute(in.path)).lexically_relative(base).string() + "\n";
+  }
+  return text;
 }
 
 }  // namespace
@@ -124,7 +138,8 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
          "pbdvr learn demos.csv --config experiments/ch4-exp4.toml -o learned",
          "pbdvr learn datasets/kinesthetic-3d/3D-pick-box.csv --rate-hz 97 -o box"},
         "Writes clusters.csv, linkage.csv, selection.csv (table 4.1), convergence.csv (figure "
-        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml and summary.json. A manifest's label "
+        "4.12),\ntrajectory_<cluster>.json/.csv, config.toml, summary.json and inputs.txt (the "
+        "inputs,\nrelative to the folder, that `pbdvr view FOLDER` draws). A manifest's label "
         "columns\n(subject, condition, ...) end every row of clusters.csv and selection.csv.");
     struct State {
       InputArgs inputs;
@@ -147,10 +162,12 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
       st->positions.Resolve();
       st->options.ApplySeed();
       if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
-      const auto demos = session::LoadDemonstrations(st->inputs.Expand(), st->positions.csv);
+      const auto inputs = st->inputs.Expand();
+      const auto demos = session::LoadDemonstrations(inputs, st->positions.csv);
       AtomicDir dir(st->out);  // before the run: a file in the way fails now, not minutes later
       const traj::LearnResult r = traj::RunLearn(st->options, demos);
       traj::WriteLearnOutputs(dir, r);
+      WriteFileAtomic(dir.Path("inputs.txt"), InputsList(inputs, st->out));
       WriteFileAtomic(dir.Path("config.toml"),
                       ResolvedConfig(st->registry, ctx, st->options.clustering.seed));
       dir.Commit();

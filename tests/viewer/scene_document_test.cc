@@ -8,11 +8,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
 #include <set>
 
+#include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -449,6 +451,41 @@ TEST(ViewerLearnDocument, DemosColouredByClusterSelectedSolid) {
   EXPECT_LT(dashed, demos);
   ASSERT_EQ(doc["learn"].size(), 1u);
   EXPECT_EQ(doc["learn"][0]["linkage"].size(), ReadCsv(learn + "/linkage.csv").num_rows());
+}
+
+// `pbdvr view LEARN_FOLDER` alone: the demonstrations come from the inputs the folder names
+// (inputs.txt, relative to it), the same as when their CSV is given beside the folder.
+TEST(ViewerLearnDocument, FolderAloneDrawsTheInputsItNames) {
+  const std::string learn = testing::Ch4Exp4Learn(), csv = testing::Ch4Exp4Demos();
+  ASSERT_FALSE(learn.empty());
+  EXPECT_EQ(ReadFile(learn + "/inputs.txt"),
+            "# the inputs of `pbdvr learn`, relative to this folder\n../d.csv\n");
+  auto demos = [](const Json& doc) {
+    std::map<std::string, Json> out;
+    for (const auto& p : doc["polylines"]) {
+      if (p["layer"] != "demos") continue;
+      Json kept = p;
+      kept["info"].erase("source");  // the path as given differs
+      out[p["id"]] = kept;
+    }
+    return out;
+  };
+  const auto alone = demos(BuildSceneDocument(ViewOptions{}, {learn}));
+  const auto with_csv = demos(BuildSceneDocument(ViewOptions{}, {learn, csv}));
+  EXPECT_EQ(alone.size(), ReadCsv(learn + "/clusters.csv").num_rows());
+  EXPECT_EQ(alone, with_csv);
+
+  // The folder moved away from its inputs: drawn without demonstrations, and the summary says
+  // which input is missing.
+  const std::string moved = testing::DataDir() + "/moved/learn";
+  std::filesystem::create_directories(moved);
+  std::filesystem::copy(
+      learn, moved,
+      std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+  const Json doc = BuildSceneDocument(ViewOptions{}, {moved});
+  EXPECT_TRUE(demos(doc).empty());
+  EXPECT_FALSE(doc["curves"].empty());
+  EXPECT_NE(doc.dump().find("moved/d.csv, which is missing"), std::string::npos) << doc["summary"];
 }
 
 TEST(ViewerMergedDocument, SessionAndCurveInOneWorld) {

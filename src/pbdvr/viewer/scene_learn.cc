@@ -1,14 +1,18 @@
 // A `pbdvr learn` output folder in the viewer (thesis figure 4.13): each cluster's NURBS with its
-// control points, the linkage, and, when the demonstrations CSV is given too, the
-// demonstrations coloured by cluster with the selected ones solid and the rejected dashed.
+// control points, the linkage, and the demonstrations coloured by cluster with the selected ones
+// solid and the rejected dashed: those of the demonstrations CSV given beside the folder, else
+// those of the inputs the folder names (inputs.txt, written by `pbdvr learn`).
 
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include <fmt/format.h>
 
+#include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/options.h"
 #include "pbdvr/viewer/document_builder.h"
 
 namespace pbdvr::viewer {
@@ -85,12 +89,16 @@ const DemoLabel* FindLabel(const std::map<std::string, DemoLabel>& labels,
   return nullptr;
 }
 
+// The demonstrations of each input: read from a CSV, or loaded as `pbdvr learn` loads its
+// inputs (sessions or CSVs).
+using DemoInputs = std::vector<std::pair<std::string, std::vector<session::Demonstration>>>;
+
 void AddLabelledDemos(DocumentBuilder& b, const std::map<std::string, DemoLabel>& labels,
-                      const std::vector<std::string>& csvs) {
+                      const DemoInputs& inputs) {
   b.AddLayer("demos", "Demonstrations");
   int matched = 0, total = 0;
-  for (const auto& path : csvs) {
-    for (const auto& d : session::ReadDemonstrationsCsv(path)) {
+  for (const auto& [path, demos] : inputs) {
+    for (const auto& d : demos) {
       ++total;
       const DemoLabel* l = FindLabel(labels, d);
       matched += l != nullptr;
@@ -116,6 +124,39 @@ void AddLabelledDemos(DocumentBuilder& b, const std::map<std::string, DemoLabel>
   b.AddSummary(fmt::format("{} of {} demonstrations found in the learn output", matched, total));
 }
 
+// The inputs a learn folder names in inputs.txt (relative to the folder; `pbdvr learn` writes
+// it), read with the [input] options (units, columns) of its config.toml; a listed input that
+// is gone or unreadable is left out and said in the summary.
+DemoInputs ListedInputs(DocumentBuilder& b, const fs::path& dir) {
+  DemoInputs out;
+  const fs::path list = dir / "inputs.txt";
+  if (!fs::is_regular_file(list)) return out;
+  session::DemoCsvOptions csv;
+  {
+    OptionRegistry registry;
+    csv.input.Describe(registry, "input");
+    if (fs::is_regular_file(dir / "config.toml"))
+      registry.ApplyTomlFile((dir / "config.toml").string());
+  }
+  std::istringstream lines(ReadFile(list.string()));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const fs::path p = fs::path(line).is_absolute() ? fs::path(line) : dir / line;
+    if (!fs::is_regular_file(p)) {
+      b.AddSummary(fmt::format("{} names {}, which is missing: its demonstrations are not drawn",
+                               list.string(), p.lexically_normal().string()));
+      continue;
+    }
+    const std::string path = p.lexically_normal().string();
+    try {
+      out.emplace_back(path, session::LoadDemonstrations({path}, csv));
+    } catch (const Error& e) {
+      b.AddSummary(fmt::format("{}: not drawn: {}", path, e.what()));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void AddLearnFolder(DocumentBuilder& b, const std::string& dir_text,
@@ -125,7 +166,11 @@ void AddLearnFolder(DocumentBuilder& b, const std::string& dir_text,
   const std::string prefix = "learn/" + dir.filename().string();
   AddClusterCurves(b, dir, summary, prefix);
   const auto labels = ReadLabels(dir);
-  if (!demo_csvs.empty()) AddLabelledDemos(b, labels, demo_csvs);
+  // The demonstrations: the CSVs given beside the folder, else the inputs the folder names.
+  DemoInputs demos;
+  for (const auto& csv : demo_csvs) demos.emplace_back(csv, session::ReadDemonstrationsCsv(csv));
+  if (demos.empty()) demos = ListedInputs(b, dir);
+  if (!demos.empty()) AddLabelledDemos(b, labels, demos);
   Json clusters = Json::array();
   for (const auto& c : summary["clusters"]) {
     clusters.push_back({{"cluster", c.value("cluster", -1)},
