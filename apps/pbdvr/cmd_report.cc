@@ -27,6 +27,11 @@ void AddCommands_report(CLI::App& app, Context& ctx) {
   cmd->add_option("--seed", options->random_seed, "seed of every synthetic experiment (default 1)");
   cmd->add_flag("--quick", options->quick, "fewer repetitions (for tests); the report says so");
   cmd->add_option("--python", options->python, "Python interpreter for the figure scripts");
+  cmd->add_option("--viewer-figures", options->viewer_figures,
+                  "screenshots of the 3D viewer beside the matplotlib figures (node, chromium): "
+                  "auto (full report only; quick mode builds the pages), on (quick mode too), off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   cmd->callback([out, options] { fmt::print("{}\n", report::BuildThesisReport(*out, *options)); });
 }
 

@@ -128,6 +128,19 @@ void BuildCh3Assembly(ThesisReport& report) {
     report.WriteTable(fmt::format("ch3/exp{}_program", e), prog);
     page += fmt::format("## Experiment {}\n\n", e) + tasks.ToMarkdown() + "\n" + prog.ToMarkdown() +
             "\n";
+    if (e == 2 && !rec.tasks.empty()) {
+      // Thesis figures 2.2-2.6: the virtual hand holding the first object it grasps, half way
+      // between grasp and release, as the demonstrator saw it.
+      ViewerFigure f;
+      f.stem = "ch3/viewer_exp2_session";
+      f.thesis = "figures 2.2-2.6";
+      f.title = fmt::format("Experiment 2 session: the virtual hand holding {} (synthetic)",
+                            rec.tasks.front().object);
+      f.inputs = {req.out};
+      f.time_s = 0.5e-9 *
+                 static_cast<double>(rec.tasks.front().grasp_t_ns + rec.tasks.front().release_t_ns);
+      page += report.DrawViewerFigure(std::move(f));
+    }
     report.Record(
         {fmt::format("ch3 exp {}", e),
          fmt::format("Experiment {} (section 3.1.6): recognised tasks and program", e), true,

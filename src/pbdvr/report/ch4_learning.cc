@@ -2,7 +2,10 @@
 // 4.12, 4.13 and 4.15, and the experiment-5 rejection statistics per HMM mode. Data are
 // synthetic (pbdvr synth ch4-exp4 / ch4-exp5, documented in src/pbdvr/synth/ch4_learning.h).
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 
@@ -15,6 +18,7 @@
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/thesis_report.h"
+#include "pbdvr/session/demos.h"
 #include "pbdvr/synth/ch4_learning.h"
 #include "pbdvr/traj/learn.h"
 
@@ -64,6 +68,42 @@ void WritePathCsvs(ThesisReport& report, const std::string& stem, const traj::Le
 
 std::string Source(const std::string& generator, uint64_t seed) {
   return fmt::format("synthetic (pbdvr synth {}, seed {})", generator, seed);
+}
+
+// Figure 4.13 in the viewer: the learn output folder as `pbdvr learn` writes it and the
+// demonstrations CSV, in a scratch folder removed when done.
+std::string ViewerFigure413(ThesisReport& report, const std::vector<session::Demonstration>& demos,
+                            const traj::LearnResult& r) {
+  namespace fs = std::filesystem;
+  const fs::path scratch = fs::temp_directory_path() /
+                           fmt::format("pbdvr-ch4-learn-view-{}", static_cast<long>(::getpid()));
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  ViewerFigure f;
+  f.stem = "ch4_learning/viewer_figure_4_13";
+  f.thesis = "figure 4.13";
+  f.title = "Experiment 4: demonstrations by cluster (rejected dashed) and the NURBS of each";
+  f.beside = "ch4_learning/figure_4_13.png";
+  std::string md;
+  try {
+    const std::string learned = (scratch / "learned").string();
+    {
+      AtomicDir dir(learned);
+      traj::WriteLearnOutputs(dir, r);
+      dir.Commit();
+    }
+    const std::string csv = (scratch / "demos.csv").string();
+    session::WriteDemonstrationsCsv(csv, demos, r.clusters.label_names);
+    f.inputs = {learned, csv};
+    md = report.DrawViewerFigure(std::move(f));
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
+  return md;
 }
 
 void Experiment4(ThesisReport& report, std::string& page) {
@@ -164,6 +204,7 @@ void Experiment4(ThesisReport& report, std::string& page) {
       "- Figure 4.13: ![paths](figure_4_13.png) (data: figure_4_13_points.csv, "
       "figure_4_13_curves.csv). {}.\n\n",
       Source("ch4-exp4", seed), r.clusters.summary, r.selection.summary, iterations, fits);
+  page += ViewerFigure413(report, demos, r);
 }
 
 // Whether demo `wiggly` is among the rejected (not selected) demonstrations of a selection.

@@ -15,9 +15,11 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/report/thesis_report.h"
+#include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/registry.h"
@@ -346,6 +348,41 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
       "points, then control points moved as with the thesis's editor (the same operation as "
       "`pbdvr nurbs edit --move`): {}.\n\n![figure 4.11](figure_4_11.png)\n\n",
       kExp3ControlPoints, note);
+
+  // The same in the viewer: the demonstration, both curves with their control points and the
+  // obstacle box on the table (the editor of `pbdvr view CURVE --edit` shows this scene).
+  nurbs::WriteCurveJson(scratch.Path("exp3/demonstrated.json"), before);
+  nurbs::WriteCurveJson(scratch.Path("exp3/edited.json"), after);
+  scene::Scene workspace;
+  workspace.name = "ch4-exp3";
+  scene::SceneObject table;
+  table.name = "table";
+  table.role = scene::Role::kTable;
+  table.shape = scene::Shape::kPlane;
+  table.size_m = {1.0, 0.8, 0.0};
+  table.world_from_object.translation() = Eigen::Vector3d(center.x(), center.y(), 0.0);
+  scene::SceneObject box;
+  box.name = "obstacle";
+  box.role = scene::Role::kObstacle;
+  box.shape = scene::Shape::kBox;
+  box.size_m = 2 * half;
+  box.colour = "red";
+  box.world_from_object.translation() = center;
+  workspace.objects = {table, box};
+  scene::WriteScene(scratch.Path("exp3/scene.json"), workspace);
+  ViewerFigure f;
+  f.stem = dir + "viewer_figure_4_11";
+  f.thesis = "figure 4.11";
+  f.title = "Experiment 3: demonstrated (grey) and edited (red) NURBS with their control points";
+  f.beside = dir + "figure_4_11.png";
+  f.inputs = {scratch.Path("exp3/demo.csv"), scratch.Path("exp3/demonstrated.json"),
+              scratch.Path("exp3/edited.json"), scratch.Path("exp3/scene.json")};
+  f.adjust = [](Json& doc) {
+    for (auto& c : doc["curves"]) {
+      if (c.value("label", "") == "demonstrated") c["color"] = "#7f7f7f";
+    }
+  };
+  page += report.DrawViewerFigure(std::move(f));
 }
 
 }  // namespace

@@ -440,6 +440,37 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
   }
 }
 
+// The program simulation of experiment 1 in the viewer: a `pbdvr simulate` output folder
+// (joints.json and verdict.json as the command writes them) and the workspace, the arm shown
+// at the first attach.
+std::string ViewerProgramFigure(ThesisReport& report, const Scratch& scratch,
+                                const robot::ProgramSimulationResult& r,
+                                const scene::Scene& workspace, const std::string& stem) {
+  const std::string sim = scratch.Path("ch3_exp1_sim");
+  fs::create_directories(sim);
+  const Json j = robot::SimulationToJson(r.motion, r.model);
+  WriteJsonFile(sim + "/joints.json", Json{{"robot", r.model.name},
+                                           {"joint_names", j["joint_names"]},
+                                           {"t", j["t"]},
+                                           {"q", j["q"]}});
+  WriteJsonFile(sim + "/verdict.json", robot::ProgramVerdictJson(r));
+  scene::WriteScene(scratch.Path("ch3_exp1_workspace.json"), workspace);
+  ViewerFigure f;
+  f.stem = stem + "_viewer";
+  f.thesis = "figures 3.8, 4.14 (robot in its scene)";
+  f.title = "Experiment 1 program on the Puma 560 with the on-off gripper, at the first attach";
+  f.beside = stem + ".png";
+  f.inputs = {sim};
+  f.scene_path = scratch.Path("ch3_exp1_workspace.json");
+  for (const auto& v : r.steps) {
+    if (v.text == "AttachObj") {
+      f.time_s = r.waypoints[std::max<size_t>(v.first_waypoint, 1) - 1].t_s;
+      break;
+    }
+  }
+  return report.DrawViewerFigure(std::move(f));
+}
+
 void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   const robot::RobotModel puma = robot::LoadRobotModel("puma560");
@@ -512,6 +543,7 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
                             : "FAIL: " + r.failing_step});
     page +=
         fmt::format("![experiment {}](ch3_exp{}.png) (steps: ch3_exp{}_steps.csv)\n\n", e, e, e);
+    if (e == 1) page += ViewerProgramFigure(report, scratch, r, workspace, stem);
   }
   t.note = fmt::format(
       "{}; programs from `pbdvr tasks` as in the chapter-3 report; robot: Puma 560 with a "

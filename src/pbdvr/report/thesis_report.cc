@@ -1,17 +1,24 @@
 #include "pbdvr/report/thesis_report.h"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/version.h"
+#include "pbdvr/viewer/scene_document.h"
+#include "pbdvr/viewer/server.h"
 
 namespace pbdvr::report {
 namespace fs = std::filesystem;
@@ -97,6 +104,126 @@ bool ThesisReport::DrawFigure(const std::string& script, const std::vector<std::
   return false;
 }
 
+namespace {
+
+// `name` if it is a path to an executable, else its first executable match on PATH; "" if none.
+std::string FindExecutable(const std::string& name) {
+  auto runnable = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (name.find('/') != std::string::npos) return runnable(name) ? name : "";
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (!dir.empty() && runnable(fs::path(dir) / name)) return (fs::path(dir) / name).string();
+  }
+  return "";
+}
+
+// Runs `cmd` (stderr joined to stdout); returns the exit status and sets *output.
+int Run(const std::string& cmd, std::string* output) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) *output += buf;
+  return ::pclose(p);
+}
+
+std::string OneLine(std::string text, size_t max_chars) {
+  for (char& c : text) c = c == '\n' || c == '|' ? ' ' : c;
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
+}
+
+size_t Count(const Json& doc, const char* key) {
+  return doc.contains(key) && doc[key].is_array() ? doc[key].size() : 0;
+}
+
+}  // namespace
+
+std::string ThesisReport::DrawViewerFigure(ViewerFigure f) {
+  const std::string png = f.stem + ".png";
+  auto done = [&](bool drawn, std::string note) {
+    f.drawn = drawn;
+    f.note = std::move(note);
+    if (!drawn && !options_.quick && options_.viewer_figures != "off")
+      Warn(fmt::format("viewer figure {} not drawn: {}", png, f.note));
+    std::string md = drawn
+                         ? fmt::format("![{} (viewer)]({})\n\n*{} (`pbdvr view`; {}).*\n\n",
+                                       f.thesis, fs::path(png).filename().string(), f.title, f.note)
+                         : fmt::format("*Viewer figure ({}) not drawn: {}.*\n\n", f.thesis, f.note);
+    f.adjust = nullptr;  // holds references into the chapter's scope
+    viewer_figures_.push_back(std::move(f));
+    return md;
+  };
+  if (options_.viewer_figures == "off") return done(false, "not drawn (--viewer-figures off)");
+  viewer::Bundle bundle;
+  try {
+    bundle = viewer::ReadBundle(options_.viewer_bundle_dir.empty() ? viewer::FindBundleDir()
+                                                                   : options_.viewer_bundle_dir);
+  } catch (const std::exception& e) {
+    return done(false, OneLine(e.what(), 300));
+  }
+  Json doc;
+  try {
+    viewer::ViewOptions view;
+    view.scene_path = f.scene_path;
+    doc = viewer::BuildSceneDocument(view, f.inputs);
+    if (f.adjust) f.adjust(doc);
+  } catch (const std::exception& e) {
+    return done(false, "the scene document failed: " + OneLine(e.what(), 300));
+  }
+  const std::string contents = fmt::format("{} nodes, {} curves, {} polylines", Count(doc, "nodes"),
+                                           Count(doc, "curves"), Count(doc, "polylines"));
+  if (options_.quick && options_.viewer_figures != "on") {
+    return done(false, "quick mode: the page was built (" + contents + "), no screenshot taken");
+  }
+  const std::string node = FindExecutable(options_.node);
+  if (node.empty()) {
+    return done(false, fmt::format("{} (Node.js) not found: scripts/install-deps.sh installs it",
+                                   options_.node));
+  }
+  const fs::path script = fs::path(options_.scripts_dir) / "viewer-screenshots.mjs";
+  if (!fs::is_regular_file(script)) return done(false, script.string() + " not found");
+  const fs::path playwright = fs::path(options_.scripts_dir).parent_path() / "apps" / "viewer" /
+                              "node_modules" / "playwright-core" / "package.json";
+  if (!fs::is_regular_file(playwright)) {
+    return done(false,
+                "playwright-core is not installed in apps/viewer/node_modules (`npm ci --prefix "
+                "apps/viewer`, or build the pbdvr_viewer_web target)");
+  }
+  const char* chromium_env = std::getenv("PBDVR_CHROMIUM");
+  const std::string chromium =
+      chromium_env && *chromium_env ? chromium_env : std::string("/usr/bin/chromium");
+  if (FindExecutable(chromium).empty()) {
+    return done(false, chromium + " not found: scripts/install-deps.sh installs Debian's chromium");
+  }
+  // The page goes to a temporary file: the report keeps the picture, not the 1 MB page.
+  static std::atomic<int> counter{0};
+  const fs::path html = fs::temp_directory_path() /
+                        fmt::format("pbdvr-report-view-{}-{}.html", ::getpid(), counter++);
+  std::string output;
+  int rc = -1;
+  try {
+    WriteFileAtomic(html.string(), viewer::InlinePage(bundle.index_html, bundle.viewer_js, doc));
+    std::string cmd = fmt::format("'{}' '{}' --size {}", node, script.string(),
+                                  options_.quick ? std::string("640x400") : options_.viewer_size);
+    if (f.time_s >= 0) cmd += fmt::format(" --time {:.3f}", f.time_s);
+    if (!f.hide.empty()) cmd += " --hide '" + fmt::format("{}", fmt::join(f.hide, ",")) + "'";
+    cmd += fmt::format(" '{}' '{}'", html.string(), Path(png));
+    rc = Run(cmd, &output);
+  } catch (const std::exception& e) {
+    output = e.what();
+  }
+  std::error_code ec;
+  fs::remove(html, ec);
+  if (rc != 0 || !fs::is_regular_file(Path(png))) {
+    return done(false, "viewer-screenshots.mjs failed: " + OneLine(output, 300));
+  }
+  return done(true, contents + (f.time_s >= 0 ? fmt::format(", at t = {:.2f} s", f.time_s) : ""));
+}
+
 void ThesisReport::WritePage(const std::string& relative, const std::string& markdown) {
   WriteFileAtomic(Path(relative), markdown);
 }
@@ -115,6 +242,8 @@ void ThesisReport::Absorb(const ThesisReport& part) {
   for (const auto& item : part.items_) Record(item);
   figure_failures_.insert(figure_failures_.end(), part.figure_failures_.begin(),
                           part.figure_failures_.end());
+  viewer_figures_.insert(viewer_figures_.end(), part.viewer_figures_.begin(),
+                         part.viewer_figures_.end());
 }
 
 std::string ThesisReport::IndexMarkdown() const {
@@ -158,6 +287,25 @@ std::string ThesisReport::IndexMarkdown() const {
         "\n## Further results (not in the thesis)\n\n| item | title | data | note |\n"
         "| --- | --- | --- | --- |\n" +
         extra;
+  }
+  if (!viewer_figures_.empty()) {
+    int drawn = 0;
+    for (const auto& f : viewer_figures_) drawn += f.drawn ? 1 : 0;
+    out += fmt::format(
+        "\n## Viewer figures\n\n"
+        "The same experiments in pbdvr's 3D viewer (`pbdvr view`, issue 13): the scene "
+        "document built from the pipeline's modules, exported as a page and photographed in "
+        "headless chromium (scripts/viewer-screenshots.mjs), beside the matplotlib figure of "
+        "the same data. {} of {} drawn.\n\n"
+        "| thesis | viewer figure | matplotlib figure | note |\n| --- | --- | --- | --- |\n",
+        drawn, viewer_figures_.size());
+    for (const auto& f : viewer_figures_) {
+      const std::string png = f.stem + ".png";
+      out += fmt::format("| {} | {} | {} | {} |\n", f.thesis,
+                         f.drawn ? fmt::format("[{}]({})", f.title, png) : f.title + " (not drawn)",
+                         f.beside.empty() ? Empty() : fmt::format("[{}]({})", f.beside, f.beside),
+                         f.note);
+    }
   }
   if (!figure_failures_.empty()) {
     out += "\n## Figures not drawn\n\n";

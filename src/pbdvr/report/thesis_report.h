@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pbdvr/core/json.h"
 #include "pbdvr/report/table.h"
 
 namespace pbdvr {
@@ -23,6 +24,33 @@ struct ReportOptions {
   // python3 comes first on PATH (a pyenv build without matplotlib, say).
   std::string python = "/usr/bin/python3";
   std::string scripts_dir;  // folder of the figure scripts (default: the source tree's)
+  // The viewer's screenshots (scripts/viewer-screenshots.mjs: node, Debian's chromium and
+  // playwright-core from apps/viewer/node_modules). "auto": taken in the full report; quick
+  // mode builds the viewer pages but takes no screenshot (chromium is slow). "on": taken in
+  // quick mode too, smaller. "off": none.
+  std::string viewer_figures = "auto";
+  std::string node = "node";             // Node.js, looked up on PATH unless a path
+  std::string viewer_bundle_dir;         // the viewer page (default: viewer::FindBundleDir())
+  std::string viewer_size = "1200x760";  // full report; quick mode: 640x400
+};
+
+// A screenshot of the viewer (`pbdvr view`, issue 13) beside a matplotlib figure: the scene
+// document of `inputs` exported as a page (viewer::BuildSceneDocument, viewer::InlinePage) and
+// photographed in headless chromium at `time_s`.
+struct ViewerFigure {
+  std::string stem;    // relative path without ".png": "ch3/viewer_exp2_session"
+  std::string thesis;  // thesis figures it stands for: "figures 2.2-2.6"
+  std::string title;
+  std::string beside;  // relative path of the matplotlib figure it goes with ("" if none)
+  std::vector<std::string> inputs;  // paths as `pbdvr view` takes them
+  std::string scene_path;           // --scene (simulation folders)
+  double time_s = -1;               // the time slider (< 0: the page's start)
+  std::vector<std::string> hide;    // layers unticked
+  // Edits the document before export (colours, labels); may be empty.
+  std::function<void(Json&)> adjust;
+  // Filled in by DrawViewerFigure:
+  bool drawn = false;
+  std::string note;  // what the figure shows, or why it was skipped
 };
 
 // An item of the thesis (a table or a figure) and what the report has for it.
@@ -48,6 +76,12 @@ class ThesisReport {
   // Runs scripts/<script> with `args` (paths relative to the report are resolved by the
   // caller through Path()). Returns false (and records why) when python3/matplotlib are missing.
   bool DrawFigure(const std::string& script, const std::vector<std::string>& args);
+  // Exports the viewer page of `figure` and screenshots it to <stem>.png. Never throws for a
+  // missing tool or a page that fails: returns false and keeps the reason, which the index
+  // lists under "Viewer figures" (one note per figure). Returns the markdown to put in a
+  // chapter page (the image, or the reason in one line).
+  std::string DrawViewerFigure(ViewerFigure figure);
+  const std::vector<ViewerFigure>& viewer_figures() const { return viewer_figures_; }
   // Writes a chapter page (Markdown) at <relative>.
   void WritePage(const std::string& relative, const std::string& markdown);
 
@@ -65,6 +99,7 @@ class ThesisReport {
   ReportOptions options_;
   std::vector<Item> items_;
   std::vector<std::string> figure_failures_;
+  std::vector<ViewerFigure> viewer_figures_;
 };
 
 // The thesis items that have data (the report's checklist), in thesis order.
