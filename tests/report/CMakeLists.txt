@@ -1,1 +1,2 @@
-pbdvr_add_test(report_test SOURCES table_test.cc index_test.cc DEPS pbdvr_report)
+pbdvr_add_test(report_test SOURCES table_test.cc index_test.cc viewer_figure_test.cc
+  DEPS pbdvr_report pbdvr_viewer)

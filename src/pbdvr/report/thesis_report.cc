@@ -170,6 +170,14 @@ std::string ThesisReport::DrawViewerFigure(ViewerFigure f) {
     viewer::ViewOptions view;
     view.scene_path = f.scene_path;
     doc = viewer::BuildSceneDocument(view, f.inputs);
+    // The inputs sit in scratch folders: the page's summary names them by file name only.
+    std::string summary = doc.value("summary", "");
+    for (const auto& in : f.inputs) {
+      const std::string folder = fs::path(in).parent_path().string() + "/";
+      for (size_t at; (at = summary.find(folder)) != std::string::npos;)
+        summary.erase(at, folder.size());
+    }
+    doc["summary"] = summary;
     if (f.adjust) f.adjust(doc);
   } catch (const std::exception& e) {
     return done(false, "the scene document failed: " + OneLine(e.what(), 300));
