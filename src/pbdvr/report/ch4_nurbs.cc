@@ -350,23 +350,30 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
       kExp3ControlPoints, note);
 
   // The same in the viewer: the demonstration, both curves with their control points and the
-  // obstacle box on the table (the editor of `pbdvr view CURVE --edit` shows this scene).
+  // obstacle box on the table (the scene `pbdvr view CURVE --edit --scene` shows).
   nurbs::WriteCurveJson(scratch.Path("exp3/demonstrated.json"), before);
   nurbs::WriteCurveJson(scratch.Path("exp3/edited.json"), after);
   scene::Scene workspace;
   workspace.name = "ch4-exp3";
+  // The table (a scene has one) under the demonstration only, so that the camera frames the
+  // curves and the box rather than a whole table.
+  Eigen::Vector3d lo_m = center - half, hi_m = center + half;
+  for (const auto& d : demos) {
+    for (const auto& p : d) lo_m = lo_m.cwiseMin(p), hi_m = hi_m.cwiseMax(p);
+  }
   scene::SceneObject table;
   table.name = "table";
   table.role = scene::Role::kTable;
   table.shape = scene::Shape::kPlane;
-  table.size_m = {1.0, 0.8, 0.0};
-  table.world_from_object.translation() = Eigen::Vector3d(center.x(), center.y(), 0.0);
+  table.size_m = {hi_m.x() - lo_m.x() + 0.1, hi_m.y() - lo_m.y() + 0.1, 0.0};
+  table.world_from_object.translation() = Eigen::Vector3d(
+      0.5 * (lo_m.x() + hi_m.x()), 0.5 * (lo_m.y() + hi_m.y()), center.z() - half.z());
   scene::SceneObject box;
   box.name = "obstacle";
   box.role = scene::Role::kObstacle;
   box.shape = scene::Shape::kBox;
   box.size_m = 2 * half;
-  box.colour = "red";
+  box.colour = "#bcbd22";  // not the edited curve's red
   box.world_from_object.translation() = center;
   workspace.objects = {table, box};
   scene::WriteScene(scratch.Path("exp3/scene.json"), workspace);

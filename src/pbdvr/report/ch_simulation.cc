@@ -464,7 +464,7 @@ std::string ViewerProgramFigure(ThesisReport& report, const Scratch& scratch,
   f.scene_path = scratch.Path("ch3_exp1_workspace.json");
   for (const auto& v : r.steps) {
     if (v.text == "AttachObj") {
-      f.time_s = r.waypoints[std::max<size_t>(v.first_waypoint, 1) - 1].t_s;
+      f.time_s = v.t_start_s;
       break;
     }
   }
