@@ -127,7 +127,7 @@ TEST(ViewerFigure, QuickModeBuildsThePageOnlyAndOffDrawsNothing) {
   o.viewer_figures = "off";
   d = Draw(o, fx.Figure());
   EXPECT_FALSE(d.png);
-  EXPECT_EQ(d.figure.note, "not drawn (--viewer-figures off)");
+  EXPECT_EQ(d.figure.note, "--viewer-figures off");
 }
 
 // The real thing: the built bundle, node and Debian's chromium (skipped without them).

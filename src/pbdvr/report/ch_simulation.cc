@@ -457,7 +457,7 @@ std::string ViewerProgramFigure(ThesisReport& report, const Scratch& scratch,
   scene::WriteScene(scratch.Path("ch3_exp1_workspace.json"), workspace);
   ViewerFigure f;
   f.stem = stem + "_viewer";
-  f.thesis = "figures 3.8, 4.14 (robot in its scene)";
+  f.thesis = "figures 3.8, 4.14";
   f.title = "Experiment 1 program on the Puma 560 with the on-off gripper, at the first attach";
   f.beside = stem + ".png";
   f.inputs = {sim};

@@ -157,7 +157,7 @@ std::string ThesisReport::DrawViewerFigure(ViewerFigure f) {
     viewer_figures_.push_back(std::move(f));
     return md;
   };
-  if (options_.viewer_figures == "off") return done(false, "not drawn (--viewer-figures off)");
+  if (options_.viewer_figures == "off") return done(false, "--viewer-figures off");
   viewer::Bundle bundle;
   try {
     bundle = viewer::ReadBundle(options_.viewer_bundle_dir.empty() ? viewer::FindBundleDir()
