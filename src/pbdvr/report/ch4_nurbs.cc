@@ -15,9 +15,11 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/report/thesis_report.h"
+#include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/registry.h"
@@ -346,6 +348,48 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
       "points, then control points moved as with the thesis's editor (the same operation as "
       "`pbdvr nurbs edit --move`): {}.\n\n![figure 4.11](figure_4_11.png)\n\n",
       kExp3ControlPoints, note);
+
+  // The same in the viewer: the demonstration, both curves with their control points and the
+  // obstacle box on the table (the scene `pbdvr view CURVE --edit --scene` shows).
+  nurbs::WriteCurveJson(scratch.Path("exp3/demonstrated.json"), before);
+  nurbs::WriteCurveJson(scratch.Path("exp3/edited.json"), after);
+  scene::Scene workspace;
+  workspace.name = "ch4-exp3";
+  // The table (a scene has one) under the demonstration only, so that the camera frames the
+  // curves and the box rather than a whole table.
+  Eigen::Vector3d lo_m = center - half, hi_m = center + half;
+  for (const auto& d : demos) {
+    for (const auto& p : d) lo_m = lo_m.cwiseMin(p), hi_m = hi_m.cwiseMax(p);
+  }
+  scene::SceneObject table;
+  table.name = "table";
+  table.role = scene::Role::kTable;
+  table.shape = scene::Shape::kPlane;
+  table.size_m = {hi_m.x() - lo_m.x() + 0.1, hi_m.y() - lo_m.y() + 0.1, 0.0};
+  table.world_from_object.translation() = Eigen::Vector3d(
+      0.5 * (lo_m.x() + hi_m.x()), 0.5 * (lo_m.y() + hi_m.y()), center.z() - half.z());
+  scene::SceneObject box;
+  box.name = "obstacle";
+  box.role = scene::Role::kObstacle;
+  box.shape = scene::Shape::kBox;
+  box.size_m = 2 * half;
+  box.colour = "#bcbd22";  // not the edited curve's red
+  box.world_from_object.translation() = center;
+  workspace.objects = {table, box};
+  scene::WriteScene(scratch.Path("exp3/scene.json"), workspace);
+  ViewerFigure f;
+  f.stem = dir + "viewer_figure_4_11";
+  f.thesis = "figure 4.11";
+  f.title = "Experiment 3: demonstrated (grey) and edited (red) NURBS with their control points";
+  f.beside = dir + "figure_4_11.png";
+  f.inputs = {scratch.Path("exp3/demo.csv"), scratch.Path("exp3/demonstrated.json"),
+              scratch.Path("exp3/edited.json"), scratch.Path("exp3/scene.json")};
+  f.adjust = [](Json& doc) {
+    for (auto& c : doc["curves"]) {
+      if (c.value("label", "") == "demonstrated") c["color"] = "#7f7f7f";
+    }
+  };
+  page += report.DrawViewerFigure(std::move(f));
 }
 
 }  // namespace
