@@ -8,6 +8,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/synth/ch3_assembly.h"
 #include "pbdvr/synth/registry.h"
@@ -19,21 +20,6 @@ namespace pbdvr::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A scratch folder for the generated sessions, removed when done.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(uint64_t seed) {
-    dir = fs::temp_directory_path() /
-          fmt::format("pbdvr-ch3-{}-{}", seed,
-                      Rng(seed ^ reinterpret_cast<uintptr_t>(this)).NextU64());
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
 
 Table Table31() {
   Table t;
@@ -55,7 +41,7 @@ Table Table31() {
 
 void BuildCh3Assembly(ThesisReport& report) {
   const uint64_t seed = report.options().random_seed;
-  Scratch scratch(seed);
+  ScratchDir scratch("ch3", seed);
   std::string page =
       "# Chapter 3.1: assembly tasks with fixed-base manipulation\n\n"
       "Synthetic demonstrations (`pbdvr synth ch3-expN`, seed " +
@@ -70,7 +56,7 @@ void BuildCh3Assembly(ThesisReport& report) {
     const std::string name = fmt::format("ch3-exp{}", e);
     synth::GeneratorRequest req;
     req.seed = seed;
-    req.out = (scratch.dir / (name + ".db")).string();
+    req.out = (scratch.dir() / (name + ".db")).string();
     synth::FindGenerator(name).run(req);
     task::LoadOptions load;
     load.recompute = true;

@@ -17,6 +17,7 @@
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/synth/ch4_learning.h"
@@ -64,10 +65,6 @@ void WritePathCsvs(ThesisReport& report, const std::string& stem, const traj::Le
   }
   WriteFileAtomic(report.Path(stem + "_points.csv"), points.str());
   WriteFileAtomic(report.Path(stem + "_curves.csv"), curves.str());
-}
-
-std::string Source(const std::string& generator, uint64_t seed) {
-  return fmt::format("synthetic (pbdvr synth {}, seed {})", generator, seed);
 }
 
 // Figure 4.13 in the viewer: the learn output folder as `pbdvr learn` writes it and the
@@ -150,12 +147,13 @@ void Experiment4(ThesisReport& report, std::string& page) {
       "Ours: {}; clusters of {} (thesis: 5, 3, 4), Q = {}, M = {}, L = {}, mode {}, n = {}. "
       "Thesis columns: the published table 4.1. Log probabilities are not comparable in value: "
       "they depend on the data, the codebook and the emission densities.",
-      Source("ch4-exp4", seed), sizes, options.features.hmm.num_states,
+      SyntheticSource("ch4-exp4", seed), sizes, options.features.hmm.num_states,
       options.features.hmm.num_mixtures, options.features.vq.codebook_size, options.select.mode,
       options.select.num_selected);
   const std::string table_md = report.WriteTable(dir + "table_4_1", t);
   report.Record({"table 4.1", "Results of trajectory clustering for experiment 4", true, table_md,
-                 Source("ch4-exp4", seed), fmt::format("clusters of {} (thesis 5, 3, 4)", sizes)});
+                 SyntheticSource("ch4-exp4", seed),
+                 fmt::format("clusters of {} (thesis 5, 3, 4)", sizes)});
 
   // Figure 4.12: total log-likelihood per Baum-Welch iteration.
   std::ostringstream conv;
@@ -174,7 +172,8 @@ void Experiment4(ThesisReport& report, std::string& page) {
       "fig_ch4_learning.py",
       {"convergence", report.Path(dir + "figure_4_12.csv"), report.Path(dir + "figure_4_12.png")});
   report.Record({"figure 4.12", "Iteration convergence graph for experiment 4", true,
-                 dir + (fig12 ? "figure_4_12.png" : "figure_4_12.csv"), Source("ch4-exp4", seed),
+                 dir + (fig12 ? "figure_4_12.png" : "figure_4_12.csv"),
+                 SyntheticSource("ch4-exp4", seed),
                  fmt::format("Baum-Welch iterations per cluster: {} (thesis: 4)", iterations)});
 
   // Figure 4.13: the demonstrations and one NURBS per cluster.
@@ -192,7 +191,7 @@ void Experiment4(ThesisReport& report, std::string& page) {
   }
   report.Record({"figure 4.13", "NURBS curves and sampled points for experiment 4", true,
                  dir + (fig13 ? "figure_4_13.png" : "figure_4_13_points.csv"),
-                 Source("ch4-exp4", seed), fits});
+                 SyntheticSource("ch4-exp4", seed), fits});
 
   page += fmt::format(
       "## Experiment 4: clustering and selection\n\n"
@@ -203,7 +202,7 @@ void Experiment4(ThesisReport& report, std::string& page) {
       "iterations per cluster: {} (thesis: converged in 4).\n"
       "- Figure 4.13: ![paths](figure_4_13.png) (data: figure_4_13_points.csv, "
       "figure_4_13_curves.csv). {}.\n\n",
-      Source("ch4-exp4", seed), r.clusters.summary, r.selection.summary, iterations, fits);
+      SyntheticSource("ch4-exp4", seed), r.clusters.summary, r.selection.summary, iterations, fits);
   page += ViewerFigure413(report, demos, r);
 }
 
@@ -377,7 +376,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
   }
   report.Record({"figure 4.15", "NURBS and sampled points for experiment 5", true,
                  dir + (fig15 ? "figure_4_15.png" : "figure_4_15_points.csv"),
-                 Source("ch4-exp5", seed),
+                 SyntheticSource("ch4-exp5", seed),
                  fmt::format("{} cluster(s) (thesis: 1); selected demos {}",
                              r.clusters.clustering.num_clusters, selected)});
 
@@ -399,7 +398,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
           "Baum-Welch (Q = 10, M = 2) with a different seed on the same demonstrations and "
           "keeps the n = 2 best. Thesis: 94% over 1000 repetitions with the setting of "
           "experiment 4 (its mode is our 'thesis' mode).{}",
-          Source("ch4-exp5", seed), r.clusters.clustering.num_clusters,
+          SyntheticSource("ch4-exp5", seed), r.clusters.clustering.num_clusters,
           quick ? " Quick mode: reduced repetitions." : ""),
       &rates);
   const std::string routes_md = RejectionTable(
@@ -425,7 +424,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
   WriteFileAtomic(report.Path(dir + "exp5_timing.csv"), timing);
 
   report.Record({"ch4-exp5 rejection", "Rejection of the wiggly demonstration per HMM mode", true,
-                 md, Source("ch4-exp5", seed),
+                 md, SyntheticSource("ch4-exp5", seed),
                  rates + " (thesis 94%); varied routes: " + route_rates});
   page += fmt::format(
       "## Experiment 5: robustness of the selection\n\n"
@@ -436,7 +435,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
       "- [Rejection statistics per HMM mode](exp5_rejection.md): {} over {} repetitions each "
       "(thesis: 94% of 1000).\n"
       "- [The same on varied routes](exp5_routes.md): {} over {} routes x {} seeds.\n",
-      Source("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps,
+      SyntheticSource("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps,
       route_rates, study.shapes, study.seeds);
 }
 

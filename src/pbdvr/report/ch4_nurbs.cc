@@ -18,6 +18,7 @@
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
@@ -34,34 +35,6 @@ constexpr int kDenseControlPoints = 16;
 constexpr double kDenseTolerance = 0.05;  // E for the error-bounded fit of the dense set (m)
 constexpr int kExp3ControlPoints = 9;
 constexpr double kClearance = 0.02;  // wanted clearance above the obstacle after editing (m)
-
-// A scratch folder for generator outputs, removed on destruction.
-class Scratch {
- public:
-  Scratch() {
-    dir_ = (std::filesystem::temp_directory_path() /
-            fmt::format("pbdvr_ch4_nurbs_{}", static_cast<long>(::getpid())))
-               .string();
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-
- private:
-  std::string dir_;
-};
-
-std::string Generate(const std::string& name, uint64_t seed, const std::string& out) {
-  synth::GeneratorRequest request;
-  request.seed = seed;
-  request.out = out;
-  request.overwrite = true;
-  return synth::FindGenerator(name).run(request);
-}
 
 std::vector<nurbs::Points> DemoPoints(const std::string& path) {
   std::vector<nurbs::Points> out;
@@ -122,8 +95,8 @@ void WritePoints(ThesisReport& report, const std::string& rel,
 }
 
 // Curve samples (label,x,y,z) and control polygons (label,index,x,y,z) of several curves.
-void WriteCurves(ThesisReport& report, const std::string& stem,
-                 const std::vector<std::pair<std::string, nurbs::Curve>>& curves) {
+void WriteNurbsCurves(ThesisReport& report, const std::string& stem,
+                      const std::vector<std::pair<std::string, nurbs::Curve>>& curves) {
   std::ostringstream samples, polygon;
   CsvWriter s(samples), p(polygon);
   s.Row({"label", "x", "y", "z"});
@@ -144,10 +117,6 @@ void WriteCurves(ThesisReport& report, const std::string& stem,
   WriteFileAtomic(report.Path(stem + "_control.csv"), polygon.str());
 }
 
-std::string Source(const std::string& generator, uint64_t seed) {
-  return fmt::format("synthetic (pbdvr synth {}, seed {})", generator, seed);
-}
-
 nurbs::FitResult Lsq(const std::vector<nurbs::Points>& demos, int control_points) {
   const auto pts = nurbs::OrderDemonstrationPoints(demos, "distance");
   nurbs::LeastSquaresOptions o;
@@ -155,14 +124,14 @@ nurbs::FitResult Lsq(const std::vector<nurbs::Points>& demos, int control_points
   return nurbs::FitLeastSquares(o, pts.points, pts.params);
 }
 
-void Experiment1(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Experiment1(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
-  Generate("ch4-exp1", seed, scratch.Path("exp1.db"));
+  GenerateSynthetic("ch4-exp1", seed, scratch.Path("exp1.db"));
   const auto demos = DemoPoints(scratch.Path("exp1.db"));
   const nurbs::FitResult fit = Lsq(demos, kExp1ControlPoints);
   const std::string dir = "ch4_nurbs/";
   WritePoints(report, dir + "figure_4_4_points.csv", demos);
-  WriteCurves(report, dir + "figure_4_4", {{"least squares", fit.curve}});
+  WriteNurbsCurves(report, dir + "figure_4_4", {{"least squares", fit.curve}});
   const bool fig = report.DrawFigure(
       "fig_ch4_nurbs.py",
       {"paths", report.Path(dir + "figure_4_4_points.csv"),
@@ -172,8 +141,8 @@ void Experiment1(ThesisReport& report, const Scratch& scratch, std::string& page
       "{} samples, {} control points, max error {:.2f} mm, rms {:.2f} mm", demos[0].size(),
       fit.num_control_points, 1e3 * fit.max_error_m, 1e3 * fit.rms_error_m);
   report.Record({"figure 4.4", "Least-squares NURBS with sampled points, experiment 1", true,
-                 dir + (fig ? "figure_4_4.png" : "figure_4_4_curves.csv"), Source("ch4-exp1", seed),
-                 note});
+                 dir + (fig ? "figure_4_4.png" : "figure_4_4_curves.csv"),
+                 SyntheticSource("ch4-exp1", seed), note});
   page += fmt::format(
       "## Experiment 1: least squares on one demonstration (figure 4.4)\n\n"
       "One demonstration ({} tracker samples, order by distance from the start as in section "
@@ -182,9 +151,9 @@ void Experiment1(ThesisReport& report, const Scratch& scratch, std::string& page
       demos[0].size(), kExp1ControlPoints, note);
 }
 
-void Experiment2(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
-  Generate("ch4-exp2", seed, scratch.Path("exp2"));
+  GenerateSynthetic("ch4-exp2", seed, scratch.Path("exp2"));
   const auto sparse = DemoPoints(scratch.Path("exp2/sparse.csv"));
   const auto dense = DemoPoints(scratch.Path("exp2/dense.csv"));
   const nurbs::FitResult lsq_sparse = Lsq(sparse, kSparseControlPoints);
@@ -227,7 +196,7 @@ void Experiment2(ThesisReport& report, const Scratch& scratch, std::string& page
   const std::string table_md = report.WriteTable(dir + "experiment_2_smoothness", t);
 
   WritePoints(report, dir + "figure_4_7_points.csv", sparse);
-  WriteCurves(report, dir + "figure_4_7", {{"least squares", lsq_sparse.curve}});
+  WriteNurbsCurves(report, dir + "figure_4_7", {{"least squares", lsq_sparse.curve}});
   const bool fig7 = report.DrawFigure(
       "fig_ch4_nurbs.py",
       {"paths", report.Path(dir + "figure_4_7_points.csv"),
@@ -235,12 +204,12 @@ void Experiment2(ThesisReport& report, const Scratch& scratch, std::string& page
        "Figure 4.7: least squares, sparse data (experiment 2)"});
   report.Record(
       {"figure 4.7", "NURBS and sampled points, experiment 2, sparse data (least squares)", true,
-       dir + (fig7 ? "figure_4_7.png" : "figure_4_7_curves.csv"), Source("ch4-exp2", seed),
+       dir + (fig7 ? "figure_4_7.png" : "figure_4_7_curves.csv"), SyntheticSource("ch4-exp2", seed),
        fmt::format("bending energy {:.1f} /m, {} inflections", s_sparse.bending_energy,
                    s_sparse.inflections)});
   WritePoints(report, dir + "figure_4_8_points.csv", dense);
-  WriteCurves(report, dir + "figure_4_8",
-              {{"least squares", lsq_dense.curve}, {"error bound", eb_dense.curve}});
+  WriteNurbsCurves(report, dir + "figure_4_8",
+                   {{"least squares", lsq_dense.curve}, {"error bound", eb_dense.curve}});
   const bool fig8 = report.DrawFigure(
       "fig_ch4_nurbs.py",
       {"paths", report.Path(dir + "figure_4_8_points.csv"),
@@ -248,7 +217,8 @@ void Experiment2(ThesisReport& report, const Scratch& scratch, std::string& page
        "Figure 4.8: dense data, least squares and error-bounded approximation"});
   report.Record(
       {"figure 4.8", "NURBS and sampled points, experiment 2, dense data (LSQ and global approx.)",
-       true, dir + (fig8 ? "figure_4_8.png" : "figure_4_8_curves.csv"), Source("ch4-exp2", seed),
+       true, dir + (fig8 ? "figure_4_8.png" : "figure_4_8_curves.csv"),
+       SyntheticSource("ch4-exp2", seed),
        fmt::format("bending energy LSQ {:.1f} vs error bound {:.1f} /m; inflections {} vs {}",
                    s_dense.bending_energy, s_eb.bending_energy, s_dense.inflections,
                    s_eb.inflections)});
@@ -270,9 +240,9 @@ bool Inside(const Eigen::Vector3d& p, const Eigen::Vector3d& center, const Eigen
   return ((p - center).cwiseAbs().array() <= half.array()).all();
 }
 
-void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Experiment3(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
-  Generate("ch4-exp3", seed, scratch.Path("exp3"));
+  GenerateSynthetic("ch4-exp3", seed, scratch.Path("exp3"));
   const auto demos = DemoPoints(scratch.Path("exp3/demo.csv"));
   const Json obstacle = ReadJsonFile(scratch.Path("exp3/obstacle.json"));
   const Eigen::Vector3d center(obstacle["center"][0].get<double>(),
@@ -328,7 +298,7 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
   for (int i : moved) moved_text += (moved_text.empty() ? "P" : ", P") + std::to_string(i);
   const std::string dir = "ch4_nurbs/";
   WritePoints(report, dir + "figure_4_11_points.csv", demos);
-  WriteCurves(report, dir + "figure_4_11", {{"demonstrated", before}, {"edited", after}});
+  WriteNurbsCurves(report, dir + "figure_4_11", {{"demonstrated", before}, {"edited", after}});
   WriteFileAtomic(report.Path(dir + "figure_4_11_obstacle.json"), obstacle.dump(2) + "\n");
   const bool fig = report.DrawFigure(
       "fig_ch4_nurbs.py",
@@ -341,7 +311,7 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
       moved_text, 100 * kClearance, inside_before, inside_after, lo, hi, outside_change);
   report.Record({"figure 4.11", "NURBS modification with the graphical editor (experiment 3)", true,
                  dir + (fig ? "figure_4_11.png" : "figure_4_11_curves.csv"),
-                 Source("ch4-exp3", seed), note});
+                 SyntheticSource("ch4-exp3", seed), note});
   page += fmt::format(
       "## Experiment 3: editing a colliding trajectory (figure 4.11)\n\n"
       "One demonstration carried through the box obstacle; least squares with {} control "
@@ -396,7 +366,7 @@ void Experiment3(ThesisReport& report, const Scratch& scratch, std::string& page
 
 Chapter Ch4NurbsChapter() {
   return {"Chapter 4: NURBS trajectory approximation", [](ThesisReport& report) {
-            Scratch scratch;
+            ScratchDir scratch("ch4-nurbs", report.options().random_seed);
             std::string page =
                 "# Chapter 4: NURBS trajectory approximation (experiments 1-3)\n\n"
                 "Regenerated from synthetic demonstrations; commands: `pbdvr run "

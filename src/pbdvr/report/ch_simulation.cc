@@ -23,6 +23,7 @@
 #include "pbdvr/grasp/pregrasp.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/robot/program_sim.h"
@@ -46,25 +47,6 @@ namespace fs = std::filesystem;
 const std::string kDir = "simulation/";
 constexpr double kGripperLengthM = 0.15;
 constexpr double kToolRadiusM = 0.03;  // the carried object as a sphere (repair, clearances)
-
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(uint64_t seed) {
-    dir = fs::temp_directory_path() /
-          fmt::format("pbdvr-sim-{}-{}", seed,
-                      Rng(seed ^ reinterpret_cast<uintptr_t>(this)).NextU64());
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir / name).string(); }
-};
-
-std::string Source(const std::string& generator, uint64_t seed) {
-  return fmt::format("synthetic (pbdvr synth {}, seed {})", generator, seed);
-}
 
 robot::RobotModel PumaWithGripper() {
   robot::RobotModel m = robot::LoadRobotModel("puma560");
@@ -259,15 +241,7 @@ std::vector<Eigen::Vector3d> Samples(const nurbs::Curve& c, int n = 300) {
   return out;
 }
 
-std::string Generate(const std::string& name, uint64_t seed, const std::string& out) {
-  synth::GeneratorRequest request;
-  request.seed = seed;
-  request.out = out;
-  request.overwrite = true;
-  return synth::FindGenerator(name).run(request);
-}
-
-nurbs::FitResult Lsq(const std::vector<session::Demonstration>& demos, int control_points) {
+nurbs::FitResult LsqOfDemos(const std::vector<session::Demonstration>& demos, int control_points) {
   std::vector<nurbs::Points> pts;
   for (const auto& d : demos) pts.push_back(d.position_m);
   const auto ordered = nurbs::OrderDemonstrationPoints(pts, "distance");
@@ -281,7 +255,7 @@ const std::string kPumaNote =
     "down; IK from waypoint to waypoint (damped least squares). Tool clearance: a 3 cm sphere "
     "around the tool point (the carried object) to the nearest obstacle (the table excepted). ";
 
-void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   const robot::RobotModel puma = PumaWithGripper();
 
@@ -307,7 +281,7 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     }
     const Table t = VerdictTable(
         "Figure 4.14: the Puma 560 following the learned trajectories of experiment 4", rows,
-        kPumaNote + Source("ch4-exp4", seed) +
+        kPumaNote + SyntheticSource("ch4-exp4", seed) +
             "; base at (0.3, -0.45, -0.2) m facing +y (beside the table, 0.2 m below its plane). "
             "The thesis shows the simulation without numbers.");
     report.WriteTable(kDir + "figure_4_14_verdicts", t);
@@ -318,7 +292,8 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     for (const auto& r : rows) passed += r.sim.passed ? 1 : 0;
     report.Record(
         {"figure 4.14", "Simulation environment for experiment 4", true,
-         kDir + (drawn ? "figure_4_14.png" : "figure_4_14_verdicts.md"), Source("ch4-exp4", seed),
+         kDir + (drawn ? "figure_4_14.png" : "figure_4_14_verdicts.md"),
+         SyntheticSource("ch4-exp4", seed),
          fmt::format("{} of {} learned trajectories pass on the Puma 560", passed, rows.size())});
     page += "## Figure 4.14: experiment 4 on the Puma 560\n\n" + t.ToMarkdown() +
             "\n![figure 4.14](figure_4_14.png)\n\n";
@@ -327,9 +302,9 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
   // Experiments 1 and 2 (figures 4.5 and 4.9).
   const robot::SimulateOptions side = Placement(-0.3, 0.0, -0.2, 0);
   {
-    Generate("ch4-exp1", seed, scratch.Path("exp1.db"));
+    GenerateSynthetic("ch4-exp1", seed, scratch.Path("exp1.db"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp1.db")});
-    const nurbs::FitResult fit = Lsq(demos, 12);
+    const nurbs::FitResult fit = LsqOfDemos(demos, 12);
     const scene::Scene s = Ch4Exp1Scene(true);
     const Followed f =
         Follow("experiment 1 (least squares, 12 control points)", fit.curve, puma, side, s);
@@ -340,19 +315,19 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     WriteJoints(report, kDir + "figure_4_5", f.sim, puma);
     const Table t = VerdictTable(
         "Figure 4.5: task simulation for experiment 1", {f},
-        kPumaNote + Source("ch4-exp1", seed) + "; base at (-0.3, 0, -0.2) m facing +x.");
+        kPumaNote + SyntheticSource("ch4-exp1", seed) + "; base at (-0.3, 0, -0.2) m facing +x.");
     report.WriteTable(kDir + "figure_4_5_verdicts", t);
     const bool drawn = fig.Draw(report, kDir + "figure_4_5",
                                 "Figure 4.5: task simulation for experiment 1 (synthetic)");
     report.Record({"figure 4.5", "Task simulation for experiment 1", true,
                    kDir + (drawn ? "figure_4_5.png" : "figure_4_5_verdicts.md"),
-                   Source("ch4-exp1", seed),
+                   SyntheticSource("ch4-exp1", seed),
                    f.sim.passed ? "passes on the Puma 560" : "FAILS: " + f.sim.failing_step});
     page += "## Figure 4.5: experiment 1 on the Puma 560\n\n" + t.ToMarkdown() +
             "\n![figure 4.5](figure_4_5.png)\n\n";
   }
   {
-    Generate("ch4-exp2", seed, scratch.Path("exp2"));
+    GenerateSynthetic("ch4-exp2", seed, scratch.Path("exp2"));
     const auto dense = session::LoadDemonstrations({scratch.Path("exp2/dense.csv")});
     std::vector<nurbs::Points> pts;
     for (const auto& d : dense) pts.push_back(d.position_m);
@@ -370,14 +345,14 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     WriteJoints(report, kDir + "figure_4_9", f.sim, puma);
     const Table t =
         VerdictTable("Figure 4.9: simulation for experiment 2 (global approximation)", {f},
-                     kPumaNote + Source("ch4-exp2", seed) +
+                     kPumaNote + SyntheticSource("ch4-exp2", seed) +
                          "; dense data; base at (-0.3, 0, -0.2) m facing +x.");
     report.WriteTable(kDir + "figure_4_9_verdicts", t);
     const bool drawn = fig.Draw(report, kDir + "figure_4_9",
                                 "Figure 4.9: experiment 2, global approximation (synthetic)");
     report.Record({"figure 4.9", "Simulation environment for experiment 2 (global approximation)",
                    true, kDir + (drawn ? "figure_4_9.png" : "figure_4_9_verdicts.md"),
-                   Source("ch4-exp2", seed),
+                   SyntheticSource("ch4-exp2", seed),
                    f.sim.passed ? "passes on the Puma 560" : "FAILS: " + f.sim.failing_step});
     page += "## Figure 4.9: experiment 2 on the Puma 560\n\n" + t.ToMarkdown() +
             "\n![figure 4.9](figure_4_9.png)\n\n";
@@ -385,9 +360,9 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
 
   // Experiment 3: the demonstration through the box, repaired by replanning.
   {
-    Generate("ch4-exp3", seed, scratch.Path("exp3"));
+    GenerateSynthetic("ch4-exp3", seed, scratch.Path("exp3"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp3/demo.csv")});
-    const nurbs::FitResult fit = Lsq(demos, 9);  // as ch4_nurbs.cc
+    const nurbs::FitResult fit = LsqOfDemos(demos, 9);  // as ch4_nurbs.cc
     const scene::Scene s = Ch4Exp1Scene(false);
     robot::RepairOptions options;
     options.tool_radius_m = kToolRadiusM;
@@ -422,7 +397,7 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     WriteJoints(report, kDir + "ch4_exp3_demonstrated", before.sim, puma);
     const Table t = VerdictTable(
         "Experiment 3: the colliding trajectory and its repair", rows,
-        kPumaNote + Source("ch4-exp3", seed) +
+        kPumaNote + SyntheticSource("ch4-exp3", seed) +
             "; base at (-0.3, 0, -0.2) m facing +x. Repair: OMPL RRT-Connect for the tool point "
             "(3 cm sphere, 5 mm clearance, 2 cm planning margin), greedy shortcut, cubic "
             "interpolation spliced into the curve by knot insertion; the rest of the curve is "
@@ -434,7 +409,7 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
     report.Record({"ch4 exp3 repair",
                    "Experiment 3: automatic collision repair (figure 4.11 by hand)", true,
                    kDir + (drawn ? "ch4_exp3_repair.png" : "ch4_exp3_repair.md"),
-                   Source("ch4-exp3", seed), note});
+                   SyntheticSource("ch4-exp3", seed), note});
     page += "## Experiment 3: collision and repair\n\n" + note + ".\n\n" + t.ToMarkdown() +
             "\n![repair](ch4_exp3_repair.png)\n\n";
   }
@@ -443,7 +418,7 @@ void Chapter4(ThesisReport& report, const Scratch& scratch, std::string& page) {
 // The program simulation of experiment 1 in the viewer: a `pbdvr simulate` output folder
 // (joints.json and verdict.json as the command writes them) and the workspace, the arm shown
 // at the first attach.
-std::string ViewerProgramFigure(ThesisReport& report, const Scratch& scratch,
+std::string ViewerProgramFigure(ThesisReport& report, const ScratchDir& scratch,
                                 const robot::ProgramSimulationResult& r,
                                 const scene::Scene& workspace, const std::string& stem) {
   const std::string sim = scratch.Path("ch3_exp1_sim");
@@ -471,7 +446,7 @@ std::string ViewerProgramFigure(ThesisReport& report, const Scratch& scratch,
   return report.DrawViewerFigure(std::move(f));
 }
 
-void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Chapter3(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   const robot::RobotModel puma = robot::LoadRobotModel("puma560");
   Table t;
@@ -483,7 +458,7 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
   for (int e = 1; e <= 3; ++e) {
     const std::string name = fmt::format("ch3-exp{}", e);
     const std::string db = scratch.Path(name + ".db");
-    Generate(name, seed, db);
+    GenerateSynthetic(name, seed, db);
     task::LoadOptions load;
     load.recompute = true;
     load.grasp.snap_fixture = e == 3;  // as ch3_assembly.cc
@@ -541,7 +516,7 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
                              tp.workspace));
     report.Record({fmt::format("ch3 exp {} simulation", e),
                    fmt::format("Experiment {} program simulated on the Puma 560", e), true,
-                   stem + (drawn ? ".png" : "_steps.csv"), Source(name, seed),
+                   stem + (drawn ? ".png" : "_steps.csv"), SyntheticSource(name, seed),
                    r.passed ? fmt::format("pass: {} basic tasks", r.steps.size())
                             : "FAIL: " + r.failing_step});
     page +=
@@ -557,7 +532,7 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
       "moves at 0.1 m/s and 0.5 m/s^2, Rot_z at 1 rad/s; the carried object may touch its "
       "support within 2 mm. The thesis simulated its programs before execution without "
       "reporting numbers.",
-      Source("ch3-exp1..3", seed));
+      SyntheticSource("ch3-exp1..3", seed));
   report.WriteTable(kDir + "ch3_programs", t);
   page += t.ToMarkdown() + "\n";
 }
@@ -567,9 +542,9 @@ void Chapter3(ThesisReport& report, const Scratch& scratch, std::string& page) {
 // the back of the hand) at the tracker receiver; the Barrett TCP's z is the approach direction,
 // so world_from_tool = world_from_hand * Rx(pi) (z into the palm, x along the fingers), with the
 // tool point at the receiver (the plan's position).
-void Chapter5(ThesisReport& report, const Scratch& scratch, std::string& page) {
+void Chapter5(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
-  Generate("ch5-grasp", seed, scratch.Path("ch5"));
+  GenerateSynthetic("ch5-grasp", seed, scratch.Path("ch5"));
   const std::string db = scratch.Path("ch5/demo.db");
   robot::RobotModel model;
   try {
@@ -626,7 +601,7 @@ void Chapter5(ThesisReport& report, const Scratch& scratch, std::string& page) {
                     "(the session has none). Tool clearance here: the receiver point to the "
                     "nearest object. Barrett preshape (90% of the demonstrated flexion) not "
                     "simulated: the fingers stay at their model's pose.",
-                    Source("ch5-grasp", seed), g));
+                    SyntheticSource("ch5-grasp", seed), g));
     report.WriteTable(stem + "_verdicts", t);
     const bool drawn =
         fig.Draw(report, stem,
@@ -635,7 +610,7 @@ void Chapter5(ThesisReport& report, const Scratch& scratch, std::string& page) {
     report.Record(
         {id,
          g == 1 ? "Pregrasp simulation for experiment 1" : "Pregrasp simulation for experiment 2",
-         true, stem + (drawn ? ".png" : "_verdicts.md"), Source("ch5-grasp", seed),
+         true, stem + (drawn ? ".png" : "_verdicts.md"), SyntheticSource("ch5-grasp", seed),
          f.sim.passed ? fmt::format("pregrasp of the {} passes on puma560+barrett", plan.object)
                       : "FAILS: " + f.sim.failing_step});
     page += t.ToMarkdown() + fmt::format("\n![{}]({}.png)\n\n", id, stem.substr(kDir.size()));
@@ -646,7 +621,7 @@ void Chapter5(ThesisReport& report, const Scratch& scratch, std::string& page) {
 
 Chapter ChSimulationChapter() {
   return {"Simulation before execution (thesis 3.1.4, 4.4, 5.4.2)", [](ThesisReport& report) {
-            Scratch scratch(report.options().random_seed);
+            ScratchDir scratch("sim", report.options().random_seed);
             std::string page =
                 "# Simulation before execution (thesis 3.1.4, 4.4, 5.4.2)\n\n"
                 "`pbdvr simulate` runs the robot-ready outputs of the other chapters on the Puma "
