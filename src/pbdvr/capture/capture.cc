@@ -1,5 +1,6 @@
 #include "pbdvr/capture/capture.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -71,9 +72,58 @@ int64_t FileBytes(const std::string& path) {
 
 }  // namespace
 
+SampleTap::SampleTap(size_t capacity_samples) : capacity_(std::max<size_t>(capacity_samples, 1)) {}
+
+void SampleTap::Offer(const std::vector<session::GloveSample>& glove,
+                      const std::vector<session::TrackerSample>& tracker,
+                      const std::vector<session::Gap>& gaps) {
+  offered_ += static_cast<int64_t>(glove.size() + tracker.size());
+  const auto room = [&] {
+    const size_t used = queued_.load() + staged_.glove.size() + staged_.tracker.size();
+    return used < capacity_ ? capacity_ - used : 0;
+  };
+  size_t n = std::min(room(), glove.size());
+  staged_.glove.insert(staged_.glove.end(), glove.begin(), glove.begin() + n);
+  dropped_ += static_cast<int64_t>(glove.size() - n);
+  n = std::min(room(), tracker.size());
+  staged_.tracker.insert(staged_.tracker.end(), tracker.begin(), tracker.begin() + n);
+  dropped_ += static_cast<int64_t>(tracker.size() - n);
+  staged_.gaps.insert(staged_.gaps.end(), gaps.begin(), gaps.end());
+  const std::unique_lock lock(mutex_, std::try_to_lock);
+  if (lock.owns_lock()) HandOver();  // else: the viewer is taking; at the next drain
+}
+
+void SampleTap::OfferStatus(const CaptureStatus& status) {
+  staged_.status = status;
+  const std::unique_lock lock(mutex_, std::try_to_lock);
+  if (lock.owns_lock()) HandOver();
+}
+
+void SampleTap::HandOver() {
+  const auto move_all = [](auto& from, auto& to) {
+    to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+    from.clear();
+  };
+  queued_ += staged_.glove.size() + staged_.tracker.size();
+  move_all(staged_.glove, shared_.glove);
+  move_all(staged_.tracker, shared_.tracker);
+  move_all(staged_.gaps, shared_.gaps);
+  if (staged_.status) shared_.status = std::move(staged_.status);
+  staged_.status.reset();
+}
+
+TapBatch SampleTap::Take() {
+  TapBatch out;
+  const std::lock_guard lock(mutex_);
+  std::swap(out, shared_);
+  queued_ = 0;
+  return out;
+}
+
 CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setup,
                          const std::string& path, const std::function<bool()>& should_stop,
-                         const std::function<void(const CaptureStatus&)>& on_status) {
+                         const std::function<void(const CaptureStatus&)>& on_status,
+                         SampleTap* tap) {
   if (const std::string problem = options.Check(); !problem.empty()) throw UsageError(problem);
   if (path.empty()) throw UsageError("no output session path");
   if (fs::exists(path) && !options.overwrite) {
@@ -167,6 +217,11 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
   writer->Commit();
 
   const int64_t start_ns = MonotonicNs();
+  if (tap) {
+    tap->SetSessionStart(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count());
+  }
   size_t r = 0;
   if (glove) glove->Start(reports[r++].device_id, start_ns);
   if (tracker) tracker->Start(reports[r++].device_id, start_ns);
@@ -179,24 +234,26 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
   };
   const auto drain = [&] {
     size_t i = 0;
+    std::vector<session::GloveSample> glove_samples;
+    std::vector<session::TrackerSample> tracker_samples;
+    std::vector<session::Gap> gaps;
     if (glove) {
-      auto samples = glove->TakeSamples();
-      for (const auto& s : samples) writer->AddGloveSample(s);
-      reports[i++].samples += static_cast<int64_t>(samples.size());
-      for (const auto& g : glove->TakeGaps()) {
-        writer->AddGap(g);
-        all_gaps.push_back(g);
-      }
+      glove_samples = glove->TakeSamples();
+      for (const auto& s : glove_samples) writer->AddGloveSample(s);
+      reports[i++].samples += static_cast<int64_t>(glove_samples.size());
+      for (auto& g : glove->TakeGaps()) gaps.push_back(std::move(g));
     }
     if (tracker) {
-      auto samples = tracker->TakeSamples();
-      for (const auto& s : samples) writer->AddTrackerSample(s);
-      reports[i].samples += static_cast<int64_t>(samples.size());
-      for (const auto& g : tracker->TakeGaps()) {
-        writer->AddGap(g);
-        all_gaps.push_back(g);
-      }
+      tracker_samples = tracker->TakeSamples();
+      for (const auto& s : tracker_samples) writer->AddTrackerSample(s);
+      reports[i].samples += static_cast<int64_t>(tracker_samples.size());
+      for (auto& g : tracker->TakeGaps()) gaps.push_back(std::move(g));
     }
+    for (const auto& g : gaps) {
+      writer->AddGap(g);
+      all_gaps.push_back(g);
+    }
+    if (tap) tap->Offer(glove_samples, tracker_samples, gaps);
   };
 
   const auto duration_ns = static_cast<int64_t>(options.duration_s * 1e9);
@@ -217,7 +274,7 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
       }
       drain();
       writer->MaybeCommit();
-      if (on_status && now >= next_status) {
+      if ((on_status || tap) && now >= next_status) {
         CaptureStatus st;
         st.elapsed_s = static_cast<double>(now - start_ns) * 1e-9;
         st.devices = reports;
@@ -235,7 +292,8 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
         st.file_bytes = FileBytes(path);
         last_status_ns = now;
         next_status = now + status_ns;
-        on_status(st);
+        if (on_status) on_status(st);
+        if (tap) tap->OfferStatus(st);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

@@ -5,9 +5,11 @@
 // the start (WAL, synchronous=FULL) and committed at least every commit_interval_s, so that a
 // kill -9 or power loss loses at most the last interval and never corrupts the file.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -63,6 +65,51 @@ struct CaptureStatus {
   std::string Line() const;  // one status line, e.g. for a terminal
 };
 
+// What the capture hands to a live viewer (`capture --view`): the samples and gaps exactly as
+// they were written, in the order written, and the latest status.
+struct TapBatch {
+  std::vector<session::GloveSample> glove;
+  std::vector<session::TrackerSample> tracker;
+  std::vector<session::Gap> gaps;
+  std::optional<CaptureStatus> status;  // the newest one offered since the last Take()
+};
+
+// A non-blocking tap on the capture (one producer: the capture's main loop, after it has
+// written the samples; one consumer: the viewer). The capture never waits on the viewer: it
+// stages what it offers and hands it over only when it gets the lock at once (try_lock), else
+// at its next drain; once `capacity` samples are waiting (a viewer that stalls or stopped
+// taking) further samples are dropped and counted, and the file is unaffected either way.
+class SampleTap {
+ public:
+  explicit SampleTap(size_t capacity_samples = size_t{1} << 16);
+  SampleTap(const SampleTap&) = delete;
+  SampleTap& operator=(const SampleTap&) = delete;
+
+  // Capture side.
+  void Offer(const std::vector<session::GloveSample>& glove,
+             const std::vector<session::TrackerSample>& tracker,
+             const std::vector<session::Gap>& gaps);
+  void OfferStatus(const CaptureStatus& status);
+  // Set by RunCapture when the devices start: the wall clock (Unix ns) at session time 0, so
+  // that a sample's arrival time is session_start_unix_ns() + t_ns (0 before the start).
+  void SetSessionStart(int64_t unix_ns) { start_unix_ns_ = unix_ns; }
+
+  // Viewer side: moves out everything handed over so far.
+  TapBatch Take();
+  int64_t session_start_unix_ns() const { return start_unix_ns_; }
+  int64_t dropped() const { return dropped_; }  // samples not handed on (viewer behind)
+  int64_t offered() const { return offered_; }  // samples offered in all
+
+ private:
+  void HandOver();  // under mutex_
+  size_t capacity_;
+  TapBatch staged_;  // capture side only
+  std::mutex mutex_;
+  TapBatch shared_;  // under mutex_
+  std::atomic<size_t> queued_{0};
+  std::atomic<int64_t> dropped_{0}, offered_{0}, start_unix_ns_{0};
+};
+
 struct CaptureResult {
   enum class Status { kCompleted, kStopped };  // duration reached / stopped by the caller
   Status status = Status::kCompleted;
@@ -74,12 +121,14 @@ struct CaptureResult {
 };
 
 // Runs a capture into `path` until duration_s, or until should_stop() returns true (polled
-// every few milliseconds). on_status (optional) runs every status_interval_s. Throws
+// every few milliseconds). on_status (optional) runs every status_interval_s. A tap (optional)
+// is offered every sample and gap after it is written, and each status (never waiting). Throws
 // pbdvr::Error when a device does not identify (naming the device, port and reason), when the
 // path exists without overwrite, and when writing fails (disk full: the file keeps everything
 // up to its last commit).
 CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setup,
                          const std::string& path, const std::function<bool()>& should_stop,
-                         const std::function<void(const CaptureStatus&)>& on_status = {});
+                         const std::function<void(const CaptureStatus&)>& on_status = {},
+                         SampleTap* tap = nullptr);
 
 }  // namespace pbdvr::capture
