@@ -162,6 +162,7 @@ class GraspTracker {
       : o_(options), scene_(scene), frames_(frames), r_(*result) {}
 
   PoseMap& poses() { return poses_; }
+  const PoseMap& poses() const { return poses_; }
   const std::string& held() const { return held_; }
 
   // The held object's pose at frame i (before its contacts are computed); an object whose
@@ -322,52 +323,105 @@ class SpeedWindow {
 
 }  // namespace
 
-GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
-                                  const hand::HandModel& model,
-                                  const std::vector<HandFrame>& frames) {
-  if (auto why = options.Check(); !why.empty()) throw Error(why);
+struct IncrementalGrasping::Impl {
+  Impl(const GraspOptions& options, const Scene& scene, const hand::HandModel& model)
+      : options(options),
+        scene(scene),
+        model(model),
+        tracker(this->options, scene, frames, &result),
+        finder(scene),
+        speed(options.speed_window_s) {}
+  GraspOptions options;
+  const Scene& scene;
+  const hand::HandModel& model;
+  std::vector<HandFrame> frames;
   GraspingResult result;
-  GraspTracker tracker(options, scene, frames, &result);
+  GraspTracker tracker;
+  ContactFinder finder;
+  ContactOptions contact_options;
+  SpeedWindow speed;
+  hand::HandPose hand_pose;
+  std::vector<HandContact> contacts;
+  int64_t last_t = std::numeric_limits<int64_t>::min();
+  bool finished = false;
+};
+
+IncrementalGrasping::IncrementalGrasping(const GraspOptions& options, const Scene& scene,
+                                         const hand::HandModel& model) {
+  if (auto why = options.Check(); !why.empty()) throw Error(why);
+  impl_ = std::make_unique<Impl>(options, scene, model);
+  impl_->contact_options.collision_epsilon_m = options.release_epsilon_m;
   for (const auto& o : scene.objects) {
     if (o.role == Role::kTable) continue;
-    tracker.poses()[o.name] = o.world_from_object;
-    if (!frames.empty()) result.poses.push_back({frames.front().t_ns, o.name, o.world_from_object});
+    impl_->tracker.poses()[o.name] = o.world_from_object;
   }
-  ContactFinder finder(scene);
-  ContactOptions contact_options;
-  contact_options.collision_epsilon_m = options.release_epsilon_m;
-  SpeedWindow speed(options.speed_window_s);
-  int64_t last_t = std::numeric_limits<int64_t>::min();
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const HandFrame& f = frames[i];
-    if (f.t_ns < last_t)
-      Fail("hand frames: time goes backwards at frame {} (t = {} ns)", i, f.t_ns);
-    last_t = f.t_ns;
-    const double hand_speed = speed.Add(f.t_ns, f.world_from_receiver.translation());
-    tracker.Follow(i);
-    const auto contacts =
-        finder.Find(model.Pose(f.joints, f.world_from_receiver), tracker.poses(), contact_options);
-    for (const auto& c : contacts) {
-      if (c.distance_m <= options.grasp_epsilon_m) {
-        result.contacts.push_back({f.t_ns, c.object, c.hand_part, c.point_world, c.normal_world});
-      }
+}
+
+IncrementalGrasping::~IncrementalGrasping() = default;
+
+const hand::HandPose& IncrementalGrasping::Add(const HandFrame& f) {
+  Impl& im = *impl_;
+  if (im.finished) Fail("virtual grasping: a frame after the end");
+  const size_t i = im.frames.size();
+  if (f.t_ns < im.last_t)
+    Fail("hand frames: time goes backwards at frame {} (t = {} ns)", i, f.t_ns);
+  im.last_t = f.t_ns;
+  if (i == 0) {
+    for (const auto& o : im.scene.objects) {
+      if (o.role != Role::kTable) im.result.poses.push_back({f.t_ns, o.name, o.world_from_object});
     }
-    tracker.Step(i, contacts, hand_speed);
   }
-  tracker.Finish();
-  result.final_poses = tracker.poses();
+  im.frames.push_back(f);
+  const double hand_speed = im.speed.Add(f.t_ns, f.world_from_receiver.translation());
+  im.tracker.Follow(i);
+  im.hand_pose = im.model.Pose(f.joints, f.world_from_receiver);
+  im.contacts = im.finder.Find(im.hand_pose, im.tracker.poses(), im.contact_options);
+  const auto& contacts = im.contacts;
+  for (const auto& c : contacts) {
+    if (c.distance_m <= im.options.grasp_epsilon_m) {
+      im.result.contacts.push_back({f.t_ns, c.object, c.hand_part, c.point_world, c.normal_world});
+    }
+  }
+  im.tracker.Step(i, contacts, hand_speed);
+  return im.hand_pose;
+}
+
+const PoseMap& IncrementalGrasping::poses() const { return impl_->tracker.poses(); }
+const std::string& IncrementalGrasping::held() const { return impl_->tracker.held(); }
+const std::vector<session::Event>& IncrementalGrasping::events() const {
+  return impl_->result.events;
+}
+const std::vector<HandContact>& IncrementalGrasping::contacts() const { return impl_->contacts; }
+size_t IncrementalGrasping::frames() const { return impl_->frames.size(); }
+
+GraspingResult IncrementalGrasping::Finish() {
+  Impl& im = *impl_;
+  if (!im.finished) {
+    im.tracker.Finish();
+    im.finished = true;
+  }
+  GraspingResult result = im.result;
+  result.final_poses = im.tracker.poses();
   if (result.grasps == 0) {
     result.status = GraspingResult::Status::kNoGrasps;
     result.message = "no object was grasped";
   }
   int releases = 0;
   for (const auto& e : result.events) releases += e.kind == "release" ? 1 : 0;
-  const std::string& held = tracker.held();
+  const std::string& held = im.tracker.held();
   result.summary =
-      fmt::format("{} frames, {} grasps, {} releases{}{}", frames.size(), result.grasps, releases,
-                  held.empty() ? "" : fmt::format(", '{}' still held at the end", held),
+      fmt::format("{} frames, {} grasps, {} releases{}{}", im.frames.size(), result.grasps,
+                  releases, held.empty() ? "" : fmt::format(", '{}' still held at the end", held),
                   result.snaps ? fmt::format(", {} snapped", result.snaps) : "");
   return result;
+}
+
+GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
+                                  const hand::HandModel& model,
+                                  const std::vector<HandFrame>& frames) {
+  IncrementalGrasping grasping(options, scene, model);
+  for (const auto& f : frames) grasping.Add(f);
+  return grasping.Finish();
 }
 
 }  // namespace pbdvr::scene

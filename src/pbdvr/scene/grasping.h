@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -91,6 +92,34 @@ struct GraspingResult {
 GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scene,
                                   const hand::HandModel& model,
                                   const std::vector<HandFrame>& frames);
+
+// The same state machine one frame at a time (the live view of `capture --view`): events and
+// object poses as they are decided, exactly those RunVirtualGrasping finds over the same frames
+// (it runs this). A grasp or release is dated at the first frame of its debounce run, so it
+// appears grasp_confirm_s / release_confirm_s after that time.
+class IncrementalGrasping {
+ public:
+  // scene and model must outlive this.
+  IncrementalGrasping(const GraspOptions& options, const Scene& scene,
+                      const hand::HandModel& model);
+  ~IncrementalGrasping();
+  IncrementalGrasping(const IncrementalGrasping&) = delete;
+  IncrementalGrasping& operator=(const IncrementalGrasping&) = delete;
+
+  // The next frame (time order; throws when time goes backwards); returns its hand pose.
+  const hand::HandPose& Add(const HandFrame& frame);
+  const PoseMap& poses() const;  // every object now (the held one moves with the hand)
+  const std::string& held() const;
+  const std::vector<session::Event>& events() const;  // decided so far, in order
+  const std::vector<HandContact>& contacts() const;   // of the last frame
+  size_t frames() const;
+  // End of the frames (a release being confirmed happens); the whole result.
+  GraspingResult Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The snap fixture applied to a released object: the pose aligned on top of the supporting
 // box, or the pose unchanged when no box qualifies. `snapped_on` names the support.

@@ -197,6 +197,17 @@ std::map<std::string, std::string> DocumentBuilder::AddSceneObjects(const scene:
   return ids;
 }
 
+Json HandSegmentShape(const hand::HandSegment& s) {
+  if (!s.is_capsule()) {
+    return {{"type", "box"}, {"size_m", {s.box_size_m.x(), s.box_size_m.y(), s.box_size_m.z()}}};
+  }
+  return {{"type", "capsule"}, {"radius_m", s.radius_m}, {"length_m", s.length_m}};
+}
+
+Eigen::Isometry3d HandSegmentNodePose(const hand::HandSegment& s) {
+  return s.is_capsule() ? PhalanxNodePose(s) : s.world_from_segment;
+}
+
 Json DocumentBuilder::Finish(const std::string& title) {
   doc_["title"] = title;
   if (t0_) doc_["time"] = {{"start_s", *t0_}, {"end_s", *t1_}};

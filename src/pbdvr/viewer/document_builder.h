@@ -77,6 +77,11 @@ void AddSimulationFolder(DocumentBuilder& b, const std::string& dir);
 void AddMobilePlan(DocumentBuilder& b, const std::string& path);
 void AddSceneFile(DocumentBuilder& b, const std::string& path);
 
+// A hand segment as a document node: its shape (box palm, capsule phalanges) and world_from_node
+// (the same for a session's tracks and the live view's frames).
+Json HandSegmentShape(const hand::HandSegment& segment);
+Eigen::Isometry3d HandSegmentNodePose(const hand::HandSegment& segment);
+
 // x, y, z of every sample, flat.
 std::vector<double> DemoPoints(const session::Demonstration& d);
 

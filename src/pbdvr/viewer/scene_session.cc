@@ -80,17 +80,6 @@ std::map<std::string, std::vector<std::pair<double, double>>> ContactRuns(
   return runs;
 }
 
-Json SegmentShape(const hand::HandSegment& s) {
-  if (!s.is_capsule()) {
-    return {{"type", "box"}, {"size_m", {s.box_size_m.x(), s.box_size_m.y(), s.box_size_m.z()}}};
-  }
-  return {{"type", "capsule"}, {"radius_m", s.radius_m}, {"length_m", s.length_m}};
-}
-
-Eigen::Isometry3d SegmentNode(const hand::HandSegment& s) {
-  return s.is_capsule() ? PhalanxNodePose(s) : s.world_from_segment;
-}
-
 void AddHand(DocumentBuilder& b, const hand::HandModel& model,
              const std::vector<scene::HandFrame>& frames, const std::vector<size_t>& kept,
              const std::string& clock, const std::vector<session::Contact>& contacts) {
@@ -105,7 +94,7 @@ void AddHand(DocumentBuilder& b, const hand::HandModel& model,
       tracks.resize(pose.segments.size());
     }
     for (size_t s = 0; s < pose.segments.size(); ++s) {
-      const auto v = PoseVector(SegmentNode(pose.segments[s]));
+      const auto v = PoseVector(HandSegmentNodePose(pose.segments[s]));
       tracks[s].insert(tracks[s].end(), v.begin(), v.end());
     }
   }
@@ -119,9 +108,9 @@ void AddHand(DocumentBuilder& b, const hand::HandModel& model,
     Json node = {{"id", "hand/" + seg.name},
                  {"layer", "hand"},
                  {"label", seg.name},
-                 {"shape", SegmentShape(seg)},
+                 {"shape", HandSegmentShape(seg)},
                  {"color", "#e8b894"},
-                 {"pose", PoseVector(SegmentNode(seg))},
+                 {"pose", PoseVector(HandSegmentNodePose(seg))},
                  {"track", {{"clock", clock}, {"poses", b.Numbers(tracks[s])}}},
                  {"info", {{"part", seg.name}, {"length_m", seg.length_m}}}};
     Json highlights = Json::array();

@@ -5,10 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -18,6 +22,7 @@
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
@@ -31,6 +36,7 @@ namespace fs = std::filesystem;
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
+namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
 std::string RandomToken() {
@@ -189,6 +195,10 @@ Response Text(const Request& req, http::status status, const std::string& line) 
 
 }  // namespace
 
+namespace {
+class LiveSession;
+}
+
 struct ViewerServer::Impl {
   ServerOptions options;
   Bundle bundle;
@@ -201,13 +211,98 @@ struct ViewerServer::Impl {
   std::thread thread;
   int port = 0;
   std::atomic<bool> running{false};
+  mutable std::mutex live_mutex;  // sessions and stats
+  std::vector<std::weak_ptr<LiveSession>> sessions;
+  LiveStats stats;
 
   Response Handle(const Request& req);
+  bool Authorised(const Request& req, const Target& t) const;
+  void AddSession(const std::shared_ptr<LiveSession>& s);
+  void RemoveSession(const LiveSession* s);
+  void NoteAck(const std::string& text);
   Response HandleSave(const Request& req);
   void Accept();
 };
 
 namespace {
+
+// One page on /live: writes one message at a time; a frame not yet written is replaced by a
+// newer one, other messages wait in a bounded queue (written first).
+class LiveSession : public std::enable_shared_from_this<LiveSession> {
+ public:
+  LiveSession(beast::tcp_stream stream, ViewerServer::Impl* server)
+      : ws_(std::move(stream)), server_(server) {}
+  void Run(Request req) {
+    beast::get_lowest_layer(ws_).expires_never();
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(http::field::server, "pbdvr-viewer"); }));
+    ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+      if (ec) return;
+      self->open_ = true;
+      self->server_->AddSession(self);
+      self->ReadLoop();
+      self->Flush();
+    });
+  }
+  // On the session's executor.
+  void Send(const std::shared_ptr<const std::string>& message, bool is_frame) {
+    if (!open_) return;
+    if (is_frame) {
+      frame_ = message;
+    } else {
+      if (queue_.size() >= 1000) queue_.pop_front();
+      queue_.push_back(message);
+    }
+    Flush();
+  }
+  auto executor() { return ws_.get_executor(); }
+
+ private:
+  void Flush() {
+    if (writing_ || !open_) return;
+    if (!queue_.empty()) {
+      current_ = std::move(queue_.front());
+      queue_.pop_front();
+    } else if (frame_) {
+      current_ = std::move(frame_);
+      frame_.reset();
+    } else {
+      return;
+    }
+    writing_ = true;
+    ws_.text(true);
+    ws_.async_write(asio::buffer(*current_),
+                    [self = shared_from_this()](beast::error_code ec, size_t) {
+                      self->writing_ = false;
+                      self->current_.reset();
+                      if (ec) return self->Closed();
+                      self->Flush();
+                    });
+  }
+  void ReadLoop() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, size_t) {
+      if (ec) return self->Closed();
+      self->server_->NoteAck(beast::buffers_to_string(self->buffer_.data()));
+      self->buffer_.consume(self->buffer_.size());
+      self->ReadLoop();
+    });
+  }
+  void Closed() {
+    if (!open_) return;
+    open_ = false;
+    queue_.clear();
+    frame_.reset();
+    server_->RemoveSession(this);
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  ViewerServer::Impl* server_;
+  beast::flat_buffer buffer_;
+  bool open_ = false, writing_ = false;
+  std::deque<std::shared_ptr<const std::string>> queue_;
+  std::shared_ptr<const std::string> frame_, current_;
+};
 
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
@@ -227,6 +322,13 @@ class Connection : public std::enable_shared_from_this<Connection> {
       beast::error_code ignored;
       stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
       return;
+    }
+    if (websocket::is_upgrade(req_)) {
+      const Target t = ParseTarget(std::string_view(req_.target().data(), req_.target().size()));
+      if (t.valid && t.path == "/live" && server_->options.live && server_->Authorised(req_, t)) {
+        std::make_shared<LiveSession>(std::move(stream_), server_)->Run(std::move(req_));
+        return;
+      }
     }
     auto res = std::make_shared<Response>(server_->Handle(req_));
     http::async_write(stream_, *res,
@@ -276,12 +378,12 @@ Response ViewerServer::Impl::Handle(const Request& req) {
   if (!t.valid) return Text(req, http::status::not_found, "not found");
   const bool get = req.method() == http::verb::get || req.method() == http::verb::head;
   // The token comes in the query (?token=) or, from the page's save, an X-Pbdvr-Token header.
-  const auto header = req.find("X-Pbdvr-Token");
-  const std::string header_token =
-      header == req.end() ? std::string()
-                          : std::string(header->value().data(), header->value().size());
-  const bool authorised =
-      SameToken(t.token, options.token) || SameToken(header_token, options.token);
+  const bool authorised = Authorised(req, t);
+  if (t.path == "/live") {
+    if (!options.live) return Text(req, http::status::not_found, "not found");
+    if (!authorised) return Text(req, http::status::forbidden, "forbidden: missing or wrong token");
+    return Text(req, http::status::bad_request, "WebSocket only (Upgrade: websocket)");
+  }
   if (t.path == "/api/curve") {
     if (!authorised) return Text(req, http::status::forbidden, "forbidden: missing or wrong token");
     return HandleSave(req);
@@ -297,6 +399,72 @@ Response ViewerServer::Impl::Handle(const Request& req) {
   }
   if (!authorised) return Text(req, http::status::forbidden, "forbidden: missing or wrong token");
   return Reply(req, http::status::ok, "application/json", scene_text);
+}
+
+bool ViewerServer::Impl::Authorised(const Request& req, const Target& t) const {
+  const auto header = req.find("X-Pbdvr-Token");
+  const std::string header_token =
+      header == req.end() ? std::string()
+                          : std::string(header->value().data(), header->value().size());
+  return SameToken(t.token, options.token) || SameToken(header_token, options.token);
+}
+
+void ViewerServer::Impl::AddSession(const std::shared_ptr<LiveSession>& s) {
+  const std::lock_guard lock(live_mutex);
+  sessions.push_back(s);
+  ++stats.connections;
+  stats.clients = static_cast<int>(sessions.size());
+}
+
+void ViewerServer::Impl::RemoveSession(const LiveSession* s) {
+  const std::lock_guard lock(live_mutex);
+  std::erase_if(sessions, [s](const std::weak_ptr<LiveSession>& w) {
+    const auto p = w.lock();
+    return !p || p.get() == s;
+  });
+  stats.clients = static_cast<int>(sessions.size());
+}
+
+// {"type": "ack", "seq", "arrival_unix_ms", "drawn_unix_ms"}; anything else is ignored (the
+// page never changes the recording).
+void ViewerServer::Impl::NoteAck(const std::string& text) {
+  const Json j = Json::parse(text, nullptr, false);
+  if (!j.is_object() || j.value("type", "") != "ack") return;
+  const auto a = j.find("arrival_unix_ms"), d = j.find("drawn_unix_ms");
+  if (a == j.end() || d == j.end() || !a->is_number() || !d->is_number()) return;
+  const double ms = d->get<double>() - a->get<double>();
+  if (!std::isfinite(ms)) return;
+  const std::lock_guard lock(live_mutex);
+  ++stats.acks;
+  if (stats.latency_ms.size() >= 100000) stats.latency_ms.erase(stats.latency_ms.begin());
+  stats.latency_ms.push_back(ms);
+}
+
+double LiveStats::Median() const {
+  if (latency_ms.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> v = latency_ms;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double LiveStats::Max() const {
+  if (latency_ms.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return *std::max_element(latency_ms.begin(), latency_ms.end());
+}
+
+void ViewerServer::Broadcast(const std::string& message, bool is_frame) {
+  auto text = std::make_shared<const std::string>(message);
+  const std::lock_guard lock(impl_->live_mutex);
+  for (const auto& w : impl_->sessions) {
+    if (auto s = w.lock()) {
+      asio::post(s->executor(), [s, text, is_frame] { s->Send(text, is_frame); });
+    }
+  }
+}
+
+LiveStats ViewerServer::live_stats() const {
+  const std::lock_guard lock(impl_->live_mutex);
+  return impl_->stats;
 }
 
 void ViewerServer::Impl::Accept() {

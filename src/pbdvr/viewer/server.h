@@ -54,6 +54,18 @@ struct ServerOptions {
   std::string host = "127.0.0.1";
   int port = 0;       // 0: a free port
   std::string token;  // empty: RandomToken()
+  bool live = false;  // serve the WebSocket /live?token= (capture --view)
+};
+
+// The live WebSocket's measurements: the page acknowledges each frame it drew with the
+// frame's arrival time (when its newest sample reached the capture) and the time it was drawn.
+struct LiveStats {
+  int clients = 0;          // connected now
+  int64_t connections = 0;  // accepted in all
+  int64_t acks = 0;
+  std::vector<double> latency_ms;  // drawn - arrival of each acknowledged frame (last 100000)
+  double Median() const;           // NaN without acks
+  double Max() const;
 };
 
 class ViewerServer {
@@ -75,6 +87,12 @@ class ViewerServer {
   // After Start(): blocks until SIGINT or SIGTERM, then shuts down cleanly (Stop()).
   void WaitForSignal();
   void Stop();
+
+  // Live (ServerOptions::live): sends a text message to every connected page, never waiting:
+  // a frame replaces the frame a client has not been sent yet (a stalled or slow page gets
+  // only the newest), other messages queue (the oldest dropped past 1000). Thread-safe.
+  void Broadcast(const std::string& message, bool is_frame);
+  LiveStats live_stats() const;
 
   int port() const;  // the bound port (after Start)
   const std::string& token() const;
