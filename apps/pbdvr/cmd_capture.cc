@@ -4,8 +4,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -16,6 +18,8 @@
 #include "pbdvr/core/progress.h"
 #include "pbdvr/hand/registration.h"
 #include "pbdvr/scene/scene.h"
+#include "pbdvr/viewer/live.h"
+#include "pbdvr/viewer/server.h"
 
 namespace pbdvr::cli {
 namespace {
@@ -41,6 +45,10 @@ struct CaptureState {
   std::string out, calibration, scene, registration;
   int glove_sensors = 0;
   int stations = 1;
+  std::vector<int> view_port;  // --view [PORT]: given once, empty = a free port
+  std::string view_host = "127.0.0.1";
+  bool no_open = false;
+  viewer::LiveSetup live;
   OptionRegistry registry;
   std::unique_ptr<OptionBinding> binding;
 };
@@ -70,6 +78,19 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   cmd->add_option("--subject", st->options.subject, "subject name stored in the session");
   cmd->add_option("-o,--output", st->out, "session file to write")->required();
   cmd->add_flag("--overwrite", st->options.overwrite, "replace an existing session file");
+  cmd->add_option("--view", st->view_port,
+                  "live view in the browser while recording, on PORT (none or 0: a free one, "
+                  "printed with its access token); the recording never waits on it")
+      ->expected(0, 1);
+  cmd->add_option("--view-host", st->view_host, "address the live view binds (127.0.0.1)");
+  cmd->add_flag("--no-open", st->no_open, "with --view: do not launch a browser");
+  st->registry.Add("view", "head_station", &st->live.head_station,
+                   "with --view: the camera follows this tracker station (0: mouse only)");
+  st->registry.Alias("view.head_station", "view.head-station");
+  st->registry.Add("view", "frame_rate_hz", &st->live.frame_rate_hz,
+                   "with --view: most frames per second sent to the page");
+  st->live.view.hand.Describe(st->registry, "hand");
+  st->live.view.grasp.Describe(st->registry, "grasp");
   st->options.Describe(st->registry, "capture");
   st->options.glove.Describe(st->registry, "glove");
   st->options.tracker.Describe(st->registry, "tracker");
@@ -82,7 +103,10 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
               "",
               "With the emulators on pseudo-terminals (real devices: --glove /dev/ttyUSB0 "
               "--tracker /dev/ttyUSB1):");
-  cmd->callback([st, &ctx] {
+  const auto cmd_view_given = [cmd](const std::shared_ptr<CaptureState>&) {
+    return cmd->count("--view") > 0;
+  };
+  cmd->callback([st, &ctx, cmd_view_given] {
     st->binding->Resolve();
     auto& o = st->options;
     if (o.glove_port.empty() && o.tracker_port.empty()) {
@@ -104,6 +128,53 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
     }
     setup.meta["command"] = ctx.argv_line;
 
+    // The live view: everything it needs is checked and served before the devices start.
+    const bool view = cmd_view_given(st);
+    std::unique_ptr<viewer::ViewerServer> server;
+    std::unique_ptr<capture::SampleTap> tap;
+    std::unique_ptr<viewer::LiveView> live;
+    if (view) {
+      auto& L = st->live;
+      for (const std::string& why : {L.view.hand.Check(), L.view.grasp.Check()}) {
+        if (!why.empty()) throw UsageError(why);
+      }
+      if (L.head_station < 0 || L.head_station > st->stations)
+        throw UsageError(fmt::format("--view.head-station {}: not one of the {} stations (1..{})",
+                                     L.head_station, st->stations, st->stations));
+      if (L.head_station > 0 && o.tracker_port.empty())
+        throw UsageError("--view.head-station needs --tracker");
+      L.stations = o.tracker_port.empty() ? 0 : st->stations;
+      if (!st->scene.empty()) {
+        L.scene = scene::ReadScene(st->scene);
+        L.scene_source = st->scene;
+      }
+      if (!setup.frames.empty()) L.world_from_transmitter = setup.frames.front().parent_from_name;
+      viewer::ServerOptions so;
+      so.host = st->view_host;
+      so.port = st->view_port.empty() ? 0 : st->view_port.front();
+      so.token = viewer::RandomToken();
+      so.live = true;
+      server = std::make_unique<viewer::ViewerServer>(
+          so, viewer::ReadBundle(viewer::FindBundleDir()), viewer::LiveSceneDocument(L, so.token));
+      server->Start();
+      tap = std::make_unique<capture::SampleTap>();
+      auto* srv = server.get();
+      live = std::make_unique<viewer::LiveView>(
+          L, tap.get(), [srv](const std::string& m, bool frame) { srv->Broadcast(m, frame); },
+          [srv](Json& status) {
+            const viewer::LiveStats ls = srv->live_stats();
+            status["clients"] = ls.clients;
+            if (ls.acks > 0) {
+              status["latency_ms"] = {
+                  {"median", ls.Median()}, {"max", ls.Max()}, {"acks", ls.acks}};
+            }
+          });
+      fmt::print("pbdvr capture: live view on port {}\n{}\n", server->port(), server->url());
+      std::fflush(stdout);
+      if (!st->no_open) viewer::TryOpenBrowser(server->url());
+      live->Start();
+    }
+
     g_capture_stop = 0;
     struct sigaction sa {};
     sa.sa_handler = OnCaptureSignal;
@@ -123,13 +194,37 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
             std::fprintf(stderr, "\r\033[K%s", s.Line().c_str());
             std::fflush(stderr);
             drew = true;
-          });
+          },
+          tap.get());
     } catch (const Error& e) {
       if (drew) std::fputc('\n', stderr);
       throw;
     }
     if (drew) std::fputc('\n', stderr);
     fmt::print("{}\n", r.summary);
+    if (live) {
+      live->Stop();
+      const viewer::LiveStats ls = server->live_stats();
+      int grasps = 0;
+      const auto events = live->events();
+      for (const auto& e : events) grasps += e.kind == "grasp";
+      std::string latency = "no frame acknowledged by a page";
+      if (ls.acks > 0) {
+        latency = fmt::format(
+            "latency from sample arrival to frame on screen: median {:.1f} ms, "
+            "max {:.1f} ms over {} frames",
+            ls.Median(), ls.Max(), ls.acks);
+      }
+      fmt::print(
+          "live view: {} frames sent, {} grasps and {} releases online, {} samples not "
+          "shown (viewer behind); {}\n",
+          live->frames_sent(), grasps, static_cast<int>(events.size()) - grasps, tap->dropped(),
+          latency);
+      // The last events and status were handed to the server: a moment for it to write them
+      // before it closes the pages' sockets.
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      server->Stop();
+    }
   });
 }
 

@@ -12,3 +12,7 @@ foreach(f ${_cli_tests})
     target_include_directories(cli_${n} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   endif()
 endforeach()
+if(TARGET cli_capture_test)
+  # The live view test talks to `capture --view`'s WebSocket with Beast's client.
+  target_link_libraries(cli_capture_test PRIVATE Boost::headers)
+endif()

@@ -15,6 +15,11 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+
 #include "cli_util.h"
 #include "pbdvr/core/json.h"
 
@@ -351,6 +356,124 @@ TEST_F(CaptureCli, RehearsalThroughTheEmulatorsGivesTheOriginalProgram) {
             << "task " << i << " step " << k;
       }
     }
+  }
+}
+
+// Rows of `sql` from the sqlite3 shell (independent of pbdvr's reader).
+std::vector<std::string> SqlRows(const std::string& db, const std::string& sql) {
+  const std::string command = "sqlite3 '" + db + "' \"" + sql + "\"";
+  std::vector<std::string> rows;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return rows;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe)) {
+    std::string line = buf;
+    if (!line.empty() && line.back() == '\n') line.pop_back();
+    rows.push_back(line);
+  }
+  ::pclose(pipe);
+  return rows;
+}
+
+// `capture --view` over a replayed thesis session: a WebSocket client gets the live document's
+// socket, pose frames and the online grasp and release events, which are the events `pbdvr
+// grasping --recompute` finds on the captured file (same count, kinds and objects; times within
+// a frame: the same samples, so in practice equal). The file holds the samples a capture
+// without --view holds (tests/capture/capture_tap_test.cc checks that by content).
+TEST_F(CaptureCli, LiveViewGraspsAreTheOfflineGraspsOfTheCapturedFile) {
+  namespace asio = boost::asio;
+  namespace beast = boost::beast;
+  const std::string orig = dir_.Path("orig.db");
+  ASSERT_EQ(RunPbdvr({"synth", "ch3-exp2", "--seed", "1", "-o", orig}).exit_code, 0);
+  ASSERT_EQ(RunPbdvr({"synth", "registration-pairs", "--from", orig, "-o", dir_.Path("pairs.csv")})
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      RunPbdvr({"calibrate", "registration", dir_.Path("pairs.csv"), "-o", dir_.Path("reg.json")})
+          .exit_code,
+      0);
+  // The replayed session's own glove calibration, so that the hand closes on the objects.
+  Json cal = {{"format", "pbdvr-glove-calibration"},
+              {"version", 1},
+              {"sensors", 22},
+              {"right_handed", true},
+              {"offset", Json::array()},
+              {"gain", Json::array()}};
+  for (const auto& row : SqlRows(orig, "select offset, gain from calibration order by sensor")) {
+    cal["offset"].push_back(std::stod(row.substr(0, row.find('|'))));
+    cal["gain"].push_back(std::stod(row.substr(row.find('|') + 1)));
+  }
+  ASSERT_EQ(cal["offset"].size(), 22u);
+  WriteText(dir_.Path("cal.json"), cal.dump());
+  StartEmulators({"--replay", orig}, {"--replay", orig});
+  // The first 8 s: the cylinder is grasped at 2.4 s and released at 5.9 s.
+  const double duration_s = 8;
+  auto args = CaptureArgs(dir_.Path("cap.db"));
+  args.insert(args.end(),
+              {"--calibration", dir_.Path("cal.json"), "--registration", dir_.Path("reg.json"),
+               "--scene", std::string(PBDVR_SOURCE_DIR) + "/datasets/scenes/ch3-exp2.json",
+               "--duration", std::to_string(duration_s), "--view", "--no-open"});
+  Child capture(args, dir_.dir(), "capture");
+  // The URL (with its token) is printed before the devices start.
+  std::smatch m;
+  static const std::regex url_re("http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]+)");
+  std::string out;
+  for (int i = 0; i < 300 && !std::regex_search(out, m, url_re); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    out = ReadText(dir_.Path("capture.out"));
+  }
+  ASSERT_TRUE(std::regex_search(out, m, url_re)) << out << ReadText(dir_.Path("capture.err"));
+  const std::string port = m[1], token = m[2];
+  asio::io_context io;
+  beast::websocket::stream<asio::ip::tcp::socket> ws(io);
+  asio::ip::tcp::resolver resolver(io);
+  asio::connect(ws.next_layer(), resolver.resolve("127.0.0.1", port));
+  ws.handshake("127.0.0.1", "/live?token=" + token);
+  std::vector<Json> events;
+  int frames = 0, statuses = 0;
+  bool hand_moved = false;
+  while (true) {
+    beast::flat_buffer b;
+    beast::error_code ec;
+    ws.read(b, ec);
+    if (ec) break;  // the capture ended and closed the server
+    const Json msg = Json::parse(beast::buffers_to_string(b.data()));
+    if (msg["type"] == "event") events.push_back(msg);
+    if (msg["type"] == "status") ++statuses;
+    if (msg["type"] == "frame") {
+      ++frames;
+      hand_moved = hand_moved || msg["poses"].contains("hand/palm");
+      // Acknowledge as the page does, so that the capture reports a latency.
+      ws.write(asio::buffer(Json({{"type", "ack"},
+                                  {"seq", msg["seq"]},
+                                  {"arrival_unix_ms", msg["arrival_unix_ms"]},
+                                  {"drawn_unix_ms", msg["arrival_unix_ms"].get<double>()}})
+                                .dump()),
+               ec);
+    }
+  }
+  ASSERT_EQ(capture.Wait(), 0) << ReadText(dir_.Path("capture.err"));
+  out = ReadText(dir_.Path("capture.out"));
+  EXPECT_NE(out.find("live view: "), std::string::npos) << out;
+  EXPECT_NE(out.find("latency from sample arrival"), std::string::npos) << out;
+  EXPECT_GT(frames, 100);
+  EXPECT_GT(statuses, 3);
+  EXPECT_TRUE(hand_moved);
+
+  const RunResult g =
+      RunPbdvr({"grasping", dir_.Path("cap.db"), "--recompute", "-o", dir_.Path("g.db")});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const auto rows = SqlRows(
+      dir_.Path("g.db"),
+      "select t_ns, kind, object from events where kind in ('grasp','release') order by rowid");
+  ASSERT_GE(rows.size(), 2u);
+  ASSERT_EQ(events.size(), rows.size()) << out;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto a = rows[i].find('|'), b = rows[i].find('|', a + 1);
+    const double t_s = std::stod(rows[i].substr(0, a)) * 1e-9;
+    EXPECT_EQ(events[i]["kind"], rows[i].substr(a + 1, b - a - 1)) << i;
+    EXPECT_EQ(events[i]["object"], rows[i].substr(b + 1)) << i;
+    EXPECT_NEAR(events[i]["t_s"].get<double>(), t_s, 1.0 / 60) << i;
   }
 }
 

@@ -21,8 +21,10 @@ export class Live {
     this.pending = null;
     this.frames = 0;
     this.latency = [];
+    this.events = [];
     this.status = el("div", { id: "live-status", class: "live" }, "connecting…");
-    root.append(el("h2", {}, "Live"), this.status);
+    this.eventList = el("ol", { id: "live-events", class: "live" });
+    root.append(el("h2", {}, "Live"), this.status, this.eventList);
     this.url = liveUrl(doc.live, window.location.href);
     this.connect();
   }
@@ -53,6 +55,12 @@ export class Live {
         this.pending = msg;
         break;
       case "event":
+        // Grasps, releases and trials as C++ decided them; listed newest first.
+        this.events.push(msg);
+        this.eventList.prepend(
+          el("li", {}, `${Number(msg.t_s).toFixed(2)} s ${msg.label || msg.kind}`),
+        );
+        while (this.eventList.children.length > 50) this.eventList.lastChild.remove();
         if (this.timeline) this.timeline.addEvent(msg);
         break;
       case "status":
@@ -94,6 +102,15 @@ export class Live {
         drawn_unix_ms: now,
       }),
     );
+  }
+
+  // Test interface (window.pbdvrViewer.live()).
+  summary() {
+    return {
+      frames: this.frames,
+      events: this.events.map((e) => ({ t_s: e.t_s, kind: e.kind, object: e.object })),
+      latency_ms: [...this.latency],
+    };
   }
 
   showStatus(s) {

@@ -103,6 +103,7 @@ function build(api, ui, loaded) {
   Object.assign(api, {
     summary: () => ({ ...model.summary(), time_s: timeline.t, frames }),
     setTime: (t) => timeline.set(t),
+    live: () => (live ? live.summary() : null),
     nodePose: (id) => model.nodePose(id),
     curve: (id) => {
       if (editor && id === doc.edit.curve) return editor.curveJson();
