@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -214,6 +215,12 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
             "latency from sample arrival to frame on screen: median {:.1f} ms, "
             "max {:.1f} ms over {} frames",
             ls.Median(), ls.Max(), ls.acks);
+      }
+      std::vector<double> sent = live->send_latency_ms();
+      if (!sent.empty()) {
+        std::sort(sent.begin(), sent.end());
+        latency += fmt::format(" (of which arrival to sent: median {:.1f} ms, max {:.1f} ms)",
+                               sent[sent.size() / 2], sent.back());
       }
       fmt::print(
           "live view: {} frames sent, {} grasps and {} releases online, {} samples not "

@@ -34,7 +34,8 @@ export class Live {
     this.ws = ws;
     ws.onopen = () => (this.status.textContent = "connected");
     ws.onclose = () => {
-      this.status.textContent = "disconnected: retrying in 1 s";
+      // The last status stays readable after the capture ends.
+      this.status.textContent = `disconnected: retrying in 1 s${this.lastStatus ? ` · last: ${this.lastStatus}` : ""}`;
       setTimeout(() => this.connect(), 1000);
     };
     ws.onmessage = (m) => {
@@ -124,7 +125,8 @@ export class Live {
       const sorted = [...this.latency].sort((a, b) => a - b);
       parts.push(`latency median ${sorted[sorted.length >> 1]} ms`);
     }
-    this.status.textContent = parts.join(" · ");
+    this.lastStatus = parts.join(" · ");
+    this.status.textContent = this.lastStatus;
   }
 
   // Colour and sound feedback of the virtual fixtures (chapter 6): a short tone by Web Audio.

@@ -244,6 +244,11 @@ std::vector<session::Event> LiveView::events() const {
   return state_->events();
 }
 
+std::vector<double> LiveView::send_latency_ms() const {
+  const std::lock_guard lock(mutex_);
+  return send_latency_ms_;
+}
+
 void LiveView::Pass(bool final) {
   capture::TapBatch batch = tap_->Take();
   std::vector<Json> events;
@@ -258,11 +263,14 @@ void LiveView::Pass(bool final) {
     frame = state_->Frame(frames_sent_ + 1, tap_->session_start_unix_ns());
   }
   for (const auto& e : events) send_(e.dump(), false);
+  const int64_t now = UnixNs();
   if (frame) {
     send_(frame->dump(), true);
     ++frames_sent_;
+    const std::lock_guard lock(mutex_);
+    if (send_latency_ms_.size() < 1'000'000)
+      send_latency_ms_.push_back(Ms(now) - (*frame)["arrival_unix_ms"].get<double>());
   }
-  const int64_t now = UnixNs();
   if (batch.status &&
       (final || now - last_status_ns_ >= static_cast<int64_t>(setup_.status_interval_s * 1e9))) {
     last_status_ns_ = now;

@@ -96,6 +96,9 @@ class LiveView {
   // Stops the thread after a last pass (Finish: the last events are sent).
   void Stop();
   int64_t frames_sent() const { return frames_sent_; }
+  // Per frame sent: ms from the arrival of its newest sample to its hand-over to the server
+  // (the capture's drain, the tap and this thread; the page's part comes from its acks).
+  std::vector<double> send_latency_ms() const;
   std::vector<session::Event> events() const;
 
  private:
@@ -111,6 +114,7 @@ class LiveView {
   std::atomic<bool> running_{false};
   std::atomic<int64_t> frames_sent_{0};
   int64_t last_status_ns_ = 0;
+  std::vector<double> send_latency_ms_;  // under mutex_
 };
 
 }  // namespace pbdvr::viewer

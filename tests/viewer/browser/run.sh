@@ -50,6 +50,7 @@ cat > inputs.json <<JSON
 {"pbdvr": "$pbdvr", "python": "$py", "truth": "$here/inputs_truth.py", "dir": "$tmp",
  "session": "$tmp/session.db", "grasped": "$tmp/grasped.db", "learn": "$tmp/learn", "demos": "$tmp/demos.csv",
  "curve": "$tmp/curve.json", "curve_scene": "$tmp/exp3/scene.json", "simulation": "$tmp/sim", "scene_exp1":
- "$root/datasets/scenes/ch3-exp1.json", "screenshot": "$shot"}
+ "$root/datasets/scenes/ch3-exp1.json", "scene_exp2": "$root/datasets/scenes/ch3-exp2.json",
+ "screenshot": "$shot"}
 JSON
 node "$here/viewer_test.mjs" "$bundle" "$tmp" inputs.json

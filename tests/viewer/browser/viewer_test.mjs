@@ -18,6 +18,8 @@ try {
     const inputs = JSON.parse(fs.readFileSync(inputsPath, "utf8"));
     const { pbdvrChecks } = await import("./pbdvr_checks.mjs");
     await pbdvrChecks(context, inputs, tmp, R);
+    const { captureLiveChecks } = await import("./capture_live.mjs");
+    await captureLiveChecks(context, inputs, tmp, R);
   }
 } catch (err) {
   R.check(false, "viewer test ran to the end", err.stack || String(err));
