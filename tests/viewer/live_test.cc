@@ -187,6 +187,38 @@ TEST(LiveState, OnlineGraspingGivesTheOfflineEvents) {
   }
 }
 
+TEST(LiveState, TheCameraFollowsTheHeadStation) {
+  LiveSetup setup;
+  setup.stations = 2;
+  setup.head_station = 2;
+  setup.world_from_transmitter.translation() = Eigen::Vector3d(0, 0, 1);
+  LiveState live(setup);
+  capture::TapBatch b;
+  for (int k = 0; k < 3; ++k) {
+    for (int station : {1, 2}) {
+      session::TrackerSample s;
+      s.t_ns = k * 8'333'333 + station;
+      s.station = station;
+      s.position_m = Eigen::Vector3d(0.1 * station, 0.01 * k, 0.2);
+      b.tracker.push_back(s);
+    }
+  }
+  live.Add(b);
+  const auto frame = live.Frame(1, 0);
+  ASSERT_TRUE(frame);
+  ASSERT_TRUE(frame->contains("camera"));
+  const auto camera = (*frame)["camera"].get<std::vector<double>>();
+  ASSERT_EQ(camera.size(), 7u);
+  EXPECT_NEAR(camera[0], 0.2, 1e-12);
+  EXPECT_NEAR(camera[1], 0.02, 1e-12);
+  EXPECT_NEAR(camera[2], 1.2, 1e-12);  // in the world: the registration applied
+  EXPECT_EQ((*frame)["poses"]["stations/2"].get<std::vector<double>>(), camera);
+  setup.head_station = 0;
+  LiveState no_head(setup);
+  no_head.Add(b);
+  EXPECT_FALSE(no_head.Frame(1, 0)->contains("camera"));
+}
+
 TEST(LiveState, TheDocumentHasTheObjectsTheHandAndTheStations) {
   const std::string path = testing::Ch3Exp2Session();
   ASSERT_FALSE(path.empty());
