@@ -21,8 +21,10 @@ export class Live {
     this.pending = null;
     this.frames = 0;
     this.latency = [];
+    this.events = [];
     this.status = el("div", { id: "live-status", class: "live" }, "connecting…");
-    root.append(el("h2", {}, "Live"), this.status);
+    this.eventList = el("ol", { id: "live-events", class: "live" });
+    root.append(el("h2", {}, "Live"), this.status, this.eventList);
     this.url = liveUrl(doc.live, window.location.href);
     this.connect();
   }
@@ -32,7 +34,8 @@ export class Live {
     this.ws = ws;
     ws.onopen = () => (this.status.textContent = "connected");
     ws.onclose = () => {
-      this.status.textContent = "disconnected: retrying in 1 s";
+      // The last status stays readable after the capture ends.
+      this.status.textContent = `disconnected: retrying in 1 s${this.lastStatus ? ` · last: ${this.lastStatus}` : ""}`;
       setTimeout(() => this.connect(), 1000);
     };
     ws.onmessage = (m) => {
@@ -53,6 +56,12 @@ export class Live {
         this.pending = msg;
         break;
       case "event":
+        // Grasps, releases and trials as C++ decided them; listed newest first.
+        this.events.push(msg);
+        this.eventList.prepend(
+          el("li", {}, `${Number(msg.t_s).toFixed(2)} s ${msg.label || msg.kind}`),
+        );
+        while (this.eventList.children.length > 50) this.eventList.lastChild.remove();
         if (this.timeline) this.timeline.addEvent(msg);
         break;
       case "status":
@@ -96,6 +105,15 @@ export class Live {
     );
   }
 
+  // Test interface (window.pbdvrViewer.live()).
+  summary() {
+    return {
+      frames: this.frames,
+      events: this.events.map((e) => ({ t_s: e.t_s, kind: e.kind, object: e.object })),
+      latency_ms: [...this.latency],
+    };
+  }
+
   showStatus(s) {
     const parts = [];
     if (s.text) parts.push(s.text);
@@ -107,7 +125,8 @@ export class Live {
       const sorted = [...this.latency].sort((a, b) => a - b);
       parts.push(`latency median ${sorted[sorted.length >> 1]} ms`);
     }
-    this.status.textContent = parts.join(" · ");
+    this.lastStatus = parts.join(" · ");
+    this.status.textContent = this.lastStatus;
   }
 
   // Colour and sound feedback of the virtual fixtures (chapter 6): a short tone by Web Audio.
