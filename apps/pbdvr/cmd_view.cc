@@ -103,18 +103,20 @@ void AddCommands_view(CLI::App& app, Context& ctx) {
       "The virtual environment in the browser (thesis ch. 2): sessions (hand, objects, grasps, "
       "tasks), learn folders, curves, trajectories, simulations and mobile plans, served on "
       "127.0.0.1 or exported as one HTML file; --edit drags NURBS control points and saves");
-  cmd->footer(
-      "Example:\n"
-      "  pbdvr synth ch3-exp2 --seed 1 -o s.db\n"
-      "  pbdvr view s.db --export s.html          (open s.html from disk: no server)\n"
-      "  pbdvr view s.db --port 0 --no-open       (prints the URL with its access token)\n"
-      "  pbdvr synth ch4-exp3 --seed 1 -o exp3 && pbdvr nurbs fit exp3/demo.csv --control-points 8 "
-      "-o curve.json\n"
-      "  pbdvr view curve.json --edit --robot puma560 --simulate.base_x_m -0.5\n"
-      "PATH may be a session (.db), a `learn` folder (with its demonstrations CSV to colour them\n"
-      "by cluster), a curve or trajectory JSON, a `simulate` folder, a mobile plan, a scene JSON\n"
-      "or a demonstrations CSV; several are drawn in one world. The page is the bundle in\n"
-      "<bin>/../share/pbdvr/viewer or $PBDVR_VIEWER_DIR (cmake --build build --target\n"
+  SetExamples(
+      cmd,
+      {"pbdvr synth ch3-exp2 --seed 1 -o s.db", "pbdvr view s.db --export s.html",
+       "pbdvr synth ch4-exp3 --seed 1 -o exp3 && pbdvr nurbs fit exp3/demo.csv "
+       "--control-points 8 -o curve.json",
+       "pbdvr view curve.json --export curve.html"},
+      "Open s.html from disk: no server, no network. Served instead, until Ctrl-C: `pbdvr view "
+      "s.db` prints the URL with its access token (--port 0 picks a free port, --no-open "
+      "launches no browser), and `pbdvr view curve.json --edit --robot puma560 "
+      "--simulate.base_x_m -0.5` is the NURBS editor with the simulation check on each save.\n"
+      "PATH may be a session (.db), a `learn` folder (with its demonstrations CSV to colour them "
+      "by cluster), a curve or trajectory JSON, a `simulate` folder, a mobile plan, a scene JSON "
+      "or a demonstrations CSV; several are drawn in one world. The page is the bundle in "
+      "<bin>/../share/pbdvr/viewer or $PBDVR_VIEWER_DIR (cmake --build build --target "
       "pbdvr_viewer_web). --edit saves to the curve named on the command line only.");
   auto st = std::make_shared<ViewState>();
   cmd->add_option("PATH", st->inputs, "inputs to view")->required();

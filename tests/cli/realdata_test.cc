@@ -320,6 +320,7 @@ TEST(RealDataCli, BundledRealDataAndEverySyntheticGeneratorPassTheCheck) {
   int checked = 0;
   for (const auto& [name, kind] : generators) {
     SCOPED_TRACE(name);
+    if (name == "registration-pairs") continue;  // measures a session (--from): no positions
     const std::string dir = t.Path("synth-" + name);
     const std::string out = kind == "session" ? dir + "/out.db"
                             : kind == "csv"   ? dir + "/out.csv"
