@@ -125,9 +125,7 @@ TEST_F(ViewCli, HelpExampleRunsAsWritten) {
   ASSERT_EQ(RunPbdvr({"synth", "ch3-exp2", "--seed", "1", "-o", dir_.Path("s.db")}).exit_code, 0);
   ASSERT_EQ(RunPbdvr({"view", dir_.Path("s.db"), "--export", dir_.Path("s.html")}).exit_code, 0);
   EXPECT_TRUE(Exists(dir_.Path("s.html")));
-  // The editor example's data lines as written (the editor itself serves until stopped).
-  EXPECT_NE(help.out.find("pbdvr nurbs fit exp3/demo.csv --control-points 8 -o curve.json"),
-            std::string::npos);
+  // The curve example's data lines (cli_examples_test runs every example as written).
   ASSERT_EQ(RunPbdvr({"synth", "ch4-exp3", "--seed", "1", "-o", dir_.Path("exp3")}).exit_code, 0);
   ASSERT_EQ(RunPbdvr({"nurbs", "fit", dir_.Path("exp3/demo.csv"), "--control-points", "8", "-o",
                       dir_.Path("curve.json")})
