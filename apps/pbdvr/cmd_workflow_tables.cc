@@ -17,9 +17,9 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/guidance/trials.h"
 #include "pbdvr/grasp/evaluation.h"
 #include "pbdvr/grasp/postures.h"
+#include "pbdvr/guidance/trials.h"
 #include "pbdvr/report/table.h"
 #include "pbdvr/session/demos.h"
 

@@ -25,23 +25,9 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
   const { pbdvr, session } = inputs;
   const dir = path.join(tmp, "live");
   fs.mkdirSync(dir, { recursive: true });
-  const run = (args) =>
-    execFileSync(pbdvr, args, { stdio: ["ignore", "pipe", "pipe"] });
-  run([
-    "synth",
-    "registration-pairs",
-    "--from",
-    session,
-    "-o",
-    `${dir}/pairs.csv`,
-  ]);
-  run([
-    "calibrate",
-    "registration",
-    `${dir}/pairs.csv`,
-    "-o",
-    `${dir}/reg.json`,
-  ]);
+  const run = (args) => execFileSync(pbdvr, args, { stdio: ["ignore", "pipe", "pipe"] });
+  run(["synth", "registration-pairs", "--from", session, "-o", `${dir}/pairs.csv`]);
+  run(["calibrate", "registration", `${dir}/pairs.csv`, "-o", `${dir}/reg.json`]);
   const rows = execFileSync("sqlite3", [
     session,
     "select offset, gain from calibration order by sensor",
@@ -69,25 +55,10 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
   };
   const page = await context.newPage();
   try {
-    start([
-      "emulate",
-      "cyberglove",
-      "--link",
-      `${dir}/glove`,
-      "--replay",
-      session,
-    ]);
-    start([
-      "emulate",
-      "fastrak",
-      "--link",
-      `${dir}/tracker`,
-      "--replay",
-      session,
-    ]);
+    start(["emulate", "cyberglove", "--link", `${dir}/glove`, "--replay", session]);
+    start(["emulate", "fastrak", "--link", `${dir}/tracker`, "--replay", session]);
     const linked =
-      (await waitForFile(`${dir}/glove`, 10000)) &&
-      (await waitForFile(`${dir}/tracker`, 10000));
+      (await waitForFile(`${dir}/glove`, 10000)) && (await waitForFile(`${dir}/tracker`, 10000));
     R.check(linked, "live capture: emulators up");
     const capture = start([
       "capture",
@@ -121,22 +92,14 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
     const state = await openViewer(page, url);
     R.check(!state.error, "live capture: page loads", state.error || "");
     const rest = await nodePose(page, "hand/palm");
-    await page.waitForFunction(
-      () => window.pbdvrViewer.live().frames > 30,
-      null,
-      {
-        timeout: 15000,
-      },
-    );
+    await page.waitForFunction(() => window.pbdvrViewer.live().frames > 30, null, {
+      timeout: 15000,
+    });
     const moved = await nodePose(page, "hand/palm");
-    R.check(
-      distance(rest, moved) > 0.01,
-      "live capture: the virtual hand follows the tracker",
-    );
+    R.check(distance(rest, moved) > 0.01, "live capture: the virtual hand follows the tracker");
     await page
       .waitForFunction(
-        () =>
-          /glove \d/.test(document.getElementById("live-status").textContent),
+        () => /glove \d/.test(document.getElementById("live-status").textContent),
         null,
         {
           timeout: 5000,
@@ -158,9 +121,7 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
       "live capture: the online grasp and release of the cylinder are listed",
       kinds.join(", "),
     );
-    const m = out.match(
-      /median ([0-9.]+) ms, max ([0-9.]+) ms over (\d+) frames(.*)/,
-    );
+    const m = out.match(/median ([0-9.]+) ms, max ([0-9.]+) ms over (\d+) frames(.*)/);
     R.check(!!m, "live capture: latency measured from the page's acks", out);
     if (m) {
       console.log(
