@@ -6,6 +6,7 @@ import path from "node:path";
 import { exportPage } from "../../../apps/viewer/tools/chromium.mjs";
 import { movingScene } from "./made_scenes.mjs";
 import {
+  boxPixels,
   colourPixels,
   openViewer,
   canvasStats,
@@ -135,19 +136,7 @@ export async function madeChecks(context, bundle, tmp, R) {
   );
 
   // Highlights over time: the cube is red over [2, 3] s (as contacts light phalanges).
-  const reddish = () =>
-    page.evaluate(() => {
-      const c = document.querySelector("#stage canvas");
-      const off = document.createElement("canvas");
-      off.width = c.width;
-      off.height = c.height;
-      const g = off.getContext("2d");
-      g.drawImage(c, 0, 0);
-      const d = g.getImageData(0, 0, off.width, off.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (d[i] > 140 && d[i + 1] < 50 && d[i + 2] < 50) n++;
-      return n;
-    });
+  const reddish = () => boxPixels(page, [141, 255, 0, 49, 0, 49]);
   await slideTo(page, 2.5);
   await canvasStats(page);
   const lit = await reddish();

@@ -59,33 +59,32 @@ export async function canvasStats(page) {
   });
 }
 
+// Pixels of the canvas whose channels all lie in a box [rLo, rHi, gLo, gHi, bLo, bHi]
+// (inclusive), read back as drawn now.
+export function boxPixels(page, box) {
+  return page.evaluate(([rLo, rHi, gLo, gHi, bLo, bHi]) => {
+    const c = document.querySelector("#stage canvas");
+    const off = document.createElement("canvas");
+    off.width = c.width;
+    off.height = c.height;
+    const g2 = off.getContext("2d");
+    g2.drawImage(c, 0, 0);
+    const d = g2.getImageData(0, 0, off.width, off.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      if (r >= rLo && r <= rHi && g >= gLo && g <= gHi && b >= bLo && b <= bHi) n++;
+    }
+    return n;
+  }, box);
+}
+
 // Pixels of one colour (within tol per channel) in the canvas: e.g. the editor's pink span.
 export async function colourPixels(page, [r, g, b], tol = 40) {
   await page.evaluate(
     () => new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res))),
   );
-  return page.evaluate(
-    ([r, g, b, tol]) => {
-      const c = document.querySelector("#stage canvas");
-      const off = document.createElement("canvas");
-      off.width = c.width;
-      off.height = c.height;
-      const g2 = off.getContext("2d");
-      g2.drawImage(c, 0, 0);
-      const d = g2.getImageData(0, 0, off.width, off.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        if (
-          Math.abs(d[i] - r) <= tol &&
-          Math.abs(d[i + 1] - g) <= tol &&
-          Math.abs(d[i + 2] - b) <= tol
-        )
-          n++;
-      }
-      return n;
-    },
-    [r, g, b, tol],
-  );
+  return boxPixels(page, [r - tol, r + tol, g - tol, g + tol, b - tol, b + tol]);
 }
 
 export const summary = (page) => page.evaluate(() => window.pbdvrViewer.summary());
