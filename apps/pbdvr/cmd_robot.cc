@@ -22,10 +22,7 @@ namespace {
 void WriteJoints(const AtomicDir& dir, const robot::SimulationResult& result,
                  const robot::RobotModel& model) {
   WriteFileAtomic(dir.Path("joints.csv"), robot::JointsCsv(result, model));
-  const Json j = robot::SimulationToJson(result, model);
-  WriteJsonFile(
-      dir.Path("joints.json"),
-      Json{{"robot", model.name}, {"joint_names", j["joint_names"]}, {"t", j["t"]}, {"q", j["q"]}});
+  WriteJsonFile(dir.Path("joints.json"), robot::JointsJson(result, model));
 }
 
 Json TrajectoryVerdict(const robot::SimulationResult& result, const robot::RobotModel& model) {

@@ -423,11 +423,7 @@ std::string ViewerProgramFigure(ThesisReport& report, const ScratchDir& scratch,
                                 const scene::Scene& workspace, const std::string& stem) {
   const std::string sim = scratch.Path("ch3_exp1_sim");
   fs::create_directories(sim);
-  const Json j = robot::SimulationToJson(r.motion, r.model);
-  WriteJsonFile(sim + "/joints.json", Json{{"robot", r.model.name},
-                                           {"joint_names", j["joint_names"]},
-                                           {"t", j["t"]},
-                                           {"q", j["q"]}});
+  WriteJsonFile(sim + "/joints.json", robot::JointsJson(r.motion, r.model));
   WriteJsonFile(sim + "/verdict.json", robot::ProgramVerdictJson(r));
   scene::WriteScene(scratch.Path("ch3_exp1_workspace.json"), workspace);
   ViewerFigure f;

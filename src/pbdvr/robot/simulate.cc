@@ -360,4 +360,10 @@ std::string JointsCsv(const SimulationResult& r, const RobotModel& model) {
   return ss.str();
 }
 
+Json JointsJson(const SimulationResult& r, const RobotModel& model) {
+  const Json j = SimulationToJson(r, model);
+  return Json{
+      {"robot", model.name}, {"joint_names", j["joint_names"]}, {"t", j["t"]}, {"q", j["q"]}};
+}
+
 }  // namespace pbdvr::robot

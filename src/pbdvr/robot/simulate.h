@@ -109,5 +109,7 @@ std::vector<TimedPose> ReadPregraspWaypoints(const Json& plan, const std::string
 Json SimulationToJson(const SimulationResult& result, const RobotModel& model);
 // CSV t,<joint names...> in rad (m for prismatic joints).
 std::string JointsCsv(const SimulationResult& result, const RobotModel& model);
+// joints.json of a `pbdvr simulate` folder: {"robot", "joint_names", "t", "q"}.
+Json JointsJson(const SimulationResult& result, const RobotModel& model);
 
 }  // namespace pbdvr::robot
