@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/time.h"
 #include "pbdvr/hand/hand_model.h"
 #include "pbdvr/viewer/document_builder.h"
 
@@ -28,7 +29,7 @@ int64_t UnixNs() {
 
 Json EventMessage(const session::Event& e) {
   return {{"type", "event"},
-          {"t_s", static_cast<double>(e.t_ns) * 1e-9},
+          {"t_s", NsToSeconds(e.t_ns)},
           {"kind", e.kind},
           {"object", e.object},
           {"label", e.kind + " " + e.object}};
@@ -202,7 +203,7 @@ std::optional<Json> LiveState::Frame(int64_t seq, int64_t session_start_unix_ns)
   }
   Json frame = {{"type", "frame"},
                 {"seq", seq},
-                {"t_s", static_cast<double>(newest_t_ns_) * 1e-9},
+                {"t_s", NsToSeconds(newest_t_ns_)},
                 {"arrival_unix_ms", std::round(Ms(session_start_unix_ns + newest_t_ns_))},
                 {"poses", std::move(poses)},
                 {"highlights", std::move(highlights)}};

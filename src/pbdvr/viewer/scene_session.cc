@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/time.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/task/demonstration.h"
 #include "pbdvr/task/recognition.h"
@@ -17,8 +18,6 @@
 
 namespace pbdvr::viewer {
 namespace {
-
-double Seconds(int64_t t_ns) { return static_cast<double>(t_ns) * 1e-9; }
 
 // Events, object poses and contacts as `pbdvr tasks` takes them: the session's own when it has
 // grasp events (written by `pbdvr grasping` or a live capture), else virtual grasping now.
@@ -54,7 +53,7 @@ std::vector<size_t> KeptFrames(const std::vector<scene::HandFrame>& frames, doub
                                std::vector<double>* t_s) {
   std::vector<double> all;
   all.reserve(frames.size());
-  for (const auto& f : frames) all.push_back(Seconds(f.t_ns));
+  for (const auto& f : frames) all.push_back(NsToSeconds(f.t_ns));
   const auto kept = DecimateIndices(all, rate_hz);
   for (size_t i : kept) t_s->push_back(all[i]);
   return kept;
@@ -64,7 +63,7 @@ std::vector<size_t> KeptFrames(const std::vector<scene::HandFrame>& frames, doub
 std::map<std::string, std::vector<std::pair<double, double>>> ContactRuns(
     const std::vector<session::Contact>& contacts, double join_s) {
   std::map<std::string, std::vector<double>> times;
-  for (const auto& c : contacts) times[c.hand_part].push_back(Seconds(c.t_ns));
+  for (const auto& c : contacts) times[c.hand_part].push_back(NsToSeconds(c.t_ns));
   std::map<std::string, std::vector<std::pair<double, double>>> runs;
   for (auto& [part, t] : times) {
     std::sort(t.begin(), t.end());
@@ -99,7 +98,7 @@ void AddHand(DocumentBuilder& b, const hand::HandModel& model,
     }
   }
   // Contacts are logged every frame they hold: gaps longer than two frame periods split runs.
-  const double period = frames.size() > 1 ? Seconds(frames.back().t_ns - frames.front().t_ns) /
+  const double period = frames.size() > 1 ? NsToSeconds(frames.back().t_ns - frames.front().t_ns) /
                                                 static_cast<double>(frames.size() - 1)
                                           : 0.0;
   const auto runs = ContactRuns(contacts, 2.0 * period + 1e-9);
@@ -167,7 +166,7 @@ void AddObjectTracks(DocumentBuilder& b, const std::map<std::string, std::string
     }
     if (!node) continue;
     std::vector<double> t;
-    for (const auto* p : unique) t.push_back(Seconds(p->t_ns));
+    for (const auto* p : unique) t.push_back(NsToSeconds(p->t_ns));
     std::vector<double> kept_t, track;
     for (size_t i : KeptPoses(t, b.options().rate_hz)) {
       kept_t.push_back(t[i]);
@@ -188,7 +187,7 @@ void AddStations(DocumentBuilder& b, const session::SessionReader& reader,
     reader.ForEachTrackerSample(
         [&](const session::TrackerSample& s) {
           auto& [t, p] = stations[s.station];
-          t.push_back(Seconds(s.t_ns));
+          t.push_back(NsToSeconds(s.t_ns));
           p.push_back(world_from_transmitter * s.transmitter_from_receiver());
         },
         {}, d.id);
@@ -216,15 +215,15 @@ void AddStations(DocumentBuilder& b, const session::SessionReader& reader,
 }
 
 void AddTimeline(DocumentBuilder& b, const session::SessionReader& reader, const Grasping& g) {
-  for (const auto& e : g.events) b.AddEvent(Seconds(e.t_ns), e.kind, e.kind + " " + e.object);
+  for (const auto& e : g.events) b.AddEvent(NsToSeconds(e.t_ns), e.kind, e.kind + " " + e.object);
   for (const auto& gap : reader.Gaps()) {
-    b.AddEvent(Seconds(gap.t_start_ns), "gap",
+    b.AddEvent(NsToSeconds(gap.t_start_ns), "gap",
                fmt::format("gap (device {}): {}", gap.device_id, gap.reason),
-               Seconds(gap.t_end_ns));
+               NsToSeconds(gap.t_end_ns));
   }
   // Trial events of the fixtures sessions (chapter 6) as they are logged.
   for (const auto& e : reader.Events()) {
-    if (e.kind.rfind("trial_", 0) == 0) b.AddEvent(Seconds(e.t_ns), e.kind, e.kind);
+    if (e.kind.rfind("trial_", 0) == 0) b.AddEvent(NsToSeconds(e.t_ns), e.kind, e.kind);
   }
 }
 
@@ -235,9 +234,9 @@ void AddTasks(DocumentBuilder& b, const scene::Scene& sc, const Grasping& g) {
     for (const auto& t : r.tasks) {
       std::string label = fmt::format("{} {}", task::TaskTypeName(t.type), t.object);
       if (!t.target.empty()) label += " -> " + t.target;
-      b.AddEvent(Seconds(t.grasp_t_ns), "task", label, Seconds(t.release_t_ns));
+      b.AddEvent(NsToSeconds(t.grasp_t_ns), "task", label, NsToSeconds(t.release_t_ns));
     }
-    for (const auto& i : r.issues) b.AddEvent(Seconds(i.t_ns), "issue", i.message);
+    for (const auto& i : r.issues) b.AddEvent(NsToSeconds(i.t_ns), "issue", i.message);
     b.AddSummary(r.summary);
   } catch (const Error& e) {
     // The events cannot be read as tasks (for instance a grasp while another object is held):
