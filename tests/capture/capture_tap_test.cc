@@ -5,7 +5,6 @@
 // the clock: the emulators send a fixed number of records.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +14,7 @@
 #include "pbdvr/capture/capture.h"
 #include "pbdvr/devices/emulator.h"
 #include "pbdvr/session/session.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::capture {
 namespace {
@@ -111,12 +111,8 @@ void ExpectFileIsWhatWasSent(const TapRun& r) {
 
 class CaptureTap : public ::testing::Test {
  protected:
-  std::string Dir(const std::string& name) const {
-    return "/tmp/pbdvr-captap-" + std::to_string(::getpid()) + "-" + name;
-  }
-  void TearDown() override {
-    for (const char* n : {"none", "taking", "stalled"}) fs::remove_all(Dir(n));
-  }
+  std::string Dir(const std::string& name) const { return scratch_.Path(name); }
+  pbdvr::testing::TempDir scratch_;
 };
 
 TEST_F(CaptureTap, TheFileIsTheSameWithATakingViewerAndWhatItGetsIsTheFile) {

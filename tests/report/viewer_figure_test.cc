@@ -1,18 +1,16 @@
 // The report's viewer figures (ThesisReport::DrawViewerFigure): a screenshot when node,
 // chromium and the viewer bundle are there, and one note instead of a failure when any is not.
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/viewer/server.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::report {
 namespace {
@@ -21,10 +19,10 @@ namespace fs = std::filesystem;
 // A scratch folder with a two-point curve and a minimal viewer bundle (the export contract's
 // script tag and marker, no script).
 struct Fixture {
-  fs::path dir;
+  pbdvr::testing::TempDir scratch;
+  fs::path dir = scratch.dir();
   std::string curve, bundle;
   Fixture() {
-    dir = fs::temp_directory_path() / fmt::format("pbdvr-report-viewer-test-{}", ::getpid());
     fs::create_directories(dir / "bundle");
     curve = (dir / "curve.json").string();
     std::ofstream(curve) << R"({"degree":1,"knots":[0,0,1,1],"control_points":)"
@@ -33,10 +31,6 @@ struct Fixture {
     std::ofstream(dir / "bundle" / "index.html")
         << "<html><body><!--PBDVR_SCENE--><script src=\"viewer.js\"></script></body></html>";
     std::ofstream(dir / "bundle" / "viewer.js") << "";
-  }
-  ~Fixture() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
   }
   ViewerFigure Figure() const {
     ViewerFigure f;
@@ -60,9 +54,8 @@ struct Drawn {
 };
 
 Drawn Draw(const ReportOptions& options, ViewerFigure f) {
-  const fs::path out =
-      fs::temp_directory_path() / fmt::format("pbdvr-report-viewer-out-{}", ::getpid());
-  AtomicDir dir(out.string());
+  const pbdvr::testing::TempDir out;
+  AtomicDir dir(out.Path("report"));
   ThesisReport r(dir, options);
   Drawn d;
   d.markdown = r.DrawViewerFigure(std::move(f));

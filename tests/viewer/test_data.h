@@ -6,30 +6,21 @@
 #include <fstream>
 #include <string>
 
-#include <unistd.h>
-
 #include <fmt/format.h>
+
+#include "testing/temp_dir.h"
 
 namespace pbdvr::viewer::testing {
 
-// A folder for this test process's data (the pid keeps parallel ctest runs apart), removed
-// when the process exits.
+// A folder for this test process's data (tests/testing: one per process, so parallel ctest
+// runs stay apart), removed when the process exits.
 inline const std::string& DataDir() {
-  struct Dir {
-    std::string path;
-    Dir() {
-      path =
-          (std::filesystem::temp_directory_path() / fmt::format("pbdvr_viewer_test_{}", getpid()))
-              .string();
-      std::filesystem::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
+  static const std::string dir = [] {
+    std::string d = pbdvr::testing::SuiteTempPath("viewer", "data");
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
 }
 
 // Runs `pbdvr ARGS` (a shell line, outputs to /dev/null); true on exit 0.
