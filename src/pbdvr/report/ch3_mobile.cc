@@ -3,8 +3,6 @@
 // other. Data are synthetic (pbdvr synth ch3-mobile: the via points a user clicks, with click
 // noise); the plan is `pbdvr mobile plan` on datasets/maps/two_rooms.json.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 
@@ -13,34 +11,14 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/robot/floor_map.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/robot/mobile_plan.h"
-#include "pbdvr/synth/registry.h"
 
 namespace pbdvr::report {
 namespace {
-
-// Generator output in a scratch folder, removed on destruction.
-class MobileScratch {
- public:
-  MobileScratch() {
-    dir_ = (std::filesystem::temp_directory_path() /
-            fmt::format("pbdvr_ch3_mobile_{}", static_cast<long>(::getpid())))
-               .string();
-    std::filesystem::remove_all(dir_);
-  }
-  ~MobileScratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
-  const std::string& dir() const { return dir_; }
-
- private:
-  std::string dir_;
-};
 
 // The interpolating NURBS of each phase, densely evaluated (phase,x,y).
 void WriteCurves(ThesisReport& report, const std::string& relative,
@@ -89,12 +67,8 @@ void WriteArmLinks(ThesisReport& report, const std::string& relative,
 Chapter Ch3MobileChapter() {
   return {"Chapter 3: mobile manipulation", [](ThesisReport& report) {
             const uint64_t seed = report.options().random_seed;
-            MobileScratch scratch;
-            synth::GeneratorRequest request;
-            request.seed = seed;
-            request.out = scratch.dir();
-            request.overwrite = true;
-            synth::FindGenerator("ch3-mobile").run(request);
+            const ScratchDir scratch("ch3-mobile", seed);
+            GenerateSynthetic("ch3-mobile", seed, scratch.dir().string());
 
             robot::MobilePlanInput in;
             in.map = robot::ReadFloorMap("two_rooms");

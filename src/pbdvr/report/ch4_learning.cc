@@ -2,8 +2,6 @@
 // 4.12, 4.13 and 4.15, and the experiment-5 rejection statistics per HMM mode. Data are
 // synthetic (pbdvr synth ch4-exp4 / ch4-exp5, documented in src/pbdvr/synth/ch4_learning.h).
 
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <mutex>
@@ -71,36 +69,22 @@ void WritePathCsvs(ThesisReport& report, const std::string& stem, const traj::Le
 // demonstrations CSV, in a scratch folder removed when done.
 std::string ViewerFigure413(ThesisReport& report, const std::vector<session::Demonstration>& demos,
                             const traj::LearnResult& r) {
-  namespace fs = std::filesystem;
-  const fs::path scratch = fs::temp_directory_path() /
-                           fmt::format("pbdvr-ch4-learn-view-{}", static_cast<long>(::getpid()));
-  fs::remove_all(scratch);
-  fs::create_directories(scratch);
+  const ScratchDir scratch("ch4-learn-view", report.options().random_seed);
   ViewerFigure f;
   f.stem = "ch4_learning/viewer_figure_4_13";
   f.thesis = "figure 4.13";
   f.title = "Experiment 4: demonstrations by cluster (rejected dashed) and the NURBS of each";
   f.beside = "ch4_learning/figure_4_13.png";
-  std::string md;
-  try {
-    const std::string learned = (scratch / "learned").string();
-    {
-      AtomicDir dir(learned);
-      traj::WriteLearnOutputs(dir, r);
-      dir.Commit();
-    }
-    const std::string csv = (scratch / "demos.csv").string();
-    session::WriteDemonstrationsCsv(csv, demos, r.clusters.label_names);
-    f.inputs = {learned, csv};
-    md = report.DrawViewerFigure(std::move(f));
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(scratch, ec);
-    throw;
+  const std::string learned = scratch.Path("learned");
+  {
+    AtomicDir dir(learned);
+    traj::WriteLearnOutputs(dir, r);
+    dir.Commit();
   }
-  std::error_code ec;
-  fs::remove_all(scratch, ec);
-  return md;
+  const std::string csv = scratch.Path("demos.csv");
+  session::WriteDemonstrationsCsv(csv, demos, r.clusters.label_names);
+  f.inputs = {learned, csv};
+  return report.DrawViewerFigure(std::move(f));
 }
 
 void Experiment4(ThesisReport& report, std::string& page) {
