@@ -40,7 +40,7 @@ struct EmulateArgs {
   double silence_for_s = 0;
   double unplug_at_s = -1;
   double reboot_delay_s = 2.5;
-  double postures_hold_s = 0;  // > 0: hold the calibration postures this long each
+  double postures_hold_s = 1.5;  // with --postures: hold each calibration posture this long
 };
 
 devices::EmulatorFaults Faults(const EmulateArgs& a) {
@@ -127,18 +127,20 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
                     "protocol variants: ack3 (3-byte acknowledgements), caret-stop (stops on the "
                     "text ^c), caret-reboot (answers a reboot with the text ^R)");
     cmd->add_option("--reboot-delay", a->reboot_delay_s, "time a reboot takes, s");
-    cmd->add_option("--postures", a->postures_hold_s,
-                    "hold the postures of `pbdvr calibrate glove` in turn, this many seconds each "
-                    "(its settle_s + hold_s, 1.5 by default), through the --replay session's "
-                    "glove calibration or the nominal one")
-        ->expected(0, 1)
-        ->default_str("1.5");
+    CLI::Option* postures =
+        cmd->add_option(
+               "--postures", a->postures_hold_s,
+               "hold the postures of `pbdvr calibrate glove` in turn, this many seconds each "
+               "(its settle_s + hold_s, 1.5 by default), through the --replay session's "
+               "glove calibration or the nominal one")
+            ->expected(0, 1)
+            ->default_str("1.5");
     SetExamples(
         cmd,
         {"pbdvr emulate cyberglove --link glove --sensors 18 --garbage-rate 0.01 --duration 3 & "
          "sleep 1; pbdvr capture --glove glove --glove-sensors 18 --duration 1 -o glove.db"},
         "Without --duration it runs until Ctrl-C.");
-    cmd->callback([a] {
+    cmd->callback([a, postures] {
       devices::CyberGloveEmulatorOptions o;
       devices::GloveSource source;
       int sensors = a->sensors;
@@ -156,7 +158,7 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
         calibration = devices::cyberglove::Calibration::Default(o.sensors);
         calibration.right_handed = !a->left;
       }
-      if (a->postures_hold_s > 0) {
+      if (postures->count() > 0) {  // the source refuses a hold time that is not positive
         source = synth::PostureGloveSource(calibration, o.sensors, a->postures_hold_s);
       } else if (!source) {
         source = synth::SyntheticGloveSource(o.sensors, a->seed);

@@ -148,7 +148,10 @@ devices::TrackerSource ReplayTrackerSource(const std::string& session_path, int 
 
 devices::GloveSource PostureGloveSource(const cg::Calibration& calibration, int sensors,
                                         double hold_s) {
-  if (!(hold_s > 0)) throw UsageError("the posture hold time must be positive");
+  // calibrate glove allows settle_s and hold_s up to 60 s each: one posture at most 120 s.
+  if (!(hold_s > 0 && hold_s <= 120)) {
+    throw UsageError(fmt::format("--postures {}: the hold time must be in (0, 120] s", hold_s));
+  }
   if (const std::string p = calibration.Check(sensors); !p.empty()) throw UsageError(p);
   const auto& postures = capture::StandardPostures();
   auto raws = std::make_shared<std::vector<std::vector<uint8_t>>>();
