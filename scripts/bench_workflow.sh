@@ -58,6 +58,7 @@ for size in $SIZES; do
         run=("$ROOT/scripts/slurm-local.sh" exec snakemake --profile "$ROOT/workflow/profiles/slurm"
           -j "$cores")
       fi
+      l0=$(cut -d' ' -f1 /proc/loadavg)
       t0=$(date +%s.%N)
       (cd "$dir" && "${run[@]}" --config measure="$log") > "$dir/snake.log" 2>&1 || {
         tail -n 30 "$dir/snake.log" >&2
@@ -65,13 +66,14 @@ for size in $SIZES; do
         exit 1
       }
       t1=$(date +%s.%N)
+      l1=$(cut -d' ' -f1 /proc/loadavg)
       jobs=$(wc -l < "$log")
       peaks=$(sort -t$'\t' -k1,1 -k2,2n "$log" |
         awk -F'\t' '{peak[$1] = $2 > peak[$1] ? $2 : peak[$1]} END {
           n = asorti(peak, r); for (i = 1; i <= n; i++) printf "%s%s %.0f", (i > 1 ? ", " : ""), r[i], peak[r[i]] / 1024}')
       max=$(awk -F'\t' '$2 > m {m = $2} END {printf "%.0f", m / 1024}' "$log")
       rows+=("$(awk -v s="$sessions" -v m="$mode" -v c="$cores" -v j="$jobs" -v a="$t0" -v b="$t1" \
-        -v mx="$max" -v p="$peaks" 'BEGIN {w = b - a; printf "| %d | %s | %d | %d | %.0f | %.1f | %s | %s |", s, m, c, j, w, s / (w / 60), mx, p}')")
+        -v mx="$max" -v p="$peaks" -v l="$l0 / $l1" 'BEGIN {w = b - a; printf "| %d | %s | %d | %d | %.0f | %.1f | %s | %s | %s |", s, m, c, j, w, s / (w / 60), l, mx, p}')")
       echo "${rows[-1]}" >&2
       rm -rf "$dir/results" "$dir/.snakemake"
     done
@@ -82,8 +84,8 @@ done
 {
   echo "Workflow benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo), load before: $load_before"
   echo
-  echo "| sessions | mode | jobs at once | jobs | wall s | sessions/min | peak MB (any job) | peak MB per rule |"
-  echo "| ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |"
+  echo "| sessions | mode | jobs at once | jobs | wall s | sessions/min | load 1-min before / after | peak MB (any job) | peak MB per rule |"
+  echo "| ---: | --- | ---: | ---: | ---: | ---: | --- | ---: | --- |"
   printf '%s\n' "${rows[@]}"
   echo
   echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
