@@ -1,5 +1,7 @@
 # The report sits on top of every module: it runs the thesis experiments end to end.
-file(GLOB PBDVR_REPORT_CHAPTERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ch*_*.cc)
+set(PBDVR_REPORT_CHAPTERS
+  ch3_assembly.cc ch3_mobile.cc ch4_learning.cc ch4_nurbs.cc ch5_grasp.cc ch6_fixtures.cc
+  ch_simulation.cc)
 set(_deps "")
 foreach(m ${PBDVR_MODULES})
   if(TARGET pbdvr_${m} AND NOT m STREQUAL "report")

@@ -1,5 +1,6 @@
 # Trajectory learning (thesis chapter 4) and robot-ready trajectory export.
-file(GLOB _traj_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+set(_traj_sources
+  cluster.cc distance.cc distance_kernels.cc learn.cc selection.cc trajectory_export.cc)
 set(_traj_deps pbdvr_core)
 foreach(m session signal hmm nurbs)
   if(TARGET pbdvr_${m})
