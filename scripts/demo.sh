@@ -5,7 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
+# A fresh build folder is configured for Ninja (both cores busy on the unity batches); one that
+# exists keeps its generator.
+generator=""
+[ -f build/CMakeCache.txt ] || generator="-GNinja"
+cmake $generator -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS" --target pbdvr
 build/bin/pbdvr report thesis -o reports/thesis "$@"

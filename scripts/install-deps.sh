@@ -6,6 +6,9 @@ set -euo pipefail
 PACKAGES=(
   # build tools
   build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev
+  # Ninja compiles a module's objects while the modules it needs still link (Make waits for
+  # them), which keeps both cores busy on the unity batches: scripts/test.sh and demo.sh use it
+  ninja-build
   # numerics and geometry
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libnlopt-cxx-dev
   libompl-dev libfcl-dev libccd-dev liburdfdom-dev libboost-dev libboost-math-dev

@@ -11,6 +11,9 @@ JOBS=${JOBS:-$(nproc)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-20}
 start=$(date +%s)
 stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
+# A fresh build folder is configured for Ninja (scripts/install-deps.sh installs it); one that
+# exists keeps its generator, so `cmake -S . -B build` as in the README still works on it.
+generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
 stamp "dependencies"
 scripts/install-deps.sh
@@ -18,7 +21,7 @@ scripts/install-deps.sh
 stamp "release build"
 # Unity builds (PBDVR_UNITY_BUILD): names that would clash in a batch, before the compiler.
 /usr/bin/python3 scripts/check_unity_names.py
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
+cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
 
@@ -39,8 +42,8 @@ tests/workflow/run.sh
 
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   stamp "sanitizer build (ASan + UBSan, unit tests)"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
-    -DPBDVR_BUILD_BENCHMARKS=OFF > build-asan.configure.log 2>&1 \
+  cmake $(generator build-asan) -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" \
+    -DPBDVR_SANITIZE=ON -DPBDVR_BUILD_BENCHMARKS=OFF > build-asan.configure.log 2>&1 \
     || { cat build-asan.configure.log; exit 1; }
   cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests
   stamp "tests (sanitizers)"
@@ -50,7 +53,8 @@ fi
 
 if command -v clang++ > /dev/null 2>&1; then
   stamp "fuzzing (${FUZZ_SECONDS}s per target)"
-  cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+  cmake $(generator build-fuzz) -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_C_COMPILER=clang \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBDVR_BUILD_FUZZERS=ON -DPBDVR_BUILD_TESTS=OFF \
     -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_ONLY="core;session" -DPBDVR_ONLY_COMMANDS="session" \
     > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
