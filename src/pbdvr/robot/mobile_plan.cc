@@ -404,13 +404,27 @@ NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
   return nav;
 }
 
-MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const MobilePlanInput& in) {
+namespace {
+
+std::string NameList(const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+// The map's entries the plan names; throws for input no plan can use.
+struct PlanPlaces {
+  const MapTable* table = nullptr;  // the object's
+  const MapObject* object = nullptr;
+  const MapTable* release_table = nullptr;  // null without a release phase
+};
+
+PlanPlaces CheckPlanInput(const MobilePlanOptions& o, const MobilePlanInput& in) {
   if (const auto why = o.Check(); !why.empty()) throw UsageError(why);
   const MobileBaseModel& base = in.base;
-  const RobotModel& arm = in.arm;
-  if (base.folded_q.size() != arm.dof()) {
+  if (base.folded_q.size() != in.arm.dof()) {
     Fail("{}: the folded posture has {} joints, arm '{}' has {}", base.source, base.folded_q.size(),
-         arm.name, arm.dof());
+         in.arm.name, in.arm.dof());
   }
   if (o.speed_mps > base.max_speed_mps) {
     throw UsageError(fmt::format("mobile.speed_mps {} exceeds the {} maximum of {} m/s",
@@ -421,180 +435,220 @@ MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const Mobile
                                  o.turn_rate_radps, base.name, base.max_turn_rate_radps));
   }
   CheckVia(in.map, base, o.clearance_margin_m, in.approach_via, in.approach_via_source);
-  const MapTable* table = nullptr;
-  const MapObject* object = in.map.FindObject(in.object, &table);
-  if (!object) {
-    std::string names;
-    for (const auto& n : in.map.ObjectNames()) names += (names.empty() ? "" : ", ") + n;
-    Fail("{}: unknown object '{}' (objects: {})", in.map.source, in.object, names);
+  PlanPlaces places;
+  places.object = in.map.FindObject(in.object, &places.table);
+  if (!places.object) {
+    Fail("{}: unknown object '{}' (objects: {})", in.map.source, in.object,
+         NameList(in.map.ObjectNames()));
   }
-  const bool has_release = !in.release_via.empty() || !in.release_table.empty();
-  const MapTable* release_table = nullptr;
-  if (has_release) {
-    if (in.release_table.empty()) Fail("release via points given without a release table");
-    if (in.release_via.empty()) Fail("release table given without release via points");
-    CheckVia(in.map, base, o.clearance_margin_m,
-             in.release_via.size() == 1
-                 ? std::vector<Eigen::Vector2d>{in.release_via[0], in.release_via[0]}
-                 : in.release_via,
-             in.release_via_source);
-    release_table = in.map.FindTable(in.release_table);
-    if (!release_table) {
-      std::string names;
-      for (const auto& t : in.map.tables) names += (names.empty() ? "" : ", ") + t.name;
-      Fail("{}: unknown table '{}' (tables: {})", in.map.source, in.release_table, names);
+  if (in.release_via.empty() && in.release_table.empty()) return places;
+  if (in.release_table.empty()) Fail("release via points given without a release table");
+  if (in.release_via.empty()) Fail("release table given without release via points");
+  CheckVia(in.map, base, o.clearance_margin_m,
+           in.release_via.size() == 1
+               ? std::vector<Eigen::Vector2d>{in.release_via[0], in.release_via[0]}
+               : in.release_via,
+           in.release_via_source);
+  places.release_table = in.map.FindTable(in.release_table);
+  if (!places.release_table) {
+    std::vector<std::string> names;
+    for (const auto& t : in.map.tables) names.push_back(t.name);
+    Fail("{}: unknown table '{}' (tables: {})", in.map.source, in.release_table, NameList(names));
+  }
+  return places;
+}
+
+// The release point: on the edge of `table` nearest `last_via`, moved inwards by `inset_m` (the
+// table's centroid when the table is narrower than that), the object resting on the table.
+Eigen::Vector3d ReleasePoint(const MapTable& table, const Eigen::Vector2d& last_via, double inset_m,
+                             double object_height_m) {
+  int edge = 0;
+  const Eigen::Vector2d e = ClosestBoundaryPoint(table.polygon, last_via, &edge);
+  const Eigen::Vector2d inward = Centroid(table.polygon) - e;
+  const Eigen::Vector2d a = table.polygon[static_cast<size_t>(edge)];
+  const Eigen::Vector2d b = table.polygon[(static_cast<size_t>(edge) + 1) % table.polygon.size()];
+  Eigen::Vector2d n((b - a).normalized().y(), -(b - a).normalized().x());
+  if (n.dot(inward) < 0) n = -n;
+  Eigen::Vector2d xy = e + inset_m * n;
+  if (SignedDistanceToPolygon(table.polygon, xy) > -0.5 * inset_m) xy = Centroid(table.polygon);
+  return Eigen::Vector3d(xy.x(), xy.y(), table.height_m + 0.5 * object_height_m);
+}
+
+// Algorithm 2 run step by step on a clock: each phase appends its arm steps and its verdict,
+// and a failed step makes every later one "skipped".
+class Algorithm2Run {
+ public:
+  Algorithm2Run(const MobilePlanOptions& o, const MobilePlanInput& in, MobilePlanResult* res)
+      : o_(o),
+        in_(in),
+        res_(*res),
+        extent_(ArmHorizontalExtent(in.base, in.arm, in.base.folded_q)) {
+    res_.steps.resize(12);
+    for (int k = 0; k < 12; ++k) {
+      res_.steps[k].step = k + 1;
+      res_.steps[k].name = Algorithm2StepNames()[k];
     }
   }
 
-  MobilePlanResult res;
-  res.has_release = has_release;
-  res.object_m = object->position_m;
-  res.steps.resize(12);
-  for (int k = 0; k < 12; ++k) {
-    res.steps[k].step = k + 1;
-    res.steps[k].name = Algorithm2StepNames()[k];
-  }
-  auto verdict = [&res](int step, bool ok, std::string detail) {
-    MobileStepVerdict& v = res.steps[step - 1];
-    if (res.failed_step != 0 && step > res.failed_step) {
+  double t() const { return t_; }
+
+  void Verdict(int step, bool ok, std::string detail) {
+    MobileStepVerdict& v = res_.steps[step - 1];
+    if (res_.failed_step != 0 && step > res_.failed_step) {
       v.verdict = "skipped";
-      v.detail = fmt::format("not run after step {} failed", res.failed_step);
+      v.detail = fmt::format("not run after step {} failed", res_.failed_step);
       return;
     }
     v.verdict = ok ? "pass" : "fail";
     v.detail = std::move(detail);
-    if (!ok && res.failed_step == 0) res.failed_step = step;
-  };
-  verdict(1, true, fmt::format("{} via points, all in free space", in.approach_via.size()));
-  verdict(2, true,
-          has_release ? fmt::format("grasp {} on {}, release on {}", in.object, table->name,
-                                    release_table->name)
-                      : fmt::format("grasp {} on {}", in.object, table->name));
-  if (has_release) {
-    verdict(3, true, fmt::format("{} via points, all in free space", in.release_via.size()));
+    if (!ok && res_.failed_step == 0) res_.failed_step = step;
+  }
+
+  // Steps 4 or 9: drive through `via` to `work` (or fail when no free pose was found).
+  void Drive(int step, const std::vector<Eigen::Vector2d>& via, const WorkPose& work,
+             const MapTable& table, const double* start_yaw_rad, const std::string& label,
+             NavigationPlan* nav) {
+    if (!work.free) {
+      Verdict(step, false,
+              fmt::format("no collision-free base pose at the edge of {}", table.name));
+      return;
+    }
+    *nav = PlanNavigation(o_, in_.map, in_.base, via, work.pose, start_yaw_rad, t_, label);
+    t_ += nav->duration_s;
+    Verdict(step, nav->collision_free, nav->message);
+  }
+
+  // Steps 5-6 or 10-11: fold the arm out, then reach `point` (the `what`) from `work`.
+  ArmStep FoldOutAndReach(int first_step, const WorkPose& work, const Eigen::Vector3d& point,
+                          const std::string& what) {
+    const MobileBaseModel& base = in_.base;
+    ArmStep out = Arm(first_step, "fold-out", work.pose, base.folded_q, base.ready_q, o_.arm_steps);
+    out.ok = out.ok && extent_ <= base.footprint_radius_m;
+    if (out.detail.empty()) {
+      out.detail = fmt::format("folded posture {:.3f} m from the base axis (footprint {} m)",
+                               extent_, base.footprint_radius_m);
+    }
+    Verdict(first_step, out.ok, out.detail);
+    res_.arm_steps.push_back(out);
+    const Eigen::VectorXd target_q = work.reachable ? work.q : base.ready_q;
+    ArmStep reach = Arm(first_step + 1, "reach", work.pose, base.ready_q, target_q, o_.arm_steps);
+    const double err = (reach.tool_end_m - point).norm();
+    reach.ok = reach.ok && work.reachable && err <= o_.grasp_tolerance_m;
+    reach.detail = work.reachable ? fmt::format("tool {:.4f} m from the {} at standoff {:.2f} m",
+                                                err, what, work.standoff_m)
+                                  : fmt::format(
+                                        "{} at ({:.2f}, {:.2f}, {:.2f}) out of the {}'s reach from "
+                                        "every free base pose at the table edge",
+                                        what, point.x(), point.y(), point.z(), in_.arm.name);
+    Verdict(first_step + 1, reach.ok, reach.detail);
+    res_.arm_steps.push_back(reach);
+    return reach;
+  }
+
+  // Steps 7 or 12: the gripper closes or opens in 1 s at the reached posture.
+  ArmStep Gripper(int step, const std::string& name, const WorkPose& work, const ArmStep& reach) {
+    ArmStep g = MakeArmStep(step, name, in_.base, in_.arm, work.pose, reach.q.back(),
+                            reach.q.back(), 1, t_);
+    g.duration_s = 1.0;  // the gripper's, not the (still) arm's
+    t_ += g.duration_s;
+    return g;
+  }
+
+  void Record(const ArmStep& step) {
+    Verdict(step.step, step.ok, step.detail);
+    res_.arm_steps.push_back(step);
+  }
+
+  // Step 8: the arm folds in with the object.
+  void FoldIn(const WorkPose& work, const ArmStep& reach) {
+    ArmStep fold = Arm(8, "fold-in", work.pose, reach.q.back(), in_.base.folded_q, o_.arm_steps);
+    if (fold.detail.empty()) fold.detail = "arm folded with the object";
+    Record(fold);
+  }
+
+ private:
+  ArmStep Arm(int step, const std::string& name, const BasePose& pose, const Eigen::VectorXd& q0,
+              const Eigen::VectorXd& q1, int n) {
+    ArmStep s = MakeArmStep(step, name, in_.base, in_.arm, pose, q0, q1, n, t_);
+    t_ += s.duration_s;
+    return s;
+  }
+
+  const MobilePlanOptions& o_;
+  const MobilePlanInput& in_;
+  MobilePlanResult& res_;
+  const double extent_;  // of the folded arm from the base axis
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const MobilePlanInput& in) {
+  const PlanPlaces places = CheckPlanInput(o, in);
+  const MapTable& table = *places.table;
+  const MapObject& object = *places.object;
+  MobilePlanResult res;
+  res.has_release = places.release_table != nullptr;
+  res.object_m = object.position_m;
+  Algorithm2Run run(o, in, &res);
+  run.Verdict(1, true, fmt::format("{} via points, all in free space", in.approach_via.size()));
+  run.Verdict(2, true,
+              res.has_release ? fmt::format("grasp {} on {}, release on {}", in.object, table.name,
+                                            places.release_table->name)
+                              : fmt::format("grasp {} on {}", in.object, table.name));
+  if (res.has_release) {
+    run.Verdict(3, true, fmt::format("{} via points, all in free space", in.release_via.size()));
   } else {
     res.steps[2].verdict = "skipped";
     res.steps[2].detail = "no release phase requested";
   }
 
   // Approach: region of interest, navigation, fold-out, reach, grasp, fold-in.
-  const Eigen::Vector3d grasp_point = object->position_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
+  const Eigen::Vector3d grasp_point = object.position_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
   const WorkPose grasp =
-      FindWorkPose(o, in.map, base, arm, *table, grasp_point, in.approach_via.back());
-  double t = 0.0;
-  if (!grasp.free) {
-    verdict(4, false, fmt::format("no collision-free base pose at the edge of {}", table->name));
-  } else {
-    res.grasp_base_pose = grasp.pose;
-    res.approach =
-        PlanNavigation(o, in.map, base, in.approach_via, grasp.pose, nullptr, t, "approach");
-    t += res.approach.duration_s;
-    verdict(4, res.approach.collision_free, res.approach.message);
-  }
-  const Eigen::VectorXd& folded = base.folded_q;
-  const double extent = ArmHorizontalExtent(base, arm, folded);
-  auto arm_phase = [&](int first_step, const WorkPose& work, const Eigen::Vector3d& point,
-                       const std::string& what) {
-    ArmStep out = MakeArmStep(first_step, "fold-out", base, arm, work.pose, folded, base.ready_q,
-                              o.arm_steps, t);
-    t += out.duration_s;
-    const bool compact = extent <= base.footprint_radius_m;
-    out.ok = out.ok && compact;
-    if (out.detail.empty()) {
-      out.detail = fmt::format("folded posture {:.3f} m from the base axis (footprint {} m)",
-                               extent, base.footprint_radius_m);
-    }
-    verdict(first_step, out.ok, out.detail);
-    res.arm_steps.push_back(out);
-    const Eigen::VectorXd target_q = work.reachable ? work.q : base.ready_q;
-    ArmStep reach = MakeArmStep(first_step + 1, "reach", base, arm, work.pose, base.ready_q,
-                                target_q, o.arm_steps, t);
-    t += reach.duration_s;
-    const double err = (reach.tool_end_m - point).norm();
-    reach.ok = reach.ok && work.reachable && err <= o.grasp_tolerance_m;
-    reach.detail = work.reachable ? fmt::format("tool {:.4f} m from the {} at standoff {:.2f} m",
-                                                err, what, work.standoff_m)
-                                  : fmt::format(
-                                        "{} at ({:.2f}, {:.2f}, {:.2f}) out of the {}'s reach from "
-                                        "every free base pose at the table edge",
-                                        what, point.x(), point.y(), point.z(), arm.name);
-    verdict(first_step + 1, reach.ok, reach.detail);
-    res.arm_steps.push_back(reach);
-    return reach;
-  };
+      FindWorkPose(o, in.map, in.base, in.arm, table, grasp_point, in.approach_via.back());
+  if (grasp.free) res.grasp_base_pose = grasp.pose;
+  run.Drive(4, in.approach_via, grasp, table, nullptr, "approach", &res.approach);
   if (grasp.free) {
-    const ArmStep reach = arm_phase(5, grasp, grasp_point, "object " + in.object);
-    ArmStep g =
-        MakeArmStep(7, "grasp", base, arm, grasp.pose, reach.q.back(), reach.q.back(), 1, t);
-    g.duration_s = 1.0;  // gripper closing
-    t += g.duration_s;
+    const ArmStep reach = run.FoldOutAndReach(5, grasp, grasp_point, "object " + in.object);
+    ArmStep g = run.Gripper(7, "grasp", grasp, reach);
     g.ok = reach.ok;
     g.detail = reach.ok ? in.object + " attached to the tool" : "nothing to grasp";
-    verdict(7, g.ok, g.detail);
-    res.arm_steps.push_back(g);
-    ArmStep fold =
-        MakeArmStep(8, "fold-in", base, arm, grasp.pose, reach.q.back(), folded, o.arm_steps, t);
-    t += fold.duration_s;
-    if (fold.detail.empty()) fold.detail = "arm folded with the object";
-    verdict(8, fold.ok, fold.detail);
-    res.arm_steps.push_back(fold);
+    run.Record(g);
+    run.FoldIn(grasp, reach);
   }
 
-  if (has_release && grasp.free) {
-    // The release point: on the edge of the release table nearest the last via point, moved
-    // inwards by the inset (the table's centroid when the table is narrower than that).
-    int edge = 0;
-    const Eigen::Vector2d e =
-        ClosestBoundaryPoint(release_table->polygon, in.release_via.back(), &edge);
-    Eigen::Vector2d inward = (Centroid(release_table->polygon) - e);
-    const Eigen::Vector2d a = release_table->polygon[static_cast<size_t>(edge)];
-    const Eigen::Vector2d b =
-        release_table->polygon[(static_cast<size_t>(edge) + 1) % release_table->polygon.size()];
-    Eigen::Vector2d n((b - a).normalized().y(), -(b - a).normalized().x());
-    if (n.dot(inward) < 0) n = -n;
-    Eigen::Vector2d xy = e + o.release_inset_m * n;
-    if (SignedDistanceToPolygon(release_table->polygon, xy) > -0.5 * o.release_inset_m) {
-      xy = Centroid(release_table->polygon);
-    }
+  if (res.has_release && grasp.free) {
+    const MapTable& release_table = *places.release_table;
     res.release_point_m =
-        Eigen::Vector3d(xy.x(), xy.y(), release_table->height_m + 0.5 * object->size_m.z());
+        ReleasePoint(release_table, in.release_via.back(), o.release_inset_m, object.size_m.z());
     const Eigen::Vector3d release_tool =
         res.release_point_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
-    const WorkPose place =
-        FindWorkPose(o, in.map, base, arm, *release_table, release_tool, in.release_via.back());
+    const WorkPose place = FindWorkPose(o, in.map, in.base, in.arm, release_table, release_tool,
+                                        in.release_via.back());
     std::vector<Eigen::Vector2d> via = {Eigen::Vector2d(grasp.pose.x_m, grasp.pose.y_m)};
     for (const auto& p : in.release_via) {
       if ((p - via.back()).norm() > 1e-2) via.push_back(p);
     }
-    if (!place.free) {
-      verdict(9, false,
-              fmt::format("no collision-free base pose at the edge of {}", release_table->name));
-    } else {
-      res.release_base_pose = place.pose;
-      res.release =
-          PlanNavigation(o, in.map, base, via, place.pose, &grasp.pose.yaw_rad, t, "release");
-      t += res.release.duration_s;
-      verdict(9, res.release.collision_free, res.release.message);
-      const ArmStep reach = arm_phase(10, place, release_tool, "release point");
-      ArmStep r =
-          MakeArmStep(12, "release", base, arm, place.pose, reach.q.back(), reach.q.back(), 1, t);
-      r.duration_s = 1.0;  // gripper opening
-      t += r.duration_s;
-      const bool on_table = PolygonContains(release_table->polygon, res.release_point_m.head<2>());
+    if (place.free) res.release_base_pose = place.pose;
+    run.Drive(9, via, place, release_table, &grasp.pose.yaw_rad, "release", &res.release);
+    if (place.free) {
+      const ArmStep reach = run.FoldOutAndReach(10, place, release_tool, "release point");
+      ArmStep r = run.Gripper(12, "release", place, reach);
+      const bool on_table = PolygonContains(release_table.polygon, res.release_point_m.head<2>());
       r.ok = reach.ok && on_table;
       r.detail = r.ok ? fmt::format("{} released on {} at ({:.2f}, {:.2f}, {:.3f})", in.object,
-                                    release_table->name, res.release_point_m.x(),
+                                    release_table.name, res.release_point_m.x(),
                                     res.release_point_m.y(), res.release_point_m.z())
                       : "release point not reached";
-      verdict(12, r.ok, r.detail);
-      res.arm_steps.push_back(r);
+      run.Record(r);
     }
   }
   // Steps never reached (after a failure) or not requested.
   for (auto& s : res.steps) {
     if (s.verdict.empty()) {
       s.verdict = "skipped";
-      s.detail = has_release || s.step < 9
+      s.detail = res.has_release || s.step < 9
                      ? fmt::format("not run after step {} failed", res.failed_step)
                      : "no release phase requested";
     }
@@ -603,8 +657,8 @@ MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const Mobile
   res.summary =
       res.passed
           ? fmt::format("mobile plan: pass ({}; {} steps, {:.1f} m driven, {:.1f} s)", in.object,
-                        has_release ? 12 : 8,
-                        res.approach.path_length_m + res.release.path_length_m, t)
+                        res.has_release ? 12 : 8,
+                        res.approach.path_length_m + res.release.path_length_m, run.t())
           : fmt::format("mobile plan: fail at step {} ({}): {}", res.failed_step,
                         res.steps[res.failed_step - 1].name, res.steps[res.failed_step - 1].detail);
   return res;

@@ -266,16 +266,10 @@ std::string BasicStepVerdict::Name() const {
   return fmt::format("task {} step {} {}", task, step, text);
 }
 
-ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
-                                        const SimulateOptions& simulate, const RobotModel& model,
-                                        const TaskProgram& program, const scene::Scene& scene) {
-  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
-  if (const auto why = simulate.Check(); !why.empty()) throw UsageError(why);
-  ProgramSimulationResult result;
-  result.model = model;
-  if (model.flange_from_tool.isApprox(Eigen::Isometry3d::Identity())) {
-    result.model.flange_from_tool.translation().z() += options.bare_arm_gripper_length_m;
-  }
+namespace {
+
+// `simulate` with the base where options.placement puts it.
+SimulateOptions PlacedBase(const ProgramSimOptions& options, const SimulateOptions& simulate) {
   SimulateOptions sim = simulate;
   if (options.placement == "thesis") {
     const Eigen::Isometry3d b = ThesisBasePlacement();
@@ -284,159 +278,170 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
     sim.base_z_m = b.translation().z();
     sim.base_yaw_deg = scene::Yaw(b) * 180.0 / M_PI;
   }
-  result.world_from_base = sim.WorldFromBase();
-  for (const auto& t : program.tasks) {
-    const std::string where =
-        fmt::format("{}: task {} ({} of '{}')", program.source, t.index, t.type, t.object);
-    scene.Require(t.object, where);
-    if (!t.target.empty()) scene.Require(t.target, where);
+  return sim;
+}
+
+// Objects the gripper may touch during `task`: its object and the supports of the object at the
+// pick (`now`) and at the place.
+std::vector<std::string> GripperIgnore(const ProgramSimOptions& options, const ProgramTask& task,
+                                       const scene::SceneObject& object, const scene::Scene& scene,
+                                       const PoseMap& now) {
+  const double contact = options.contact_tolerance_m + 1e-3;
+  std::vector<std::string> ignore{object.name};
+  if (!task.target.empty()) ignore.push_back(task.target);  // the support or container
+  for (const auto& o : scene.objects) {
+    if (o.name == object.name) continue;
+    if (ObjectDistance(object, now.at(object.name), o, now.at(o.name)) < contact ||
+        ObjectDistance(object, task.place, o, now.at(o.name)) < contact) {
+      ignore.push_back(o.name);
+    }
+  }
+  return ignore;
+}
+
+// The tool's path through the basic tasks, sampled every sample_period_s along trapezoidal
+// profiles, with the object poses in force: a new state after each release.
+class ToolPath {
+ public:
+  ToolPath(const ProgramSimOptions& options, const TaskProgram& program, const scene::Scene& scene)
+      : options_(options), states_(1) {
+    for (const auto& o : scene.objects) states_[0][o.name] = o.world_from_object;
+    // At rest above the first pick, in the transport plane.
+    p_ = Eigen::Vector3d(program.tasks.front().pick.translation().x(),
+                         program.tasks.front().pick.translation().y(), program.top_z_m);
+    Push(0.0);
   }
 
-  // Object poses in force; a new state after each release.
-  std::vector<PoseMap> states(1);
-  for (const auto& o : scene.objects) states[0][o.name] = o.world_from_object;
-  // Objects the gripper may touch during each task: the task's object and its supports at the
-  // pick and at the place.
-  std::vector<std::vector<std::string>> gripper_ignore(program.tasks.size());
+  // Runs basic task i of `task` (task number k, verdict number step) and returns what went
+  // wrong ("" when nothing).
+  std::string Run(size_t k, int step, const ProgramTask& task, size_t i,
+                  const scene::SceneObject& object) {
+    task_ = k;
+    step_ = step;
+    const task::BasicTask& b = task.basic[i];
+    switch (b.op) {
+      case task::BasicOp::kMoveXy: {
+        double yaw1 = yaw_;
+        // Turn to the place yaw on the way to the place, when a later Rot_z comes after the
+        // release (table 3.1's order).
+        if (options_.yaw_before_release && !carried_.empty()) {
+          for (size_t j = i + 1; j < task.basic.size(); ++j) {
+            if (task.basic[j].op == task::BasicOp::kRotZ) yaw1 = task.basic[j].yaw_rad;
+          }
+        }
+        Move(Eigen::Vector3d(b.x_m, b.y_m, p_.z()), yaw1);
+        return {};
+      }
+      case task::BasicOp::kMoveZ:
+        Move(Eigen::Vector3d(p_.x(), p_.y(), b.z_m), yaw_);
+        return {};
+      case task::BasicOp::kRotZ:
+        Move(p_, b.yaw_rad);
+        return {};
+      case task::BasicOp::kAttachObj:
+        return Attach(object);
+      case task::BasicOp::kDetachObj:
+        return Detach(object);
+    }
+    return {};
+  }
 
-  std::vector<Sample> samples;
-  // At rest above the first pick, in the transport plane.
-  Eigen::Vector3d p(program.tasks.front().pick.translation().x(),
-                    program.tasks.front().pick.translation().y(), program.top_z_m);
-  double yaw = 0.0, t = 0.0;
-  std::string carried;
-  Eigen::Isometry3d tool_from_carried = Eigen::Isometry3d::Identity();
-  size_t task_index = 0;
-  int step_index = -1;
-  auto push = [&](double time) {
+  const std::vector<Sample>& samples() const { return samples_; }
+  const std::vector<PoseMap>& states() const { return states_; }
+  double t() const { return t_; }
+
+ private:
+  void Push(double time) {
     Sample s;
     s.pose.t_s = time;
-    s.pose.position_m = p;
-    s.pose.orientation = Eigen::Quaterniond(ToolDownPose(p, yaw).linear());
-    s.step = step_index;
-    s.carried = carried;
-    s.world_from_carried = ToolDownPose(p, yaw) * tool_from_carried;
-    s.state = states.size() - 1;
-    s.task = task_index;
-    samples.push_back(s);
-  };
-  push(0.0);
-  auto move = [&](const Eigen::Vector3d& p1, double yaw1) {
-    const Eigen::Vector3d p0 = p;
-    const double yaw0 = yaw;
+    s.pose.position_m = p_;
+    s.pose.orientation = Eigen::Quaterniond(ToolDownPose(p_, yaw_).linear());
+    s.step = step_;
+    s.carried = carried_;
+    s.world_from_carried = ToolDownPose(p_, yaw_) * tool_from_carried_;
+    s.state = states_.size() - 1;
+    s.task = task_;
+    samples_.push_back(s);
+  }
+
+  void Move(const Eigen::Vector3d& p1, double yaw1) {
+    const Eigen::Vector3d p0 = p_;
+    const double yaw0 = yaw_;
     const double turn = std::remainder(yaw1 - yaw0, 2 * M_PI);
-    const TrapezoidProfile lin{(p1 - p0).norm(), options.speed_m_s, options.accel_m_s2};
-    const TrapezoidProfile rot{std::abs(turn), options.yaw_speed_rad_s, options.yaw_accel_rad_s2};
+    const TrapezoidProfile lin{(p1 - p0).norm(), options_.speed_m_s, options_.accel_m_s2};
+    const TrapezoidProfile rot{std::abs(turn), options_.yaw_speed_rad_s, options_.yaw_accel_rad_s2};
     const double tl = lin.Duration(), tr = rot.Duration();
     const double total = std::max(tl, tr);
     if (total <= 0) return;
-    const int n = static_cast<int>(std::ceil(total / options.sample_period_s - 1e-9));
+    const int n = static_cast<int>(std::ceil(total / options_.sample_period_s - 1e-9));
     for (int k = 1; k <= n; ++k) {
-      const double tk = std::min(total, k * options.sample_period_s);
+      const double tk = std::min(total, k * options_.sample_period_s);
       const double rl = tl > 0 ? lin.Position(tk * tl / total) / lin.length : 1.0;
       const double rr = tr > 0 ? rot.Position(tk * tr / total) / rot.length : 1.0;
-      p = p0 + rl * (p1 - p0);
-      yaw = yaw0 + rr * turn;
-      push(t + tk);
+      p_ = p0 + rl * (p1 - p0);
+      yaw_ = yaw0 + rr * turn;
+      Push(t_ + tk);
     }
-    p = p1;
-    yaw = yaw0 + turn;
-    t += total;
-  };
-
-  const double contact = options.contact_tolerance_m + 1e-3;
-  for (size_t k = 0; k < program.tasks.size(); ++k) {
-    const ProgramTask& task = program.tasks[k];
-    task_index = k;
-    const scene::SceneObject& object = scene.Require(task.object, program.source);
-    {
-      auto& ignore = gripper_ignore[k];
-      ignore.push_back(object.name);
-      if (!task.target.empty()) ignore.push_back(task.target);  // the support or container
-      const PoseMap& now = states.back();
-      for (const auto& o : scene.objects) {
-        if (o.name == object.name) continue;
-        if (ObjectDistance(object, now.at(object.name), o, now.at(o.name)) < contact ||
-            ObjectDistance(object, task.place, o, now.at(o.name)) < contact) {
-          ignore.push_back(o.name);
-        }
-      }
-    }
-    for (size_t i = 0; i < task.basic.size(); ++i) {
-      const task::BasicTask& b = task.basic[i];
-      BasicStepVerdict v;
-      v.task = task.index;
-      v.step = static_cast<int>(i + 1);
-      v.text = b.Text();
-      v.t_start_s = t;
-      v.first_waypoint = samples.size();
-      step_index = static_cast<int>(result.steps.size());
-      switch (b.op) {
-        case task::BasicOp::kMoveXy: {
-          double yaw1 = yaw;
-          // Turn to the place yaw on the way to the place, when a later Rot_z comes after the
-          // release (table 3.1's order).
-          if (options.yaw_before_release && !carried.empty()) {
-            for (size_t j = i + 1; j < task.basic.size(); ++j) {
-              if (task.basic[j].op == task::BasicOp::kRotZ) yaw1 = task.basic[j].yaw_rad;
-            }
-          }
-          move(Eigen::Vector3d(b.x_m, b.y_m, p.z()), yaw1);
-          break;
-        }
-        case task::BasicOp::kMoveZ:
-          move(Eigen::Vector3d(p.x(), p.y(), b.z_m), yaw);
-          break;
-        case task::BasicOp::kRotZ:
-          move(p, b.yaw_rad);
-          break;
-        case task::BasicOp::kAttachObj: {
-          const Eigen::Isometry3d& world_from_object = states.back().at(object.name);
-          const double d = (world_from_object.translation() - p).norm();
-          if (!carried.empty()) {
-            v.problem = fmt::format("the gripper already holds '{}'", carried);
-          } else if (d > options.attach_tolerance_m) {
-            v.problem = fmt::format(
-                "tool is {:.4f} m from the centre of '{}' (tolerance {:.4f} m): nothing to grasp",
-                d, object.name, options.attach_tolerance_m);
-          } else {
-            carried = object.name;
-            tool_from_carried = ToolDownPose(p, yaw).inverse() * world_from_object;
-          }
-          break;
-        }
-        case task::BasicOp::kDetachObj:
-          if (carried != object.name) {
-            v.problem = carried.empty()
-                            ? fmt::format("the gripper does not hold '{}'", object.name)
-                            : fmt::format("the gripper holds '{}', not '{}'", carried, object.name);
-          } else {
-            PoseMap next = states.back();
-            next[carried] = ToolDownPose(p, yaw) * tool_from_carried;
-            states.push_back(std::move(next));
-            carried.clear();
-            tool_from_carried = Eigen::Isometry3d::Identity();
-          }
-          break;
-      }
-      v.t_end_s = t;
-      v.end_waypoint = samples.size();
-      result.steps.push_back(std::move(v));
-    }
+    p_ = p1;
+    yaw_ = yaw0 + turn;
+    t_ += total;
   }
 
-  result.waypoints.reserve(samples.size());
-  for (const auto& s : samples) {
-    result.waypoints.push_back(s.pose);
-    result.carried.push_back(s.carried);
+  std::string Attach(const scene::SceneObject& object) {
+    const Eigen::Isometry3d& world_from_object = states_.back().at(object.name);
+    const double d = (world_from_object.translation() - p_).norm();
+    if (!carried_.empty()) return fmt::format("the gripper already holds '{}'", carried_);
+    if (d > options_.attach_tolerance_m) {
+      return fmt::format(
+          "tool is {:.4f} m from the centre of '{}' (tolerance {:.4f} m): nothing to grasp", d,
+          object.name, options_.attach_tolerance_m);
+    }
+    carried_ = object.name;
+    tool_from_carried_ = ToolDownPose(p_, yaw_).inverse() * world_from_object;
+    return {};
   }
-  SimulateOptions kinematic = sim;
-  kinematic.check_collisions = false;  // collisions below, against the moving scene
-  result.motion = SimulateTrajectory(kinematic, result.model, result.waypoints, nullptr);
 
-  // Per-waypoint problems with the scene in its state at that waypoint.
-  std::vector<std::string> problems(samples.size());
-  std::vector<double> carried_clearance(samples.size(), kInf), arm_clearance(samples.size(), kInf);
+  std::string Detach(const scene::SceneObject& object) {
+    if (carried_ != object.name) {
+      return carried_.empty()
+                 ? fmt::format("the gripper does not hold '{}'", object.name)
+                 : fmt::format("the gripper holds '{}', not '{}'", carried_, object.name);
+    }
+    PoseMap next = states_.back();
+    next[carried_] = ToolDownPose(p_, yaw_) * tool_from_carried_;
+    states_.push_back(std::move(next));
+    carried_.clear();
+    tool_from_carried_ = Eigen::Isometry3d::Identity();
+    return {};
+  }
+
+  const ProgramSimOptions& options_;
+  std::vector<PoseMap> states_;
+  std::vector<Sample> samples_;
+  Eigen::Vector3d p_;
+  double yaw_ = 0.0, t_ = 0.0;
+  std::string carried_;
+  Eigen::Isometry3d tool_from_carried_ = Eigen::Isometry3d::Identity();
+  size_t task_ = 0;
+  int step_ = -1;
+};
+
+// What is wrong at each waypoint, and the carried object's and the arm's clearances there.
+struct WaypointChecks {
+  std::vector<std::string> problems;
+  std::vector<double> carried_clearance, arm_clearance;
+};
+
+WaypointChecks CheckWaypoints(const ProgramSimOptions& options, const SimulateOptions& sim,
+                              const ProgramSimulationResult& result,
+                              const std::vector<Sample>& samples,
+                              const std::vector<PoseMap>& states,
+                              const std::vector<std::vector<std::string>>& gripper_ignore,
+                              const scene::Scene& scene) {
+  WaypointChecks c;
+  c.problems.resize(samples.size());
+  c.carried_clearance.assign(samples.size(), kInf);
+  c.arm_clearance.assign(samples.size(), kInf);
   scene::Scene current = scene;
   for (size_t w = 0; w < samples.size(); ++w) {
     const Sample& s = samples[w];
@@ -447,61 +452,124 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
       }
     }
     const StepVerdict& kv = result.motion.steps[w];
-    if (!kv.passed()) problems[w] = kv.problem;
-    if (!simulate.check_collisions) continue;
+    if (!kv.passed()) c.problems[w] = kv.problem;
+    if (!sim.check_collisions) continue;
     if (!s.carried.empty()) {
       const scene::SceneObject& held = *current.Find(s.carried);
       for (const auto& o : current.objects) {
         if (o.name == s.carried) continue;
         const double d = CarriedClearance(held, s.world_from_carried, o, o.world_from_object,
                                           options.contact_tolerance_m);
-        carried_clearance[w] = std::min(carried_clearance[w], d);
-        if (d <= -options.contact_tolerance_m && problems[w].empty()) {
-          problems[w] = fmt::format("carried '{}' collides with '{}' (penetration {:.4f} m)",
-                                    s.carried, o.name, -d);
+        c.carried_clearance[w] = std::min(c.carried_clearance[w], d);
+        if (d <= -options.contact_tolerance_m && c.problems[w].empty()) {
+          c.problems[w] = fmt::format("carried '{}' collides with '{}' (penetration {:.4f} m)",
+                                      s.carried, o.name, -d);
         }
       }
     }
     CollisionExemptions ex;
     if (!s.carried.empty()) ex.ignore.push_back(s.carried);
     ex.gripper_ignore = gripper_ignore[s.task];
-    arm_clearance[w] =
+    c.arm_clearance[w] =
         ArmClearance(result.model, result.world_from_base, result.motion.q[w], current, ex);
-    if (arm_clearance[w] < sim.collision_margin_m && problems[w].empty()) {
-      problems[w] = FindArmCollision(result.model, result.world_from_base, result.motion.q[w],
-                                     current, sim.collision_margin_m, ex)
-                        .value_or("arm too close to the scene");
+    if (c.arm_clearance[w] < sim.collision_margin_m && c.problems[w].empty()) {
+      c.problems[w] = FindArmCollision(result.model, result.world_from_base, result.motion.q[w],
+                                       current, sim.collision_margin_m, ex)
+                          .value_or("arm too close to the scene");
     }
   }
+  return c;
+}
 
-  for (size_t i = 0; i < result.steps.size(); ++i) {
-    BasicStepVerdict& v = result.steps[i];
+// Each step takes the smallest clearances and the first problem of its waypoints.
+void FoldIntoSteps(const WaypointChecks& c, const std::vector<Sample>& samples,
+                   ProgramSimulationResult* result) {
+  for (size_t i = 0; i < result->steps.size(); ++i) {
+    BasicStepVerdict& v = result->steps[i];
     // The start pose counts with the first step.
     const size_t first = i == 0 ? 0 : v.first_waypoint;
     v.carried_clearance_m = kInf;
     v.arm_clearance_m = kInf;
     for (size_t w = first; w < v.end_waypoint; ++w) {
-      v.carried_clearance_m = std::min(v.carried_clearance_m, carried_clearance[w]);
-      v.arm_clearance_m = std::min(v.arm_clearance_m, arm_clearance[w]);
-      if (v.problem.empty() && !problems[w].empty()) {
-        v.problem = fmt::format("at t={:.2f} s: {}", samples[w].pose.t_s, problems[w]);
+      v.carried_clearance_m = std::min(v.carried_clearance_m, c.carried_clearance[w]);
+      v.arm_clearance_m = std::min(v.arm_clearance_m, c.arm_clearance[w]);
+      if (v.problem.empty() && !c.problems[w].empty()) {
+        v.problem = fmt::format("at t={:.2f} s: {}", samples[w].pose.t_s, c.problems[w]);
       }
     }
-    if (!v.passed() && result.passed) {
-      result.passed = false;
-      result.failing_step = v.Name() + ": " + v.problem;
+    if (!v.passed() && result->passed) {
+      result->passed = false;
+      result->failing_step = v.Name() + ": " + v.problem;
     }
   }
-  result.final_poses = states.back();
+}
+
+}  // namespace
+
+ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
+                                        const SimulateOptions& simulate, const RobotModel& model,
+                                        const TaskProgram& program, const scene::Scene& scene) {
+  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = simulate.Check(); !why.empty()) throw UsageError(why);
+  for (const auto& t : program.tasks) {
+    const std::string where =
+        fmt::format("{}: task {} ({} of '{}')", program.source, t.index, t.type, t.object);
+    scene.Require(t.object, where);
+    if (!t.target.empty()) scene.Require(t.target, where);
+  }
+  ProgramSimulationResult result;
+  result.model = model;
+  if (model.flange_from_tool.isApprox(Eigen::Isometry3d::Identity())) {
+    result.model.flange_from_tool.translation().z() += options.bare_arm_gripper_length_m;
+  }
+  const SimulateOptions sim = PlacedBase(options, simulate);
+  result.world_from_base = sim.WorldFromBase();
+
+  // The tool path of every basic task, and what the gripper may touch in each task.
+  ToolPath path(options, program, scene);
+  std::vector<std::vector<std::string>> gripper_ignore;
+  for (size_t k = 0; k < program.tasks.size(); ++k) {
+    const ProgramTask& task = program.tasks[k];
+    const scene::SceneObject& object = scene.Require(task.object, program.source);
+    gripper_ignore.push_back(GripperIgnore(options, task, object, scene, path.states().back()));
+    for (size_t i = 0; i < task.basic.size(); ++i) {
+      BasicStepVerdict v;
+      v.task = task.index;
+      v.step = static_cast<int>(i + 1);
+      v.text = task.basic[i].Text();
+      v.t_start_s = path.t();
+      v.first_waypoint = path.samples().size();
+      v.problem = path.Run(k, static_cast<int>(result.steps.size()), task, i, object);
+      v.t_end_s = path.t();
+      v.end_waypoint = path.samples().size();
+      result.steps.push_back(std::move(v));
+    }
+  }
+  const std::vector<Sample>& samples = path.samples();
+  result.waypoints.reserve(samples.size());
+  for (const auto& s : samples) {
+    result.waypoints.push_back(s.pose);
+    result.carried.push_back(s.carried);
+  }
+
+  // The arm through the waypoints, then collisions against the scene as it is at each one.
+  SimulateOptions kinematic = sim;
+  kinematic.check_collisions = false;
+  result.motion = SimulateTrajectory(kinematic, result.model, result.waypoints, nullptr);
+  const WaypointChecks checks =
+      CheckWaypoints(options, sim, result, samples, path.states(), gripper_ignore, scene);
+  FoldIntoSteps(checks, samples, &result);
+  result.final_poses = path.states().back();
   size_t failed = 0;
   for (const auto& v : result.steps) failed += v.passed() ? 0 : 1;
   result.summary =
-      result.passed ? fmt::format(
-                          "{}: pass, {} tasks ({} basic tasks, {} waypoints, {:.1f} s) reachable, "
-                          "within limits and collision-free",
-                          model.name, program.tasks.size(), result.steps.size(), samples.size(), t)
-                    : fmt::format("{}: FAIL, {} of {} basic tasks fail; first: {}", model.name,
-                                  failed, result.steps.size(), result.failing_step);
+      result.passed
+          ? fmt::format(
+                "{}: pass, {} tasks ({} basic tasks, {} waypoints, {:.1f} s) reachable, "
+                "within limits and collision-free",
+                model.name, program.tasks.size(), result.steps.size(), samples.size(), path.t())
+          : fmt::format("{}: FAIL, {} of {} basic tasks fail; first: {}", model.name, failed,
+                        result.steps.size(), result.failing_step);
   return result;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -313,6 +314,147 @@ double ToolSphereClearance(const scene::Scene& scene, const Eigen::Vector3d& poi
   return best;
 }
 
+namespace {
+
+// The colliding runs of `before`, each widened by `pad` samples and then until its ends are
+// valid for the planner; merged where they overlap. Empty `*failure` unless a run reaches the
+// start or the end of the trajectory with no valid point beyond it.
+std::vector<std::pair<size_t, size_t>> CollidingSections(const RepairOptions& options,
+                                                         const Checker& check,
+                                                         const Samples& before, size_t pad,
+                                                         std::string* failure) {
+  const size_t n = before.u.size();
+  std::vector<std::pair<size_t, size_t>> sections;
+  auto where = [&](size_t k) {
+    return fmt::format("({:.3f}, {:.3f}, {:.3f}) m", before.p[k].x(), before.p[k].y(),
+                       before.p[k].z());
+  };
+  for (size_t i = 0; i < n;) {
+    if (!before.bad[i]) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < n && before.bad[j + 1]) ++j;
+    long a = static_cast<long>(i) - static_cast<long>(pad);
+    while (a >= 0 && !check.PlanValid(before.p[static_cast<size_t>(a)],
+                                      before.q[static_cast<size_t>(a)], options.plan_margin_m)) {
+      --a;
+    }
+    size_t b = j + pad;
+    while (b < n && !check.PlanValid(before.p[b], before.q[b], options.plan_margin_m)) ++b;
+    if (a < 0 || b >= n) {
+      const size_t end = a < 0 ? 0 : n - 1;
+      *failure = fmt::format(
+          "cannot repair: the trajectory {} in collision (collision from {} to {}; at its {} {}: "
+          "{}): no collision-free point {} it to plan from",
+          a < 0 ? "starts" : "ends", where(i), where(j), a < 0 ? "start" : "end", where(end),
+          check.Reason(before.p[end], before.q[end], options.plan_margin_m),
+          a < 0 ? "before" : "after");
+      return {};
+    }
+    if (!sections.empty() && static_cast<size_t>(a) <= sections.back().second) {
+      sections.back().second = std::max(sections.back().second, b);
+    } else {
+      sections.emplace_back(static_cast<size_t>(a), b);
+    }
+    i = j + 1;
+  }
+  return sections;
+}
+
+// The planner's box: every sample of the trajectory, grown by options.bounds_margin_m.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> PlanningBounds(const RepairOptions& options,
+                                                           const Samples& before) {
+  Eigen::Vector3d lo = before.p.front(), hi = before.p.front();
+  for (const auto& p : before.p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo.array() -= options.bounds_margin_m;
+  hi.array() += options.bounds_margin_m;
+  return {lo, hi};
+}
+
+// The planned path of `sec` (of `curve`, section number s), shortcut over its densified
+// vertices and refitted into `repaired`; on success the new curve, else nothing. Up to three
+// attempts, each with twice the plan margin of the one before.
+std::optional<nurbs::Curve> ReplanSection(const RepairOptions& options, const Checker& check,
+                                          const nurbs::Curve& curve, const nurbs::Curve& repaired,
+                                          const Eigen::VectorXd& q_hint, size_t s,
+                                          const std::pair<Eigen::Vector3d, Eigen::Vector3d>& box,
+                                          RepairedSection* sec) {
+  double margin = options.plan_margin_m;
+  for (int attempt = 1; attempt <= 3; ++attempt, margin *= 2) {
+    sec->attempts = attempt;
+    if (!check.PlanValid(sec->start_m, q_hint, margin) ||
+        !check.PlanValid(sec->end_m, q_hint, margin)) {
+      break;  // the ends do not clear a larger margin: no point in widening it
+    }
+    const uint64_t seed =
+        options.random_seed * 7919u + s * 104729u + static_cast<uint64_t>(attempt);
+    const auto planned =
+        Plan(options, check, sec->start_m, sec->end_m, box.first, box.second, q_hint, margin, seed);
+    if (planned.empty()) continue;
+    // Shortcut over the densified plan, so that the shortcuts may start and end between the
+    // planner's vertices; two more rounds over the densified shortcut path straighten its
+    // corners further.
+    auto dense = [&](const std::vector<Eigen::Vector3d>& path) {
+      return std::max(
+          2, static_cast<int>(std::ceil(PolylineLength(path) / options.resample_step_m)) + 1);
+    };
+    sec->path_m =
+        Shortcut(Resample(planned, dense(planned)), check, q_hint, margin, options.check_step_m);
+    for (int round = 0; round < 2; ++round) {
+      sec->path_m = Shortcut(Resample(sec->path_m, dense(sec->path_m)), check, q_hint, margin,
+                             options.check_step_m);
+    }
+    const double length = PolylineLength(sec->path_m);
+    const int p = curve.degree();
+    const int count =
+        std::max(p + 2, static_cast<int>(std::ceil(length / options.resample_step_m)) + 1);
+    nurbs::InterpolationOptions interp;
+    interp.degree = p;
+    interp.use_end_tangents = true;
+    interp.start_tangent = curve.Derivatives(sec->u_start, 1)[1].normalized() * length;
+    interp.end_tangent = curve.Derivatives(sec->u_end, 1)[1].normalized() * length;
+    const nurbs::Curve middle = Remapped(nurbs::Interpolate(interp, Resample(sec->path_m, count)),
+                                         sec->u_start, sec->u_end);
+    std::vector<nurbs::Curve> pieces;
+    if (sec->u_start > repaired.u_min() + 1e-12) {
+      pieces.push_back(nurbs::SplitCurve(repaired, sec->u_start).first);
+    }
+    pieces.push_back(middle);
+    if (sec->u_end < repaired.u_max() - 1e-12) {
+      pieces.push_back(nurbs::SplitCurve(repaired, sec->u_end).second);
+    }
+    nurbs::Curve candidate = nurbs::JoinCurves(pieces);
+    const Samples check_new =
+        RepairSample(candidate, sec->u_start, sec->u_end, options.check_step_m, check, q_hint,
+                     options.clearance_m);
+    if (std::find(check_new.bad.begin(), check_new.bad.end(), true) != check_new.bad.end()) {
+      continue;  // the refit cut a corner: plan again with a larger margin
+    }
+    sec->plan_margin_m = margin;
+    sec->length_after_m = candidate.ArcLength(sec->u_start, sec->u_end);
+    return candidate;
+  }
+  return std::nullopt;
+}
+
+// The result of a repair that failed: the trajectory as it was, and why.
+RepairResult FailedRepair(RepairResult result, const std::string& message,
+                          const traj::TrajectoryExportOptions& timing, const nurbs::Curve& curve) {
+  result.status = RepairStatus::kFailed;
+  result.message = message;
+  result.summary = "repair: FAIL, " + result.message;
+  result.trajectory = traj::ExportTrajectory(timing, curve);
+  result.min_clearance_after_m = result.min_clearance_before_m;
+  return result;
+}
+
+}  // namespace
+
 RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOptions& simulate,
                               const RobotModel& model, const nurbs::Curve& curve,
                               const traj::TrajectoryExportOptions& timing,
@@ -326,51 +468,11 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
   const Samples before = RepairSample(curve, curve.u_min(), curve.u_max(), options.check_step_m,
                                       check, model.Home(), options.clearance_m);
   result.min_clearance_before_m = *std::min_element(before.sphere.begin(), before.sphere.end());
-  const size_t n = before.u.size();
-  const double step = curve.Length() / static_cast<double>(n - 1);
+  const double step = curve.Length() / static_cast<double>(before.u.size() - 1);
   const size_t pad = static_cast<size_t>(std::ceil(options.padding_m / step));
-
-  // Colliding runs, widened by the padding and until their ends are valid for the planner.
-  std::vector<std::pair<size_t, size_t>> sections;
-  for (size_t i = 0; i < n;) {
-    if (!before.bad[i]) {
-      ++i;
-      continue;
-    }
-    size_t j = i;
-    while (j + 1 < n && before.bad[j + 1]) ++j;
-    auto where = [&](size_t k) {
-      return fmt::format("({:.3f}, {:.3f}, {:.3f}) m", before.p[k].x(), before.p[k].y(),
-                         before.p[k].z());
-    };
-    long a = static_cast<long>(i) - static_cast<long>(pad);
-    while (a >= 0 && !check.PlanValid(before.p[static_cast<size_t>(a)],
-                                      before.q[static_cast<size_t>(a)], options.plan_margin_m)) {
-      --a;
-    }
-    size_t b = j + pad;
-    while (b < n && !check.PlanValid(before.p[b], before.q[b], options.plan_margin_m)) ++b;
-    if (a < 0 || b >= n) {
-      result.status = RepairStatus::kFailed;
-      const size_t end = a < 0 ? 0 : n - 1;
-      result.message = fmt::format(
-          "cannot repair: the trajectory {} in collision (collision from {} to {}; at its {} {}: "
-          "{}): no collision-free point {} it to plan from",
-          a < 0 ? "starts" : "ends", where(i), where(j), a < 0 ? "start" : "end", where(end),
-          check.Reason(before.p[end], before.q[end], options.plan_margin_m),
-          a < 0 ? "before" : "after");
-      result.summary = "repair: FAIL, " + result.message;
-      result.trajectory = traj::ExportTrajectory(timing, curve);
-      result.min_clearance_after_m = result.min_clearance_before_m;
-      return result;
-    }
-    if (!sections.empty() && static_cast<size_t>(a) <= sections.back().second) {
-      sections.back().second = std::max(sections.back().second, b);
-    } else {
-      sections.emplace_back(static_cast<size_t>(a), b);
-    }
-    i = j + 1;
-  }
+  std::string failure;
+  const auto sections = CollidingSections(options, check, before, pad, &failure);
+  if (!failure.empty()) return FailedRepair(std::move(result), failure, timing, curve);
   if (sections.empty()) {
     result.status = RepairStatus::kUnchanged;
     result.trajectory = traj::ExportTrajectory(timing, curve);
@@ -381,14 +483,7 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
     return result;
   }
 
-  Eigen::Vector3d lo = before.p.front(), hi = before.p.front();
-  for (const auto& p : before.p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  lo.array() -= options.bounds_margin_m;
-  hi.array() += options.bounds_margin_m;
-
+  const auto box = PlanningBounds(options, before);
   nurbs::Curve repaired = curve;
   for (size_t s = 0; s < sections.size(); ++s) {
     const size_t a = sections[s].first, b = sections[s].second;
@@ -398,76 +493,18 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
     sec.start_m = before.p[a];
     sec.end_m = before.p[b];
     sec.length_before_m = curve.ArcLength(sec.u_start, sec.u_end);
-    bool done = false;
-    double margin = options.plan_margin_m;
-    for (int attempt = 1; attempt <= 3 && !done; ++attempt, margin *= 2) {
-      sec.attempts = attempt;
-      if (!check.PlanValid(sec.start_m, before.q[a], margin) ||
-          !check.PlanValid(sec.end_m, before.q[a], margin)) {
-        break;  // the ends do not clear a larger margin: no point in widening it
-      }
-      const uint64_t seed =
-          options.random_seed * 7919u + s * 104729u + static_cast<uint64_t>(attempt);
-      const auto planned =
-          Plan(options, check, sec.start_m, sec.end_m, lo, hi, before.q[a], margin, seed);
-      if (planned.empty()) continue;
-      // Shortcut over the densified plan, so that the shortcuts may start and end between the
-      // planner's vertices.
-      const int dense = std::max(
-          2, static_cast<int>(std::ceil(PolylineLength(planned) / options.resample_step_m)) + 1);
-      sec.path_m =
-          Shortcut(Resample(planned, dense), check, before.q[a], margin, options.check_step_m);
-      // Two more rounds over the densified shortcut path straighten its corners further.
-      for (int round = 0; round < 2; ++round) {
-        const int m = std::max(
-            2,
-            static_cast<int>(std::ceil(PolylineLength(sec.path_m) / options.resample_step_m)) + 1);
-        sec.path_m =
-            Shortcut(Resample(sec.path_m, m), check, before.q[a], margin, options.check_step_m);
-      }
-      const double length = PolylineLength(sec.path_m);
-      const int p = curve.degree();
-      const int count =
-          std::max(p + 2, static_cast<int>(std::ceil(length / options.resample_step_m)) + 1);
-      nurbs::InterpolationOptions interp;
-      interp.degree = p;
-      interp.use_end_tangents = true;
-      interp.start_tangent = curve.Derivatives(sec.u_start, 1)[1].normalized() * length;
-      interp.end_tangent = curve.Derivatives(sec.u_end, 1)[1].normalized() * length;
-      const nurbs::Curve middle =
-          Remapped(nurbs::Interpolate(interp, Resample(sec.path_m, count)), sec.u_start, sec.u_end);
-      std::vector<nurbs::Curve> pieces;
-      if (sec.u_start > repaired.u_min() + 1e-12) {
-        pieces.push_back(nurbs::SplitCurve(repaired, sec.u_start).first);
-      }
-      pieces.push_back(middle);
-      if (sec.u_end < repaired.u_max() - 1e-12) {
-        pieces.push_back(nurbs::SplitCurve(repaired, sec.u_end).second);
-      }
-      const nurbs::Curve candidate = nurbs::JoinCurves(pieces);
-      const Samples check_new =
-          RepairSample(candidate, sec.u_start, sec.u_end, options.check_step_m, check, before.q[a],
-                       options.clearance_m);
-      if (std::find(check_new.bad.begin(), check_new.bad.end(), true) != check_new.bad.end()) {
-        continue;  // the refit cut a corner: plan again with a larger margin
-      }
-      sec.plan_margin_m = margin;
-      sec.length_after_m = candidate.ArcLength(sec.u_start, sec.u_end);
-      repaired = candidate;
-      done = true;
+    auto candidate = ReplanSection(options, check, curve, repaired, before.q[a], s, box, &sec);
+    if (!candidate) {
+      return FailedRepair(
+          std::move(result),
+          fmt::format("cannot repair the collision between ({:.3f}, {:.3f}, {:.3f}) and ({:.3f}, "
+                      "{:.3f}, {:.3f}) m: RRT-Connect found no collision-free path within {} "
+                      "iterations",
+                      sec.start_m.x(), sec.start_m.y(), sec.start_m.z(), sec.end_m.x(),
+                      sec.end_m.y(), sec.end_m.z(), options.max_planner_iterations),
+          timing, curve);
     }
-    if (!done) {
-      result.status = RepairStatus::kFailed;
-      result.message = fmt::format(
-          "cannot repair the collision between ({:.3f}, {:.3f}, {:.3f}) and ({:.3f}, {:.3f}, "
-          "{:.3f}) m: RRT-Connect found no collision-free path within {} iterations",
-          sec.start_m.x(), sec.start_m.y(), sec.start_m.z(), sec.end_m.x(), sec.end_m.y(),
-          sec.end_m.z(), options.max_planner_iterations);
-      result.summary = "repair: FAIL, " + result.message;
-      result.trajectory = traj::ExportTrajectory(timing, curve);
-      result.min_clearance_after_m = result.min_clearance_before_m;
-      return result;
-    }
+    repaired = std::move(*candidate);
     result.sections.push_back(std::move(sec));
   }
   result.status = RepairStatus::kRepaired;
