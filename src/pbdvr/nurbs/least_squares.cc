@@ -100,10 +100,13 @@ double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, dou
   int local = -1;
   if (!span) span = &local;
   double u = u0;
-  double best = (EvaluateNear(curve, u, span) - q).norm();
+  // d[0] is C(u0) with Evaluate's arithmetic (the same basis recurrence and sums): no separate
+  // evaluation for the starting distance.
+  Eigen::Vector3d d[3];
+  DerivativesTo(curve, u, 2, d, span);
+  double best = (d[0] - q).norm();
   for (int it = 0; it < 12; ++it) {
-    Eigen::Vector3d d[3];
-    DerivativesTo(curve, u, 2, d, span);
+    if (it > 0) DerivativesTo(curve, u, 2, d, span);
     const Eigen::Vector3d diff = d[0] - q;
     const double f = d[1].dot(diff);
     const double fp = d[2].dot(diff) + d[1].squaredNorm();
