@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -217,10 +218,11 @@ double PerFrame(const GaussianMixtureHmm& model, const std::vector<Eigen::Matrix
 
 TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
   // Issue 14 part 2, seeds 1 to 10 (default options: thesis Q = 10, M = 2, 4 starts). The goal
-  // is 2% of the generating model's held-out log-likelihood per frame; measured here: mean gap
-  // 2.0%, worst 3.3% (seed 3); the single even start of before: mean 3.1%, worst 5.1%. With 12
-  // training sequences part of the gap is overfitting: on the training data the kept model
-  // scores at or above the generating one for most seeds.
+  // is 2% of the generating model's held-out log-likelihood per frame. Measured here: mean gap
+  // 1.55%, worst 2.45% (seed 4; 3 of 10 seeds above 2%); before the change-point start (start
+  // 1): mean 2.00%, worst 3.31%. Baum-Welch started from the generating model itself reaches a
+  // mean gap of 1.00% (worst 1.25%): that much is the overfitting of 12 sequences; the rest is
+  // search, as the seeds above 2% stop at a training likelihood below that run's.
   double total_gap = 0.0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const GaussianMixtureHmm truth = testing::RandomLeftRightGmm(10, 2, 3, seed);
@@ -233,13 +235,13 @@ TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
     const double ours = PerFrame(r.model, held_out), best = PerFrame(truth, held_out);
     const double gap = (best - ours) / std::abs(best);
     total_gap += gap;
-    EXPECT_LT(gap, 0.035) << "seed " << seed << ": " << ours << " vs " << best;
+    EXPECT_LT(gap, 0.0275) << "seed " << seed << ": " << ours << " vs " << best;
     // The kept run is the best of the starts and not below the segmental k-means start.
     EXPECT_GE(r.loglik_history.back(), r.start_loglik) << "seed " << seed;
     ASSERT_EQ(r.final_loglik_per_start.size(), static_cast<size_t>(opt.restarts));
     for (double f : r.final_loglik_per_start) EXPECT_LE(f, r.loglik_history.back());
   }
-  EXPECT_LT(total_gap / 10.0, 0.0215);
+  EXPECT_LT(total_gap / 10.0, 0.0165);
 }
 
 TEST(BaumWelch, StartsGiveTheSameBytesForAnyThreadCount) {
@@ -286,6 +288,68 @@ TEST(Init, SegmentTransmatCountsDurations) {
   EXPECT_EQ(a(2, 2), 1.0);
   EXPECT_EQ(a(0, 2), 0.0);
   EXPECT_EQ(a(1, 0), 0.0);
+}
+
+// Least total squared deviation from the run means over every way to cut `x` into q runs.
+double BruteForceCost(const Eigen::VectorXd& x, int q, Eigen::Index from = 0) {
+  const auto run_cost = [&](Eigen::Index a, Eigen::Index b) {
+    const Eigen::VectorXd r = x.segment(a, b - a);
+    return (r.array() - r.mean()).square().sum();
+  };
+  if (q == 1) return run_cost(from, x.size());
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index end = from + 1; end + (q - 1) <= x.size(); ++end) {
+    best = std::min(best, run_cost(from, end) + BruteForceCost(x, q - 1, end));
+  }
+  return best;
+}
+
+TEST(Init, ChangePointSegmentationIsTheBestPiecewiseConstantFit) {
+  Rng rng(21);
+  for (int rep = 0; rep < 10; ++rep) {
+    const int q = 2 + rep % 3;
+    Eigen::MatrixXd x(14 + rep, 1);
+    for (Eigen::Index t = 0; t < x.rows(); ++t)
+      x(t, 0) = rng.Normal(0.0, 1.0) + (t > 6 ? 3.0 : 0.0);
+    const internal::Segmentation seg =
+        internal::ChangePointSegmentation({x}, q, Eigen::RowVectorXd::Ones(1));
+    ASSERT_EQ(seg.size(), 1u);
+    ASSERT_EQ(seg[0].size(), static_cast<size_t>(x.rows()));
+    EXPECT_EQ(seg[0].front(), 0);
+    EXPECT_EQ(seg[0].back(), q - 1);
+    double cost = 0.0;
+    for (int j = 0; j < q; ++j) {
+      std::vector<double> run;
+      for (size_t t = 0; t < seg[0].size(); ++t) {
+        if (t > 0) EXPECT_TRUE(seg[0][t] == seg[0][t - 1] || seg[0][t] == seg[0][t - 1] + 1);
+        if (seg[0][t] == j) run.push_back(x(static_cast<Eigen::Index>(t), 0));
+      }
+      ASSERT_FALSE(run.empty()) << "state " << j;
+      const double mean = std::accumulate(run.begin(), run.end(), 0.0) / run.size();
+      for (double v : run) cost += (v - mean) * (v - mean);
+    }
+    EXPECT_NEAR(cost, BruteForceCost(x.col(0), q), 1e-9) << "rep " << rep;
+  }
+  // A rest at the end (most frames) takes one state; the moving start gets the others.
+  Eigen::MatrixXd ramp(100, 2);
+  for (Eigen::Index t = 0; t < 100; ++t) {
+    ramp(t, 0) = static_cast<double>(std::min<Eigen::Index>(t, 20));
+    ramp(t, 1) = 0.0;
+  }
+  const internal::Segmentation seg =
+      internal::ChangePointSegmentation({ramp}, 5, Eigen::RowVectorXd::Ones(2));
+  EXPECT_EQ(seg[0][20], 4);
+  EXPECT_LT(seg[0][15], 4);
+  // Long sequences are cut on a coarser grid of candidate boundaries, still one run per state.
+  const Eigen::MatrixXd long_seq = Eigen::MatrixXd::Random(4500, 1);
+  const internal::Segmentation coarse =
+      internal::ChangePointSegmentation({long_seq}, 10, Eigen::RowVectorXd::Ones(1));
+  EXPECT_EQ(coarse[0].front(), 0);
+  EXPECT_EQ(coarse[0].back(), 9);
+  for (size_t t = 1; t < coarse[0].size(); ++t) {
+    EXPECT_LE(coarse[0][t] - coarse[0][t - 1], 1);
+    EXPECT_GE(coarse[0][t], coarse[0][t - 1]);
+  }
 }
 
 TEST(Init, RandomSegmentationsVisitEveryStateInOrder) {

@@ -13,6 +13,9 @@ namespace {
 // Segmental k-means converges in a handful of rounds; the cap only guards against a
 // segmentation that keeps flipping between two equally good ones.
 constexpr int kMaxSegmentalRounds = 10;
+// Candidate run boundaries per sequence in ChangePointSegmentation (longer sequences are cut at
+// multiples of a block of frames): bounds its cost to about Q * 2e6 operations per sequence.
+constexpr Eigen::Index kMaxChangePoints = 2000;
 
 // The frames of every state under a segmentation.
 std::vector<Eigen::MatrixXd> FramesPerState(const std::vector<Eigen::MatrixXd>& sequences,
@@ -134,6 +137,65 @@ Segmentation RandomSegmentation(const std::vector<Eigen::MatrixXd>& sequences, i
       const Eigen::Index end = std::clamp<Eigen::Index>(
           static_cast<Eigen::Index>(std::lround(edge)), t + 1, s.rows() - (q - 1 - j));
       for (; t < end; ++t) states[static_cast<size_t>(t)] = j;
+    }
+    seg.push_back(std::move(states));
+  }
+  return seg;
+}
+
+Segmentation ChangePointSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states,
+                                     const Eigen::RowVectorXd& scale) {
+  const int q = num_states;
+  const Eigen::RowVectorXd inv = scale.cwiseMax(1e-300).cwiseInverse().cwiseSqrt();
+  Segmentation seg;
+  for (const auto& s : sequences) {
+    const Eigen::Index n = s.rows();
+    // Runs start at multiples of `block` frames, so that a long sequence costs
+    // O(Q kMaxChangePoints^2) rather than O(Q T^2); every run still has >= 1 frame.
+    const Eigen::Index block = std::max<Eigen::Index>(
+        1, std::min<Eigen::Index>((n + kMaxChangePoints - 1) / kMaxChangePoints, n / q));
+    std::vector<Eigen::Index> at;  // candidate run boundaries, 0 .. n
+    for (Eigen::Index t = 0; t < n; t += block) at.push_back(t);
+    at.push_back(n);
+    const auto p = static_cast<Eigen::Index>(at.size()) - 1;
+    // Prefix sums of the scaled frames and of their squared norms: the cost of run [a, b) is
+    // sum |x|^2 - |sum x|^2 / (b - a).
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(n + 1, s.cols());
+    Eigen::VectorXd sq = Eigen::VectorXd::Zero(n + 1);
+    for (Eigen::Index t = 0; t < n; ++t) {
+      const Eigen::RowVectorXd x = s.row(t).cwiseProduct(inv);
+      sum.row(t + 1) = sum.row(t) + x;
+      sq(t + 1) = sq(t) + x.squaredNorm();
+    }
+    const auto cost = [&](Eigen::Index i, Eigen::Index k) {
+      const Eigen::Index a = at[static_cast<size_t>(i)], b = at[static_cast<size_t>(k)];
+      return sq(b) - sq(a) - (sum.row(b) - sum.row(a)).squaredNorm() / static_cast<double>(b - a);
+    };
+    // best(j, k): least cost of the frames before at[k] in j + 1 runs; cut(j, k): the index of
+    // the boundary where the last of them starts.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    Eigen::MatrixXd best = Eigen::MatrixXd::Constant(q, p + 1, kInf);
+    Eigen::MatrixXi cut = Eigen::MatrixXi::Zero(q, p + 1);
+    for (Eigen::Index k = 1; k <= p; ++k) best(0, k) = cost(0, k);
+    for (int j = 1; j < q; ++j) {
+      for (Eigen::Index k = j + 1; k <= p; ++k) {
+        for (Eigen::Index i = j; i < k; ++i) {
+          const double c = best(j - 1, i) + cost(i, k);
+          if (c < best(j, k)) {
+            best(j, k) = c;
+            cut(j, k) = static_cast<int>(i);
+          }
+        }
+      }
+    }
+    std::vector<int> states(static_cast<size_t>(n));
+    Eigen::Index end = p;
+    for (int j = q - 1; j >= 0; --j) {
+      const Eigen::Index begin = j == 0 ? 0 : cut(j, end);
+      for (Eigen::Index t = at[static_cast<size_t>(begin)]; t < at[static_cast<size_t>(end)]; ++t) {
+        states[static_cast<size_t>(t)] = j;
+      }
+      end = begin;
     }
     seg.push_back(std::move(states));
   }

@@ -37,6 +37,15 @@ Segmentation EvenSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int
 Segmentation RandomSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states,
                                 Rng& rng);
 
+// Every sequence cut on its own into Q consecutive runs (each >= 1 frame) that minimise the
+// sum over runs of the squared deviations from the run's mean, each dimension divided by
+// `scale` (its pooled variance): the optimal piecewise-constant fit (Bellman's dynamic
+// programme, O(Q T^2) per sequence; beyond 2000 frames runs start at multiples of a block of
+// frames). Where a sequence moves fast it gets short runs and where it rests (typically its
+// end) one long run, so states follow the data rather than the clock.
+Segmentation ChangePointSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states,
+                                     const Eigen::RowVectorXd& scale);
+
 // Transition matrix and prior from a segmentation (see above).
 Eigen::MatrixXd SegmentTransmat(Topology topology, int num_states, int max_jump,
                                 const Segmentation& segmentation);

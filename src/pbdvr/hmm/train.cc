@@ -51,9 +51,8 @@ void CheckSequences(const std::vector<Matrix>& sequences, int min_length, const 
   }
 }
 
-// Effective variance floor per dimension (train.h).
-Eigen::RowVectorXd VarianceFloor(const HmmTrainOptions& options,
-                                 const std::vector<Eigen::MatrixXd>& sequences) {
+// Variance of every dimension over all training frames.
+Eigen::RowVectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& sequences) {
   const Eigen::Index dim = sequences[0].cols();
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(dim), sq = sum;
   double n = 0.0;
@@ -67,8 +66,29 @@ Eigen::RowVectorXd VarianceFloor(const HmmTrainOptions& options,
     }
   }
   const Eigen::RowVectorXd mean = sum / n;
-  const Eigen::RowVectorXd var = (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0);
-  return (options.relative_variance_floor * var).cwiseMax(options.variance_floor);
+  return (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0);
+}
+
+// Noise variance of every dimension from first differences, E[(o_t+1 - o_t)^2] / 2: for a
+// signal that moves slowly against its noise (many frames per state) this is the within-state
+// variance, which the pooled variance overstates along the directions the data travels.
+Eigen::RowVectorXd DifferenceVariance(const std::vector<Eigen::MatrixXd>& sequences) {
+  Eigen::RowVectorXd sq = Eigen::RowVectorXd::Zero(sequences[0].cols());
+  double n = 0.0;
+  for (const auto& s : sequences) {
+    for (Eigen::Index t = 1; t < s.rows(); ++t) {
+      sq += (s.row(t) - s.row(t - 1)).cwiseAbs2();
+      n += 1.0;
+    }
+  }
+  return n > 0.0 ? Eigen::RowVectorXd(sq / (2.0 * n)) : Eigen::RowVectorXd(sq);
+}
+
+// Effective variance floor per dimension (train.h).
+Eigen::RowVectorXd VarianceFloor(const HmmTrainOptions& options,
+                                 const std::vector<Eigen::MatrixXd>& sequences) {
+  return (options.relative_variance_floor * PooledVariance(sequences))
+      .cwiseMax(options.variance_floor);
 }
 
 int SegmentState(Eigen::Index t, Eigen::Index length, int num_states) {
@@ -327,6 +347,7 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
   if (std::string why = options.Check(); !why.empty()) Fail("HMM training: {}", why);
   CheckSequences(sequences, options.num_states, "HMM training");
   const Eigen::RowVectorXd floor = VarianceFloor(options, sequences);
+  const Eigen::RowVectorXd noise = DifferenceVariance(sequences).cwiseMax(floor);
   const auto starts = static_cast<size_t>(options.restarts);
   std::vector<internal::Start> start(starts);
   std::vector<GmmTrainResult> runs(starts);
@@ -334,8 +355,9 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
     // Each start has its own stream, so it is the same whatever thread runs it.
     Rng rng = Rng::Derive(options.random_seed, r);
     internal::Segmentation seg =
-        r == 0 ? internal::EvenSegmentation(sequences, options.num_states)
-               : internal::RandomSegmentation(sequences, options.num_states, rng);
+        r == 0   ? internal::EvenSegmentation(sequences, options.num_states)
+        : r == 1 ? internal::ChangePointSegmentation(sequences, options.num_states, noise)
+                 : internal::RandomSegmentation(sequences, options.num_states, rng);
     start[r] = internal::SegmentalKMeans(options, sequences, std::move(seg), floor, rng.NextU64());
     runs[r] = IterateBaumWelch<GmmTrainResult>(
         options, start[r].model,

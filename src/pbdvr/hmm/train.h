@@ -5,13 +5,16 @@
 // P(O_k | lambda)).
 //
 // Initialisation (several starts, init.h): start 0 segments each sequence evenly over the Q
-// states (frame t of a T-frame sequence goes to state floor(t Q / T)), starts 1 .. restarts-1
-// cut each sequence into Q runs of random lengths; each start is refined by segmental k-means
-// (k-means mixtures per state, duration-informed transitions from the segment counts, Viterbi
-// re-segmentation until it settles) and then trained by Baum-Welch. The run with the highest
-// final training likelihood is kept (ties: the lowest start), and never one below the training
-// likelihood of the segmental k-means start of start 0 (that start itself is returned then).
-// Starts run in parallel (pbdvr::ParallelFor); each has its own seed, so the result does not
+// states (frame t of a T-frame sequence goes to state floor(t Q / T)); start 1 cuts each
+// sequence into the Q runs of the best piecewise-constant fit (change points; each dimension
+// weighted by its noise variance E[(o_t+1 - o_t)^2] / 2), so that a sequence's long rest at its
+// end does not take most of the states as it does under the even split; starts 2 ..
+// restarts-1 cut each sequence into Q runs of random lengths; each start is refined by segmental
+// k-means (k-means mixtures per state, duration-informed transitions from the segment counts,
+// Viterbi re-segmentation until it settles) and then trained by Baum-Welch. The run with the
+// highest final training likelihood is kept (ties: the lowest start), and never one below the
+// training likelihood of the segmental k-means start of start 0 (that start itself is returned
+// then). Starts run in parallel (pbdvr::ParallelFor); each has its own seed, so the result does not
 // depend on the thread count. Discrete models start from the per-state symbol counts of the
 // even split.
 //
