@@ -170,7 +170,14 @@ TEST(Selection, ThesisModeRejectsTheWigglyDemoOnVariedRoutes) {
   // three random routes x data seeds 1..10, keeping the runs whose demo 5 drew at least three
   // wiggles (a Poisson process: some seeds draw 0-2 and that demo is then hardly wiggly).
   // Goal: rejected at least as often as the thesis's 94%. (Measured with 4 Baum-Welch starts:
-  // 29 of 33 with the code words in norm order, 32 in non-DC-energy order.)
+  // 29 of 33 with the code words in norm order, 32 in non-DC-energy order.) Over the report's
+  // 12 routes x 25 seeds (1 start) the thesis mode rejects demo 5 in 261 of 300 runs (87.0%):
+  // 25 of 29 runs with no wiggle (its wiggle displacement is then 0.7 mm RMS, the tremor alone,
+  // medians: a smooth demo, rejected by chance), 25 of 32 with one (4.4 mm), 27 of 47 with two
+  // (6.5 mm), 184 of 192 with three or more (95.8%). Scoring each demo leave-one-out (HMM
+  // trained on the other four) gives 267 of 300, so the demo's own share of the training does
+  // not explain the misses; nor does the variance floor (1e-2 or 3e-2 of the pooled variance:
+  // 254 and 257 of 300).
   int runs = 0, rejected = 0;
   for (int shape = 0; shape < 6; ++shape) {
     const auto via = synth::Ch4RouteShape(shape);
