@@ -36,6 +36,19 @@ TEST(Csv, ErrorsNameFileLineAndColumn) {
   EXPECT_THROW(ParseCsv("a\n1.5\n", "i.csv").Integer(0, 0), Error);
 }
 
+// Lines without quotes take a direct split; a quoted line the character loop. Both must give
+// the same fields, trimming, empty fields and line numbers.
+TEST(Csv, PlainAndQuotedLinesSplitAlike) {
+  const auto t = ParseCsv("a,b,c\n 1 ,\t2,3\r\n,,\n\"1\",\" 2\",3\nx\"y,b, c\n4,5,6", "p.csv");
+  ASSERT_EQ(t.num_rows(), 5u);
+  EXPECT_EQ(t.rows[0], (std::vector<std::string>{"1", "2", "3"}));
+  EXPECT_EQ(t.rows[1], (std::vector<std::string>{"", "", ""}));
+  EXPECT_EQ(t.rows[2], (std::vector<std::string>{"1", " 2", "3"}));
+  EXPECT_EQ(t.rows[3], (std::vector<std::string>{"x\"y", "b", "c"}));
+  EXPECT_EQ(t.rows[4], (std::vector<std::string>{"4", "5", "6"}));
+  EXPECT_EQ(t.lines, (std::vector<long>{2, 3, 4, 5, 6}));
+}
+
 TEST(Csv, NumbersRoundTripExactly) {
   for (double v : {0.1, 1.0 / 3.0, -2.5e-12, 123456789.125, 1e300}) {
     std::ostringstream ss;

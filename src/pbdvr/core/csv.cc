@@ -1,5 +1,6 @@
 #include "pbdvr/core/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -23,8 +24,26 @@ std::string_view Trim(std::string_view s) {
 // Splits one logical record starting at `pos`; advances pos past its newline. Quoted fields may
 // span lines; `line` counts the newlines consumed.
 std::vector<std::string> SplitRecord(std::string_view text, size_t& pos, long& line,
-                                     const std::string& source) {
+                                     const std::string& source, size_t expected_fields) {
   std::vector<std::string> fields;
+  fields.reserve(expected_fields);
+  // Fast path for the common line without quotes or NUL bytes: split on commas directly (the
+  // character loop below gives the same fields for it, one append at a time).
+  const size_t eol = std::min(text.find('\n', pos), text.size());
+  const std::string_view raw = text.substr(pos, eol - pos);
+  if (raw.find('"') == std::string_view::npos &&
+      std::char_traits<char>::find(raw.data(), raw.size(), '\0') == nullptr) {
+    for (size_t b = 0;;) {
+      const size_t comma = raw.find(',', b);
+      fields.emplace_back(
+          Trim(raw.substr(b, comma == std::string_view::npos ? raw.size() - b : comma - b)));
+      if (comma == std::string_view::npos) break;
+      b = comma + 1;
+    }
+    pos = eol < text.size() ? eol + 1 : eol;
+    if (eol < text.size()) ++line;
+    return fields;
+  }
   std::string field;
   bool quoted = false, was_quoted = false;
   const long start_line = line;
@@ -138,7 +157,7 @@ CsvTable ParseCsv(std::string_view text, std::string source) {
       continue;
     }
     pos = start;
-    auto fields = SplitRecord(text, pos, line, t.source);
+    auto fields = SplitRecord(text, pos, line, t.source, have_header ? t.header.size() : 0);
     if (!have_header) {
       for (auto& f : fields) {
         if (f.empty()) pbdvr::FailAt(t.source, this_line, "", "empty column name in header");

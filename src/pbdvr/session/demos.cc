@@ -129,18 +129,24 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
   if (t.num_rows() == 0) Fail("{}: no samples (header only)", path);
   std::map<int64_t, size_t> slot;
   std::vector<Demonstration> demos;
+  int64_t last_id = -1;  // rows come grouped by demo: the map is searched once per group
+  size_t last_slot = 0;
   for (size_t r = 0; r < t.num_rows(); ++r) {
     const int64_t id = t.Integer(r, c_demo);
     if (id < 0 || id > 1'000'000'000) t.FailAt(r, c_demo, "demo id must be 0..1e9");
-    auto it = slot.find(id);
-    if (it == slot.end()) {
-      it = slot.emplace(id, demos.size()).first;
-      Demonstration d;
-      d.source = path;
-      d.index = static_cast<int>(id);
-      demos.push_back(std::move(d));
+    if (id != last_id) {
+      auto it = slot.find(id);
+      if (it == slot.end()) {
+        it = slot.emplace(id, demos.size()).first;
+        Demonstration d;
+        d.source = path;
+        d.index = static_cast<int>(id);
+        demos.push_back(std::move(d));
+      }
+      last_id = id;
+      last_slot = it->second;
     }
-    Demonstration& d = demos[it->second];
+    Demonstration& d = demos[last_slot];
     const double time =
         c_t >= 0 ? t.Number(r, c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
     if (!d.t_s.empty() && time <= d.t_s.back()) {
