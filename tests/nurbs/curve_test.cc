@@ -8,6 +8,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/curve_distances.h"
 #include "test_curves.h"
 
 namespace pbdvr::nurbs {
@@ -189,6 +190,17 @@ TEST(Curve, ClosestPointMatchesBruteForce) {
   const Curve circle = FullCircle(1.0);
   EXPECT_NEAR(circle.DistanceTo({3, 4, 0}), 4.0, 1e-10);
   EXPECT_NEAR(circle.DistanceTo({0.3, 0.4, 0}), 0.5, 1e-10);
+}
+
+TEST(Curve, BatchDistancesEqualOneByOne) {
+  const Curve c = RandomCurve(3, 9, 78);
+  Rng rng(6);
+  Points qs;
+  for (int t = 0; t < 150; ++t) qs.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0.3);
+  const std::vector<double> batch = DistancesTo(c, qs);
+  ASSERT_EQ(batch.size(), qs.size());
+  for (size_t i = 0; i < qs.size(); ++i) EXPECT_EQ(batch[i], c.DistanceTo(qs[i])) << i;
+  EXPECT_TRUE(DistancesTo(c, {}).empty());
 }
 
 TEST(Curve, EqualArcLengthSampling) {

@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/curve_distances.h"
 
 namespace pbdvr::nurbs {
 namespace {
@@ -55,44 +57,85 @@ double IntegrateOverSpans(const Curve& c, double u0, double u1, F&& f) {
 
 }  // namespace
 
-double Curve::ClosestParameter(const Point& q, double* distance) const {
-  // Coarse search over every span, then Newton on f(u) = C'(u).(C(u) - q) (P&T 6.1).
-  const auto breaks = Breaks(*this);
-  const int per_span = std::max(8, 4 * degree_);
-  std::vector<std::pair<double, double>> candidates;  // (squared distance, u)
+namespace {
+
+// The coarse-search samples of ClosestParameter: they do not depend on the query point, so a
+// batch of queries evaluates them once.
+struct CoarseSamples {
+  std::vector<double> u;
+  Points p;
+};
+
+CoarseSamples CoarseSearchSamples(const Curve& c) {
+  const auto breaks = Breaks(c);
+  const int per_span = std::max(8, 4 * c.degree());
+  CoarseSamples s;
   for (size_t k = 0; k + 1 < breaks.size(); ++k) {
     for (int i = 0; i <= per_span; ++i) {
       const double u = breaks[k] + (breaks[k + 1] - breaks[k]) * i / per_span;
-      candidates.emplace_back((Evaluate(u) - q).squaredNorm(), u);
+      s.u.push_back(u);
+      s.p.push_back(c.Evaluate(u));
     }
+  }
+  return s;
+}
+
+double ClosestParameterFrom(const Curve& curve, const CoarseSamples& samples, const Point& q,
+                            double* distance) {
+  std::vector<std::pair<double, double>> candidates;  // (squared distance, u)
+  candidates.reserve(samples.u.size());
+  for (size_t i = 0; i < samples.u.size(); ++i) {
+    candidates.emplace_back((samples.p[i] - q).squaredNorm(), samples.u[i]);
   }
   const size_t keep = std::min<size_t>(3, candidates.size());
   std::partial_sort(candidates.begin(), candidates.begin() + keep, candidates.end());
+  const double u_min = curve.u_min(), u_max = curve.u_max();
   double best_u = candidates[0].second, best_d2 = candidates[0].first;
   for (size_t c = 0; c < keep; ++c) {
     double u = candidates[c].second;
     for (int it = 0; it < 30; ++it) {
-      const auto d = Derivatives(u, 2);
+      const auto d = curve.Derivatives(u, 2);
       const Eigen::Vector3d diff = d[0] - q;
       const double f = d[1].dot(diff);
       const double fp = d[2].dot(diff) + d[1].squaredNorm();
       if (std::abs(fp) < 1e-300) break;
-      double next = std::clamp(u - f / fp, u_min(), u_max());
+      double next = std::clamp(u - f / fp, u_min, u_max);
       const double step = std::abs(next - u);
       u = next;
-      if (step < 1e-14 * (u_max() - u_min())) break;
+      if (step < 1e-14 * (u_max - u_min)) break;
     }
-    const double d2 = (Evaluate(u) - q).squaredNorm();
+    const double d2 = (curve.Evaluate(u) - q).squaredNorm();
     if (d2 < best_d2) best_d2 = d2, best_u = u;
   }
   if (distance) *distance = std::sqrt(best_d2);
   return best_u;
 }
 
+}  // namespace
+
+double Curve::ClosestParameter(const Point& q, double* distance) const {
+  // Coarse search over every span, then Newton on f(u) = C'(u).(C(u) - q) (P&T 6.1).
+  return ClosestParameterFrom(*this, CoarseSearchSamples(*this), q, distance);
+}
+
 double Curve::DistanceTo(const Point& q) const {
   double d = 0.0;
   ClosestParameter(q, &d);
   return d;
+}
+
+std::vector<double> DistancesTo(const Curve& curve, const Points& qs) {
+  std::vector<double> out(qs.size());
+  if (qs.empty()) return out;
+  const CoarseSamples samples = CoarseSearchSamples(curve);
+  // Each query on its own (the same bits as DistanceTo), chunks of them over the cores.
+  constexpr size_t kChunk = 64;
+  ParallelFor((qs.size() + kChunk - 1) / kChunk, [&](size_t chunk) {
+    for (size_t i = chunk * kChunk; i < std::min(qs.size(), (chunk + 1) * kChunk); ++i) {
+      ClosestParameterFrom(curve, samples, qs[i], &out[i]);
+    }
+  });
+  return out;
 }
 
 double Curve::ArcLength(double u0, double u1) const {

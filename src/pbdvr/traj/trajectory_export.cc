@@ -9,6 +9,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/nurbs/curve_distances.h"
 #include "pbdvr/nurbs/curve_io.h"
 
 namespace pbdvr::traj {
@@ -167,12 +168,14 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
     out.waypoints.push_back(w);
   }
   if (!demo_points.empty()) {
-    double worst = 0.0;
+    nurbs::Points in_frame;
+    in_frame.reserve(demo_points.size());
     for (const auto& q : demo_points) {
       if (!q.allFinite()) Fail("trajectory: a demonstration point is not finite");
-      const nurbs::Point qf = frame_from_curve ? nurbs::Point(*frame_from_curve * q) : q;
-      worst = std::max(worst, c.DistanceTo(qf));
+      in_frame.push_back(frame_from_curve ? nurbs::Point(*frame_from_curve * q) : q);
     }
+    double worst = 0.0;
+    for (double d : nurbs::DistancesTo(c, in_frame)) worst = std::max(worst, d);
     out.max_deviation_m = worst;
   }
   out.message = "ok";
