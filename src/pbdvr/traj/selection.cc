@@ -1,13 +1,16 @@
 #include "pbdvr/traj/selection.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/signal/spectral_symbols.h"
 #include "pbdvr/traj/cluster.h"
@@ -52,6 +55,50 @@ std::vector<Eigen::MatrixXd> ThesisObservations(const signal::SpectralSymbolsRes
     out.push_back(std::move(o));
   }
   return out;
+}
+
+// Trains one cluster's HMM, scores its members and selects the n best (sel.cluster is set).
+void ScoreCluster(const SelectionOptions& options, const FeatureOptions& features,
+                  const signal::SpectralSymbolsResult& symbols,
+                  const std::vector<Eigen::MatrixXd>& thesis_obs, const std::vector<int>& alphabet,
+                  const std::vector<int>& idx, ClusterSelection& sel) {
+  std::vector<double> scores(idx.size());
+  if (options.mode == "discrete") {
+    std::vector<Eigen::MatrixXi> seqs;
+    for (int i : idx) seqs.push_back(symbols.symbols[i]);
+    const hmm::DiscreteTrainResult fit = hmm::TrainDiscreteHmm(features.hmm, seqs, alphabet);
+    for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);
+    sel.convergence = fit.loglik_history;
+    sel.iterations = fit.iterations;
+    sel.converged = fit.status == hmm::TrainStatus::kConverged;
+    sel.message = fit.summary;
+  } else {
+    std::vector<Eigen::MatrixXd> seqs;
+    for (int i : idx) seqs.push_back(options.mode == "thesis" ? thesis_obs[i] : symbols.spectra[i]);
+    const hmm::GmmTrainResult fit = hmm::TrainGmmHmm(features.hmm, seqs);
+    for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);
+    sel.convergence = fit.loglik_history;
+    sel.iterations = fit.iterations;
+    sel.converged = fit.status == hmm::TrainStatus::kConverged;
+    sel.message = fit.summary;
+  }
+  for (size_t k = 0; k < idx.size(); ++k) {
+    if (std::isnan(scores[k])) {
+      Fail("cluster {}: the log-likelihood of demonstration {} is not a number", sel.cluster,
+           idx[k]);
+    }
+  }
+  // Best first; equal scores keep input order so the choice is reproducible.
+  std::vector<size_t> order(idx.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return scores[a] > scores[b]; });
+  for (size_t r = 0; r < order.size(); ++r) {
+    sel.members.push_back(idx[order[r]]);
+    sel.loglik.push_back(scores[order[r]]);
+    sel.selected.push_back(static_cast<int>(r) < options.num_selected);
+  }
+  sel.trained = true;
 }
 
 }  // namespace
@@ -113,63 +160,37 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   const std::vector<Eigen::MatrixXd> thesis_obs =
       options.mode == "thesis" ? ThesisObservations(symbols) : std::vector<Eigen::MatrixXd>{};
 
+  // One HMM per cluster, the clusters spread over the cores (each one's restarts take the
+  // threads left idle); every cluster fills its own slot, so the result does not depend on
+  // the thread count, and the first failing cluster's error is the one reported.
+  result.clusters.resize(members.size());
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<size_t> done{0};
+  if (on_cluster) on_cluster(0, members.size());
+  // Discrete training draws its own progress line, which only the calling thread may do.
+  const int threads = options.mode == "discrete" ? 1 : 0;
+  ParallelFor(
+      members.size(),
+      [&](size_t c) {
+        ClusterSelection& sel = result.clusters[c];
+        sel.cluster = static_cast<int>(c) + 1;
+        const std::vector<int>& idx = members[c];
+        if (static_cast<int>(idx.size()) < options.num_selected) {
+          sel.members = idx;
+          sel.selected.assign(idx.size(), true);
+          sel.message = fmt::format("{} demonstration(s), fewer than n = {}: selection skipped",
+                                    idx.size(), options.num_selected);
+        } else {
+          ScoreCluster(options, features, symbols, thesis_obs, alphabet, idx, sel);
+        }
+        const size_t finished = ++done;
+        if (on_cluster && std::this_thread::get_id() == caller && finished < members.size()) {
+          on_cluster(finished, members.size());
+        }
+      },
+      threads);
   int trained = 0, skipped = 0;
-  for (size_t c = 0; c < members.size(); ++c) {
-    if (on_cluster) on_cluster(c, members.size());
-    ClusterSelection sel;
-    sel.cluster = static_cast<int>(c) + 1;
-    const std::vector<int>& idx = members[c];
-    if (static_cast<int>(idx.size()) < options.num_selected) {
-      sel.members = idx;
-      sel.selected.assign(idx.size(), true);
-      sel.message = fmt::format("{} demonstration(s), fewer than n = {}: selection skipped",
-                                idx.size(), options.num_selected);
-      ++skipped;
-      result.clusters.push_back(std::move(sel));
-      continue;
-    }
-    std::vector<double> scores(idx.size());
-    if (options.mode == "discrete") {
-      std::vector<Eigen::MatrixXi> seqs;
-      for (int i : idx) seqs.push_back(symbols.symbols[i]);
-      const hmm::DiscreteTrainResult fit = hmm::TrainDiscreteHmm(features.hmm, seqs, alphabet);
-      for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);
-      sel.convergence = fit.loglik_history;
-      sel.iterations = fit.iterations;
-      sel.converged = fit.status == hmm::TrainStatus::kConverged;
-      sel.message = fit.summary;
-    } else {
-      std::vector<Eigen::MatrixXd> seqs;
-      for (int i : idx) {
-        seqs.push_back(options.mode == "thesis" ? thesis_obs[i] : symbols.spectra[i]);
-      }
-      const hmm::GmmTrainResult fit = hmm::TrainGmmHmm(features.hmm, seqs);
-      for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);
-      sel.convergence = fit.loglik_history;
-      sel.iterations = fit.iterations;
-      sel.converged = fit.status == hmm::TrainStatus::kConverged;
-      sel.message = fit.summary;
-    }
-    for (size_t k = 0; k < idx.size(); ++k) {
-      if (std::isnan(scores[k])) {
-        Fail("cluster {}: the log-likelihood of demonstration {} is not a number", sel.cluster,
-             idx[k]);
-      }
-    }
-    // Best first; equal scores keep input order so the choice is reproducible.
-    std::vector<size_t> order(idx.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return scores[a] > scores[b]; });
-    for (size_t r = 0; r < order.size(); ++r) {
-      sel.members.push_back(idx[order[r]]);
-      sel.loglik.push_back(scores[order[r]]);
-      sel.selected.push_back(static_cast<int>(r) < options.num_selected);
-    }
-    sel.trained = true;
-    ++trained;
-    result.clusters.push_back(std::move(sel));
-  }
+  for (const auto& sel : result.clusters) ++(sel.trained ? trained : skipped);
   if (on_cluster) on_cluster(members.size(), members.size());
   result.summary = fmt::format(
       "{} mode: {} frames per demo, codebooks of {} code words; {} cluster(s) trained, {} "
