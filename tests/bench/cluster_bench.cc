@@ -4,8 +4,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
+#include "pbdvr/session/demos.h"
 #include "pbdvr/synth/ch4_learning.h"
 #include "pbdvr/synth/motion.h"
 #include "pbdvr/traj/learn.h"
@@ -88,8 +91,21 @@ void BM_DtwMatrix150x200(benchmark::State& state) {
   SetDefaultThreads(0);
 }
 
+// Reading the demonstrations CSV of `pbdvr cluster` (1,500 x 200 samples, ~11 MB): in the
+// whole command it costs more CPU than the distance matrix.
+void BM_ReadDemosCsv1500x200(benchmark::State& state) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "pbdvr_cluster_bench_demos.csv").string();
+  session::WriteDemonstrationsCsv(path, Demos1500(), {});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(session::LoadDemonstrations(std::vector<std::string>{path}, {}));
+  }
+  std::filesystem::remove(path);
+}
+
 BENCHMARK(BM_Eq41Matrix1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AverageLink1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadDemosCsv1500x200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterStage1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DtwMatrix150x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
