@@ -43,6 +43,18 @@ void OptionBinding::Resolve() {
   }
 }
 
+void Flags::Bind(CLI::App* cmd) {
+  if (binding_) Fail("Flags::Bind called twice");
+  binding_ = std::make_unique<OptionBinding>(cmd, &registry);
+}
+
+void Flags::Resolve() {
+  binding_->Resolve();
+  for (const auto& check : checks_) {
+    if (std::string why = check(); !why.empty()) throw UsageError(why);
+  }
+}
+
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description) {
   for (CLI::App* existing : app.get_subcommands([](CLI::App*) { return true; })) {
     if (existing->get_name() == name) return existing;

@@ -1,6 +1,7 @@
 #pragma once
 // Glue between the options registry and CLI11, shared by every command group.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -19,8 +20,8 @@ struct Context {
 };
 
 // Adds `--config FILE` (repeatable) and one `--<section>.<name>` flag (plus aliases) per
-// registry field to `cmd`, each with its comment and default in --help. Call Resolve() first
-// thing in the command's callback: it applies the config files, then the flags given.
+// registry field to `cmd`, each with its comment and default in --help; Resolve() applies the
+// config files, then the flags given. Commands use it through Flags (below).
 class OptionBinding {
  public:
   OptionBinding(CLI::App* cmd, OptionRegistry* registry);
@@ -33,23 +34,66 @@ class OptionBinding {
   std::vector<std::pair<std::string, std::string>> flags_;  // key, value in command-line order
 };
 
-// A command's State derives from StageFlags<Options> to get one stage's Options bound to its
-// flags: Bind() describes the options (Options::Describe) and adds the flags; Resolve(), first
-// thing in the callback, applies config files and flags and then Options::Check() (a failed
-// check is a usage error).
-template <typename Options>
-struct StageFlags {
-  Options options;
-  OptionRegistry registry;
-  std::unique_ptr<OptionBinding> binding;
+// The one way a command binds the library's Options to its flags. A command's State derives
+// from StageFlags<Options> (its main stage in `options`) and names every other Options it
+// takes, each with its section, in the order --help and the resolved config list them:
+//
+//   struct State : StageFlags<task::ProgramOptions> {
+//     scene::GraspOptions grasp;
+//     std::string in, out;  // plain arguments stay CLI11 options
+//   };
+//   st->Add(st->grasp, "grasp");              // --grasp.* flags, [grasp] keys, grasp.Check()
+//   st->Alias("grasp.snap_fixture", "snap");  // --snap, short for --grasp.snap_fixture
+//   st->Add(st->options, "program");
+//   st->Bind(cmd);                            // --config and the flags, placed in --help here
+//   cmd->callback([st] { st->Resolve(); ... });
+//
+// Resolve(), first thing in the callback, applies config files, then the flags given, then
+// every Check() in the order added (a failed check is a usage error). With one Options,
+// `st->Bind(cmd, "section")` adds `options` and binds in one call.
+class Flags {
+ public:
+  Flags() = default;
+  Flags(const Flags&) = delete;  // the bound flags and checks point into this object
+  Flags& operator=(const Flags&) = delete;
 
-  void Bind(CLI::App* cmd, std::string_view section) {
+  // Describes `options` (Options::Describe) under `section` and runs its Check() on Resolve().
+  // `options` must outlive this object (it is a member of the same State).
+  template <typename Options>
+  void Add(Options& options, std::string_view section) {
     options.Describe(registry, section);
-    binding = std::make_unique<OptionBinding>(cmd, &registry);
+    AddCheck([&options] { return options.Check(); });
   }
-  void Resolve() {
-    binding->Resolve();
-    if (std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  // The same for Options that name their own sections (`Describe(OptionRegistry&)`).
+  template <typename Options>
+  void Add(Options& options) {
+    options.Describe(registry);
+    AddCheck([&options] { return options.Check(); });
+  }
+  // A check run on Resolve() after the checks added before it: empty when valid, else the
+  // usage error.
+  void AddCheck(std::function<std::string()> check) { checks_.push_back(std::move(check)); }
+  // A short flag name for an existing key: `--states` for `hmm.states`.
+  void Alias(std::string_view key, std::string_view alias) { registry.Alias(key, alias); }
+  // Adds --config and one flag per registered field to `cmd`; call after every Add and Alias.
+  void Bind(CLI::App* cmd);
+  void Resolve();
+
+  OptionRegistry registry;  // every field added, for ResolvedConfig
+
+ private:
+  std::unique_ptr<OptionBinding> binding_;
+  std::vector<std::function<std::string()>> checks_;
+};
+
+template <typename Options>
+struct StageFlags : Flags {
+  Options options;
+
+  using Flags::Bind;
+  void Bind(CLI::App* cmd, std::string_view section) {
+    Add(options, section);
+    Flags::Bind(cmd);
   }
 };
 

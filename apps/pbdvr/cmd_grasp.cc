@@ -162,9 +162,9 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
     cmd->add_option("POSTURES", st->in, "labelled postures CSV")->required();
     cmd->add_option("-o,--output", st->out, "model JSON to write")->required();
     st->angles.Add(cmd);
-    st->options.Describe(st->registry, "grasp");
-    st->registry.Alias("grasp.features", "features");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->options, "grasp");
+    st->Alias("grasp.features", "features");
+    st->Bind(cmd);
     cmd->callback([st] {
       st->Resolve();
       const TaxonomyFile taxonomy = LoadTaxonomy(st->options.taxonomy_file);
@@ -204,14 +204,13 @@ void AddCommands_grasp(CLI::App& app, Context& ctx) {
     cmd->add_flag("--no-heuristics", st->no_heuristics,
                   "nearest-neighbour ranking only (the thesis's ablation)");
     st->angles.Add(cmd);
-    st->train_options.Describe(st->registry, "grasp");
-    st->options.Describe(st->registry, "classify");
-    st->registry.Alias("grasp.features", "features");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->train_options, "grasp");
+    st->Add(st->options, "classify");
+    st->Alias("grasp.features", "features");
+    st->Bind(cmd);
     cmd->callback([st] {
-      st->binding->Resolve();
+      st->Resolve();
       if (st->no_heuristics) st->options.use_heuristics = false;
-      if (auto why = st->train_options.Check(); !why.empty()) throw UsageError(why);
       const TaxonomyFile taxonomy = LoadTaxonomy(st->train_options.taxonomy_file);
       const GraspModel model = LoadModelOrTrain(st->train, st->train_options, taxonomy, st->angles);
       const PostureSet test = ReadPosturesCsv(st->test, st->angles.Read(&model.taxonomy));
