@@ -75,29 +75,21 @@ void AddExecute(CLI::App& app, Context& ctx) {
               "(--server.time_scale 100 runs the robot 100 times faster than real time.)",
               "Ctrl-C halts the robot. Exit 0 when the program ran to its end, 1 when it failed "
               "in\nsimulation (nothing is sent) or was halted.");
-  struct State {
+  struct State : StageFlags<bridge::ExecuteOptions> {
     std::string input, robot = "puma560", scene_path, server;
     robot::SimulateOptions simulate;
     robot::ProgramSimOptions program;
-    bridge::ExecuteOptions execute;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("PROGRAM", st->input, "task program JSON (pbdvr tasks)")->required();
   cmd->add_option("--robot-server", st->server, "HOST:PORT of the robot server")->required();
   cmd->add_option("--robot", st->robot, "robot model the program is simulated on");
   cmd->add_option("--scene", st->scene_path, "scene JSON (default: the program's workspace)");
-  st->simulate.Describe(st->registry, "simulate");
-  st->program.Describe(st->registry, "program");
-  st->execute.Describe(st->registry, "execute");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->simulate, "simulate");
+  st->Add(st->program, "program");
+  st->Bind(cmd, "execute");
   cmd->callback([st, &ctx] {
-    st->binding->Resolve();
-    for (const std::string& why :
-         {st->simulate.Check(), st->program.Check(), st->execute.Check()}) {
-      if (!why.empty()) throw UsageError(why);
-    }
+    st->Resolve();
     const auto [host, port] = bridge::ParseHostPort(st->server);
     const Json input = ReadJsonFile(st->input);
     if (!robot::IsTaskProgram(input))
@@ -112,7 +104,7 @@ void AddExecute(CLI::App& app, Context& ctx) {
     }
     bridge::BridgeClient client(host, port);
     CatchSignals();
-    const auto r = bridge::ExecuteProgram(st->execute, client, sim, g_signalled);
+    const auto r = bridge::ExecuteProgram(st->options, client, sim, g_signalled);
     if (!r.completed) {
       fmt::print(stderr, "pbdvr: execute: stopped ({}) after {} trajectories\n",
                  r.final_state.value("stopped_by", "?"), r.trajectories_sent);

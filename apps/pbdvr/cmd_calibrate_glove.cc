@@ -18,14 +18,11 @@ namespace pbdvr::cli {
 
 void AddCommands_calibrate_glove(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(app, "calibrate", "Calibrate devices");
-  struct State {
+  struct State : StageFlags<capture::GloveCalibrationOptions> {
     std::string port, out;
     int sensors = 0;
     bool overwrite = false;
-    capture::GloveCalibrationOptions options;
-    devices::CyberGloveOptions glove;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
+    devices::CyberGloveOptions glove;  // from --glove-sensors, checked once it is set
   };
   auto st = std::make_shared<State>();
   auto* cmd = group->add_subcommand(
@@ -36,8 +33,7 @@ void AddCommands_calibrate_glove(CLI::App& app, Context& ctx) {
   cmd->add_option("--glove-sensors", st->sensors, "expected glove sensors, 18 or 22");
   cmd->add_option("-o,--output", st->out, "calibration JSON to write")->required();
   cmd->add_flag("--overwrite", st->overwrite, "replace an existing calibration file");
-  st->options.Describe(st->registry, "calibrate");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Bind(cmd, "calibrate");
   SetExamples(cmd,
               {"pbdvr emulate cyberglove --link glove --postures --duration 12 & sleep 1; "
                "pbdvr calibrate glove --glove glove -o me.json"},
@@ -45,8 +41,7 @@ void AddCommands_calibrate_glove(CLI::App& app, Context& ctx) {
               "held. The emulator's --postures holds them for 1.5 s each, this command's "
               "settle_s + hold_s (docs/capture.md).");
   cmd->callback([st] {
-    st->binding->Resolve();
-    if (const std::string p = st->options.Check(); !p.empty()) throw UsageError(p);
+    st->Resolve();
     if (std::filesystem::exists(st->out) && !st->overwrite) {
       Fail("{}: already exists (use --overwrite to replace it)", st->out);
     }

@@ -33,20 +33,15 @@ void AddCommands_calibrate_registration(CLI::App& app, Context& ctx) {
        "--registration.max_rms_residual_m 0.002 -o checked.json"},
       "Exit status 1 also when the RMS residual exceeds registration.max_rms_residual_m (the "
       "file\nis written). `pbdvr grasping` and `pbdvr tasks` take the result with --registration.");
-  struct State {
+  struct State : StageFlags<hand::RegistrationOptions> {
     std::string in, out;
-    hand::RegistrationOptions options;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("POINTS", st->in, "point pairs CSV")->required();
   cmd->add_option("-o,--output", st->out, "registration JSON to write")->required();
-  st->options.Describe(st->registry, "registration");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Bind(cmd, "registration");
   cmd->callback([st, &ctx] {
-    st->binding->Resolve();
-    if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+    st->Resolve();
     const auto result = hand::RegisterTransmitter(st->options, hand::ReadPointPairs(st->in));
     WriteFileAtomic(st->out, hand::RegistrationToJsonText(result));
     if (result.status != hand::RegistrationResult::Status::kOk) {

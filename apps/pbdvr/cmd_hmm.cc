@@ -72,10 +72,7 @@ struct ModelAndSequences {
 std::string LoglikText(double v) { return std::isfinite(v) ? FormatNumber(v) : "-inf"; }
 
 void AddTrain(CLI::App* group) {
-  struct State {
-    hmm::HmmTrainOptions options;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
+  struct State : StageFlags<hmm::HmmTrainOptions> {
     std::string sequences, output, convergence, emission = "gmm";
   };
   auto st = std::make_shared<State>();
@@ -88,12 +85,12 @@ void AddTrain(CLI::App* group) {
                "ergodic --seed 2 --convergence convergence.csv -o ergodic.json"},
               "datasets/examples/sequences.csv: 12 demonstrations of ch4-exp4 as seq,x,y,z "
               "(datasets/README.md).");
-  st->options.Describe(st->registry, "hmm");
-  st->registry.Alias("hmm.states", "states");
-  st->registry.Alias("hmm.mixtures", "mixtures");
-  st->registry.Alias("hmm.topology", "topology");
-  st->registry.Alias("hmm.random_seed", "seed");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->options, "hmm");
+  st->Alias("hmm.states", "states");
+  st->Alias("hmm.mixtures", "mixtures");
+  st->Alias("hmm.topology", "topology");
+  st->Alias("hmm.random_seed", "seed");
+  st->Bind(cmd);
   cmd->add_option("--sequences", st->sequences, "sequences CSV: seq,o1,o2,... (one row per step)")
       ->required();
   cmd->add_option("-o,--output", st->output, "model JSON to write")->required();
@@ -104,8 +101,7 @@ void AddTrain(CLI::App* group) {
   cmd->add_option("--convergence", st->convergence,
                   "also write iteration,loglik (total log-likelihood per iteration) to this CSV");
   cmd->callback([st] {
-    st->binding->Resolve();
-    if (std::string why = st->options.Check(); !why.empty()) throw UsageError(why);
+    st->Resolve();
     const hmm::SequenceSet set = hmm::ReadSequencesCsv(st->sequences);
     // Checked here too so that the message names the sequence by its label and line.
     for (size_t k = 0; k < set.sequences.size(); ++k) {

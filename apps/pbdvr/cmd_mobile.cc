@@ -57,13 +57,10 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
               "Via CSV: header x,y (m, world frame); the first approach point is the start "
               "position.\nWrites plan.json (format in datasets/README.md \"Mobile plans\"); a "
               "failed plan writes\nnothing unless --write-failed.");
-  struct State {
+  struct State : StageFlags<robot::MobilePlanOptions> {
     std::string map, via, object, release_via, release_table, release_region, out;
     std::string base = "nomad200";
     bool write_failed = false;
-    robot::MobilePlanOptions options;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("--map", st->map, "floor-plan map JSON, or a bundled map name (two_rooms)")
@@ -77,11 +74,9 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
   cmd->add_option("--base", st->base, "mobile base model (nomad200) or file");
   cmd->add_flag("--write-failed", st->write_failed, "write plan.json also when the plan fails");
   cmd->add_option("-o,--output", st->out, "plan JSON to write")->required();
-  st->options.Describe(st->registry, "mobile");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Bind(cmd, "mobile");
   cmd->callback([st, &ctx] {
-    st->binding->Resolve();
-    if (const auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+    st->Resolve();
     if (!st->release_table.empty() && !st->release_region.empty()) {
       throw UsageError("give --release-table or --release-region, not both");
     }

@@ -23,14 +23,11 @@ void AddCommands_models(CLI::App& app, Context& ctx) {
       "",
       "Joint values in degrees (metres for prismatic joints), default: mid-range of the "
       "limits.\nWrites the model as JSON with -o (link frames base_from_link_0..n then the tool).");
-  struct State {
+  struct State : StageFlags<robot::UrdfOptions> {
     std::string robot, out;
     std::vector<double> q_deg;
     double closure = 0.0;
     double spread_deg = 0.0;
-    robot::UrdfOptions urdf;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("ROBOT", st->robot, "robot name, model file (.json, .urdf) or ARM+GRIPPER")
@@ -41,14 +38,12 @@ void AddCommands_models(CLI::App& app, Context& ctx) {
   CLI::Option* spread_flag = cmd->add_option("--spread-deg", st->spread_deg,
                                              "Barrett spread, deg (default: the gripper's)");
   cmd->add_option("-o,--output", st->out, "model JSON to write");
-  st->urdf.Describe(st->registry, "urdf");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Bind(cmd, "urdf");
   cmd->callback([st, spread_flag, &ctx] {
-    st->binding->Resolve();
-    if (const std::string why = st->urdf.Check(); !why.empty()) throw UsageError(why);
+    st->Resolve();
     const bool is_urdf = st->robot.size() > 5 && st->robot.ends_with(".urdf");
     const robot::RobotModel model =
-        is_urdf ? robot::LoadUrdfRobot(st->robot, st->urdf) : robot::LoadRobotModel(st->robot);
+        is_urdf ? robot::LoadUrdfRobot(st->robot, st->options) : robot::LoadRobotModel(st->robot);
     Eigen::VectorXd q = model.Home();
     if (!st->q_deg.empty()) {
       if (static_cast<int>(st->q_deg.size()) != model.dof()) {

@@ -64,14 +64,11 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
       "gripper (program.bare_arm_gripper_length_m).\nPosition-only trajectory waypoints are "
       "followed with the tool pointing down; a pregrasp\nplan (pbdvr grasp pregrasp) with the "
       "demonstrated hand orientation (tool z into the palm).");
-  struct State {
+  struct State : StageFlags<robot::SimulateOptions> {
     std::string input, robot = "puma560", scene_path, out;
     bool repair = false;
-    robot::SimulateOptions options;
     robot::ProgramSimOptions program;
     robot::RepairOptions repair_options;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
   };
   auto st = std::make_shared<State>();
   cmd->add_option("INPUT", st->input, "robot-ready trajectory, task program or pregrasp plan JSON")
@@ -83,16 +80,12 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
   cmd->add_flag("--repair", st->repair,
                 "replan colliding sections of the trajectory and write repaired_trajectory.json");
   cmd->add_option("-o,--output", st->out, "output folder")->required();
-  st->options.Describe(st->registry, "simulate");
-  st->program.Describe(st->registry, "program");
-  st->repair_options.Describe(st->registry, "repair");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->options, "simulate");
+  st->Add(st->program, "program");
+  st->Add(st->repair_options, "repair");
+  st->Bind(cmd);
   cmd->callback([st, &ctx] {
-    st->binding->Resolve();
-    for (const std::string& why :
-         {st->options.Check(), st->program.Check(), st->repair_options.Check()}) {
-      if (!why.empty()) throw UsageError(why);
-    }
+    st->Resolve();
     const robot::RobotModel model = robot::LoadRobotModel(st->robot);
     const Json input = ReadJsonFile(st->input);
     std::optional<scene::Scene> scene;

@@ -40,13 +40,11 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
         {"pbdvr synth ch3-exp1 --seed 1 -o c1.db",
          "pbdvr grasping c1.db --scene datasets/scenes/ch3-exp1.json --recompute -o c1_grasps.db"},
         "A session that already has grasp events keeps them unless --recompute.");
-    struct State {
+    struct State : Flags {
       std::string in, out, scene, registration;
       bool recompute = false, overwrite = false;
       hand::HandModelOptions hand;
       scene::GraspOptions grasp;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     cmd->add_option("SESSION", st->in, "session file")->required();
@@ -56,14 +54,11 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
                     "registration.json overriding the session's world_from_transmitter");
     cmd->add_flag("--recompute", st->recompute, "recompute even if the session has grasp events");
     cmd->add_flag("--overwrite", st->overwrite, "replace an existing output");
-    st->hand.Describe(st->registry, "hand");
-    st->grasp.Describe(st->registry, "grasp");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->hand, "hand");
+    st->Add(st->grasp, "grasp");
+    st->Bind(cmd);
     cmd->callback([st] {
-      st->binding->Resolve();
-      for (const std::string& why : {st->hand.Check(), st->grasp.Check()}) {
-        if (!why.empty()) throw UsageError(why);
-      }
+      st->Resolve();
       if (std::filesystem::exists(st->out) && !st->overwrite) {
         Fail("{}: exists (use --overwrite to replace it)", st->out);
       }
@@ -117,15 +112,13 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
                  "program2.json"},
                 "Writes program.txt beside program.json. Exit status 1 also when an operation "
                 "could not be\ninterpreted (the program is written, status \"incomplete\").");
-    struct State {
+    struct State : Flags {
       std::string in, out, listing, scene, workspace, registration;
       bool recompute = false;
       hand::HandModelOptions hand;
       scene::GraspOptions grasp;
       task::RecognitionOptions recognition;
       task::ProgramOptions program;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     cmd->add_option("SESSION", st->in, "session file")->required();
@@ -139,18 +132,14 @@ void AddCommands_tasks(CLI::App& app, Context& ctx) {
                     "registration.json overriding the session's world_from_transmitter");
     cmd->add_flag("--recompute", st->recompute,
                   "recompute grasping even if the session has grasp events");
-    st->hand.Describe(st->registry, "hand");
-    st->grasp.Describe(st->registry, "grasp");
-    st->registry.Alias("grasp.snap_fixture", "snap");
-    st->recognition.Describe(st->registry, "recognition");
-    st->program.Describe(st->registry, "program");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->hand, "hand");
+    st->Add(st->grasp, "grasp");
+    st->Alias("grasp.snap_fixture", "snap");
+    st->Add(st->recognition, "recognition");
+    st->Add(st->program, "program");
+    st->Bind(cmd);
     cmd->callback([st, &ctx] {
-      st->binding->Resolve();
-      for (const std::string& why :
-           {st->hand.Check(), st->grasp.Check(), st->recognition.Check(), st->program.Check()}) {
-        if (!why.empty()) throw UsageError(why);
-      }
+      st->Resolve();
       task::LoadOptions load;
       load.scene_path = st->scene;
       load.recompute = st->recompute;

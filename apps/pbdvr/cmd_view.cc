@@ -16,21 +16,16 @@ namespace pbdvr::cli {
 namespace {
 namespace fs = std::filesystem;
 
-struct ViewState {
+struct ViewState : Flags {
   std::vector<std::string> inputs;
   int port = 0;
   std::string host = "127.0.0.1", export_path, scene, robot;
   bool no_open = false, edit = false;
   viewer::ViewOptions view;
   traj::TrajectoryExportOptions trajectory;
-  OptionRegistry registry;
-  std::unique_ptr<OptionBinding> binding;
 };
 
 void CheckArguments(const ViewState& st) {
-  for (const std::string& why : {st.view.Check(), st.trajectory.Check()}) {
-    if (!why.empty()) throw UsageError(why);
-  }
   if (st.edit && !st.export_path.empty())
     throw UsageError("--edit needs the server: drop --export");
   if (!st.export_path.empty() && fs::is_directory(st.export_path)) {
@@ -58,7 +53,7 @@ void AddEditing(Json& doc, const viewer::EditTarget& target, const std::string& 
 }
 
 void Run(ViewState& st) {
-  st.binding->Resolve();
+  st.Resolve();
   st.view.scene_path = st.scene;
   st.view.robot = st.robot;
   CheckArguments(st);
@@ -130,9 +125,9 @@ void AddCommands_view(CLI::App& app, Context& ctx) {
   cmd->add_option("--robot", st->robot,
                   "robot (simulation folders: instead of the one named; --edit: the robot that "
                   "follows the curve at each save)");
-  st->view.Describe(st->registry, "view");
-  st->trajectory.Describe(st->registry, "trajectory");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->view, "view");
+  st->Add(st->trajectory, "trajectory");
+  st->Bind(cmd);
   cmd->callback([st] { Run(*st); });
   (void)ctx;
 }
