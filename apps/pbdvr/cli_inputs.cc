@@ -20,7 +20,13 @@ session::InputList InputArgs::Expand(std::vector<std::string> extensions) const 
   return session::ExpandInputs(args, o);
 }
 
-void PositionArgs::Describe(OptionRegistry& registry) { csv.input.Describe(registry, "input"); }
+void PositionArgs::AddTo(Flags& flags) {
+  csv.input.Describe(flags.registry, "input");
+  flags.AddCheck([this] {
+    if (no_plausibility_check) csv.input.plausibility_check = false;
+    return csv.input.Check();
+  });
+}
 
 void PositionArgs::AddFlags(CLI::App* cmd, bool only_check) {
   cmd->add_flag("--no-plausibility-check", no_plausibility_check,
@@ -33,11 +39,6 @@ void PositionArgs::AddFlags(CLI::App* cmd, bool only_check) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--planar", csv.planar,
                 "demonstrations CSV with x,y and no z column (planar data): read with z = 0");
-}
-
-void PositionArgs::Resolve() {
-  if (no_plausibility_check) csv.input.plausibility_check = false;
-  if (std::string why = csv.input.Check(); !why.empty()) throw UsageError(why);
 }
 
 }  // namespace pbdvr::cli

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_options.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/inputs.h"
@@ -31,12 +32,11 @@ struct PositionArgs {
   session::DemoCsvOptions csv;
   bool no_plausibility_check = false;
 
-  // Call before the command's OptionBinding is made (it reads the registry's fields).
-  void Describe(OptionRegistry& registry);
+  // Adds the [input] options to `flags` (before flags.Bind) with a check that first applies
+  // --no-plausibility-check.
+  void AddTo(Flags& flags);
   // --no-plausibility-check (and --rate-hz, --planar unless `only_check`).
   void AddFlags(CLI::App* cmd, bool only_check = false);
-  // After OptionBinding::Resolve(): applies --no-plausibility-check and checks the options.
-  void Resolve();
 };
 
 }  // namespace pbdvr::cli

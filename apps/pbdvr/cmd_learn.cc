@@ -52,22 +52,19 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
                  "demo=trial,t=time,x=px,y=py,z=pz -o box.csv"},
                 "Output columns: demo,t,x,y,z (m, s), source when demo ids repeat across inputs, "
                 "then the\nmanifest's label columns.");
-    struct State {
+    struct State : Flags {
       InputArgs inputs;
       std::string out;
       PositionArgs positions;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     st->inputs.Add(cmd, "INPUT", "session file(s) or demonstrations CSV(s)");
     cmd->add_option("-o,--output", st->out, "demonstrations CSV to write")->required();
     st->positions.AddFlags(cmd);
-    st->positions.Describe(st->registry);
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->positions.AddTo(*st);
+    st->Bind(cmd);
     cmd->callback([st] {
-      st->binding->Resolve();
-      st->positions.Resolve();
+      st->Resolve();
       const auto inputs = st->inputs.Expand();
       const auto demos = session::LoadDemonstrations(inputs, st->positions.csv);
       if (demos.empty()) Fail("no demonstrations in {}", fmt::join(st->inputs.args, ", "));
@@ -90,28 +87,23 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
                 "clusters.csv: demo,cluster (clusters numbered 1.. by their first demo). Z.csv: "
                 "SciPy\nlinkage matrix left,right,distance,size (0-based ids, merged clusters m, "
                 "m+1, ...).");
-    struct State {
+    struct State : StageFlags<traj::ClusterStageOptions> {
       InputArgs inputs;
       std::string out, linkage;
-      traj::ClusterStageOptions options;
       PositionArgs positions;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     st->inputs.Add(cmd, "INPUT", "demonstrations CSV(s) or session file(s)");
     cmd->add_option("-o,--output", st->out, "clusters CSV to write (demo,cluster)")->required();
     cmd->add_option("--linkage", st->linkage, "also write the SciPy-style linkage matrix here");
     st->positions.AddFlags(cmd);
-    st->options.Describe(st->registry);
-    st->positions.Describe(st->registry);
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->options);
+    st->positions.AddTo(*st);
+    st->Bind(cmd);
     ExcludeThresholdAndCount(cmd);
     cmd->callback([st] {
-      st->binding->Resolve();
-      st->positions.Resolve();
-      st->options.ApplySeed();
-      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      st->Resolve();
+      st->options.ApplySeed();  // after Check(): a seed is never invalid
       const auto demos = session::LoadDemonstrations(st->inputs.Expand(), st->positions.csv);
       const traj::ClusterStageResult r = traj::RunClusterStage(st->options, demos);
       AtomicFile clusters(st->out);
@@ -141,27 +133,22 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
         "4.12),\ntrajectory_<cluster>.json/.csv, config.toml, summary.json and inputs.txt (the "
         "inputs,\nrelative to the folder, that `pbdvr view FOLDER` draws). A manifest's label "
         "columns\n(subject, condition, ...) end every row of clusters.csv and selection.csv.");
-    struct State {
+    struct State : StageFlags<traj::LearnOptions> {
       InputArgs inputs;
       std::string out;
-      traj::LearnOptions options;
       PositionArgs positions;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     st->inputs.Add(cmd, "INPUT", "demonstrations CSV(s) or session file(s)");
     cmd->add_option("-o,--output", st->out, "output folder (replaced atomically)")->required();
     st->positions.AddFlags(cmd);
-    st->options.Describe(st->registry);
-    st->positions.Describe(st->registry);
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Add(st->options);
+    st->positions.AddTo(*st);
+    st->Bind(cmd);
     ExcludeThresholdAndCount(cmd);
     cmd->callback([st, &ctx] {
-      st->binding->Resolve();
-      st->positions.Resolve();
-      st->options.ApplySeed();
-      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      st->Resolve();
+      st->options.ApplySeed();  // after Check(): a seed is never invalid
       const auto inputs = st->inputs.Expand();
       const auto demos = session::LoadDemonstrations(inputs, st->positions.csv);
       AtomicDir dir(st->out);  // before the run: a file in the way fails now, not minutes later

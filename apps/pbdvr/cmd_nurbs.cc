@@ -16,7 +16,8 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/export/controller_programs.h"
 #include "pbdvr/nurbs/curve_io.h"
-#include "pbdvr/nurbs/demo_points.h"
+#include "pbdvr/nurbs/curve_sampling.h"
+#include "pbdvr/nurbs/demo_fit.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/robot/model.h"
 #include "pbdvr/robot/simulate.h"
@@ -52,51 +53,25 @@ auto WithSource(const std::string& path, F&& f) {
   }
 }
 
-struct FitState {
-  OptionRegistry registry;
-  std::unique_ptr<OptionBinding> binding;
-  InputArgs inputs;
-  PositionArgs positions;
-  std::string input, output;                // input: the inputs as given, for messages
-  std::string method = "lsq";               // lsq | errbound
-  int degree = 3;                           // curve degree
-  int control_points = 0;                   // lsq: number of control points
-  double tolerance_m = 0.0;                 // errbound: E
-  std::string order = "distance";           // distance | arclength
-  std::string parameterization = "chord";   // chord | centripetal
-  int parameter_correction = 0;             // lsq: re-projection passes (0: off)
-  std::string knot_placement = "centered";  // lsq: centered | piegl
-};
-
 void AddFit(CLI::App* group) {
-  auto st = std::make_shared<FitState>();
+  struct State : StageFlags<nurbs::DemoFitOptions> {
+    InputArgs inputs;
+    PositionArgs positions;
+    std::string output;
+  };
+  auto st = std::make_shared<State>();
   CLI::App* cmd = group->add_subcommand(
       "fit", "fit a NURBS curve to the points of a demonstrations CSV (demo,t,x,y,z)");
-  auto& r = st->registry;
-  r.AddChoice("nurbs", "method", &st->method, {"lsq", "errbound"},
-              "lsq: least squares with a set number of control points; errbound: global "
-              "approximation within the error bound --tolerance");
-  r.Add("nurbs", "degree", &st->degree, "curve degree p");
-  r.Add("nurbs", "control_points", &st->control_points, "lsq: number of control points");
-  r.Add("nurbs", "tolerance", &st->tolerance_m, "errbound: error bound E (m)");
-  r.AddChoice("nurbs", "order", &st->order, {"distance", "arclength"},
-              "distance: sort all points by distance from the start (thesis 4.3.3); arclength: "
-              "each point at its normalized arc length within its demo");
-  r.AddChoice("nurbs", "parameterization", &st->parameterization, {"chord", "centripetal"},
-              "parameters of the sorted points (order distance)");
-  r.Add("nurbs", "parameter_correction", &st->parameter_correction,
-        "lsq: re-project the points and refit this many times (0: off)");
-  r.AddChoice("nurbs", "knot_placement", &st->knot_placement, {"centered", "piegl"},
-              "lsq: eq. 9.69 centered (reversal-symmetric) or as printed");
-  r.Alias("nurbs.method", "method");
-  r.Alias("nurbs.degree", "degree");
-  r.Alias("nurbs.control_points", "control-points");
-  r.Alias("nurbs.tolerance", "tolerance");
-  r.Alias("nurbs.order", "order");
-  r.Alias("nurbs.parameterization", "parameterization");
-  r.Alias("nurbs.parameter_correction", "parameter-correction");
-  st->positions.Describe(st->registry);
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->options, "nurbs");
+  st->Alias("nurbs.method", "method");
+  st->Alias("nurbs.degree", "degree");
+  st->Alias("nurbs.control_points", "control-points");
+  st->Alias("nurbs.tolerance", "tolerance");
+  st->Alias("nurbs.order", "order");
+  st->Alias("nurbs.parameterization", "parameterization");
+  st->Alias("nurbs.parameter_correction", "parameter-correction");
+  st->positions.AddTo(*st);
+  st->Bind(cmd);
   st->inputs.Add(cmd, "points", "demonstrations CSV(s) (demo,t,x,y,z) or session(s)");
   st->positions.AddFlags(cmd);
   cmd->add_option("-o,--output", st->output, "curve JSON to write")->required();
@@ -106,41 +81,12 @@ void AddFit(CLI::App* group) {
                     "demo=trial,t=time,x=px,y=py,z=pz --order arclength --method lsq "
                     "--control-points 12 -o mm.json"});
   cmd->callback([st] {
-    st->binding->Resolve();
-    st->positions.Resolve();
-    st->input = fmt::format("{}", fmt::join(st->inputs.args, ", "));
-    const bool lsq = st->method == "lsq";
-    if (lsq && st->control_points <= 0) {
-      throw UsageError("--method lsq needs --control-points N");
-    }
-    if (!lsq && !(st->tolerance_m > 0.0)) {
-      throw UsageError(
-          fmt::format("--method errbound needs --tolerance E > 0 (got {})", st->tolerance_m));
-    }
+    st->Resolve();
+    const std::string input = fmt::format("{}", fmt::join(st->inputs.args, ", "));
     const auto demos = ReadDemoPoints(st->inputs, st->positions);
-    nurbs::FitResult result;
-    WithSource(st->input, [&] {
-      const nurbs::OrderedPoints pts = nurbs::OrderDemonstrationPoints(demos, st->order);
-      if (lsq) {
-        nurbs::LeastSquaresOptions o;
-        o.degree = st->degree;
-        o.num_control_points = st->control_points;
-        o.parameterization = st->parameterization;
-        o.parameter_correction_iterations = st->parameter_correction;
-        o.knot_placement = st->knot_placement;
-        if (std::string why = o.Check(); !why.empty()) throw UsageError(why);
-        result = nurbs::FitLeastSquares(o, pts.points, pts.params);
-      } else {
-        nurbs::ErrorBoundOptions o;
-        o.degree = st->degree;
-        o.tolerance_m = st->tolerance_m;
-        o.parameterization = st->parameterization;
-        if (std::string why = o.Check(); !why.empty()) throw UsageError(why);
-        result = nurbs::FitWithinErrorBound(o, pts.points, pts.params);
-      }
-      return 0;
-    });
-    if (result.status != nurbs::FitStatus::kOk) Fail("{}: {}", st->input, result.message);
+    const nurbs::FitResult result =
+        WithSource(input, [&] { return nurbs::FitDemonstrations(st->options, demos); });
+    if (result.status != nurbs::FitStatus::kOk) Fail("{}: {}", input, result.message);
     nurbs::WriteCurveJson(st->output, result.curve);
     fmt::print("{} ({} demos) -> {}\n", result.summary(), demos.size(), st->output);
   });
@@ -188,11 +134,7 @@ void AddEval(CLI::App* group) {
         us.push_back(u);
       }
     } else {
-      for (int i = 0; i < st->samples; ++i) {
-        us.push_back(i + 1 == st->samples
-                         ? c.u_max()
-                         : c.u_min() + (c.u_max() - c.u_min()) * i / (st->samples - 1));
-      }
+      us = nurbs::EvenParameters(c, st->samples);
     }
     AtomicFile out(st->output);
     CsvWriter csv(out.stream());
@@ -326,10 +268,7 @@ void WriteControllerPrograms(const std::vector<std::string>& formats,
 }
 
 void AddTrajectory(CLI::App& app, Context& ctx) {
-  struct State {
-    traj::TrajectoryExportOptions options;
-    OptionRegistry registry;
-    std::unique_ptr<OptionBinding> binding;
+  struct State : StageFlags<traj::TrajectoryExportOptions> {
     std::string curve, output, csv, demos, session, curve_frame = "transmitter";
     std::string robot, scene;
     robot::SimulateOptions simulate;
@@ -342,15 +281,15 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
       "trajectory",
       "robot-ready trajectory from a curve: waypoints at a speed with an acceleration limit "
       "(JSON + CSV t,x,y,z,vx,vy,vz)");
-  st->options.Describe(st->registry, "trajectory");
-  st->registry.Alias("trajectory.speed", "speed");
-  st->registry.Alias("trajectory.max_accel", "max-accel");
-  st->registry.Alias("trajectory.profile", "profile");
-  st->registry.Alias("trajectory.sample_period", "sample-period");
-  st->simulate.Describe(st->registry, "simulate");
-  st->controller.Describe(st->registry, "controller");
-  st->positions.Describe(st->registry);
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Add(st->options, "trajectory");
+  st->Alias("trajectory.speed", "speed");
+  st->Alias("trajectory.max_accel", "max-accel");
+  st->Alias("trajectory.profile", "profile");
+  st->Alias("trajectory.sample_period", "sample-period");
+  st->Add(st->simulate, "simulate");
+  st->Add(st->controller, "controller");
+  st->positions.AddTo(*st);
+  st->Bind(cmd);
   st->positions.AddFlags(cmd);
   cmd->add_option("curve", st->curve, "curve JSON")->required();
   cmd->add_option("-o,--output", st->output, "trajectory JSON to write")->required();
@@ -387,10 +326,7 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
               "simulate`\nwrites it; a trajectory the robot cannot follow is still written, with a "
               "warning and\nexit status 1 so that scripts notice.");
   cmd->callback([st, &ctx] {
-    st->binding->Resolve();
-    if (std::string why = st->options.Check(); !why.empty()) throw UsageError(why);
-    if (std::string why = st->simulate.Check(); !why.empty()) throw UsageError(why);
-    st->positions.Resolve();
+    st->Resolve();
     const nurbs::Curve c = nurbs::ReadCurveJson(st->curve);
     nurbs::Points demo_points;
     if (!st->demos.empty()) {

@@ -73,19 +73,14 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
     SetExamples(cmd,
                 {"pbdvr synth ch4-exp1 --seed 1 -o s/a.db",
                  "pbdvr validate s/a.db --validate.max_gap_s 0.1", "pbdvr validate s --recursive"});
-    struct State {
+    struct State : StageFlags<session::ValidateOptions> {
       InputArgs inputs;
-      session::ValidateOptions options;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     st->inputs.Add(cmd, "SESSION", "session file(s)");
-    st->options.Describe(st->registry, "validate");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->Bind(cmd, "validate");
     cmd->callback([st, &ctx] {
-      st->binding->Resolve();
-      if (auto why = st->options.Check(); !why.empty()) throw UsageError(why);
+      st->Resolve();
       if (SingleFile(st->inputs.args)) {
         const std::string& path = st->inputs.args[0];
         const auto problems = session::ValidateSession(path, st->options);
@@ -139,31 +134,25 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
         "MATLAB .mat v5/v7/v7.3 and NumPy .npy/.npz layouts: datasets/README.md.\nPositions are "
         "read in --units (m) and refused when they cannot be metres of a human\ndemonstration "
         "(span over 10 m or 95th-percentile speed over 10 m/s).");
-    struct State {
+    struct State : StageFlags<session::ArrayImportOptions> {
       InputArgs inputs;
       std::string out;
       PositionArgs positions;
       bool overwrite = false;
-      session::ArrayImportOptions arrays;
-      OptionRegistry registry;
-      std::unique_ptr<OptionBinding> binding;
     };
     auto st = std::make_shared<State>();
     st->inputs.Add(cmd, "FILE", "CSV file(s), or one .mat/.npy/.npz file");
     cmd->add_option("-o,--output", st->out, "session file to write")->required();
     st->positions.AddFlags(cmd);
     cmd->add_flag("--overwrite", st->overwrite, "replace an existing session file");
-    st->positions.Describe(st->registry);
-    st->arrays.Describe(st->registry, "import");
-    st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+    st->positions.AddTo(*st);
+    st->Bind(cmd, "import");
     cmd->callback([st] {
-      st->binding->Resolve();
-      st->positions.Resolve();
-      if (std::string why = st->arrays.Check(); !why.empty()) throw UsageError(why);
+      st->Resolve();
       const auto& in = st->positions.csv.input;
       if (st->inputs.args.size() == 1 && session::IsArrayFile(st->inputs.args.front())) {
         // One set of units and one rate for every format: --units and --rate-hz.
-        session::ArrayImportOptions arrays = st->arrays;
+        session::ArrayImportOptions arrays = st->options;
         if (arrays.units == "m") arrays.units = in.units;
         arrays.rate_hz = st->positions.csv.rate_hz;
         const std::string& file = st->inputs.args.front();

@@ -8,6 +8,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/curve_sampling.h"
 #include "test_curves.h"
 
 namespace pbdvr::nurbs {
@@ -79,6 +80,17 @@ TEST(Basis, DerivativesEqualFiniteDifferences) {
       EXPECT_NEAR(d(2, j), (plus[j] - 2 * mid[j] + minus[j]) / (h * h), 2e-2);
     }
   }
+}
+
+TEST(Curve, EvenParametersSpanTheDomainExactly) {
+  const Curve c(1, {0.1, 0.1, 0.7, 0.7}, {{0, 0, 0}, {1, 0, 0}});
+  const std::vector<double> us = EvenParameters(c, 7);
+  ASSERT_EQ(us.size(), 7u);
+  EXPECT_EQ(us.front(), 0.1);
+  EXPECT_EQ(us.back(), 0.7);  // exactly the end, never rounded past it
+  for (size_t i = 1; i < us.size(); ++i) EXPECT_NEAR(us[i] - us[i - 1], 0.1, 1e-15);
+  EXPECT_EQ(EvenParameters(c, 2), (std::vector<double>{0.1, 0.7}));
+  EXPECT_THROW(EvenParameters(c, 1), Error);
 }
 
 TEST(Curve, RationalCircleIsExact) {

@@ -8,6 +8,8 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/demo_fit.h"
+#include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "test_curves.h"
 
@@ -304,6 +306,39 @@ TEST(ErrorBound, BadInput) {
   Points nan = NoisyPath(20, 1);
   nan[3].x() = INFINITY;
   EXPECT_THROW(FitWithinErrorBound(o, nan), Error);
+}
+
+// `pbdvr nurbs fit`'s stage: the size of the fit has no default, both fits recover points on a
+// straight segment (analytic: zero error), and the result is the order-then-fit a caller would
+// write by hand.
+TEST(DemoFit, RequiresItsSizeAndFitsAStraightSegment) {
+  std::vector<Points> demos(2);  // one segment, sampled twice at different rates
+  for (int i = 0; i <= 40; ++i) demos[0].push_back(Point(0.4, 0.2, 0.1) * (i / 40.0));
+  for (int i = 0; i <= 25; ++i) demos[1].push_back(Point(0.4, 0.2, 0.1) * (i / 25.0));
+  DemoFitOptions o;
+  EXPECT_EQ(o.order, "distance");  // the thesis's order (learn's stage defaults to arclength)
+  EXPECT_EQ(o.Check(), "--method lsq needs --control-points N");
+  EXPECT_THROW(FitDemonstrations(o, demos), Error);
+  o.lsq.num_control_points = 6;
+  ASSERT_EQ(o.Check(), "");
+  const FitResult lsq = FitDemonstrations(o, demos);
+  EXPECT_LT(lsq.max_error_m, 1e-9);
+  const OrderedPoints pts = OrderDemonstrationPoints(demos, o.order);
+  const FitResult by_hand = FitLeastSquares(o.lsq, pts.points, pts.params);
+  ASSERT_EQ(lsq.curve.num_control_points(), by_hand.curve.num_control_points());
+  for (int i = 0; i < lsq.curve.num_control_points(); ++i) {
+    EXPECT_EQ(lsq.curve.control_points()[i], by_hand.curve.control_points()[i]);
+  }
+
+  o.method = "errbound";
+  EXPECT_NE(o.Check(), "");  // no tolerance given
+  o.tolerance_m = 0.001;
+  o.lsq.degree = 2;
+  EXPECT_EQ(o.ErrorBound().degree, 2);  // degree and parameterization serve both fits
+  const FitResult bound = FitDemonstrations(o, demos);
+  EXPECT_EQ(bound.status, FitStatus::kOk);
+  EXPECT_LE(bound.max_error_m, o.tolerance_m);
+  EXPECT_EQ(bound.curve.degree(), 2);
 }
 
 }  // namespace

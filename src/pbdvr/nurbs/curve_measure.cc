@@ -6,8 +6,19 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/curve_sampling.h"
 
 namespace pbdvr::nurbs {
+
+std::vector<double> EvenParameters(const Curve& curve, int count) {
+  if (count < 2) Fail("{} evenly spaced parameters: need at least 2", count);
+  const double a = curve.u_min(), b = curve.u_max();
+  std::vector<double> us;
+  us.reserve(static_cast<size_t>(count));
+  for (int i = 0; i + 1 < count; ++i) us.push_back(a + (b - a) * i / (count - 1));
+  us.push_back(b);
+  return us;
+}
 namespace {
 
 // 8-point Gauss-Legendre nodes and weights on [-1, 1].
