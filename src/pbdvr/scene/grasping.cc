@@ -42,6 +42,9 @@ std::string GraspOptions::Check() const {
   if (!(release_confirm_s >= 0.0 && release_confirm_s < 10.0)) {
     return "grasp.release_confirm_s must be in [0, 10)";
   }
+  if (!(return_after_release_s >= 0.0 && return_after_release_s < 3600.0)) {
+    return "grasp.return_after_release_s must be in [0, 3600)";
+  }
   return {};
 }
 
@@ -62,6 +65,9 @@ void GraspOptions::Describe(OptionRegistry& r, std::string_view section) {
         "the grasp condition must hold this long to start a grasp (s, debounce)");
   r.Add(section, "release_confirm_s", &release_confirm_s,
         "it must fail this long to release (s, debounce)");
+  r.Add(section, "return_after_release_s", &return_after_release_s,
+        "a released object goes back to its initial pose this long after (s, 0: never; the "
+        "peg-in-hole workspace reset)");
 }
 
 GraspCheck EvaluateGrasp(const std::vector<HandContact>& contacts, std::string_view object,
@@ -164,10 +170,13 @@ class GraspTracker {
   PoseMap& poses() { return poses_; }
   const PoseMap& poses() const { return poses_; }
   const std::string& held() const { return held_; }
+  // Poses of r_.poses that no later frame takes back (a release being confirmed may).
+  size_t settled() const { return failing_ ? fail_.poses_size : r_.poses.size(); }
 
   // The held object's pose at frame i (before its contacts are computed); an object whose
   // grasp is being confirmed follows the hand too.
   void Follow(size_t i) {
+    ReturnReleased(i);
     if (!held_.empty()) {
       poses_[held_] = frames_[i].world_from_receiver * receiver_from_object_;
     } else if (!candidate_.empty()) {
@@ -227,8 +236,29 @@ class GraspTracker {
     r_.poses.push_back({T(fail_.frame), held_, released});
     r_.events.push_back({T(fail_.frame), "release", held_, data.dump()});
     released_last_ = held_;
+    if (o_.return_after_release_s > 0) returning_[held_] = T(fail_.frame);
     held_.clear();
     failing_ = false;
+  }
+
+  // The workspace reset: objects released return_after_release_s ago go back where they began
+  // (not one being grasped or confirmed as a candidate).
+  void ReturnReleased(size_t i) {
+    for (auto it = returning_.begin(); it != returning_.end();) {
+      const bool busy = it->first == held_ || it->first == candidate_;
+      if (busy) {
+        it = returning_.erase(it);
+        continue;
+      }
+      if (static_cast<double>(T(i) - it->second) * 1e-9 < o_.return_after_release_s - 1e-12) {
+        ++it;
+        continue;
+      }
+      const Eigen::Isometry3d start = scene_.Require(it->first, "return").world_from_object;
+      poses_[it->first] = start;
+      r_.poses.push_back({T(i), it->first, start});
+      it = returning_.erase(it);
+    }
   }
 
   void Seek(size_t i, const std::vector<HandContact>& contacts) {
@@ -302,6 +332,7 @@ class GraspTracker {
   // A released object cannot be grasped again until the fingers have left it: the snap
   // fixture moves it under the opening hand, which must not count as a new grasp.
   std::string released_last_;
+  std::map<std::string, int64_t> returning_;  // released object -> release time (ns)
 };
 
 // Hand speed over the last speed_window_s (m/s), from the receiver positions.
@@ -392,6 +423,16 @@ const std::vector<session::Event>& IncrementalGrasping::events() const {
   return impl_->result.events;
 }
 const std::vector<HandContact>& IncrementalGrasping::contacts() const { return impl_->contacts; }
+size_t IncrementalGrasping::settled_poses() const {
+  return impl_->finished ? impl_->result.poses.size() : impl_->tracker.settled();
+}
+std::vector<session::ObjectPose> IncrementalGrasping::SettledPoses(size_t from) const {
+  const auto& all = impl_->result.poses;
+  const size_t end = settled_poses();
+  if (from >= end) return {};
+  return {all.begin() + static_cast<std::ptrdiff_t>(from),
+          all.begin() + static_cast<std::ptrdiff_t>(end)};
+}
 size_t IncrementalGrasping::frames() const { return impl_->frames.size(); }
 
 GraspingResult IncrementalGrasping::Finish() {

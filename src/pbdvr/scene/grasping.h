@@ -48,6 +48,10 @@ struct GraspOptions {
   // frame of that run. 0 gives the undebounced rule.
   double grasp_confirm_s = 0.1;    // (s)
   double release_confirm_s = 0.1;  // (s)
+  // Workspace reset of the peg-in-hole application (thesis 6.3.2: one attempt after another):
+  // an object released this long ago, and not grasped again, goes back to its initial pose at
+  // the next frame. 0: objects stay where they were let go.
+  double return_after_release_s = 0.0;  // (s)
 
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
@@ -111,7 +115,11 @@ class IncrementalGrasping {
   const PoseMap& poses() const;  // every object now (the held one moves with the hand)
   const std::string& held() const;
   const std::vector<session::Event>& events() const;  // decided so far, in order
-  const std::vector<HandContact>& contacts() const;   // of the last frame
+  // Object poses decided so far, in time order: those of RunVirtualGrasping's result, except
+  // the frames of a release still being confirmed (they may be taken back). Grows only.
+  std::vector<session::ObjectPose> SettledPoses(size_t from) const;
+  size_t settled_poses() const;
+  const std::vector<HandContact>& contacts() const;  // of the last frame
   size_t frames() const;
   // End of the frames (a release being confirmed happens); the whole result.
   GraspingResult Finish();
