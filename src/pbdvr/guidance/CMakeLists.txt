@@ -3,4 +3,5 @@
 # `pbdvr fixtures`.
 pbdvr_add_library(guidance
   SOURCES peg_in_hole.cc trials.cc analysis.cc fitts.cc session_trials.cc simulation.cc
+          fixture_monitor.cc
   DEPS pbdvr_core pbdvr_session pbdvr_stats)
