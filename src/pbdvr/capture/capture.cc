@@ -99,6 +99,11 @@ void SampleTap::OfferStatus(const CaptureStatus& status) {
   if (lock.owns_lock()) HandOver();
 }
 
+void SampleTap::Flush() {
+  const std::lock_guard lock(mutex_);
+  HandOver();
+}
+
 void SampleTap::HandOver() {
   const auto move_all = [](auto& from, auto& to) {
     to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
@@ -117,6 +122,27 @@ TapBatch SampleTap::Take() {
   const std::lock_guard lock(mutex_);
   std::swap(out, shared_);
   queued_ = 0;
+  return out;
+}
+
+void SampleTap::PostDerived(DerivedRows rows) {
+  if (rows.empty()) return;
+  const std::lock_guard lock(mutex_);
+  derived_.events.insert(derived_.events.end(), std::make_move_iterator(rows.events.begin()),
+                         std::make_move_iterator(rows.events.end()));
+  derived_.poses.insert(derived_.poses.end(), std::make_move_iterator(rows.poses.begin()),
+                        std::make_move_iterator(rows.poses.end()));
+}
+
+DerivedRows SampleTap::TakeDerived(bool wait) {
+  DerivedRows out;
+  std::unique_lock lock(mutex_, std::defer_lock);
+  if (wait) {
+    lock.lock();
+  } else if (!lock.try_lock()) {
+    return out;
+  }
+  std::swap(out, derived_);
   return out;
 }
 
@@ -253,7 +279,12 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
       writer->AddGap(g);
       all_gaps.push_back(g);
     }
-    if (tap) tap->Offer(glove_samples, tracker_samples, gaps);
+    if (tap) {
+      tap->Offer(glove_samples, tracker_samples, gaps);
+      const DerivedRows rows = tap->TakeDerived();
+      for (const auto& e : rows.events) writer->AddEvent(e);
+      for (const auto& p : rows.poses) writer->AddObjectPose(p);
+    }
   };
 
   const auto duration_ns = static_cast<int64_t>(options.duration_s * 1e9);
@@ -300,6 +331,7 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
     const int64_t end_ns = MonotonicNs();
     stop_all();
     drain();
+    if (tap) tap->Flush();
     result.duration_s = static_cast<double>(end_ns - start_ns) * 1e-9;
     writer->SetMeta("duration_s", fmt::format("{:.3f}", result.duration_s));
     writer->Close();

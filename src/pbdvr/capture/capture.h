@@ -74,6 +74,14 @@ struct TapBatch {
   std::optional<CaptureStatus> status;  // the newest one offered since the last Take()
 };
 
+// Rows the live environment computed from the tapped samples (`capture --fixtures`: grasp /
+// release, object poses, trial events), for the capture to write with its samples.
+struct DerivedRows {
+  std::vector<session::Event> events;
+  std::vector<session::ObjectPose> poses;
+  bool empty() const { return events.empty() && poses.empty(); }
+};
+
 // A non-blocking tap on the capture (one producer: the capture's main loop, after it has
 // written the samples; one consumer: the viewer). The capture never waits on the viewer: it
 // stages what it offers and hands it over only when it gets the lock at once (try_lock), else
@@ -90,12 +98,20 @@ class SampleTap {
              const std::vector<session::TrackerSample>& tracker,
              const std::vector<session::Gap>& gaps);
   void OfferStatus(const CaptureStatus& status);
+  // After the last Offer (the devices stopped): hands over what is still staged, waiting for
+  // the lock (a try-lock that failed at the last drain would otherwise keep it).
+  void Flush();
   // Set by RunCapture when the devices start: the wall clock (Unix ns) at session time 0, so
   // that a sample's arrival time is session_start_unix_ns() + t_ns (0 before the start).
   void SetSessionStart(int64_t unix_ns) { start_unix_ns_ = unix_ns; }
 
   // Viewer side: moves out everything handed over so far.
   TapBatch Take();
+  // Viewer side: rows to write (appended to those not yet taken; a brief lock).
+  void PostDerived(DerivedRows rows);
+  // Capture side: the rows posted so far; never waits unless `wait` (after the capture, for
+  // the last ones): empty when the viewer holds the lock.
+  DerivedRows TakeDerived(bool wait = false);
   int64_t session_start_unix_ns() const { return start_unix_ns_; }
   int64_t dropped() const { return dropped_; }  // samples not handed on (viewer behind)
   int64_t offered() const { return offered_; }  // samples offered in all
@@ -105,7 +121,8 @@ class SampleTap {
   size_t capacity_;
   TapBatch staged_;  // capture side only
   std::mutex mutex_;
-  TapBatch shared_;  // under mutex_
+  TapBatch shared_;      // under mutex_
+  DerivedRows derived_;  // under mutex_
   std::atomic<size_t> queued_{0};
   std::atomic<int64_t> dropped_{0}, offered_{0}, start_unix_ns_{0};
 };
@@ -122,7 +139,8 @@ struct CaptureResult {
 
 // Runs a capture into `path` until duration_s, or until should_stop() returns true (polled
 // every few milliseconds). on_status (optional) runs every status_interval_s. A tap (optional)
-// is offered every sample and gap after it is written, and each status (never waiting). Throws
+// is offered every sample and gap after it is written, and each status (never waiting); the
+// rows posted to it (DerivedRows) are written in the same transactions as the samples. Throws
 // pbdvr::Error when a device does not identify (naming the device, port and reason), when the
 // path exists without overwrite, and when writing fails (disk full: the file keeps everything
 // up to its last commit).
