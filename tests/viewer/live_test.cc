@@ -15,6 +15,7 @@
 #include <set>
 #include <thread>
 
+#include "pbdvr/guidance/session_trials.h"
 #include "pbdvr/session/session.h"
 #include "pbdvr/task/demonstration.h"
 #include "pbdvr/viewer/document_builder.h"
@@ -185,6 +186,164 @@ TEST(LiveState, OnlineGraspingGivesTheOfflineEvents) {
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 1e-12) << seg.name;
     }
   }
+}
+
+// Independent reference of the fixture rule on a grasping result: each grasp..release of the
+// peg is an attempt judged at its release pose; the aid is on at each pose in [grasp, release]
+// inside the zone, by brute force over the poses.
+struct ReferenceTrials {
+  std::vector<guidance::FixtureAttempt> attempts;
+  std::vector<std::pair<int64_t, std::string>> switches;  // fixture_on / fixture_off
+};
+ReferenceTrials Reference(const guidance::FixtureTask& task, const scene::GraspingResult& r) {
+  ReferenceTrials out;
+  std::vector<std::pair<int64_t, int64_t>> held;
+  for (const auto& e : r.events) {
+    if (e.object != task.peg) continue;
+    if (e.kind == "grasp") held.push_back({e.t_ns, -1});
+    if (e.kind == "release") held.back().second = e.t_ns;
+  }
+  for (const auto& [g, rel] : held) {
+    bool on = false;
+    Eigen::Vector3d last = Eigen::Vector3d::Zero();
+    for (const auto& p : r.poses) {
+      if (p.object != task.peg || p.t_ns < g || p.t_ns > rel) continue;
+      last = p.world_from_object.translation();
+      const double d = (last - task.container_centre_m).head<2>().norm();
+      const bool inside =
+          d < task.geometry.alpha * (task.geometry.hole_radius_m - task.geometry.peg_radius_m);
+      if (inside != on && task.fixture != "none")
+        out.switches.push_back({p.t_ns, inside ? "fixture_on" : "fixture_off"});
+      if (task.fixture != "none") on = inside;
+    }
+    if (on) out.switches.push_back({rel, "fixture_off"});
+    guidance::FixtureAttempt a;
+    a.number = static_cast<int>(out.attempts.size()) + 1;
+    a.grasp_t_ns = g;
+    a.release_t_ns = rel;
+    a.time_s = (rel - g) * 1e-9;
+    a.distance_m = (last - task.container_centre_m).head<2>().norm();
+    a.success = a.distance_m < task.geometry.Tolerance();
+    out.attempts.push_back(a);
+  }
+  return out;
+}
+
+// `capture --fixtures` (LiveState with setup.fixtures and record) fed a ch6-devices session in
+// several batch splits: the rows it hands to the capture are exactly the offline ones (virtual
+// grasping over the file's hand frames, then FixtureEvents), which follow the brute-force
+// reference, and `fixtures trials` on the session (whose events ch6-devices computed offline)
+// finds the reference's attempts.
+TEST(LiveState, FixtureTrialsOnlineAreTheOfflineOnes) {
+  const std::string path = testing::Ch6DevicesSession();
+  ASSERT_FALSE(path.empty());
+  const session::SessionReader reader(path);
+  LiveSetup setup;
+  setup.scene = task::SessionScene(reader, "");
+  setup.world_from_transmitter = task::SessionWorldFromTransmitter(reader);
+  setup.view.grasp.return_after_release_s = 1.0;  // as capture --fixtures
+  setup.fixtures = guidance::FixtureTaskOptions{};
+  setup.fixtures->fixture = "color";
+  for (const auto& e : reader.Events()) {
+    if (e.kind == "trial_start")
+      setup.fixtures->fixture = Json::parse(e.data_json)["fixture"].get<std::string>();
+  }
+  setup.record = true;
+  const auto task = LiveFixtureTask(setup);
+  const auto frames =
+      task::SessionHandFrames(reader, setup.world_from_transmitter, setup.view.hand);
+  const auto offline = scene::RunVirtualGrasping(setup.view.grasp, *setup.scene,
+                                                 hand::HandModel(setup.view.hand), frames);
+  const auto trial_events = guidance::FixtureEvents(task, 0, offline.events, offline.poses);
+  const ReferenceTrials ref = Reference(task, offline);
+  ASSERT_EQ(ref.attempts.size(), 2u) << offline.summary;
+
+  // The offline trial events are the reference's switches after one trial_start.
+  ASSERT_EQ(trial_events.size(), ref.switches.size() + 1);
+  EXPECT_EQ(trial_events[0].kind, "trial_start");
+  for (size_t i = 0; i < ref.switches.size(); ++i) {
+    EXPECT_EQ(trial_events[i + 1].t_ns, ref.switches[i].first) << i;
+    EXPECT_EQ(trial_events[i + 1].kind, ref.switches[i].second) << i;
+  }
+  const auto key = [](const session::Event& e) {
+    return std::make_tuple(e.t_ns, e.kind, e.object);
+  };
+  std::multiset<std::tuple<int64_t, std::string, std::string>> want_events;
+  for (const auto& e : offline.events) want_events.insert(key(e));
+  for (const auto& e : trial_events) want_events.insert(key(e));
+
+  for (const auto& [batch_ms, tracker_first] :
+       std::vector<std::pair<int64_t, bool>>{{10, false}, {10, true}, {1, true}, {250, false}}) {
+    LiveState live(setup);
+    capture::DerivedRows rows;
+    int feedback_on = 0, attempts_sent = 0;
+    const auto take = [&](const std::vector<Json>& messages) {
+      for (const auto& m : messages) {
+        if (m["type"] == "feedback" && m["in_zone"] == true) ++feedback_on;
+        if (m["type"] == "event" && m["kind"].get<std::string>().rfind("trial_", 0) == 0 &&
+            m["kind"] != "trial_start")
+          ++attempts_sent;
+      }
+      auto d = live.TakeDerived();
+      rows.events.insert(rows.events.end(), d.events.begin(), d.events.end());
+      rows.poses.insert(rows.poses.end(), d.poses.begin(), d.poses.end());
+    };
+    for (const auto& b : Batches(reader, batch_ms, tracker_first)) take(live.Add(b));
+    take(live.Finish());
+    std::multiset<std::tuple<int64_t, std::string, std::string>> got_events;
+    for (const auto& e : rows.events) got_events.insert(key(e));
+    EXPECT_EQ(got_events, want_events) << batch_ms;
+    ASSERT_EQ(rows.poses.size(), offline.poses.size()) << batch_ms;
+    for (size_t i = 0; i < rows.poses.size(); ++i) {
+      EXPECT_EQ(rows.poses[i].t_ns, offline.poses[i].t_ns) << i;
+      EXPECT_EQ(rows.poses[i].object, offline.poses[i].object) << i;
+      EXPECT_EQ(rows.poses[i].world_from_object.matrix(),
+                offline.poses[i].world_from_object.matrix())
+          << i;
+    }
+    const auto& attempts = live.fixtures()->attempts();
+    ASSERT_EQ(attempts.size(), ref.attempts.size()) << batch_ms;
+    for (size_t i = 0; i < attempts.size(); ++i) {
+      EXPECT_EQ(attempts[i].success, ref.attempts[i].success) << i;
+      EXPECT_EQ(attempts[i].grasp_t_ns, ref.attempts[i].grasp_t_ns) << i;
+      EXPECT_EQ(attempts[i].release_t_ns, ref.attempts[i].release_t_ns) << i;
+    }
+    EXPECT_EQ(attempts_sent, static_cast<int>(attempts.size()));
+    int ons = 0;
+    for (const auto& sw : ref.switches) ons += sw.second == "fixture_on";
+    EXPECT_EQ(feedback_on, ons);
+  }
+
+  // The session's events (ch6-devices ran the same offline rule) read by `fixtures trials`.
+  const auto trials = guidance::TrialsFromSession({}, path);
+  ASSERT_EQ(trials.trials.size(), ref.attempts.size());
+  for (size_t i = 0; i < trials.trials.size(); ++i) {
+    EXPECT_EQ(trials.trials[i].success, ref.attempts[i].success) << i;
+    EXPECT_NEAR(trials.trials[i].time_s, ref.attempts[i].time_s, 1e-9) << i;
+    EXPECT_EQ(trials.trials[i].fixture, task.fixture);
+  }
+}
+
+// The live document of --fixtures draws the acceptability zone (radius R_a at the container).
+TEST(LiveState, TheFixturesDocumentHasTheAcceptabilityZone) {
+  LiveSetup setup;
+  setup.scene = scene::ReadScene(PBDVR_SOURCE_DIR "/datasets/scenes/ch6-peg-in-hole.json");
+  setup.fixtures = guidance::FixtureTaskOptions{};
+  setup.fixtures->fixture = "sound";
+  const Json doc = LiveSceneDocument(setup, "tok");
+  ASSERT_TRUE(doc["live"].contains("fixtures"));
+  EXPECT_EQ(doc["live"]["fixtures"]["peg"], "peg");
+  const auto& box = setup.scene->Require("container", "test");
+  bool zone = false;
+  for (const auto& n : doc["nodes"]) {
+    if (n["id"] != doc["live"]["fixtures"]["zone"]) continue;
+    zone = true;
+    EXPECT_NEAR(n["shape"]["radius_m"].get<double>(), box.hole_radius_m, 1e-12);  // alpha 1
+    EXPECT_NEAR(n["pose"][0].get<double>(), box.world_from_object.translation().x(), 1e-12);
+  }
+  EXPECT_TRUE(zone);
+  setup.fixtures->peg_object = "container";
+  EXPECT_THROW(LiveSceneDocument(setup, "tok"), Error);  // not a cylinder
 }
 
 TEST(LiveState, TheCameraFollowsTheHeadStation) {

@@ -42,6 +42,11 @@ inline std::string Made(const std::string& name, const std::string& command_with
 }
 
 inline std::string Ch3Exp2Session() { return Made("s.db", "synth ch3-exp2 --seed 1 -o {out}"); }
+// One peg-in-hole task of thesis ch. 6 as glove and tracker samples (seed 2: aid sound, an
+// error then a success).
+inline std::string Ch6DevicesSession() {
+  return Made("ch6.db", "synth ch6-devices --seed 2 -o {out}");
+}
 
 // ch3-exp1 -> tasks -> simulate (Puma 560 at the thesis placement).
 inline std::string Ch3Exp1Simulation() {

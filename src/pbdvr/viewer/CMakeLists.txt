@@ -5,5 +5,5 @@ pbdvr_add_library(viewer
   SOURCES scene_document.cc document_builder.cc scene_session.cc scene_curve.cc scene_learn.cc
           scene_robot.cc server.cc live.cc
   DEPS pbdvr_core pbdvr_session pbdvr_nurbs pbdvr_traj pbdvr_hand pbdvr_scene pbdvr_task
-       pbdvr_robot pbdvr_capture Threads::Threads)
+       pbdvr_robot pbdvr_capture pbdvr_guidance Threads::Threads)
 target_link_libraries(pbdvr_viewer PRIVATE fmt::fmt Boost::headers)

@@ -14,6 +14,9 @@ namespace pbdvr::viewer {
 namespace {
 
 constexpr const char* kContactColor = "#ffd700";
+constexpr const char* kZoneColor = "#00c853";  // the peg inside the acceptability zone
+constexpr double kToneHz = 1000.0;             // the sound aid of thesis 6.3.1
+constexpr const char* kZoneNode = "fixtures/zone";
 // A glove silent for this long (an outage): hand frames are made with its newest sample.
 constexpr int64_t kGloveWaitNs = 500'000'000;
 
@@ -35,7 +38,34 @@ Json EventMessage(const session::Event& e) {
           {"label", e.kind + " " + e.object}};
 }
 
+const scene::SceneObject& PickLive(const scene::Scene& scene, const std::string& name,
+                                   scene::Role role, const char* what) {
+  if (!name.empty()) return scene.Require(name, "--fixtures");
+  const scene::SceneObject* found = nullptr;
+  for (const auto& o : scene.objects) {
+    if (o.role != role) continue;
+    if (found) Fail("--fixtures: the scene has several {} objects: name the {}", what, what);
+    found = &o;
+  }
+  if (!found) Fail("--fixtures: the scene has no {} object", what);
+  return *found;
+}
+
 }  // namespace
+
+guidance::FixtureTask LiveFixtureTask(const LiveSetup& setup) {
+  if (!setup.fixtures) Fail("no fixture task");
+  if (!setup.scene) Fail("--fixtures needs --scene (the peg and the container)");
+  const auto& peg =
+      PickLive(*setup.scene, setup.fixtures->peg_object, scene::Role::kGraspable, "graspable");
+  const auto& box = PickLive(*setup.scene, setup.fixtures->container_object,
+                             scene::Role::kContainer, "container");
+  if (peg.shape != scene::Shape::kCylinder)
+    Fail("--fixtures: the peg '{}' is not a cylinder", peg.name);
+  if (box.shape != scene::Shape::kContainer) Fail("--fixtures: '{}' is not a container", box.name);
+  return guidance::MakeFixtureTask(*setup.fixtures, peg.name, box.world_from_object.translation(),
+                                   peg.size_m.x(), box.hole_radius_m);
+}
 
 Json LiveSceneDocument(const LiveSetup& setup, const std::string& token) {
   DocumentBuilder b(setup.view);
@@ -63,6 +93,36 @@ Json LiveSceneDocument(const LiveSetup& setup, const std::string& token) {
                {"pose", PoseVector(setup.world_from_transmitter)},
                {"info", {{"station", k}, {"head", k == setup.head_station}}}});
   }
+  std::optional<guidance::FixtureTask> task;
+  if (setup.fixtures) {
+    task = LiveFixtureTask(setup);
+    // The acceptability zone: a thin disc of radius R_a at the container's rim (thesis fig.
+    // 6.3's dashed circle); the peg's centre inside alpha (R_h - r) of O is a success.
+    const auto& box = PickLive(*setup.scene, setup.fixtures->container_object,
+                               scene::Role::kContainer, "container");
+    b.AddLayer("fixtures", "Virtual fixtures");
+    Eigen::Isometry3d zone = Eigen::Isometry3d::Identity();
+    zone.translation() = task->container_centre_m;
+    zone.translation().z() += 0.5 * box.size_m.z() + 0.002;
+    b.AddNode({{"id", kZoneNode},
+               {"layer", "fixtures"},
+               {"label", "acceptability zone"},
+               {"shape",
+                {{"type", "cylinder"},
+                 {"radius_m", task->geometry.AcceptanceRadius()},
+                 {"length_m", 0.002}}},
+               {"color", kZoneColor},
+               {"opacity", 0.35},
+               {"pose", PoseVector(zone)},
+               {"info",
+                {{"fixture", task->fixture},
+                 {"experiment", task->experiment},
+                 {"alpha", task->geometry.alpha},
+                 {"hole_radius_m", task->geometry.hole_radius_m},
+                 {"acceptance_radius_m", task->geometry.AcceptanceRadius()},
+                 {"tolerance_m", task->geometry.Tolerance()}}}});
+    b.AddLegend("peg inside the acceptability zone", kZoneColor);
+  }
   b.AddSummary(fmt::format(
       "live capture: {} objects, {} stations{}", setup.scene ? setup.scene->objects.size() : 0,
       setup.stations,
@@ -72,6 +132,13 @@ Json LiveSceneDocument(const LiveSetup& setup, const std::string& token) {
                  {"token", token},
                  {"frame_rate_hz", setup.frame_rate_hz},
                  {"head_station", setup.head_station}};
+  if (task) {
+    doc["live"]["fixtures"] = {{"peg", task->peg},
+                               {"zone", kZoneNode},
+                               {"fixture", task->fixture},
+                               {"color", kZoneColor},
+                               {"tone_hz", kToneHz}};
+  }
   return doc;
 }
 
@@ -80,6 +147,70 @@ LiveState::LiveState(const LiveSetup& setup) : setup_(setup), model_(setup.view.
     grasping_ =
         std::make_unique<scene::IncrementalGrasping>(setup_.view.grasp, *setup_.scene, model_);
     for (const auto& o : setup_.scene->objects) object_ids_[o.name] = o.name;
+  }
+  if (setup_.fixtures) {
+    monitor_ = std::make_unique<guidance::FixtureMonitor>(LiveFixtureTask(setup_), 0);
+  }
+}
+
+capture::DerivedRows LiveState::TakeDerived() {
+  capture::DerivedRows out;
+  std::swap(out, derived_);
+  return out;
+}
+
+// The rows virtual grasping has settled since the last call: to the fixture monitor, to the
+// session (setup.record) and, as feedback and trial events, to the page.
+void LiveState::Settle(std::vector<Json>* messages) {
+  const auto& all = grasping_->events();
+  std::vector<session::Event> events(all.begin() + static_cast<std::ptrdiff_t>(events_settled_),
+                                     all.end());
+  events_settled_ = all.size();
+  std::vector<session::ObjectPose> poses = grasping_->SettledPoses(poses_settled_);
+  poses_settled_ += poses.size();
+  if (monitor_) monitor_->Add(events, poses);
+  if (setup_.record) {
+    derived_.events.insert(derived_.events.end(), events.begin(), events.end());
+    derived_.poses.insert(derived_.poses.end(), poses.begin(), poses.end());
+  }
+  if (!monitor_) return;
+  const auto& fe = monitor_->events();
+  for (; fixture_events_ < fe.size(); ++fixture_events_) {
+    if (setup_.record) derived_.events.push_back(fe[fixture_events_]);
+    if (fe[fixture_events_].kind != "trial_start") continue;
+    Json m = EventMessage(fe[fixture_events_]);
+    m["label"] = "trial_start " + monitor_->task().fixture;
+    messages->push_back(std::move(m));
+  }
+  const std::string fixture = monitor_->task().fixture;
+  if (monitor_->in_zone() != zone_sent_) {
+    zone_sent_ = monitor_->in_zone();
+    Json f = {{"type", "feedback"},
+              {"node", monitor_->task().peg},
+              {"in_zone", zone_sent_},
+              {"fixture", fixture}};
+    f["color"] =
+        zone_sent_ && fixture.find("color") != std::string::npos ? Json(kZoneColor) : Json(nullptr);
+    if (zone_sent_ && fixture.find("sound") != std::string::npos) {
+      f["tone_hz"] = kToneHz;
+      f["duration_s"] = 0.15;
+    }
+    messages->push_back(std::move(f));
+  }
+  const auto& attempts = monitor_->attempts();
+  for (; attempts_sent_ < attempts.size(); ++attempts_sent_) {
+    const auto& a = attempts[attempts_sent_];
+    messages->push_back({{"type", "event"},
+                         {"t_s", NsToSeconds(a.release_t_ns)},
+                         {"kind", a.success ? "trial_success" : "trial_error"},
+                         {"object", monitor_->task().peg},
+                         {"attempt", a.number},
+                         {"time_s", a.time_s},
+                         {"distance_m", a.distance_m},
+                         {"label", fmt::format("attempt {}: {} in {:.2f} s ({:.1f} mm from the "
+                                               "centre)",
+                                               a.number, a.success ? "success" : "error", a.time_s,
+                                               a.distance_m * 1e3)}});
   }
 }
 
@@ -111,6 +242,7 @@ void LiveState::MakeHandFrame(const session::TrackerSample& s, const session::Gl
     const auto& all = grasping_->events();
     for (; events_sent_ < all.size(); ++events_sent_)
       events->push_back(EventMessage(all[events_sent_]));
+    Settle(events);
   } else {
     hand_ = model_.Pose(f.joints, f.world_from_receiver);
   }
@@ -168,6 +300,7 @@ std::vector<Json> LiveState::Finish() {
     const auto& all = grasping_->events();
     for (; events_sent_ < all.size(); ++events_sent_)
       events.push_back(EventMessage(all[events_sent_]));
+    Settle(&events);
   }
   return events;
 }
@@ -261,6 +394,7 @@ void LiveView::Pass(bool final) {
       auto last = state_->Finish();
       events.insert(events.end(), last.begin(), last.end());
     }
+    if (setup_.record) tap_->PostDerived(state_->TakeDerived());
     frame = state_->Frame(frames_sent_ + 1, tap_->session_start_unix_ns());
   }
   for (const auto& e : events) send_(e.dump(), false);

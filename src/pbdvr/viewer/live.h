@@ -24,6 +24,7 @@
 
 #include "pbdvr/capture/capture.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/guidance/fixture_monitor.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/viewer/scene_document.h"
 
@@ -38,7 +39,15 @@ struct LiveSetup {
   int head_station = 0;  // 0: none; else the camera follows this station
   double frame_rate_hz = 60.0;
   double status_interval_s = 1.0;
+  // `capture --fixtures`: the peg-in-hole task of thesis ch. 6 runs on the scene (needs one),
+  // and the grasping events, object poses and trial events go to the session (record).
+  std::optional<guidance::FixtureTaskOptions> fixtures;
+  bool record = false;  // hand the derived rows to the capture (SampleTap::PostDerived)
 };
+
+// The peg-in-hole task of `setup.fixtures` on the scene: the peg and container resolved (by
+// name, else the only graspable object and the only container). Throws pbdvr::Error.
+guidance::FixtureTask LiveFixtureTask(const LiveSetup& setup);
 
 // The document the page opens first: the scene's objects, the hand's segments (at rest until
 // the first frame), one node per station, and live: {websocket_url: "live", token}.
@@ -60,11 +69,16 @@ class LiveState {
   std::optional<Json> Frame(int64_t seq, int64_t session_start_unix_ns);
   const std::vector<session::Event>& events() const;  // every grasp / release so far
   int64_t hand_frames() const { return hand_frames_; }
+  // Rows for the session decided since the last call (grasping events and settled poses,
+  // trial events), in the order `pbdvr grasping` and the fixture monitor find them.
+  capture::DerivedRows TakeDerived();
+  const guidance::FixtureMonitor* fixtures() const { return monitor_.get(); }
 
  private:
   void MakeHandFrame(const session::TrackerSample& s, const session::GloveSample& g,
                      std::vector<Json>* events);
   void Drain(bool final, std::vector<Json>* events);
+  void Settle(std::vector<Json>* messages);
   LiveSetup setup_;
   hand::HandModel model_;
   std::unique_ptr<scene::IncrementalGrasping> grasping_;
@@ -81,6 +95,10 @@ class LiveState {
   int64_t hand_frames_ = 0;
   int64_t newest_t_ns_ = -1;
   bool dirty_ = false;  // something to draw since the last frame
+  std::unique_ptr<guidance::FixtureMonitor> monitor_;
+  size_t events_settled_ = 0, poses_settled_ = 0, fixture_events_ = 0, attempts_sent_ = 0;
+  bool zone_sent_ = false;
+  capture::DerivedRows derived_;
 };
 
 // The viewer thread: takes from the tap, sends frames (at most frame_rate_hz), events and
@@ -100,6 +118,8 @@ class LiveView {
   // (the capture's drain, the tap and this thread; the page's part comes from its acks).
   std::vector<double> send_latency_ms() const;
   std::vector<session::Event> events() const;
+  // The peg-in-hole task (setup.fixtures) or null; read it after Stop().
+  const guidance::FixtureMonitor* fixture_monitor() const { return state_->fixtures(); }
 
  private:
   void Loop();
