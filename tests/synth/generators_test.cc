@@ -13,6 +13,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
+#include "pbdvr/synth/ch6_devices.h"
 #include "pbdvr/synth/registry.h"
 #include "testing/temp_dir.h"
 
@@ -180,6 +181,20 @@ TEST(Generators, ExistingOutputIsAnError) {
   request.overwrite = true;
   FindGenerator("ch4-exp1").run(request);
   EXPECT_NO_THROW(session::SessionReader{path});
+}
+
+// datasets/scenes/ch6-peg-in-hole.json (what capture --fixtures is given) is the scene of
+// ch6-devices: the same objects, sizes and poses to the last bit.
+TEST(Ch6Devices, TheShippedSceneIsTheGenerators) {
+  const auto shipped = scene::SceneToJson(
+      scene::ReadScene(PBDVR_SOURCE_DIR "/datasets/scenes/ch6-peg-in-hole.json"));
+  EXPECT_EQ(shipped["objects"], scene::SceneToJson(Ch6PegInHoleScene())["objects"]);
+  // I_D 5.81 at alpha 1 with h = 0.90 m.
+  const auto& box = Ch6PegInHoleScene().Require("container", "test");
+  const auto& peg = Ch6PegInHoleScene().Require("peg", "test");
+  EXPECT_NEAR((box.world_from_object.translation() - peg.world_from_object.translation()).norm(),
+              0.90, 1e-12);
+  EXPECT_NEAR(std::log2(0.90 / (2 * (box.hole_radius_m - peg.size_m.x()))), 5.81, 1e-9);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ std::vector<Generator> Ch4NurbsGenerators();      // ch4_nurbs.cc
 std::vector<Generator> Ch4LearningGenerators();   // ch4_learning.cc
 std::vector<Generator> Ch5GraspGenerators();      // ch5_grasp.cc
 std::vector<Generator> Ch6FixturesGenerators();   // ch6_fixtures.cc
+std::vector<Generator> Ch6DevicesGenerators();    // ch6_devices.cc
 std::vector<Generator> CohortGenerators();        // cohort.cc
 std::vector<Generator> RegistrationGenerators();  // registration_pairs.cc
 
@@ -31,6 +32,7 @@ const std::vector<Generator>& Generators() {
     add(Ch4LearningGenerators());
     add(Ch5GraspGenerators());
     add(Ch6FixturesGenerators());
+    add(Ch6DevicesGenerators());
     add(CohortGenerators());
     add(RegistrationGenerators());
     return g;
