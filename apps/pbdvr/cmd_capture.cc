@@ -19,6 +19,7 @@
 #include "pbdvr/core/progress.h"
 #include "pbdvr/hand/registration.h"
 #include "pbdvr/scene/scene.h"
+#include "pbdvr/session/session.h"
 #include "pbdvr/viewer/live.h"
 #include "pbdvr/viewer/server.h"
 
@@ -49,6 +50,8 @@ struct CaptureState {
   std::vector<int> view_port;  // --view [PORT]: given once, empty = a free port
   std::string view_host = "127.0.0.1";
   bool no_open = false;
+  std::string fixtures;  // --fixtures FIXTURE: the peg-in-hole task of thesis ch. 6
+  guidance::FixtureTaskOptions fixture_task;
   viewer::LiveSetup live;
   OptionRegistry registry;
   std::unique_ptr<OptionBinding> binding;
@@ -85,6 +88,12 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
       ->expected(0, 1);
   cmd->add_option("--view-host", st->view_host, "address the live view binds (127.0.0.1)");
   cmd->add_flag("--no-open", st->no_open, "with --view: do not launch a browser");
+  cmd->add_option("--fixtures", st->fixtures,
+                  "run the peg-in-hole task of thesis ch. 6 with this aid (none, vibration, "
+                  "color, sound, a+b) on the --scene's peg and container: grasps, releases, "
+                  "object poses and trial events are written to the session (needs --scene, "
+                  "--subject; --fixtures.* below)");
+  st->fixture_task.Describe(st->registry, "fixtures");
   st->registry.Add("view", "head_station", &st->live.head_station,
                    "with --view: the camera follows this tracker station (0: mouse only)");
   st->registry.Alias("view.head_station", "view.head-station");
@@ -96,18 +105,26 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   st->options.glove.Describe(st->registry, "glove");
   st->options.tracker.Describe(st->registry, "tracker");
   st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
-  SetExamples(cmd,
-              {"pbdvr emulate cyberglove --link glove --duration 4 & pbdvr emulate fastrak --link "
-               "tracker --duration 4 & sleep 1; pbdvr capture --glove glove --tracker tracker "
-               "--duration 1 -o take.db",
-               "pbdvr validate take.db"},
-              "",
-              "With the emulators on pseudo-terminals (real devices: --glove /dev/ttyUSB0 "
-              "--tracker /dev/ttyUSB1):");
+  SetExamples(
+      cmd,
+      {"pbdvr emulate cyberglove --link glove --duration 4 & pbdvr emulate fastrak --link "
+       "tracker --duration 4 & sleep 1; pbdvr capture --glove glove --tracker tracker "
+       "--duration 1 -o take.db",
+       "pbdvr validate take.db", "pbdvr synth ch6-devices --seed 2 --subject s01 -o ch6.db",
+       "pbdvr emulate cyberglove --link glove6 --replay ch6.db --duration 17 & pbdvr emulate "
+       "fastrak --link tracker6 --replay ch6.db --duration 17 & sleep 1; pbdvr capture --glove "
+       "glove6 --tracker tracker6 --scene datasets/scenes/ch6-peg-in-hole.json --subject s01 "
+       "--fixtures sound --duration 13.9 -o s01.db",
+       "pbdvr fixtures trials s01.db -o trials.csv"},
+      "The last three rehearse the peg-in-hole task of thesis ch. 6 (one task per capture; "
+      "docs/capture.md): a\nrecorded subject replayed by the emulators, grasps and trial events "
+      "computed while recording\n(add --view for the live page: zone, colour, tone).",
+      "With the emulators on pseudo-terminals (real devices: --glove /dev/ttyUSB0 "
+      "--tracker /dev/ttyUSB1):");
   const auto cmd_view_given = [cmd](const std::shared_ptr<CaptureState>&) {
     return cmd->count("--view") > 0;
   };
-  cmd->callback([st, &ctx, cmd_view_given] {
+  cmd->callback([st, &ctx, cmd, cmd_view_given] {
     st->binding->Resolve();
     auto& o = st->options;
     if (o.glove_port.empty() && o.tracker_port.empty()) {
@@ -128,13 +145,29 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
       setup.meta["registration"] = st->registration;
     }
     setup.meta["command"] = ctx.argv_line;
+    const bool fixtures = cmd->count("--fixtures") > 0;
+    if (fixtures) {
+      if (st->scene.empty()) throw UsageError("--fixtures needs --scene (the peg and container)");
+      if (o.subject.empty())
+        throw UsageError("--fixtures needs --subject (fixtures trials reads it)");
+      if (o.glove_port.empty() || o.tracker_port.empty())
+        throw UsageError("--fixtures needs --glove and --tracker (the virtual hand)");
+      st->fixture_task.fixture = st->fixtures;
+      if (const std::string why = st->fixture_task.Check(); !why.empty()) throw UsageError(why);
+      st->live.fixtures = st->fixture_task;
+      st->live.record = true;
+      // One attempt after another: the peg goes back to its start after each release.
+      if (st->live.view.grasp.return_after_release_s == 0)
+        st->live.view.grasp.return_after_release_s = 1.0;
+      setup.meta["experiment"] = std::to_string(st->fixture_task.experiment);
+    }
 
     // The live view: everything it needs is checked and served before the devices start.
     const bool view = cmd_view_given(st);
     std::unique_ptr<viewer::ViewerServer> server;
     std::unique_ptr<capture::SampleTap> tap;
     std::unique_ptr<viewer::LiveView> live;
-    if (view) {
+    if (view || fixtures) {
       auto& L = st->live;
       for (const std::string& why : {L.view.hand.Check(), L.view.grasp.Check()}) {
         if (!why.empty()) throw UsageError(why);
@@ -150,6 +183,10 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
         L.scene_source = st->scene;
       }
       if (!setup.frames.empty()) L.world_from_transmitter = setup.frames.front().parent_from_name;
+    }
+    if (fixtures) (void)viewer::LiveFixtureTask(st->live);  // refused before the devices start
+    if (view) {
+      auto& L = st->live;
       viewer::ServerOptions so;
       so.host = st->view_host;
       so.port = st->view_port.empty() ? 0 : st->view_port.front();
@@ -173,6 +210,11 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
       fmt::print("pbdvr capture: live view on port {}\n{}\n", server->port(), server->url());
       std::fflush(stdout);
       if (!st->no_open) viewer::TryOpenBrowser(server->url());
+      live->Start();
+    } else if (fixtures) {
+      tap = std::make_unique<capture::SampleTap>();
+      live =
+          std::make_unique<viewer::LiveView>(st->live, tap.get(), [](const std::string&, bool) {});
       live->Start();
     }
 
@@ -203,8 +245,31 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
     }
     if (drew) std::fputc('\n', stderr);
     fmt::print("{}\n", r.summary);
-    if (live) {
-      live->Stop();
+    if (live) live->Stop();
+    if (fixtures) {
+      // The last rows (a release confirmed at the end) after the capture closed its file: one
+      // more transaction.
+      const capture::DerivedRows rows = tap->TakeDerived(true);
+      if (!rows.empty()) {
+        auto w = session::SessionWriter::Append(st->out);
+        for (const auto& e : rows.events) w->AddEvent(e);
+        for (const auto& p : rows.poses) w->AddObjectPose(p);
+        w->Close();
+      }
+      if (tap->dropped() > 0) {
+        Warn(fmt::format(
+            "{} samples were not seen by the live environment (it fell behind): the grasp and "
+            "trial events in {} may differ from what `pbdvr grasping` finds on its samples",
+            tap->dropped(), st->out));
+      }
+      const auto* m = live->fixture_monitor();
+      int successes = 0;
+      for (const auto& a : m->attempts()) successes += a.success;
+      fmt::print("fixtures: {} attempts ({} successes, {} errors) with aid {}\n",
+                 m->attempts().size(), successes,
+                 static_cast<int>(m->attempts().size()) - successes, m->task().fixture);
+    }
+    if (live && server) {
       const viewer::LiveStats ls = server->live_stats();
       int grasps = 0;
       const auto events = live->events();

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -373,6 +374,86 @@ std::vector<std::string> SqlRows(const std::string& db, const std::string& sql) 
   }
   ::pclose(pipe);
   return rows;
+}
+
+// Rows of a trials CSV (`fixtures trials`) as column -> value, the label columns included.
+std::vector<std::map<std::string, std::string>> TrialRows(const std::string& csv) {
+  std::istringstream in(ReadText(csv));
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    return f;
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = split(line);
+      continue;
+    }
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The chapter 6 task through the whole rig: a ch6-devices session (glove and tracker samples of
+// two peg-in-hole attempts, with the events the demonstration environment finds in them)
+// replayed by the emulators into `capture --fixtures`, which computes grasps, poses and trial
+// events online and writes them with the samples. `fixtures trials` on the captured file gives
+// the original's trials: same count, outcomes and condition, and times within one tracker plus
+// one glove sample interval of the captured streams (each end of an attempt is decided at a
+// tracker frame from the newest glove sample, and the replay is re-timed by its arrival: 15 ms
+// on an idle machine, more where a loaded host stalls the emulators).
+TEST_F(CaptureCli, FixturesRehearsalGivesTheOriginalTrials) {
+  const std::string orig = dir_.Path("orig.db");
+  // Seed 2: aid sound, an error then a success, 14 s.
+  RunResult r = RunPbdvr({"synth", "ch6-devices", "--seed", "2", "--subject", "s01", "-o", orig});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunPbdvr({"fixtures", "trials", orig, "-o", dir_.Path("orig.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto want = TrialRows(dir_.Path("orig.csv"));
+  ASSERT_EQ(want.size(), 2u) << ReadText(dir_.Path("orig.csv"));
+
+  StartEmulators({"--replay", orig}, {"--replay", orig});
+  const double duration_s = InfoDuration(orig) - 0.2;
+  ASSERT_GT(duration_s, 5);
+  auto args = CaptureArgs(dir_.Path("cap.db"));
+  args.insert(args.end(),
+              {"--scene", std::string(PBDVR_SOURCE_DIR) + "/datasets/scenes/ch6-peg-in-hole.json",
+               "--subject", "s01", "--fixtures", want[0].at("fixture"), "--duration",
+               std::to_string(duration_s)});
+  r = RunPbdvr(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("fixtures: 2 attempts"), std::string::npos) << r.out;
+  r = RunPbdvr({"validate", dir_.Path("cap.db")});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = RunPbdvr({"fixtures", "trials", dir_.Path("cap.db"), "-o", dir_.Path("cap.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto got = TrialRows(dir_.Path("cap.csv"));
+  double tolerance_s = 0;
+  for (const char* table : {"tracker_samples", "glove_samples"}) {
+    const auto rows = SqlRows(dir_.Path("cap.db"),
+                              std::string("select max(d) from (select t_ns - lag(t_ns) over (order "
+                                          "by t_ns) as d from ") +
+                                  table + ")");
+    ASSERT_EQ(rows.size(), 1u) << table;
+    tolerance_s += std::stod(rows[0]) * 1e-9;
+  }
+  ASSERT_EQ(got.size(), want.size()) << ReadText(dir_.Path("cap.csv"));
+  for (size_t i = 0; i < want.size(); ++i) {
+    for (const char* column : {"experiment", "subject", "id", "fixture", "attempt", "success"}) {
+      EXPECT_EQ(got[i].at(column), want[i].at(column)) << "attempt " << i << " " << column;
+    }
+    EXPECT_NEAR(std::stod(got[i].at("time_s")), std::stod(want[i].at("time_s")), tolerance_s)
+        << "attempt " << i;
+  }
 }
 
 // `capture --view` over a replayed thesis session: a WebSocket client gets the live document's
