@@ -24,7 +24,20 @@ export class Live {
     this.events = [];
     this.status = el("div", { id: "live-status", class: "live" }, "connecting…");
     this.eventList = el("ol", { id: "live-events", class: "live" });
-    root.append(el("h2", {}, "Live"), this.status, this.eventList);
+    root.append(el("h2", {}, "Live"), this.status);
+    // The peg-in-hole task of chapter 6 (capture --fixtures): the aid's state and each
+    // attempt's outcome as the server decided them.
+    this.fixtures = doc.live.fixtures || null;
+    this.fixtureState = { in_zone: false, color: null, tones: 0, attempts: [] };
+    if (this.fixtures) {
+      this.fixtureLine = el(
+        "div",
+        { id: "live-fixture", class: "live" },
+        `peg-in-hole, aid: ${this.fixtures.fixture}`,
+      );
+      root.append(this.fixtureLine);
+    }
+    root.append(this.eventList);
     this.url = liveUrl(doc.live, window.location.href);
     this.connect();
   }
@@ -63,6 +76,7 @@ export class Live {
         );
         while (this.eventList.children.length > 50) this.eventList.lastChild.remove();
         if (this.timeline) this.timeline.addEvent(msg);
+        if (msg.kind === "trial_success" || msg.kind === "trial_error") this.attempt(msg);
         break;
       case "status":
         this.showStatus(msg);
@@ -111,7 +125,16 @@ export class Live {
       frames: this.frames,
       events: this.events.map((e) => ({ t_s: e.t_s, kind: e.kind, object: e.object })),
       latency_ms: [...this.latency],
+      fixtures: this.fixtures ? { ...this.fixtureState } : null,
     };
+  }
+
+  // An attempt's outcome (the thesis shows errors as a message on the screen).
+  attempt(msg) {
+    this.fixtureState.attempts.push({ kind: msg.kind, time_s: msg.time_s });
+    if (!this.fixtureLine) return;
+    this.fixtureLine.textContent = `aid ${this.fixtures.fixture} · ${msg.label}`;
+    this.fixtureLine.className = `live ${msg.kind === "trial_error" ? "error" : "success"}`;
   }
 
   showStatus(s) {
@@ -131,8 +154,14 @@ export class Live {
 
   // Colour and sound feedback of the virtual fixtures (chapter 6): a short tone by Web Audio.
   feedback(f) {
-    if (f.node && f.color) this.model.setNodeHighlight(f.node, f.color);
+    if (f.in_zone != null) this.fixtureState.in_zone = f.in_zone;
+    // A null colour ends the highlight (the peg left the zone or was released).
+    if (f.node && "color" in f) {
+      this.model.setNodeHighlight(f.node, f.color);
+      this.fixtureState.color = f.color;
+    }
     if (!f.tone_hz) return;
+    this.fixtureState.tones++;
     try {
       this.audio = this.audio || new AudioContext();
       const osc = this.audio.createOscillator();

@@ -105,6 +105,7 @@ function build(api, ui, loaded) {
     setTime: (t) => timeline.set(t),
     live: () => (live ? live.summary() : null),
     nodePose: (id) => model.nodePose(id),
+    nodeColor: (id) => model.nodeColor(id),
     curve: (id) => {
       if (editor && id === doc.edit.curve) return editor.curveJson();
       const c = model.curves.get(id);

@@ -207,6 +207,12 @@ export class SceneModel {
     else e.material.color.copy(e.base);
   }
 
+  // The colour a node is drawn with now ("#rrggbb"), for the tests.
+  nodeColor(id) {
+    const e = this.nodes.get(id);
+    return e ? `#${e.material.color.getHexString()}` : null;
+  }
+
   nodePose(id) {
     const e = this.nodes.get(id);
     if (!e) return null;

@@ -82,7 +82,11 @@ export async function liveChecks(context, bundle, R) {
   });
   await new Promise((r) => server.listen(0, "127.0.0.1", r));
   const port = server.address().port;
-  doc.live = { websocket_url: `ws://127.0.0.1:${port}/live`, token };
+  doc.live = {
+    websocket_url: `ws://127.0.0.1:${port}/live`,
+    token,
+    fixtures: { peg: "cube", zone: "fixtures/zone", fixture: "sound+color", color: "#00c853" },
+  };
   const page = await context.newPage();
   try {
     const state = await openViewer(page, `http://127.0.0.1:${port}/?token=${token}`);
@@ -126,6 +130,24 @@ export async function liveChecks(context, bundle, R) {
       status.includes("glove 149.8 Hz") && status.includes("file 3.00 MiB"),
       "live: status shown",
       status,
+    );
+    // The fixture layer (capture --fixtures): the page colours the peg and sounds the tone the
+    // server's feedback asks for, and takes the colour back when told.
+    const base = await page.evaluate(() => window.pbdvrViewer.nodeColor("cube"));
+    send({ type: "feedback", node: "cube", in_zone: true, color: "#00c853", tone_hz: 1000 });
+    await page.waitForFunction(() => window.pbdvrViewer.live().fixtures.in_zone === true);
+    const inZone = await page.evaluate(() => ({
+      color: window.pbdvrViewer.nodeColor("cube"),
+      tones: window.pbdvrViewer.live().fixtures.tones,
+      line: !!document.getElementById("live-fixture"),
+    }));
+    send({ type: "feedback", node: "cube", in_zone: false, color: null });
+    await page.waitForFunction(() => window.pbdvrViewer.live().fixtures.in_zone === false);
+    const after = await page.evaluate(() => window.pbdvrViewer.nodeColor("cube"));
+    R.check(
+      inZone.line && inZone.color === "#00c853" && inZone.tones === 1 && after === base,
+      "live: fixture feedback colours the peg, sounds once and is taken back",
+      JSON.stringify({ base, inZone, after }),
     );
     const frames = acks.filter((a) => a.type === "ack");
     const latency = frames.map((a) => a.drawn_unix_ms - a.arrival_unix_ms).sort((a, b) => a - b);
