@@ -7,7 +7,9 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/distance.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
+
+#include "pbdvr/scene/penetration.h"
 
 namespace pbdvr::scene {
 namespace {
@@ -23,16 +25,37 @@ Isometry3d CapsuleFrame(double length_m) {
   return m;
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> Geometry(const ConvexPart& p) {
+// A libccd object (FCL's shape with its world pose) and its support function.
+class GjkObject {
+ public:
+  template <typename Shape>
+  GjkObject(const Shape& shape, const fcl::Transform3d& world_from_shape)
+      : object_(
+            fcl::detail::GJKInitializer<double, Shape>::createGJKObject(shape, world_from_shape)),
+        support_(fcl::detail::GJKInitializer<double, Shape>::getSupportFunction()),
+        destroy_(&fcl::detail::GJKInitializer<double, Shape>::deleteGJKObject) {}
+  GjkObject(const GjkObject&) = delete;
+  GjkObject& operator=(const GjkObject&) = delete;
+  ~GjkObject() { destroy_(object_); }
+  void* object() const { return object_; }
+  fcl::detail::GJKSupportFunction support() const { return support_; }
+
+ private:
+  void* object_;
+  fcl::detail::GJKSupportFunction support_;
+  void (*destroy_)(void*);
+};
+
+std::unique_ptr<GjkObject> MakeGjkObject(const ConvexPart& p, const fcl::Transform3d& tf) {
   switch (p.kind) {
     case ConvexPart::Kind::kBox:
-      return std::make_shared<fcl::Boxd>(p.size_m.x(), p.size_m.y(), p.size_m.z());
+      return std::make_unique<GjkObject>(fcl::Boxd(p.size_m.x(), p.size_m.y(), p.size_m.z()), tf);
     case ConvexPart::Kind::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(p.size_m.x(), p.size_m.z());
+      return std::make_unique<GjkObject>(fcl::Cylinderd(p.size_m.x(), p.size_m.z()), tf);
     case ConvexPart::Kind::kSphere:
-      return std::make_shared<fcl::Sphered>(p.size_m.x());
+      return std::make_unique<GjkObject>(fcl::Sphered(p.size_m.x()), tf);
     case ConvexPart::Kind::kCapsule:
-      return std::make_shared<fcl::Capsuled>(p.size_m.x(), p.size_m.z());
+      return std::make_unique<GjkObject>(fcl::Capsuled(p.size_m.x(), p.size_m.z()), tf);
   }
   return nullptr;
 }
@@ -173,19 +196,18 @@ Vector3d SurfaceNormal(const ConvexPart& part, const Vector3d& p) {
 
 PartDistance Distance(const ConvexPart& a, const Isometry3d& world_from_a, const ConvexPart& b,
                       const Isometry3d& world_from_b) {
-  const auto ga = Geometry(a), gb = Geometry(b);
-  const fcl::Transform3d ta = world_from_a * ShapeFrame(a), tb = world_from_b * ShapeFrame(b);
-  fcl::DistanceRequestd request;
-  request.enable_nearest_points = true;
-  request.enable_signed_distance = true;
-  request.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::DistanceResultd result;
-  fcl::distance(ga.get(), ta, gb.get(), tb, request, result);
+  // libccd's GJK alone, exactly as fcl::distance runs it for separated primitives (1000
+  // iterations, tolerance 1e-6); it reports -1 for intersecting parts, whose depth is ours.
+  const auto ga = MakeGjkObject(a, world_from_a * ShapeFrame(a));
+  const auto gb = MakeGjkObject(b, world_from_b * ShapeFrame(b));
+  constexpr unsigned kIterations = 1000;
+  constexpr double kTolerance = 1e-6;
   PartDistance d;
-  d.distance_m = result.min_distance;
-  d.point_a = result.nearest_points[0];
-  d.point_b = result.nearest_points[1];
-  return d;
+  if (fcl::detail::GJKDistance(ga->object(), ga->support(), gb->object(), gb->support(),
+                               kIterations, kTolerance, &d.distance_m, &d.point_a, &d.point_b)) {
+    return d;
+  }
+  return PenetrationDistance(a, world_from_a, b, world_from_b);
 }
 
 double BoundingDistance(const ConvexPart& a, const Isometry3d& world_from_a, const ConvexPart& b,

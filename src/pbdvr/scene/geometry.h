@@ -1,8 +1,17 @@
 #pragma once
 // Collision geometry of scene objects and hand segments as convex parts (boxes, cylinders,
-// spheres, capsules), and the distance query between two parts (FCL, GJK/EPA with libccd),
-// kept behind this header so that no FCL type leaks out. The robot module can reuse
-// ConvexParts() for arm collision checks.
+// spheres, capsules), and the distance query between two parts, kept behind this header so
+// that no FCL type leaks out. The robot module can reuse ConvexParts() for arm collision checks.
+//
+// Distance() runs FCL's libccd GJK only. Separated parts get its distance and witness points
+// unchanged (GJK tolerance 1e-6 m). Intersecting parts never reach libccd's EPA, which asserts
+// and aborts the process on nearly touching, coplanar contacts (FCL issues #322, #578; Debian
+// builds it with asserts): their depth is the minimum over unit directions d of the overlap
+// h_a(d) + h_b(-d) of the support functions (penetration.h). That minimum is exact to rounding
+// for box-box (the 15 SAT axes), for any pair with a sphere or capsule whose centre or axis
+// lies outside the other part, and for sphere and capsule cores inside a box; pairs with a
+// cylinder are refined numerically from candidate axes and a 256-direction grid (to ~1e-10 m
+// when the grid finds the basin of the global minimum, which the tests check analytically).
 
 #include <vector>
 
@@ -43,7 +52,7 @@ ConvexPart HandSegmentPart(const hand::HandSegment& segment);
 Eigen::Vector3d SurfaceNormal(const ConvexPart& part, const Eigen::Vector3d& point_part);
 
 struct PartDistance {
-  double distance_m = 0.0;                            // negative: penetration depth
+  double distance_m = 0.0;                            // negative: minus the penetration depth
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  // witness point on a (world)
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  // witness point on b (world)
 };
