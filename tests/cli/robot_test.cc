@@ -1,6 +1,8 @@
 // End-to-end: pbdvr simulate on good and bad trajectories.
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -260,6 +262,25 @@ TEST(RobotCli, RepairReplansTheCollidingSection) {
   r = RunPbdvr({"simulate", d.Path("traj.json"), "--repair", "-o", d.Path("bad")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(Exists(d.Path("bad")));
+}
+
+TEST(RobotCli, SimulatesTouchingContactsWithoutAborting) {
+  // The lead's reproducer: ch3-exp1 seed 2 has nearly coplanar contacts on which FCL's EPA
+  // (libccd) asserted and aborted the process; simulate must give its verdict instead.
+  TempDir d;
+  ASSERT_EQ(RunPbdvr({"synth", "ch3-exp1", "--seed", "2", "-o", d.Path("c1.db")}).exit_code, 0);
+  const auto tasks = RunPbdvr({"tasks", d.Path("c1.db"), "--workspace",
+                               std::string(PBDVR_SOURCE_DIR) + "/datasets/scenes/ch3-exp1.json",
+                               "-o", d.Path("program.json")});
+  ASSERT_EQ(tasks.exit_code, 0) << tasks.err;
+  // The Barrett hand passes; the parallel jaw's link 4 really hits a box (exit 1, a verdict).
+  for (const auto& [robot, code] :
+       {std::pair<std::string, int>{"puma560+barrett", 0}, {"puma560+parallel_jaw", 1}}) {
+    const auto r = RunPbdvr(
+        {"simulate", d.Path("program.json"), "--robot", robot, "-o", d.Path("sim-" + robot)});
+    EXPECT_EQ(r.exit_code, code) << robot << r.err << r.out;
+    EXPECT_NE(r.out.find(code == 0 ? ": pass, 8 tasks" : ": FAIL, "), std::string::npos) << r.out;
+  }
 }
 
 }  // namespace
