@@ -451,7 +451,12 @@ TEST_F(CaptureCli, FixturesRehearsalGivesTheOriginalTrials) {
     for (const char* column : {"experiment", "subject", "id", "fixture", "attempt", "success"}) {
       EXPECT_EQ(got[i].at(column), want[i].at(column)) << "attempt " << i << " " << column;
     }
-    EXPECT_NEAR(std::stod(got[i].at("time_s")), std::stod(want[i].at("time_s")), tolerance_s)
+    // The emulators pace their streams by the wall clock, so a loaded host stretches the
+    // captured timeline as a whole (2.5% seen under ctest -j2) besides its largest gaps: the
+    // completion times get 10% on top of the gaps. The exact equality of the online and the
+    // offline trial events is LiveState.FixtureTrialsOnlineAreTheOfflineOnes (viewer_test).
+    const double want_s = std::stod(want[i].at("time_s"));
+    EXPECT_NEAR(std::stod(got[i].at("time_s")), want_s, tolerance_s + 0.1 * want_s)
         << "attempt " << i;
   }
 }
