@@ -190,8 +190,9 @@ TEST(Ch6Devices, TheShippedSceneIsTheGenerators) {
       scene::ReadScene(PBDVR_SOURCE_DIR "/datasets/scenes/ch6-peg-in-hole.json"));
   EXPECT_EQ(shipped["objects"], scene::SceneToJson(Ch6PegInHoleScene())["objects"]);
   // I_D 5.81 at alpha 1 with h = 0.90 m.
-  const auto& box = Ch6PegInHoleScene().Require("container", "test");
-  const auto& peg = Ch6PegInHoleScene().Require("peg", "test");
+  const scene::Scene scene = Ch6PegInHoleScene();  // held: Require returns into it
+  const auto& box = scene.Require("container", "test");
+  const auto& peg = scene.Require("peg", "test");
   EXPECT_NEAR((box.world_from_object.translation() - peg.world_from_object.translation()).norm(),
               0.90, 1e-12);
   EXPECT_NEAR(std::log2(0.90 / (2 * (box.hole_radius_m - peg.size_m.x()))), 5.81, 1e-9);
