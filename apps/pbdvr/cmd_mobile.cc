@@ -15,23 +15,6 @@
 #include "pbdvr/robot/mobile_plan.h"
 
 namespace pbdvr::cli {
-namespace {
-
-// The table a release region stands for: the first table whose centroid lies in it.
-std::string TableInRegion(const robot::FloorMap& map, const std::string& region_name) {
-  const robot::MapRegion* region = map.FindRegion(region_name);
-  if (!region) {
-    std::string names;
-    for (const auto& r : map.regions) names += (names.empty() ? "" : ", ") + r.name;
-    Fail("{}: unknown region '{}' (regions: {})", map.source, region_name, names);
-  }
-  for (const auto& t : map.tables) {
-    if (robot::PolygonContains(region->polygon, robot::Centroid(t.polygon))) return t.name;
-  }
-  Fail("{}: region '{}' holds no table to release the object on", map.source, region_name);
-}
-
-}  // namespace
 
 void AddCommands_mobile(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(
@@ -94,8 +77,8 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
     if (release) {
       in.release_via = robot::ReadViaCsv(st->release_via);
       in.release_via_source = st->release_via;
-      in.release_table =
-          st->release_table.empty() ? TableInRegion(in.map, st->release_region) : st->release_table;
+      in.release_table = st->release_table.empty() ? in.map.TableInRegion(st->release_region).name
+                                                   : st->release_table;
     }
     const robot::MobilePlanResult result = robot::PlanMobileManipulation(st->options, in);
     if (!result.passed && !st->write_failed) throw Error(result.summary);

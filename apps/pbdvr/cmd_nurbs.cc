@@ -232,41 +232,6 @@ void AddInfo(CLI::App* group) {
   });
 }
 
-// Controller programs of a simulated joint trajectory, all checked before any is written.
-void WriteControllerPrograms(const std::vector<std::string>& formats,
-                             const exporter::ControllerExportOptions& options,
-                             const robot::RobotModel& model, const robot::SimulationResult& sim,
-                             const std::string& output) {
-  if (formats.empty()) return;
-  if (!sim.passed) {
-    Fail("{} cannot follow the trajectory ({}): no controller program written", model.name,
-         sim.failing_step);
-  }
-  exporter::JointTrajectoryData jt;
-  for (const auto& j : model.joints) jt.joint_names.push_back(j.name);
-  jt.t_s = sim.t_s;
-  for (const auto& q : sim.q) jt.q.emplace_back(q.data(), q.data() + q.size());
-  const auto check = exporter::CheckJointTrajectory(options, model, jt);
-  std::vector<std::unique_ptr<AtomicFile>> files;
-  for (const auto& name : formats) {
-    const auto f = exporter::ControllerFormatFromString(name);
-    files.push_back(std::make_unique<AtomicFile>(exporter::ControllerProgramPath(output, f)));
-    switch (f) {
-      case exporter::ControllerFormat::kRos2Yaml:
-        files.back()->stream() << exporter::Ros2JointTrajectoryYaml(options, jt);
-        break;
-      case exporter::ControllerFormat::kUrScript:
-        files.back()->stream() << exporter::UrScriptProgram(options, model.name, jt);
-        break;
-      case exporter::ControllerFormat::kCsvJoints:
-        files.back()->stream() << exporter::JointsCsv(jt);
-        break;
-    }
-  }
-  for (auto& f : files) f->Commit();
-  fmt::print("{}\n", check.summary);
-}
-
 void AddTrajectory(CLI::App& app, Context& ctx) {
   struct State : StageFlags<traj::TrajectoryExportOptions> {
     std::string curve, output, csv, demos, session, curve_frame = "transmitter";
@@ -366,7 +331,12 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
     }
     const robot::SimulationResult sim =
         robot::SimulateTrajectory(st->simulate, model, poses, scene ? &*scene : nullptr);
-    WriteControllerPrograms(st->exports, st->controller, model, sim, st->output);
+    std::vector<exporter::ControllerFormat> formats;
+    for (const auto& name : st->exports)
+      formats.push_back(exporter::ControllerFormatFromString(name));
+    const auto check =
+        exporter::WriteControllerPrograms(formats, st->controller, model, sim, st->output);
+    if (!check.summary.empty()) fmt::print("{}\n", check.summary);
     AtomicFile joints(traj::TwinPath(st->output, "_joints.csv"));
     joints.stream() << robot::JointsCsv(sim, model);
     traj::WriteTrajectoryFiles(t, st->output, st->csv,

@@ -3,6 +3,7 @@
 
 #include "pbdvr/robot/floor_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -88,6 +89,47 @@ TEST(FloorMap, BundledTwoRooms) {
   const Eigen::Vector4d b = map.Bounds();
   EXPECT_NEAR(b[0], -0.1, 1e-12);
   EXPECT_NEAR(b[3], 4.1, 1e-12);
+}
+
+TEST(FloorMap, TableInRegionIsTheFirstTableWhoseCentreItHolds) {
+  const FloorMap map =
+      ReadFloorMap(std::string(PBDVR_SOURCE_DIR) + "/datasets/maps/two_rooms.json");
+  // The bundled regions and tables are axis-aligned rectangles: the reference is a bounds check
+  // on the mean of the four corners, in the map's table order.
+  for (const char* name : {"room_a", "room_b", "release_zone"}) {
+    const MapRegion& r = *map.FindRegion(name);
+    std::string expected;
+    for (const auto& t : map.tables) {
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const auto& v : t.polygon) c += v / static_cast<double>(t.polygon.size());
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      for (const auto& v : r.polygon) {
+        x0 = std::min(x0, v.x()), y0 = std::min(y0, v.y());
+        x1 = std::max(x1, v.x()), y1 = std::max(y1, v.y());
+      }
+      if (c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1) {
+        expected = t.name;
+        break;
+      }
+    }
+    ASSERT_FALSE(expected.empty()) << name;
+    EXPECT_EQ(map.TableInRegion(name).name, expected) << name;
+  }
+  EXPECT_EQ(map.TableInRegion("room_b").name, "table_b1");
+  try {
+    map.TableInRegion("door");
+    ADD_FAILURE() << "the door holds no table";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'door' holds no table"), std::string::npos) << e.what();
+  }
+  try {
+    map.TableInRegion("attic");
+    ADD_FAILURE() << "no region attic";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("regions: room_a, room_b, door, release_zone"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 void ExpectBadMap(const std::string& text, const std::string& fragment) {

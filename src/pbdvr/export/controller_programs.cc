@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 #include <cmath>
+#include <memory>
+#include <vector>
 
+#include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 
@@ -195,6 +198,47 @@ std::string JointsCsv(const JointTrajectoryData& tr) {
     s += "\n";
   }
   return s;
+}
+
+JointTrajectoryData FromSimulation(const robot::RobotModel& model,
+                                   const robot::SimulationResult& sim) {
+  JointTrajectoryData jt;
+  for (const auto& j : model.joints) jt.joint_names.push_back(j.name);
+  jt.t_s = sim.t_s;
+  for (const auto& q : sim.q) jt.q.emplace_back(q.data(), q.data() + q.size());
+  return jt;
+}
+
+JointTrajectoryCheck WriteControllerPrograms(const std::vector<ControllerFormat>& formats,
+                                             const ControllerExportOptions& options,
+                                             const robot::RobotModel& model,
+                                             const robot::SimulationResult& sim,
+                                             const std::string& trajectory_json) {
+  if (formats.empty()) return {};
+  if (!sim.passed) {
+    Fail("{} cannot follow the trajectory ({}): no controller program written", model.name,
+         sim.failing_step);
+  }
+  const JointTrajectoryData jt = FromSimulation(model, sim);
+  const JointTrajectoryCheck check = CheckJointTrajectory(options, model, jt);
+  // All files are made before any is committed, so that a failure part-way leaves none.
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  for (const ControllerFormat f : formats) {
+    files.push_back(std::make_unique<AtomicFile>(ControllerProgramPath(trajectory_json, f)));
+    switch (f) {
+      case ControllerFormat::kRos2Yaml:
+        files.back()->stream() << Ros2JointTrajectoryYaml(options, jt);
+        break;
+      case ControllerFormat::kUrScript:
+        files.back()->stream() << UrScriptProgram(options, model.name, jt);
+        break;
+      case ControllerFormat::kCsvJoints:
+        files.back()->stream() << JointsCsv(jt);
+        break;
+    }
+  }
+  for (auto& f : files) f->Commit();
+  return check;
 }
 
 }  // namespace pbdvr::exporter

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pbdvr/robot/model.h"
+#include "pbdvr/robot/simulate.h"
 
 namespace pbdvr {
 class OptionRegistry;
@@ -60,5 +61,19 @@ std::string Ros2JointTrajectoryYaml(const ControllerExportOptions& options,
 std::string UrScriptProgram(const ControllerExportOptions& options, const std::string& robot,
                             const JointTrajectoryData& trajectory);
 std::string JointsCsv(const JointTrajectoryData& trajectory);
+
+// The joint trajectory a simulation computed, with the model's joint names.
+JointTrajectoryData FromSimulation(const robot::RobotModel& model,
+                                   const robot::SimulationResult& sim);
+
+// Writes the program of every format in `formats` beside `trajectory_json`
+// (ControllerProgramPath), each atomically and only after the simulation passed and the whole
+// trajectory passed CheckJointTrajectory: a failure leaves no program at all. Returns the check
+// (an empty summary when `formats` is empty).
+JointTrajectoryCheck WriteControllerPrograms(const std::vector<ControllerFormat>& formats,
+                                             const ControllerExportOptions& options,
+                                             const robot::RobotModel& model,
+                                             const robot::SimulationResult& sim,
+                                             const std::string& trajectory_json);
 
 }  // namespace pbdvr::exporter

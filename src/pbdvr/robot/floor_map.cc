@@ -95,6 +95,19 @@ const MapRegion* FloorMap::FindRegion(const std::string& n) const {
   return nullptr;
 }
 
+const MapTable& FloorMap::TableInRegion(const std::string& region_name) const {
+  const MapRegion* region = FindRegion(region_name);
+  if (!region) {
+    std::string names;
+    for (const auto& r : regions) names += (names.empty() ? "" : ", ") + r.name;
+    Fail("{}: unknown region '{}' (regions: {})", source, region_name, names);
+  }
+  for (const auto& t : tables) {
+    if (PolygonContains(region->polygon, Centroid(t.polygon))) return t;
+  }
+  Fail("{}: region '{}' holds no table to release the object on", source, region_name);
+}
+
 const MapObject* FloorMap::FindObject(const std::string& n, const MapTable** table) const {
   for (const auto& t : tables) {
     for (const auto& o : t.objects) {

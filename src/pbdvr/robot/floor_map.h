@@ -48,6 +48,9 @@ struct FloorMap {
   const MapRegion* FindRegion(const std::string& name) const;
   // The object and the table it stands on.
   const MapObject* FindObject(const std::string& name, const MapTable** table = nullptr) const;
+  // The table a region stands for: the first whose centroid lies in it. Throws pbdvr::Error
+  // naming the map when the region is unknown (with the known ones) or holds no table.
+  const MapTable& TableInRegion(const std::string& region_name) const;
   // Every object name, for "unknown object" errors.
   std::vector<std::string> ObjectNames() const;
   // Axis-aligned bounds of every polygon: min x, min y, max x, max y.
