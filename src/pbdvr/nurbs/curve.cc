@@ -81,7 +81,40 @@ class Scratch {
 
 Point Curve::Evaluate(double u) const {
   u = std::clamp(u, u_min(), u_max());
-  const int span = FindSpan(degree_, knots_, num_control_points(), u);
+  return internal::EvaluateInSpan(*this, u, FindSpan(degree_, knots_, num_control_points(), u));
+}
+
+int internal::FindSpanFrom(int degree, const std::vector<double>& knots, int num_control_points,
+                           double u, int hint) {
+  const int n = num_control_points - 1;
+  // Strictly inside the domain the span is the one index with knots[i] <= u < knots[i + 1],
+  // whichever way it is found; the ends and a far hint go to FindSpan.
+  if (hint < degree || hint > n || !(u > knots[degree]) || !(u < knots[n + 1])) {
+    return FindSpan(degree, knots, num_control_points, u);
+  }
+  for (int step = 0; step < 8; ++step) {
+    if (u < knots[hint]) {
+      --hint;
+    } else if (knots[hint + 1] <= u) {
+      ++hint;
+    } else {
+      return hint;
+    }
+  }
+  return FindSpan(degree, knots, num_control_points, u);
+}
+
+Point internal::EvaluateNear(const Curve& curve, double u, int* span) {
+  u = std::clamp(u, curve.u_min(), curve.u_max());
+  *span = FindSpanFrom(curve.degree(), curve.knots(), curve.num_control_points(), u, *span);
+  return EvaluateInSpan(curve, u, *span);
+}
+
+Point internal::EvaluateInSpan(const Curve& curve, double u, int span) {
+  const int degree_ = curve.degree();
+  const auto& knots_ = curve.knots();
+  const auto& weights_ = curve.weights();
+  const auto& points_ = curve.control_points();
   Scratch buffer(3 * (degree_ + 1));
   double* n = buffer.data();
   BasisFunctionsInto(span, u, degree_, knots_.data(), n, n + degree_ + 1);
@@ -102,13 +135,17 @@ std::vector<Eigen::Vector3d> Curve::Derivatives(double u, int order) const {
   return c;
 }
 
-void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* c) {
+void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* c,
+                             int* span_hint) {
   const int degree_ = curve.degree();
   const auto& knots_ = curve.knots();
   const auto& weights_ = curve.weights();
   const auto& points_ = curve.control_points();
   u = std::clamp(u, curve.u_min(), curve.u_max());
-  const int span = FindSpan(degree_, knots_, curve.num_control_points(), u);
+  const int span =
+      span_hint
+          ? (*span_hint = FindSpanFrom(degree_, knots_, curve.num_control_points(), u, *span_hint))
+          : FindSpan(degree_, knots_, curve.num_control_points(), u);
   const int cols = degree_ + 1;
   Scratch buffer((order + 1) * cols + BasisDerivativesScratch(degree_) + 4 * (order + 1));
   double* nd = buffer.data();

@@ -84,7 +84,8 @@ namespace internal {
 
 // A5.8 on homogeneous points: tries to remove knot u (last index r, multiplicity s) `num`
 // times with 4D tolerance `tol`; returns the number of removals done.
-int RemoveKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int num, double tol) {
+int RemoveKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int num, double tol,
+                HPoints* scratch) {
   const int n = static_cast<int>(pw.size()) - 1;
   const int r = LastIndexOf(knots, u);
   const int s = Multiplicity(knots, u);
@@ -92,7 +93,9 @@ int RemoveKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int nu
   const int ord = p + 1;
   const int fout = (2 * r - s - p) / 2;
   int last = r - s, first = r - p;
-  HPoints temp(2 * p + 1);
+  HPoints local;
+  HPoints& temp = scratch ? *scratch : local;
+  if (static_cast<int>(temp.size()) < 2 * p + 1) temp.resize(2 * p + 1);
   int t = 0;
   for (t = 0; t < num; ++t) {
     const int off = first - 1;
@@ -138,11 +141,14 @@ int RemoveKnotH(int p, std::vector<double>& knots, HPoints& pw, double u, int nu
   return t;
 }
 
-double RemovalBoundH(int p, const std::vector<double>& knots, const HPoints& pw, double u) {
+double RemovalBoundH(int p, const std::vector<double>& knots, const HPoints& pw, double u,
+                     HPoints* scratch) {
   const int r = LastIndexOf(knots, u);
   const int s = Multiplicity(knots, u);
   const int ord = p + 1, last = r - s, first = r - p, off = first - 1;
-  HPoints temp(last + 2 - off);
+  HPoints local;
+  HPoints& temp = scratch ? *scratch : local;
+  if (static_cast<int>(temp.size()) < last + 2 - off) temp.resize(last + 2 - off);
   temp[0] = pw[off];
   temp[last + 1 - off] = pw[last + 1];
   int i = first, j = last, ii = 1, jj = last - off;

@@ -61,9 +61,10 @@ struct Checked {
 // Verify makes: a quick no for most candidates Verify would reject (false decides nothing).
 bool QuickReject(const Curve& curve, const Points& points, const std::vector<double>& params,
                  double tol) {
+  int span = -1;
   for (size_t k = 0; k < points.size(); k += 64) {
     double d = 0.0;
-    internal::ProjectLocal(curve, points[k], params[k], &d);
+    internal::ProjectLocal(curve, points[k], params[k], &d, &span);
     if (d > tol) return true;
   }
   return false;

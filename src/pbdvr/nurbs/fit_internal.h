@@ -23,12 +23,26 @@ std::vector<double> ResolveParams(const Points& points, const std::vector<double
 Curve SolveLeastSquares(const Points& points, const std::vector<double>& params, int degree,
                         std::vector<double> knots);
 
-// Curve::Derivatives into out[0..order], without allocating (the projections' inner loop).
-void DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* out);
+// FindSpan's span of u, found by walking from `hint` when it is close (a few knots away) and
+// u is inside the domain: projections and sorted parameters move little from call to call, and
+// a binary search over a long knot vector misses the cache at every step.
+int FindSpanFrom(int degree, const std::vector<double>& knots, int num_control_points, double u,
+                 int hint);
+// Curve::Evaluate with u already clamped and its span given (the same arithmetic).
+Point EvaluateInSpan(const Curve& curve, double u, int span);
+// Curve::Evaluate with the span searched from *span (any value; -1: no hint), updated.
+Point EvaluateNear(const Curve& curve, double u, int* span);
+
+// Curve::Derivatives into out[0..order], without allocating (the projections' inner loop); with
+// span_hint, the span is searched from *span_hint and stored back (as in EvaluateNear).
+void DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* out,
+                   int* span_hint = nullptr);
 
 // Newton projection of q onto the curve starting from u0 (stays near u0): returns the new
-// parameter; *distance = |C(u) - q| which is never above |C(u0) - q|.
-double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, double* distance);
+// parameter; *distance = |C(u) - q| which is never above |C(u0) - q|. `span` (optional) is a
+// span hint carried from one call to the next (see EvaluateNear).
+double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, double* distance,
+                    int* span = nullptr);
 
 // Projects every point locally from its parameter, updating params; returns the distances.
 std::vector<double> ProjectAll(const Curve& curve, const Points& points,

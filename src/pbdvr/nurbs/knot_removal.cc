@@ -15,8 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
-#include <tuple>
+#include <utility>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
@@ -84,6 +83,101 @@ int TestAhead(int p) { return 3 * p + 4; }
 int BoundReach(int p) { return p + 2; }
 int TestReach(int p) { return 4 * p + 8; }
 
+// The knots' bounds, smallest first, ties to the smaller slot id (here the smaller knot, the
+// rescan's order): an indexed 4-ary heap, one entry per knot whose key is changed in place, so
+// no stale entries pile up, and a node's children share a cache line or two.
+class BoundQueue {
+ public:
+  explicit BoundQueue(int slots) : pos_(slots, -1) {}
+  bool empty() const { return heap_.empty(); }
+  // Unordered until Heapify.
+  void Append(int id, double bound) {
+    pos_[id] = static_cast<int>(heap_.size());
+    heap_.push_back({bound, id});
+  }
+  void Heapify() {
+    for (int i = static_cast<int>(heap_.size()) / 4; i >= 0; --i) Down(i);
+  }
+  void Set(int id, double bound) {
+    if (pos_[id] < 0) {
+      Append(id, bound);
+      Up(pos_[id]);
+      return;
+    }
+    const int i = pos_[id];
+    const bool smaller = Less({bound, id}, heap_[i]);
+    heap_[i].bound = bound;
+    if (smaller) {
+      Up(i);
+    } else {
+      Down(i);
+    }
+  }
+  void Erase(int id) {
+    const int i = pos_[id];
+    if (i < 0) return;
+    Remove(i);
+  }
+  std::pair<double, int> PopMin() {
+    const Node top = heap_.front();
+    Remove(0);
+    return {top.bound, top.id};
+  }
+
+ private:
+  struct Node {
+    double bound;
+    int id;
+  };
+  static bool Less(const Node& a, const Node& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
+  }
+  void Place(int i, const Node& node) {
+    heap_[i] = node;
+    pos_[node.id] = i;
+  }
+  void Remove(int i) {
+    pos_[heap_[i].id] = -1;
+    const Node last = heap_.back();
+    heap_.pop_back();
+    if (i == static_cast<int>(heap_.size())) return;
+    Place(i, last);
+    if (i > 0 && Less(last, heap_[(i - 1) / 4])) {
+      Up(i);
+    } else {
+      Down(i);
+    }
+  }
+  void Up(int i) {
+    const Node node = heap_[i];
+    while (i > 0) {
+      const int parent = (i - 1) / 4;
+      if (!Less(node, heap_[parent])) break;
+      Place(i, heap_[parent]);
+      i = parent;
+    }
+    Place(i, node);
+  }
+  void Down(int i) {
+    const Node node = heap_[i];
+    const int count = static_cast<int>(heap_.size());
+    for (;;) {
+      const int first = 4 * i + 1;
+      if (first >= count) break;
+      int best = first;
+      for (int c = first + 1; c < std::min(first + 4, count); ++c) {
+        if (Less(heap_[c], heap_[best])) best = c;
+      }
+      if (!Less(heap_[best], node)) break;
+      Place(i, heap_[best]);
+      i = best;
+    }
+    Place(i, node);
+  }
+  std::vector<Node> heap_;
+  std::vector<int> pos_;  // index in heap_ of each slot's entry, -1 when it has none
+};
+
 }  // namespace
 
 Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& params,
@@ -92,50 +186,61 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
   const bool rational = curve.is_rational();
   SlotCurve list(p, curve.knots(), ToHomogeneous(curve));
   const double u_max = list.u_max();
-  using Entry = std::tuple<double, double, int, int>;  // bound, knot, slot, stamp
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const int slots = static_cast<int>(curve.knots().size());
+  // No slot is added here, so slot ids keep the order of the knots, and every slot keeps its
+  // knot: the points at or after it, and after it, are found once by a merge (the binary
+  // searches they replace missed the cache at every step on long inputs).
+  std::vector<size_t> first_at(slots), first_after(slots);
+  {
+    size_t at = 0, after = 0;
+    for (int id = 0; id < slots; ++id) {
+      const double u = list.slot(id).knot;
+      while (at < params.size() && params[at] < u) ++at;
+      while (after < params.size() && !(u < params[after])) ++after;
+      first_at[id] = at, first_after[id] = after;
+    }
+  }
+  BoundQueue queue(slots);
   Window around;  // reused: no allocation per bound
+  HPoints scratch;
   const auto bound_of = [&](int id) {
     list.CutInto(id, BoundBack(p), BoundAhead(p), &around);
-    return RemovalBoundH(p, around.knots, around.pw, list.slot(id).knot);
+    return RemovalBoundH(p, around.knots, around.pw, list.slot(id).knot, &scratch);
   };
-  // (Re)queues a knot unless its valid entry already has this bound: far fewer stale entries.
+  // (Re)queues a knot with its new bound; one entry per knot, so nothing goes stale.
   const auto enqueue = [&](int id) {
     Slot& slot = list.slot(id);
     const double bound = bound_of(id);
     if (slot.queued && bound == slot.bound) return;
     slot.blocked = false;
-    ++slot.stamp;
     // Knots whose bound is infinite or NaN are never chosen (as by the rescan's "b < best").
     slot.queued = std::isfinite(bound);
     slot.bound = bound;
-    if (slot.queued) queue.emplace(bound, slot.knot, id, slot.stamp);
-  };
-  {
-    std::vector<Entry> initial;
-    for (int id = list.head(); id >= 0; id = list.slot(id).next) {
-      if (!list.IsKnotEnd(id)) continue;
-      Slot& slot = list.slot(id);
-      slot.bound = bound_of(id);
-      slot.queued = std::isfinite(slot.bound);
-      if (slot.queued) initial.emplace_back(slot.bound, slot.knot, id, slot.stamp);
+    if (slot.queued) {
+      queue.Set(id, bound);
+    } else {
+      queue.Erase(id);
     }
-    queue = decltype(queue)(std::greater<>(), std::move(initial));  // heapify: O(n)
+  };
+  for (int id = list.head(); id >= 0; id = list.slot(id).next) {
+    if (!list.IsKnotEnd(id)) continue;
+    Slot& slot = list.slot(id);
+    slot.bound = bound_of(id);
+    slot.queued = std::isfinite(slot.bound);
+    if (slot.queued) queue.Append(id, slot.bound);
   }
+  queue.Heapify();
   std::vector<double> updated;
   Window w;
   while (!queue.empty()) {
-    const auto [bound, u, id, stamp] = queue.top();
-    queue.pop();
+    const auto [bound, id] = queue.PopMin();
     Slot& slot = list.slot(id);
-    if (!slot.alive || slot.stamp != stamp) continue;
+    const double u = slot.knot;
     slot.queued = false;
     list.CutInto(id, TestBack(p), TestAhead(p), &w);
     const int r = w.r, s = Multiplicity(w.knots, u);
     // Points whose error can change lie in the support [u_{r-p-1}, u_{r+p+1}].
-    const double lo = w.knots[r - p - 1], hi = w.knots[r + p + 1];
-    const size_t k0 = std::lower_bound(params.begin(), params.end(), lo) - params.begin();
-    const size_t k1 = std::upper_bound(params.begin(), params.end(), hi) - params.begin();
+    const size_t k0 = first_at[w.ids[r - p - 1]], k1 = first_after[w.ids[r + p + 1]];
     updated.clear();
     bool ok = true;
     RemovalWeights weight(w, p, s, u_max);
@@ -144,7 +249,7 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
       ok = e <= tolerance;
       updated.push_back(e);
     }
-    if (!ok || RemoveKnotH(p, w.knots, w.pw, u, 1, kInfinity) != 1) {
+    if (!ok || RemoveKnotH(p, w.knots, w.pw, u, 1, kInfinity, &scratch) != 1) {
       slot.blocked = true;  // until a removal nearby changes its bound or its points' errors
       continue;
     }

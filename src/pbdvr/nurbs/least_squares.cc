@@ -95,18 +95,24 @@ Curve SolveLeastSquares(const Points& points, const std::vector<double>& params,
   return Curve(p, std::move(knots), std::move(ctrl));
 }
 
-double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, double* distance) {
+double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, double* distance,
+                    int* span) {
+  int local = -1;
+  if (!span) span = &local;
   double u = u0;
-  double best = (curve.Evaluate(u) - q).norm();
+  // d[0] is C(u0) with Evaluate's arithmetic (the same basis recurrence and sums): no separate
+  // evaluation for the starting distance.
+  Eigen::Vector3d d[3];
+  DerivativesTo(curve, u, 2, d, span);
+  double best = (d[0] - q).norm();
   for (int it = 0; it < 12; ++it) {
-    Eigen::Vector3d d[3];
-    DerivativesTo(curve, u, 2, d);
+    if (it > 0) DerivativesTo(curve, u, 2, d, span);
     const Eigen::Vector3d diff = d[0] - q;
     const double f = d[1].dot(diff);
     const double fp = d[2].dot(diff) + d[1].squaredNorm();
     if (!(std::abs(fp) > 1e-300)) break;
     const double next = std::clamp(u - f / fp, curve.u_min(), curve.u_max());
-    const double dist = (curve.Evaluate(next) - q).norm();
+    const double dist = (EvaluateNear(curve, next, span) - q).norm();
     if (!(dist < best)) break;
     const double step = std::abs(next - u);
     u = next;
@@ -120,12 +126,13 @@ double ProjectLocal(const Curve& curve, const Eigen::Vector3d& q, double u0, dou
 std::vector<double> ProjectAll(const Curve& curve, const Points& points,
                                std::vector<double>& params, bool keep_ends) {
   std::vector<double> dist(points.size());
+  int span = -1;  // carried from point to point: their parameters are close
   for (size_t k = 0; k < points.size(); ++k) {
     if (keep_ends && (k == 0 || k + 1 == points.size())) {
       dist[k] = (curve.Evaluate(params[k]) - points[k]).norm();
       continue;
     }
-    params[k] = ProjectLocal(curve, points[k], params[k], &dist[k]);
+    params[k] = ProjectLocal(curve, points[k], params[k], &dist[k], &span);
   }
   return dist;
 }

@@ -16,14 +16,13 @@
 namespace pbdvr::nurbs::internal {
 
 struct Slot {
-  double knot = 0.0;
   Eigen::Vector4d pw = Eigen::Vector4d::Zero();
+  double knot = 0.0;
+  double bound = 0.0;
   int prev = -1, next = -1;
-  int stamp = 0;         // for queues keyed by slot: entries with another stamp are stale
   bool alive = true;     // false once unlinked
   bool blocked = false;  // for the greedy removal: failed its error test
-  bool queued = false;   // has a valid queue entry, with `bound` as its key
-  double bound = 0.0;
+  bool queued = false;   // for the greedy removal: in its queue, with `bound` as its key
 };
 
 // Consecutive slots copied out.
