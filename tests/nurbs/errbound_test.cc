@@ -230,6 +230,80 @@ TEST(KnotRemoval, SameAsRescanWithRepeatedParameters) {
   EXPECT_LT(fast.num_control_points(), polyline.num_control_points());
 }
 
+// The polyline (degree 1) through pts at parameters u, its interior knots the inner u.
+Curve PolylineAt(const Points& pts, const std::vector<double>& u) {
+  std::vector<double> knots = {u.front(), u.front()};
+  knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
+  knots.insert(knots.end(), {u.back(), u.back()});
+  return Curve(1, knots, pts);
+}
+
+// Fast and rescan removal from `c` give one curve and the same errors, all within tol.
+void ExpectRemovalAsRescan(const Curve& c, const std::vector<double>& u, double tol) {
+  std::vector<double> e_fast(u.size(), 0.0), e_ref = e_fast;
+  const Curve fast = internal::RemoveKnotsWithinBound(c, u, e_fast, tol);
+  const Curve ref = RescanRemoval(c, u, e_ref, tol);
+  ExpectSameCurve(fast, ref);
+  EXPECT_EQ(e_fast, e_ref);
+  for (double e : e_fast) EXPECT_LE(e, tol);
+}
+
+// Degenerate inputs: no interior knot at all (the queue starts empty: a straight segment's
+// second pass, after its first removed every knot, crashed the heap's build), one to three
+// knots, every knot removable, repeated points and a closed polyline.
+TEST(KnotRemoval, SameAsRescanOnDegenerateInputs) {
+  for (int p : {1, 2, 3}) {  // Bezier curves: nothing to remove, the curve comes back as is
+    const Curve bezier = testing::RandomCurve(p, p + 1, 5);
+    SCOPED_TRACE(::testing::Message() << "Bezier p=" << p);
+    ExpectRemovalAsRescan(bezier, {0.0, 0.3, 1.0}, 0.01);
+    ExpectRemovalAsRescan(bezier, {0.0, 1.0}, 0.0);
+  }
+  for (int count : {2, 3, 4, 5}) {  // a straight segment: every interior knot removable
+    Points pts;
+    for (int i = 0; i < count; ++i) pts.push_back({0.1 * i, 0.05 * i, -0.02 * i});
+    const std::vector<double> u = ParameterizePoints(pts, "chord");
+    SCOPED_TRACE(::testing::Message() << "segment of " << count << " points");
+    const Curve line = PolylineAt(pts, u);
+    for (double tol : {0.0, 1e-9, 0.01}) ExpectRemovalAsRescan(line, u, tol);
+    std::vector<double> e(u.size(), 0.0);
+    EXPECT_EQ(internal::RemoveKnotsWithinBound(line, u, e, 1e-9).num_control_points(), 2);
+  }
+  {  // repeated points: knots of multiplicity 2 and zero-length spans (uniform parameters)
+    const Points pts = {{0, 0, 0},     {0.1, 0, 0},   {0.1, 0, 0},
+                        {0.2, 0.1, 0}, {0.2, 0.1, 0}, {0.3, 0, 0}};
+    const std::vector<double> u = ParameterizePoints(pts, "uniform");
+    SCOPED_TRACE("repeated points");
+    for (double tol : {0.0, 0.01, 0.1}) ExpectRemovalAsRescan(PolylineAt(pts, u), u, tol);
+  }
+  {  // closed: the polyline ends where it starts
+    Points pts = MakePath(Shape::kCircle, 9, 0.0, 1);
+    const std::vector<double> u = ParameterizePoints(pts, "chord");
+    SCOPED_TRACE("closed");
+    for (double tol : {0.0, 0.01, 1.0}) ExpectRemovalAsRescan(PolylineAt(pts, u), u, tol);
+  }
+}
+
+// The case that crashed: the whole fit of a straight segment at degrees above 1, from 2 to 4
+// points and from a dense sampling.
+TEST(ErrorBoundShapes, StraightSegmentAtEveryDegree) {
+  for (int count : {2, 3, 4, 50}) {
+    Points pts;
+    for (int i = 0; i < count; ++i)
+      pts.push_back({0.2 * i / (count - 1), 0.1, 0.3 * i / (count - 1)});
+    for (int p : {1, 2, 3, 5}) {
+      ErrorBoundOptions o;
+      o.degree = p;
+      o.tolerance_m = 0.001;
+      const FitResult r = FitWithinErrorBound(o, pts);
+      SCOPED_TRACE(::testing::Message() << count << " points, p=" << p);
+      ASSERT_EQ(r.status, FitStatus::kOk) << r.message;
+      EXPECT_EQ(r.curve.degree(), p);
+      EXPECT_EQ(r.num_control_points, p + 1);  // one Bezier segment
+      EXPECT_LE(r.max_error_m, o.tolerance_m);
+    }
+  }
+}
+
 // ---- The bound holds on hard shapes ----
 
 struct Case {

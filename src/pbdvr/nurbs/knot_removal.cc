@@ -8,7 +8,7 @@
 // the error test of a knot that failed it before can change only when the removal is within a
 // few supports of it. Everything else keeps its queue entry, or stays blocked, exactly as in
 // the rescan, which therefore removes the same knots in the same order with the same
-// arithmetic: the result is bit-identical to it (tests/nurbs/knot_removal_test.cc checks).
+// arithmetic: the result is bit-identical to it (tests/nurbs/errbound_test.cc checks).
 
 #include "pbdvr/nurbs/knot_removal.h"
 
@@ -95,8 +95,13 @@ class BoundQueue {
     pos_[id] = static_cast<int>(heap_.size());
     heap_.push_back({bound, id});
   }
+  // Sifts down every node that has a child, the last one being the parent of the last node. A
+  // curve without interior knots (a straight segment once its first pass removed them all)
+  // leaves the heap empty, and then there is no node 0 to sift.
   void Heapify() {
-    for (int i = static_cast<int>(heap_.size()) / 4; i >= 0; --i) Down(i);
+    const int count = static_cast<int>(heap_.size());
+    if (count < 2) return;
+    for (int i = (count - 2) / 4; i >= 0; --i) Down(i);
   }
   void Set(int id, double bound) {
     if (pos_[id] < 0) {
