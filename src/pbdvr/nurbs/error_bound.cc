@@ -144,7 +144,9 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
   // Candidates, best first: a least-squares refit on the final knots (closest and smoothest),
   // the same with knots added where it exceeds E, the removal-only curve (within the bound by
   // construction, checked anyway), and last the starting polyline raised to degree p.
-  Checked removal_only = Verify(curve, points, params);
+  // The removal-only curve is projected only when it is needed (the refit is usually within E,
+  // and that projection took 0.6 s of the 1e6-point capture fit); `curve` and `params` do not
+  // change before then, so the check and the result are the same.
   Checked best;
   int refinements = 0;
   std::vector<double> knots = curve.knots();
@@ -216,7 +218,10 @@ FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& po
       break;
     }
   }
-  if (!(best.max_error <= tol) && removal_only.max_error <= tol) best = removal_only;
+  if (!(best.max_error <= tol)) {
+    Checked removal_only = Verify(curve, points, params);
+    if (removal_only.max_error <= tol) best = std::move(removal_only);
+  }
   if (!(best.max_error <= tol)) {
     std::vector<double> unused;
     std::vector<double> start_params =
