@@ -203,6 +203,59 @@ TEST(Motion, WiggleCountFollowsTheRate) {
   EXPECT_NEAR(count / expected, 1.0, 0.1);
 }
 
+TEST(Motion, MinWigglesConditionsThePoissonProcess) {
+  // Reference: for a Poisson count N of mean lambda, E[N | N >= m] = (lambda - sum_{k<m} k
+  // p_k) / (1 - sum_{k<m} p_k), with lambda = rate x the time a wiggle may start in.
+  MotionOptions o = Quiet();
+  o.wiggle_rate_hz = 1.5;
+  o.wiggle_frequency_hz = 3.0;
+  o.speed_variation = 0.15;
+  const std::vector<Eigen::Vector3d> via = {{0, 0, 0}, {0.3, 0.1, 0.1}, {0.6, 0, 0}};
+  double count = 0.0, expected = 0.0;
+  int kept = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    o.min_wiggles = 0;
+    Rng r0(seed);
+    const MotionPath plain(via, o, r0);
+    o.min_wiggles = 3;
+    Rng r3(seed);
+    const MotionPath cond(via, o, r3);
+    ASSERT_GE(cond.wiggle_starts_s().size(), 3u) << seed;
+    // A first draw that already has enough wiggles is the demonstration drawn without the
+    // condition (same wiggles, same motion otherwise).
+    if (plain.wiggle_starts_s().size() >= 3) {
+      EXPECT_EQ(cond.wiggle_starts_s(), plain.wiggle_starts_s()) << seed;
+      ++kept;
+    }
+    EXPECT_EQ(cond.Nominal(0.5).position_m, plain.Nominal(0.5).position_m);
+    const double lambda =
+        o.wiggle_rate_hz * (cond.movement_duration_s() - 2.0 / o.wiggle_frequency_hz);
+    double p = std::exp(-lambda), below = 0.0, below_mean = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      below += p;
+      below_mean += k * p;
+      p *= lambda / (k + 1);
+    }
+    count += static_cast<double>(cond.wiggle_starts_s().size());
+    expected += (lambda - below_mean) / (1.0 - below);
+  }
+  EXPECT_GT(kept, 50);
+  EXPECT_NEAR(count / expected, 1.0, 0.05);
+}
+
+TEST(Motion, MinWigglesNeedsWigglesAndRoomForThem) {
+  MotionOptions o = Quiet();
+  o.min_wiggles = -1;
+  EXPECT_FALSE(o.Check().empty());
+  o.min_wiggles = 1;  // wiggle_rate_hz 0
+  EXPECT_FALSE(o.Check().empty());
+  o.wiggle_rate_hz = 1.0;
+  EXPECT_TRUE(o.Check().empty());
+  o.mean_speed_m_s = 10.0;  // a 0.05 s movement: no room for a 0.67 s wiggle
+  Rng rng(3);
+  EXPECT_THROW(MotionPath({{0, 0, 0}, {0.5, 0, 0}}, o, rng), Error);
+}
+
 TEST(Motion, NoWigglesWhenDisabled) {
   Rng rng(4);
   MotionPath p({{0, 0, 0}, {0.5, 0, 0}}, Quiet(), rng);

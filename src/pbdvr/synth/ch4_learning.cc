@@ -92,27 +92,30 @@ std::vector<session::Demonstration> Ch4Exp5Demos(uint64_t seed) {
   return Ch4Exp5DemosOnRoute(seed, RouteVia(1));
 }
 
-MotionOptions Exp5Motion(int id) {
+MotionOptions Exp5Motion(int id, int min_wiggles) {
   MotionOptions motion = BaseMotion();
   if (id == 5) {
     motion.wiggle_rate_hz = 1.5;
     motion.wiggle_amplitude_m = 0.025;
     motion.wiggle_frequency_hz = 3.0;
+    motion.min_wiggles = min_wiggles;
   }
   return motion;
 }
 
 std::vector<session::Demonstration> Ch4Exp5DemosOnRoute(uint64_t seed,
-                                                        const std::vector<Eigen::Vector3d>& via) {
+                                                        const std::vector<Eigen::Vector3d>& via,
+                                                        int min_wiggles) {
   std::vector<session::Demonstration> demos;
   for (int id = 1; id <= 5; ++id)
-    demos.push_back(Demo("ch4-exp5", id, via, 200, Exp5Motion(id), seed));
+    demos.push_back(Demo("ch4-exp5", id, via, 200, Exp5Motion(id, min_wiggles), seed));
   return demos;
 }
 
-int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via) {
+int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via, int min_wiggles) {
   Rng rng = Rng::Derive(seed, 5);  // the stream Demo gives demo 5
-  return static_cast<int>(MotionPath(via, Exp5Motion(5), rng).wiggle_starts_s().size());
+  return static_cast<int>(
+      MotionPath(via, Exp5Motion(5, min_wiggles), rng).wiggle_starts_s().size());
 }
 
 std::vector<Eigen::Vector3d> Ch4RouteShape(int shape) {

@@ -15,7 +15,10 @@
 //   ch4-exp4: 12 demos of 159 samples; routes A = {1, 6, 8, 10, 12}, B = {2, 5, 11},
 //             C = {3, 4, 7, 9} (the memberships of thesis table 4.1).
 //   ch4-exp5: 5 demos of 200 samples along route B; demo 5 with strong involuntary wiggles
-//             (wiggle_rate_hz 1.5, amplitude 25 mm).
+//             (wiggle_rate_hz 1.5, peak transverse amplitude 25 mm, 3 Hz, at least
+//             kCh4Exp5MinWiggles = 3 of them: the Poisson process conditioned on N >= 3, so
+//             that "the wiggly demonstration" always is; unconditioned, 10% of the draws had
+//             none and 11% one, over 12 routes x 25 seeds).
 
 #include <cstdint>
 #include <vector>
@@ -37,13 +40,17 @@ struct Ch4Scene {
 // Demo ids 1..12 (ch4-exp4) and 1..5 (ch4-exp5); deterministic given the seed.
 std::vector<session::Demonstration> Ch4Exp4Demos(uint64_t seed);
 std::vector<session::Demonstration> Ch4Exp5Demos(uint64_t seed);
+// The fewest wiggles of ch4-exp5's demo 5 ("strong wiggles", plural, in the thesis).
+inline constexpr int kCh4Exp5MinWiggles = 3;
 // The ch4-exp5 demonstrations on any route (Ch4Exp5Demos is route B): five demos of 200
-// samples through `via`, the fifth with the strong wiggles.
+// samples through `via`, the fifth with the strong wiggles, at least `min_wiggles` of them
+// (0: the plain Poisson process, which some seeds draw empty; the generator before issue 14).
 std::vector<session::Demonstration> Ch4Exp5DemosOnRoute(uint64_t seed,
-                                                        const std::vector<Eigen::Vector3d>& via);
-// How many wiggles demo 5 of Ch4Exp5DemosOnRoute(seed, via) drew (a Poisson process: a few
-// seeds draw none or one, and that demonstration is then hardly wiggly).
-int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via);
+                                                        const std::vector<Eigen::Vector3d>& via,
+                                                        int min_wiggles = kCh4Exp5MinWiggles);
+// How many wiggles demo 5 of Ch4Exp5DemosOnRoute(seed, via, min_wiggles) drew.
+int Ch4Exp5Wiggles(uint64_t seed, const std::vector<Eigen::Vector3d>& via,
+                   int min_wiggles = kCh4Exp5MinWiggles);
 // Via points of route shapes for robustness checks: 0, 1, 2 = routes A, B, C; any other
 // number a random route over the table (start near x = 0, goal at x = 0.45-0.7 m, three inner
 // via points 8 cm (SD) to the side of the straight line and 8-18 cm high), fixed by the number.

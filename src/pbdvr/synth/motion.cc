@@ -65,6 +65,10 @@ std::string MotionOptions::Check() const {
     return "wiggle_frequency_hz must be > 0";
   }
   if (!IsFinite(dwell_s) || dwell_s < 0.0) return "dwell_s must be >= 0";
+  if (min_wiggles < 0) return "min_wiggles must be >= 0";
+  if (min_wiggles > 0 && (wiggle_rate_hz <= 0.0 || wiggle_amplitude_m <= 0.0)) {
+    return "min_wiggles > 0 needs wiggle_rate_hz > 0 and wiggle_amplitude_m > 0";
+  }
   return {};
 }
 
@@ -82,6 +86,8 @@ void MotionOptions::Describe(OptionRegistry& r, std::string_view section) {
         "peak transverse amplitude of a wiggle (m)");
   r.Add(section, "wiggle_frequency_hz", &wiggle_frequency_hz,
         "oscillation frequency of a wiggle (Hz)");
+  r.Add(section, "min_wiggles", &min_wiggles,
+        "at least this many wiggles (the Poisson process conditioned on it)");
   r.Add(section, "dwell_s", &dwell_s, "still time at start and end (s)");
 }
 
@@ -177,24 +183,42 @@ MotionPath::MotionPath(const std::vector<Eigen::Vector3d>& via, const MotionOpti
   }
 
   // Wiggles: a Poisson process during the movement; each lies wholly inside it so that the
-  // demonstration still starts and ends at its via points.
+  // demonstration still starts and ends at its via points. With min_wiggles, a draw with fewer
+  // is thrown away and the process drawn again from the same stream (rejection sampling: the
+  // process conditioned on N >= min_wiggles; a first draw that has enough is kept as it is).
   const double wiggle_len_s = kWiggleCycles / options.wiggle_frequency_hz;
   if (options.wiggle_rate_hz > 0.0 && options.wiggle_amplitude_m > 0.0 && move_s_ > wiggle_len_s &&
       length_m_ > 0.0) {
-    double t = dwell_s_;
     const double last = dwell_s_ + move_s_ - wiggle_len_s;
-    while (true) {
-      t += -std::log(1.0 - wiggle_rng.Uniform()) / options.wiggle_rate_hz;
-      if (t > last) break;
-      const Eigen::Vector3d tangent = PathTangent(ArcAt(t + 0.5 * wiggle_len_s));
-      Eigen::Vector3d dir;
-      do {
-        dir = Eigen::Vector3d(wiggle_rng.Normal(), wiggle_rng.Normal(), wiggle_rng.Normal());
-        dir -= dir.dot(tangent) * tangent;
-      } while (dir.norm() < 1e-3);
-      wiggle_t0_.push_back(t);
-      wiggle_dir_.push_back(dir.normalized());
+    constexpr int kMaxDraws = 10000;
+    for (int draw = 0;; ++draw) {
+      if (draw == kMaxDraws) {
+        Fail("human motion: no draw of {} tries had {} wiggles ({:.2f} expected in {:.2f} s)",
+             kMaxDraws, options.min_wiggles, options.wiggle_rate_hz * (last - dwell_s_),
+             last - dwell_s_);
+      }
+      wiggle_t0_.clear();
+      wiggle_dir_.clear();
+      double t = dwell_s_;
+      while (true) {
+        t += -std::log(1.0 - wiggle_rng.Uniform()) / options.wiggle_rate_hz;
+        if (t > last) break;
+        const Eigen::Vector3d tangent = PathTangent(ArcAt(t + 0.5 * wiggle_len_s));
+        Eigen::Vector3d dir;
+        do {
+          dir = Eigen::Vector3d(wiggle_rng.Normal(), wiggle_rng.Normal(), wiggle_rng.Normal());
+          dir -= dir.dot(tangent) * tangent;
+        } while (dir.norm() < 1e-3);
+        wiggle_t0_.push_back(t);
+        wiggle_dir_.push_back(dir.normalized());
+      }
+      if (static_cast<int>(wiggle_t0_.size()) >= options.min_wiggles) break;
     }
+  } else if (options.min_wiggles > 0) {
+    Fail(
+        "human motion: a movement of {:.3f} s has no room for a wiggle of {:.3f} s "
+        "(min_wiggles {})",
+        move_s_, wiggle_len_s, options.min_wiggles);
   }
 }
 

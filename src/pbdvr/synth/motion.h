@@ -27,7 +27,10 @@ struct MotionOptions {
   double wiggle_rate_hz = 0.0;        // expected involuntary wiggles per second
   double wiggle_amplitude_m = 0.02;   // peak transverse amplitude of a wiggle
   double wiggle_frequency_hz = 3.0;   // oscillation frequency of a wiggle
-  double dwell_s = 0.0;               // still time at start and end (hand at rest)
+  // The Poisson process conditioned on at least this many wiggles (a demonstration meant to
+  // be wiggly then always is): redrawn from its own stream until it has them.
+  int min_wiggles = 0;
+  double dwell_s = 0.0;  // still time at start and end (hand at rest)
 
   std::string Check() const;  // empty when valid
   void Describe(OptionRegistry& registry, std::string_view section);

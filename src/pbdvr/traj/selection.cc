@@ -26,7 +26,13 @@ namespace {
 // spectra over the whole index range. Ordered by the energy of the non-DC bins instead (ties:
 // the canonical order), the index measures how much the axis moves and shakes within the
 // window, which is what sets a wiggly demonstration apart (the DC bin still leaks into bins 1-2
-// through the Hamming window, so position is not ignored altogether).
+// through the Hamming window, so position is not ignored altogether). Position is what these
+// spectra mostly hold (route study, 12 routes x 5 seeds: 64% of the frame energy in the DC bin,
+// 36% in bins 1-2; the index correlates 0.98 with the window's mean x, 0.97 with its mean z),
+// and it is what shows a wiggle: removing each frame's Hamming-weighted mean before the DFT
+// (the DC term and its leakage, offset-free spectra) lowered the rejection of the wiggly demo
+// over 12 routes x 25 seeds from 87.0% to 77.0% here and from 92.3% to 50.3% in the
+// continuous mode (discrete: 91.3% both), so the spectra keep it, as the thesis's did.
 std::vector<int> AcEnergyRank(const signal::Codebook& codebook) {
   const int l = codebook.size();
   const Eigen::MatrixXd& w = codebook.codewords;
