@@ -211,6 +211,7 @@ int WigglyIndex(const traj::ClusterStageResult& clusters) {
 // repetitions run in parallel, each into its own slot (same counts for any --threads).
 struct Rejection {
   std::string mode;
+  std::string generator;  // route study: how demo 5's wiggles were drawn
   int repetitions = 0, rejected = 0;
   int strong_runs = 0, strong_rejected = 0;  // route study: runs whose demo 5 drew >= 3 wiggles
   double seconds = 0.0;                      // wall time, for the untracked timing file only
@@ -242,29 +243,31 @@ Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResul
 // The same question over route shapes the generator was not designed on (ch4-exp5 is route B):
 // routes A, B, C and random routes, each with several data seeds; one selection per (route,
 // seed), all five demos in one cluster (as in the thesis's run), seeds of k-means and
-// Baum-Welch = the data seed.
+// Baum-Welch = the data seed. Demo 5's wiggles: at least `min_wiggles` (0: the plain Poisson
+// process, the generator before issue 14; synth::kCh4Exp5MinWiggles: ch4-exp5's).
 struct RouteStudy {
-  int shapes = 0, seeds = 0;
+  int shapes = 0, seeds = 0, min_wiggles = 0;
   std::vector<std::vector<traj::ClusterStageResult>> data;  // [shape][seed - 1]
   std::vector<std::vector<int>> wiggles;                    // of demo 5, [shape][seed - 1]
 };
 
-RouteStudy MakeRouteStudy(int shapes, int seeds) {
+RouteStudy MakeRouteStudy(int shapes, int seeds, int min_wiggles) {
   RouteStudy study;
   study.shapes = shapes;
   study.seeds = seeds;
+  study.min_wiggles = min_wiggles;
   study.data.resize(static_cast<size_t>(shapes));
   study.wiggles.resize(static_cast<size_t>(shapes));
   for (int shape = 0; shape < shapes; ++shape) {
     for (int seed = 1; seed <= seeds; ++seed) {
-      study.wiggles[static_cast<size_t>(shape)].push_back(
-          synth::Ch4Exp5Wiggles(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape)));
+      study.wiggles[static_cast<size_t>(shape)].push_back(synth::Ch4Exp5Wiggles(
+          static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape), min_wiggles));
       traj::ClusterStageOptions co;
       co.seed = static_cast<uint64_t>(seed);
       co.ApplySeed();
       study.data[static_cast<size_t>(shape)].push_back(traj::RunClusterStage(
-          co,
-          synth::Ch4Exp5DemosOnRoute(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape))));
+          co, synth::Ch4Exp5DemosOnRoute(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape),
+                                         min_wiggles)));
     }
   }
   return study;
@@ -273,6 +276,8 @@ RouteStudy MakeRouteStudy(int shapes, int seeds) {
 Rejection RouteRejection(const std::string& mode, const RouteStudy& study) {
   Rejection out;
   out.mode = mode;
+  out.generator = study.min_wiggles > 0 ? fmt::format("Poisson, at least {}", study.min_wiggles)
+                                        : std::string("Poisson (before)");
   out.repetitions = study.shapes * study.seeds;
   const auto t0 = std::chrono::steady_clock::now();
   traj::SelectionOptions select;
@@ -309,7 +314,9 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
   Table t;
   t.caption = caption;
   const bool strong = !rows.empty() && rows[0].strong_runs > 0;
+  const bool by_generator = !rows.empty() && !rows[0].generator.empty();
   t.columns = {"HMM mode", "runs", "rejected", "rejection rate"};
+  if (by_generator) t.columns.insert(t.columns.begin() + 1, "demo 5's wiggles");
   if (strong) {
     t.columns.insert(t.columns.end(), {"runs, demo 5 with >= 3 wiggles", "rejected", "rate"});
   }
@@ -318,6 +325,7 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
     const double rate = static_cast<double>(rej.rejected) / rej.repetitions;
     std::vector<std::string> cells = {rej.mode, std::to_string(rej.repetitions),
                                       std::to_string(rej.rejected), Percent(rate)};
+    if (by_generator) cells.insert(cells.begin() + 1, rej.generator);
     if (strong) {
       cells.insert(cells.end(),
                    {std::to_string(rej.strong_runs), std::to_string(rej.strong_rejected),
@@ -326,8 +334,10 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
     cells.push_back(rej.mode == "thesis" ? Percent(kThesisExp5RejectionRate, 0) + " of 1000"
                                          : Empty());
     t.AddRow(cells);
+    // The page's summary names the rates of the current generator only (the last rows).
+    if (by_generator && rej.generator != rows.back().generator) continue;
     *rates += fmt::format("{}{} {}", rates->empty() ? "" : ", ", rej.mode, Percent(rate));
-    if (strong) {
+    if (strong && !by_generator) {
       *rates += fmt::format(" ({} with >= 3 wiggles)",
                             Percent(static_cast<double>(rej.strong_rejected) / rej.strong_runs));
     }
@@ -370,8 +380,11 @@ void Experiment5(ThesisReport& report, std::string& page) {
   for (const std::string mode : kModes) {
     same_data.push_back(RepeatSelection(mode, r.clusters, seed, reps));
   }
-  const RouteStudy study = MakeRouteStudy(quick ? 3 : 12, quick ? 2 : 25);
-  for (const std::string mode : kModes) routes.push_back(RouteRejection(mode, study));
+  for (const int min_wiggles : {0, synth::kCh4Exp5MinWiggles}) {
+    const RouteStudy study = MakeRouteStudy(quick ? 3 : 12, quick ? 2 : 25, min_wiggles);
+    for (const std::string mode : kModes) routes.push_back(RouteRejection(mode, study));
+  }
+  const int route_shapes = quick ? 3 : 12, route_seeds = quick ? 2 : 25;
 
   std::string rates, route_rates;
   const std::string md = RejectionTable(
@@ -388,14 +401,21 @@ void Experiment5(ThesisReport& report, std::string& page) {
   const std::string routes_md = RejectionTable(
       report, dir + "exp5_routes",
       "Experiment 5 on varied routes: how often the wiggly demonstration is rejected", routes,
-      fmt::format("Ours: pbdvr's ch4-exp5 generator on {} route shapes (A, B, C and {} random "
-                  "routes, synth::Ch4RouteShape) x data seeds 1..{}; one selection per route "
-                  "and seed with all five demos in one cluster, k-means and Baum-Welch seeded "
-                  "with the data seed; thesis parameters (L = 64, Q = 10, M = 2, n = 2). Demo "
-                  "5's wiggles are a Poisson process (1.5 per second): runs where it drew "
-                  "fewer than 3 are hardly wiggly, so the rate over the others is shown too.{}",
-                  study.shapes, study.shapes - 3, study.seeds,
-                  quick ? " Quick mode: reduced counts." : ""),
+      fmt::format(
+          "Ours: pbdvr's ch4-exp5 generator on {} route shapes (A, B, C and {} random routes, "
+          "synth::Ch4RouteShape) x data seeds 1..{}; one selection per route and seed with all "
+          "five demos in one cluster, k-means and Baum-Welch seeded with the data seed; thesis "
+          "parameters (window 20, hop 10, L = 64, Q = 10, M = 2, n = 2). Demo 5's wiggles (25 "
+          "mm peak, 3 Hz, transverse) are a Poisson process of 1.5 per second: before issue "
+          "14 plain, so that some runs drew none (nothing to reject) or one; now conditioned on "
+          "at least {} (the process redrawn until it has them; the runs that had enough keep "
+          "their data). The selection code is the same in both; the thesis mode stays below "
+          "the thesis's 94%. Removing each STFT frame's mean (the DC term and its leakage "
+          "through the Hamming window) was tried and lowers the rates (thesis mode 87.0% -> "
+          "77.0%, continuous 92.3% -> 50.3% with the plain process): a wiggle shows mostly as "
+          "a displacement of the window's mean position.{}",
+          route_shapes, route_shapes - 3, route_seeds, synth::kCh4Exp5MinWiggles,
+          quick ? " Quick mode: reduced counts." : ""),
       &route_rates);
   // Run times vary from run to run: they go to an untracked file, not into the tables.
   std::string timing = "mode,table,runs,seconds\n";
@@ -403,7 +423,8 @@ void Experiment5(ThesisReport& report, std::string& page) {
     timing += fmt::format("{},exp5_rejection,{},{:.2f}\n", rej.mode, rej.repetitions, rej.seconds);
   }
   for (const auto& rej : routes) {
-    timing += fmt::format("{},exp5_routes,{},{:.2f}\n", rej.mode, rej.repetitions, rej.seconds);
+    timing += fmt::format("{},exp5_routes {},{},{:.2f}\n", rej.mode, rej.generator, rej.repetitions,
+                          rej.seconds);
   }
   WriteFileAtomic(report.Path(dir + "exp5_timing.csv"), timing);
 
@@ -418,9 +439,10 @@ void Experiment5(ThesisReport& report, std::string& page) {
       "figure_4_15_curves.csv)\n"
       "- [Rejection statistics per HMM mode](exp5_rejection.md): {} over {} repetitions each "
       "(thesis: 94% of 1000).\n"
-      "- [The same on varied routes](exp5_routes.md): {} over {} routes x {} seeds.\n",
+      "- [The same on varied routes](exp5_routes.md): {} over {} routes x {} seeds "
+      "(demo 5 with at least 3 wiggles; the plain Poisson process of before beside it).\n",
       SyntheticSource("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps,
-      route_rates, study.shapes, study.seeds);
+      route_rates, route_shapes, route_seeds);
 }
 
 }  // namespace

@@ -45,7 +45,8 @@ struct FeatureOptions {
   // One Baum-Welch start (the thesis's): the HMM is trained on every demonstration of the
   // cluster, the inconsistent one included, and better optima of that training likelihood fit
   // the inconsistent one too. Measured on ch4-exp5 (seed 1, 10 seeds of k-means/Baum-Welch):
-  // the wiggly demonstration is rejected 7+ times with 1 start, 6 with 2, 2 with 8.
+  // the wiggly demonstration is rejected 7+ times with 1 start, 6 with 2, 2 with 8 (its demo 5
+  // drew one wiggle then; with the >= 3 it draws since issue 14: 10, 9 and 8 of 10).
   hmm::HmmTrainOptions hmm = [] {
     hmm::HmmTrainOptions o;
     o.restarts = 1;
