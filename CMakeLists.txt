@@ -34,6 +34,17 @@ if(PBDVR_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(PBDVR_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # A batch #includes its .cc files, so GCC takes a class of one file that holds a type from that
+  # file's anonymous namespace (a pimpl's helper) for a header class leaking it: not so here.
+  add_compile_options(-Wno-subobject-linkage)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 at -O3 reports a memcpy overlap inside std::string's operator+ ("accessing
+  # 9223372036854775810 or more bytes"), a false positive of GCC 12 in C++20 mode that many
+  # projects hit (its libstdc++ cannot show the prepend to a temporary does not overlap).
+  add_compile_options(-Wno-restrict)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(deps)

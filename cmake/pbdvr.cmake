@@ -20,6 +20,10 @@ function(pbdvr_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} pbdvr_testing GTest::gtest GTest::gtest_main)
+  # Tests set the options they vary by designated initializers ({.features = "all"}); GCC 12
+  # warns about every field left to its default there.
+  target_compile_options(${name} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers>)
   target_compile_definitions(${name} PRIVATE
     PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PBDVR_BINARY="$<TARGET_FILE:pbdvr>")

@@ -28,7 +28,9 @@ class GraspCli : public ::testing::Test {
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-    if (!out.empty()) EXPECT_FALSE(Exists(out)) << out;
+    if (!out.empty()) {
+      EXPECT_FALSE(Exists(out)) << out;
+    }
   }
   static TempDir* dir_;
 };

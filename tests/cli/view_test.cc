@@ -55,8 +55,9 @@ class ViewCli : public ::testing::Test {
 
   std::string Session() {
     const std::string db = dir_.Path("s.db");
-    if (!Exists(db))
+    if (!Exists(db)) {
       EXPECT_EQ(RunPbdvr({"synth", "ch3-exp2", "--seed", "1", "-o", db}).exit_code, 0);
+    }
     return db;
   }
 

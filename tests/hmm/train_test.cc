@@ -321,7 +321,9 @@ TEST(Init, ChangePointSegmentationIsTheBestPiecewiseConstantFit) {
     for (int j = 0; j < q; ++j) {
       std::vector<double> run;
       for (size_t t = 0; t < seg[0].size(); ++t) {
-        if (t > 0) EXPECT_TRUE(seg[0][t] == seg[0][t - 1] || seg[0][t] == seg[0][t - 1] + 1);
+        if (t > 0) {
+          EXPECT_TRUE(seg[0][t] == seg[0][t - 1] || seg[0][t] == seg[0][t - 1] + 1);
+        }
         if (seg[0][t] == j) run.push_back(x(static_cast<Eigen::Index>(t), 0));
       }
       ASSERT_FALSE(run.empty()) << "state " << j;

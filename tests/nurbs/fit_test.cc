@@ -236,7 +236,9 @@ TEST(ErrorBound, NeverExceedsTheTolerance) {
       EXPECT_EQ(r.curve.degree(), p);
       EXPECT_LE(r.max_error_m, tol);
       // Above the noise (0.004 per axis) the curve is much smaller than the data.
-      if (tol >= 0.012) EXPECT_LT(r.num_control_points, static_cast<int>(pts.size()) / 2);
+      if (tol >= 0.012) {
+        EXPECT_LT(r.num_control_points, static_cast<int>(pts.size()) / 2);
+      }
       EXPECT_EQ(r.num_control_points, r.curve.num_control_points());
       for (size_t k = 0; k < pts.size(); ++k) {
         EXPECT_LE(r.curve.DistanceTo(pts[k]), tol) << "tol " << tol << " p " << p << " k " << k;

@@ -156,7 +156,9 @@ TEST(IkTrajectory, SmoothCircleHasNoFlipsAndStaysWithinLimits) {
       ASSERT_TRUE((r.q[k].array() <= m.Upper().array()).all()) << c.robot << " waypoint " << k;
       EXPECT_LT((ForwardKinematics(m, r.q[k]).translation() - poses[k].translation()).norm(), 1e-4);
       // Independent check of the flip flag: neighbouring solutions are close.
-      if (k > 0) EXPECT_LE((r.q[k] - r.q[k - 1]).cwiseAbs().maxCoeff(), 0.2) << c.robot << " " << k;
+      if (k > 0) {
+        EXPECT_LE((r.q[k] - r.q[k - 1]).cwiseAbs().maxCoeff(), 0.2) << c.robot << " " << k;
+      }
     }
   }
 }

@@ -33,7 +33,9 @@ TEST(Simulate, ReachableLineFollowsContinuouslyWithToolDown) {
     const Eigen::Isometry3d t = ForwardKinematics(m, r.q[k]);
     EXPECT_LT((t.translation() - Eigen::Vector3d(0.5, -0.2 + 0.01 * k, 0.3)).norm(), 1e-3);
     EXPECT_NEAR(t.linear().col(2).z(), -1.0, 1e-3);  // tool z points down
-    if (k > 0) EXPECT_LT((r.q[k] - r.q[k - 1]).cwiseAbs().maxCoeff(), 0.2) << "joint flip at " << k;
+    if (k > 0) {
+      EXPECT_LT((r.q[k] - r.q[k - 1]).cwiseAbs().maxCoeff(), 0.2) << "joint flip at " << k;
+    }
   }
 }
 

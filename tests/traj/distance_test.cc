@@ -90,7 +90,9 @@ TEST(DistanceMatrix, SymmetricWithZeroDiagonal) {
       EXPECT_EQ(d(i, i), 0.0);
       for (int j = 0; j < 5; ++j) {
         EXPECT_EQ(d(i, j), d(j, i));
-        if (i != j) EXPECT_DOUBLE_EQ(d(i, j), PathDistance(o, paths[i], paths[j]));
+        if (i != j) {
+          EXPECT_DOUBLE_EQ(d(i, j), PathDistance(o, paths[i], paths[j]));
+        }
       }
     }
   }

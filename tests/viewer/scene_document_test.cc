@@ -91,7 +91,9 @@ TEST(ViewerDecimation, OnePerSlotKeepsEndsAndNeverExceedsTheRate) {
     std::map<long, int> samples, shown;
     for (size_t i = 0; i < t.size(); ++i) ++samples[std::lround(std::floor((t[i] - t[0]) * rate))];
     for (size_t k = 0; k < kept.size(); ++k) {
-      if (k > 0) EXPECT_GT(kept[k], kept[k - 1]);
+      if (k > 0) {
+        EXPECT_GT(kept[k], kept[k - 1]);
+      }
       ++shown[std::lround(std::floor((t[kept[k]] - t[0]) * rate))];
     }
     for (const auto& [s, n] : samples) EXPECT_EQ(shown[s], 1) << "rate " << rate << " slot " << s;
@@ -444,7 +446,9 @@ TEST(ViewerLearnDocument, DemosColouredByClusterSelectedSolid) {
     EXPECT_EQ(p["info"]["cluster"], cluster_of[name]);
     EXPECT_EQ(p["dashed"], !selected[name]) << name;
     dashed += p["dashed"].get<bool>();
-    if (curve_colour.count(cluster_of[name])) EXPECT_EQ(p["color"], curve_colour[cluster_of[name]]);
+    if (curve_colour.count(cluster_of[name])) {
+      EXPECT_EQ(p["color"], curve_colour[cluster_of[name]]);
+    }
   }
   EXPECT_EQ(demos, clusters.num_rows());
   EXPECT_GT(dashed, 0u);
