@@ -15,7 +15,7 @@ endforeach()
 set(PBDVR_CMD_SOURCES ${_kept})
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/pbdvr_command_groups.inc CONTENT "${_groups}")
 
-add_executable(pbdvr main.cc cli_options.cc cli_inputs.cc cli_programs.cc ${PBDVR_CMD_SOURCES})
+add_executable(pbdvr main.cc cli_options.cc cli_inputs.cc cli_programs.cc cli_robots.cc ${PBDVR_CMD_SOURCES})
 target_include_directories(pbdvr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 set(_module_targets "")
 foreach(m ${PBDVR_MODULES})

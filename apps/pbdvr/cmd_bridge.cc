@@ -8,6 +8,7 @@
 
 #include "cli_options.h"
 #include "cli_programs.h"
+#include "cli_robots.h"
 #include "pbdvr/bridge/execute.h"
 #include "pbdvr/bridge/protocol.h"
 #include "pbdvr/bridge/robot_server.h"
@@ -51,7 +52,7 @@ void AddRobotServer(CLI::App& app) {
   st->Bind(cmd, "server");
   cmd->callback([st] {
     st->Resolve();
-    bridge::SimulatedRobotServer server(st->options, robot::LoadRobotModel(st->robot));
+    bridge::SimulatedRobotServer server(st->options, RobotFromArg(st->robot));
     CatchSignals();
     fmt::print("robot-server: simulated {} on {}:{} (control period {} s)\n", st->robot,
                st->options.host, server.port(), st->options.control_period_s);
@@ -96,9 +97,8 @@ void AddExecute(CLI::App& app, Context& ctx) {
       Fail("{}: not a task program (pbdvr tasks writes one)", st->input);
     const robot::TaskProgram program = robot::ReadTaskProgram(input, st->input);
     ChooseProgramPlacement(program, st->simulate, &st->program);
-    const auto sim =
-        robot::SimulateProgram(st->program, st->simulate, robot::LoadRobotModel(st->robot), program,
-                               robot::ProgramScene(program, st->scene_path));
+    const auto sim = robot::SimulateProgram(st->program, st->simulate, RobotFromArg(st->robot),
+                                            program, robot::ProgramScene(program, st->scene_path));
     if (!sim.passed) {
       Fail("{}: fails in simulation, not sent to the robot: {}", st->input, sim.failing_step);
     }

@@ -164,6 +164,9 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
 
     // The live view: everything it needs is checked and served before the devices start.
     const bool view = cmd_view_given(st);
+    if (const std::string why = st->live.Check(); (view || fixtures) && !why.empty()) {
+      throw UsageError(why);
+    }
     std::unique_ptr<viewer::ViewerServer> server;
     std::unique_ptr<capture::SampleTap> tap;
     std::unique_ptr<viewer::LiveView> live;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_options.h"
+#include "cli_robots.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -69,7 +70,10 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
     }
     robot::MobilePlanInput in;
     in.map = robot::ReadFloorMap(st->map);
-    in.base = robot::LoadMobileBase(st->base);
+    in.base = MobileBaseFromArg(st->base);
+    if (const auto why = robot::CheckSpeedsForBase(st->options, in.base); !why.empty()) {
+      throw UsageError(why);
+    }
     in.arm = robot::LoadRobotModel(in.base.arm_model);
     in.approach_via = robot::ReadViaCsv(st->via);
     in.approach_via_source = st->via;

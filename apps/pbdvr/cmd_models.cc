@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli_options.h"
+#include "cli_robots.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -43,7 +44,7 @@ void AddCommands_models(CLI::App& app, Context& ctx) {
     st->Resolve();
     const bool is_urdf = st->robot.size() > 5 && st->robot.ends_with(".urdf");
     const robot::RobotModel model =
-        is_urdf ? robot::LoadUrdfRobot(st->robot, st->options) : robot::LoadRobotModel(st->robot);
+        is_urdf ? robot::LoadUrdfRobot(st->robot, st->options) : RobotFromArg(st->robot);
     Eigen::VectorXd q = model.Home();
     if (!st->q_deg.empty()) {
       if (static_cast<int>(st->q_deg.size()) != model.dof()) {

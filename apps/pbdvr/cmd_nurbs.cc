@@ -11,6 +11,7 @@
 
 #include "cli_inputs.h"
 #include "cli_options.h"
+#include "cli_robots.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
@@ -319,7 +320,7 @@ void AddTrajectory(CLI::App& app, Context& ctx) {
       return;
     }
     // The joint trajectory: the robot follows the waypoints exactly as `pbdvr simulate` would.
-    const robot::RobotModel model = robot::LoadRobotModel(st->robot);
+    const robot::RobotModel model = RobotFromArg(st->robot);
     std::optional<scene::Scene> scene;
     if (!st->scene.empty()) scene = scene::ReadScene(st->scene);
     std::vector<robot::TimedPose> poses;

@@ -5,6 +5,7 @@
 
 #include "cli_options.h"
 #include "cli_programs.h"
+#include "cli_robots.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -86,7 +87,7 @@ void AddCommands_robot(CLI::App& app, Context& ctx) {
   st->Bind(cmd);
   cmd->callback([st, &ctx] {
     st->Resolve();
-    const robot::RobotModel model = robot::LoadRobotModel(st->robot);
+    const robot::RobotModel model = RobotFromArg(st->robot);
     const Json input = ReadJsonFile(st->input);
     std::optional<scene::Scene> scene;
     if (!st->scene_path.empty()) scene = scene::ReadScene(st->scene_path);

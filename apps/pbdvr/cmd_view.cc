@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli_options.h"
+#include "cli_robots.h"
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
@@ -56,6 +57,7 @@ void Run(ViewState& st) {
   st.Resolve();
   st.view.scene_path = st.scene;
   st.view.robot = st.robot;
+  if (!st.robot.empty()) CheckRobotArg(st.robot);
   CheckArguments(st);
   const viewer::Bundle bundle = viewer::ReadBundle(viewer::FindBundleDir());
   std::vector<std::string> paths = st.inputs;

@@ -12,6 +12,7 @@
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "test_curves.h"
+#include "testing/library_error.h"
 
 namespace pbdvr::nurbs {
 namespace {
@@ -200,7 +201,9 @@ TEST(LeastSquares, BadInput) {
   nan[5].y() = NAN;
   EXPECT_THROW(FitLeastSquares(o, nan), Error);
   o.num_control_points = 2;
-  EXPECT_THROW(FitLeastSquares(o, NoisyPath(20, 1)), UsageError);  // below degree + 1
+  // Below degree + 1: the options' Check() text, as an Error.
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { FitLeastSquares(o, NoisyPath(20, 1)); }),
+            o.Check());
   o.num_control_points = 5;
   std::vector<double> bad_params(20, 0.5);
   EXPECT_THROW(FitLeastSquares(o, NoisyPath(20, 1), bad_params), Error);
@@ -296,10 +299,12 @@ TEST(ErrorBound, RepeatedParametersFromSeveralDemonstrations) {
 
 TEST(ErrorBound, BadInput) {
   ErrorBoundOptions o;
-  o.tolerance_m = 0.0;
-  EXPECT_THROW(FitWithinErrorBound(o, NoisyPath(20, 1)), UsageError);
-  o.tolerance_m = -1;
-  EXPECT_THROW(FitWithinErrorBound(o, NoisyPath(20, 1)), UsageError);
+  for (const double tolerance : {0.0, -1.0}) {
+    o.tolerance_m = tolerance;
+    EXPECT_FALSE(o.Check().empty());
+    EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { FitWithinErrorBound(o, NoisyPath(20, 1)); }),
+              o.Check());
+  }
   o.tolerance_m = 0.01;
   EXPECT_THROW(FitWithinErrorBound(o, {{1, 1, 1}}), Error);
   EXPECT_THROW(FitWithinErrorBound(o, Points(10, Point(1, 1, 1))), Error);

@@ -9,6 +9,7 @@
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "test_curves.h"
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::nurbs {
@@ -72,7 +73,8 @@ TEST(DemoPoints, ArcLengthOrderHandlesPathsThatComeBack) {
   EXPECT_TRUE(std::is_sorted(o.params.begin(), o.params.end()));
   EXPECT_NEAR(o.points.front().z(), 0.05, 1e-15);  // mean of the starts
   EXPECT_NEAR(o.points.back().y(), 1.0, 1e-15);
-  EXPECT_THROW(OrderDemonstrationPoints({a}, "time"), UsageError);
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { OrderDemonstrationPoints({a}, "time"); }),
+            "unknown point order 'time' (distance or arclength)");
   EXPECT_THROW(OrderDemonstrationPoints({}, "distance"), Error);
   EXPECT_THROW(OrderDemonstrationPoints({Points{{1, 1, 1}, {1, 1, 1}}}, "arclength"), Error);
 }

@@ -142,8 +142,20 @@ TEST(Gripper, SegmentsCoverPalmAndEveryFingerLink) {
 }
 
 TEST(Gripper, BadGripperFilesAreClearErrors) {
-  EXPECT_THROW(LoadGripper("no-such-gripper"), UsageError);
-  EXPECT_THROW(LoadGripper("puma560"), UsageError);  // an arm, not a gripper
+  // "puma560" is an arm, not a gripper. Unknown names are plain Errors (the CLI decides).
+  for (const std::string name : {"no-such-gripper", "puma560"}) {
+    const std::string why = CheckGripperName(name);
+    EXPECT_NE(why.find("unknown gripper '" + name + "'"), std::string::npos) << why;
+    try {
+      LoadGripper(name);
+      ADD_FAILURE() << name;
+    } catch (const UsageError&) {
+      ADD_FAILURE() << name << ": a library throws Error, not UsageError";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.what(), why);
+    }
+  }
+  EXPECT_EQ(CheckGripperName("barrett"), "");
   const pbdvr::testing::TempDir dir;
   const std::string path = dir.Path("g.json");
   const std::string ok_palm = R"("palm": {"a": [0,0,0], "b": [0,0,0.01], "radius": 0.02})";

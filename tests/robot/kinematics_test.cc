@@ -1,4 +1,5 @@
 #include "pbdvr/robot/kinematics.h"
+#include "testing/library_error.h"
 
 #include <fstream>
 
@@ -228,7 +229,8 @@ TEST(Kinematics, UnreachableTargetIsReportedNotFaked) {
 }
 
 TEST(Model, BadModelsAreClearErrors) {
-  EXPECT_THROW(LoadRobotModel("no-such-robot"), UsageError);
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([] { LoadRobotModel("no-such-robot"); }),
+            CheckRobotName("no-such-robot"));
   const pbdvr::testing::TempDir dir;
   const std::string path = dir.Path("bad-robot.json");
   std::ofstream(path)

@@ -25,7 +25,17 @@ TEST(MobileBase, LoadsNomad200) {
   EXPECT_EQ(base.arm_model, "manus");
   EXPECT_EQ(base.folded_q.size(), 6);
   EXPECT_NEAR(base.base_from_arm.translation().z(), 0.80, 1e-12);  // on the turret top
-  EXPECT_THROW(LoadMobileBase("hovercraft"), UsageError);
+  EXPECT_EQ(CheckMobileBaseName("nomad200"), "");
+  const std::string why = CheckMobileBaseName("hovercraft");
+  EXPECT_EQ(why, "unknown mobile base 'hovercraft' (known: nomad200; or give a model file)");
+  try {
+    LoadMobileBase("hovercraft");
+    ADD_FAILURE();
+  } catch (const UsageError&) {
+    ADD_FAILURE() << "a library throws Error, not UsageError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.what(), why);
+  }
 }
 
 TEST(MobileBase, ArmIsCarriedByTheBase) {

@@ -3,6 +3,7 @@
 // replanning through a door checked by an independent dense sampling, determinism, bad input.
 
 #include "pbdvr/robot/mobile_plan.h"
+#include "testing/library_error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -301,7 +302,11 @@ TEST(MobilePlan, BadInputThrowsNamingTheCause) {
   EXPECT_THROW(PlanMobileManipulation(MobilePlanOptions{}, in), Error);
   MobilePlanOptions fast;
   fast.speed_mps = 2.0;  // the Nomad does 0.5 m/s
-  EXPECT_THROW(PlanMobileManipulation(fast, TwoRoomsInput()), UsageError);
+  const std::string why = CheckSpeedsForBase(fast, TwoRoomsInput().base);
+  EXPECT_NE(why.find("mobile.speed_mps 2 exceeds the"), std::string::npos) << why;
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { PlanMobileManipulation(fast, TwoRoomsInput()); }),
+            why);
+  EXPECT_EQ(CheckSpeedsForBase(MobilePlanOptions{}, TwoRoomsInput().base), "");
 }
 
 }  // namespace

@@ -131,8 +131,26 @@ TEST(Composition, ParallelJawTipsOnTheArmAreMaxOpeningApart) {
 }
 
 TEST(Composition, BadCompositionsAreClearErrors) {
-  EXPECT_THROW(LoadRobotModel("puma560+no-such-gripper"), UsageError);
-  EXPECT_THROW(LoadRobotModel("no-such-arm+barrett"), UsageError);
+  // Unknown names are plain Errors with CheckRobotName's text: only the CLI knows whether the
+  // name was typed by the user (a usage error there).
+  for (const std::string name : {"puma560+no-such-gripper", "no-such-arm+barrett", ""}) {
+    const std::string why = CheckRobotName(name);
+    EXPECT_FALSE(why.empty()) << name;
+    try {
+      LoadRobotModel(name);
+      ADD_FAILURE() << name;
+    } catch (const UsageError& e) {
+      ADD_FAILURE() << name << ": a library throws Error, not UsageError: " << e.what();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.what(), why);
+    }
+  }
+  EXPECT_NE(CheckRobotName("no-such-arm+barrett").find("unknown robot 'no-such-arm'"),
+            std::string::npos);
+  EXPECT_NE(CheckRobotName("puma560+no-such-gripper").find("unknown gripper 'no-such-gripper'"),
+            std::string::npos);
+  EXPECT_EQ(CheckRobotName("puma560"), "");
+  EXPECT_EQ(CheckRobotName("puma560+barrett"), "");
   try {
     LoadRobotModel("barrett");
     FAIL() << "a gripper alone is not an arm";
@@ -152,7 +170,7 @@ TEST(Composition, BadCompositionsAreClearErrors) {
   EXPECT_THROW(LoadRobotModel(path), Error);
   path = ScratchFile("bad4.json", R"({"arm": 3, "gripper": "barrett"})");
   EXPECT_THROW(LoadRobotModel(path), Error);
-  EXPECT_THROW(LoadRobotModel(""), UsageError);
+  EXPECT_EQ(CheckRobotName(""), "empty robot name");
 }
 
 TEST(Composition, KnownNamesListArmsAndCompositionsNotGrippers) {

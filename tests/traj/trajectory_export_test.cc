@@ -9,6 +9,7 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/traj/trajectory_export.h"
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::traj {
@@ -140,10 +141,12 @@ TEST(TrajectoryExport, FilesAndErrors) {
 
   TrajectoryExportOptions bad;
   bad.speed_m_s = -1;
-  EXPECT_THROW(ExportTrajectory(bad, Line(1)), UsageError);
+  EXPECT_FALSE(bad.Check().empty());
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { ExportTrajectory(bad, Line(1)); }), bad.Check());
   bad = {};
   bad.profile = "cubic";
-  EXPECT_THROW(ExportTrajectory(bad, Line(1)), UsageError);
+  EXPECT_FALSE(bad.Check().empty());
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { ExportTrajectory(bad, Line(1)); }), bad.Check());
   EXPECT_THROW(ExportTrajectory({}, nurbs::Curve(1, {0, 0, 1, 1}, {{1, 1, 1}, {1, 1, 1}})), Error);
   EXPECT_THROW(ExportTrajectory({}, Line(1), {{NAN, 0, 0}}), Error);
 }

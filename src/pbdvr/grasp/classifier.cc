@@ -107,7 +107,7 @@ std::vector<double> Project(const std::vector<int>& joints, const Posture& p) {
 }  // namespace
 
 GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const PostureSet& training) {
-  if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const std::string why = options.Check(); !why.empty()) throw Error(why);
   std::vector<Posture> used;
   for (const auto& p : training.postures) {
     if (options.subject.empty() || p.subject == options.subject) used.push_back(p);
@@ -385,7 +385,7 @@ void CheckTestSet(const GraspModel& model, const PostureSet& test) {
 GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const GraspModel& model,
                                      const PostureSet& test,
                                      const HeuristicConfig* taxonomy_rules) {
-  if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const std::string why = options.Check(); !why.empty()) throw Error(why);
   CheckTestSet(model, test);
   HeuristicConfig config;
   config.rules.clear();

@@ -37,7 +37,7 @@ PostureSet FromTable(const CsvTable& t, const PostureReadOptions& o) {
   const bool require_labels = o.require_labels;
   const Taxonomy& taxonomy = o.taxonomy ? *o.taxonomy : ThesisTaxonomy();
   if (o.angle_units != "rad" && o.angle_units != "deg") {
-    throw UsageError("angle units must be rad or deg, not '" + o.angle_units + "'");
+    throw Error("angle units must be rad or deg, not '" + o.angle_units + "'");
   }
   const double to_rad = o.angle_units == "deg" ? std::numbers::pi / 180.0 : 1.0;
   PostureSet set;

@@ -46,7 +46,7 @@ void PregraspOptions::Describe(OptionRegistry& r, std::string_view s) {
 }
 
 PregraspPlan PlanPregrasp(const PregraspOptions& options, const std::string& path) {
-  if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const std::string why = options.Check(); !why.empty()) throw Error(why);
   const BarrettConfig barrett = options.barrett_file.empty()
                                     ? DefaultBarrettConfig()
                                     : ReadBarrettConfig(options.barrett_file);

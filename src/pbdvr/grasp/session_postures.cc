@@ -68,7 +68,7 @@ int LabelFromData(const Json& data) {
 
 std::vector<Posture> PosturesFromSession(const SessionPostureOptions& options,
                                          const std::string& path) {
-  if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const std::string why = options.Check(); !why.empty()) throw Error(why);
   const session::SessionReader reader(path);
   const auto meta = reader.Meta();
   std::string subject = meta.count("subject") ? meta.at("subject") : "";

@@ -9,7 +9,7 @@ namespace pbdvr::nurbs {
 
 OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, std::string_view order) {
   if (order != "distance" && order != "arclength") {
-    throw UsageError("unknown point order '" + std::string(order) + "' (distance or arclength)");
+    throw Error("unknown point order '" + std::string(order) + "' (distance or arclength)");
   }
   if (demos.empty()) Fail("no demonstration to fit");
   size_t total = 0;

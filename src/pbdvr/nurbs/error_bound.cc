@@ -105,7 +105,7 @@ void ErrorBoundOptions::Describe(OptionRegistry& registry, std::string_view sect
 
 FitResult FitWithinErrorBound(const ErrorBoundOptions& options, const Points& points,
                               const std::vector<double>& given_params) {
-  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  if (const std::string e = options.Check(); !e.empty()) throw Error(e);
   internal::RequireFinite(points, "error-bounded fit");
   if (points.size() < 2)
     Fail("error-bounded fit: at least 2 points are needed (got {})", points.size());

@@ -94,7 +94,7 @@ void InterpolationOptions::Describe(OptionRegistry& registry, std::string_view s
 }
 
 Curve Interpolate(const InterpolationOptions& options, const Points& points) {
-  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  if (const std::string e = options.Check(); !e.empty()) throw Error(e);
   if (points.size() < 2)
     Fail("interpolation: at least 2 points are needed (got {})", points.size());
   internal::RequireFinite(points, "interpolation");

@@ -226,7 +226,7 @@ std::string FitResult::summary() const {
 
 FitResult FitLeastSquares(const LeastSquaresOptions& options, const Points& points,
                           const std::vector<double>& given_params) {
-  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  if (const std::string e = options.Check(); !e.empty()) throw Error(e);
   internal::RequireFinite(points, "least-squares fit");
   if (static_cast<int>(points.size()) < options.num_control_points) {
     Fail("least-squares fit: {} points are fewer than the {} control points", points.size(),

@@ -228,18 +228,19 @@ std::vector<std::string> KnownGrippers() {
   return names;
 }
 
+std::string CheckGripperName(const std::string& name_or_path) {
+  if (fs::is_regular_file(name_or_path)) return {};
+  const std::vector<std::string> known = KnownGrippers();
+  if (std::find(known.begin(), known.end(), name_or_path) != known.end()) return {};
+  std::string names;
+  for (const auto& n : known) names += (names.empty() ? "" : ", ") + n;
+  return "unknown gripper '" + name_or_path + "' (known: " + names + "; or give a gripper file)";
+}
+
 Gripper LoadGripper(const std::string& name_or_path) {
+  if (const std::string why = CheckGripperName(name_or_path); !why.empty()) throw Error(why);
   std::string path = name_or_path;
-  if (!fs::is_regular_file(path)) {
-    path = RobotsDir() + "/" + name_or_path + ".json";
-    const std::vector<std::string> known = KnownGrippers();
-    if (std::find(known.begin(), known.end(), name_or_path) == known.end()) {
-      std::string names;
-      for (const auto& n : known) names += (names.empty() ? "" : ", ") + n;
-      throw UsageError("unknown gripper '" + name_or_path + "' (known: " + names +
-                       "; or give a gripper file)");
-    }
-  }
+  if (!fs::is_regular_file(path)) path = RobotsDir() + "/" + name_or_path + ".json";
   const Json j = ReadJsonFile(path);
   if (j.is_object() && !j.contains("fingers")) Fail("{}: not a gripper (no 'fingers')", path);
   return GripperFromJson(j, path);

@@ -79,8 +79,11 @@ std::vector<GripperSegment> GripperSegments(const Gripper& gripper, double closu
 double FingertipSpan(const Gripper& gripper, double closure, double spread_rad);
 
 // "parallel_jaw", "barrett", "asi" (datasets/robots/<name>.json) or a path. Throws pbdvr::Error
-// naming the file and field; UsageError listing the known grippers for an unknown name.
+// naming the file and field, or CheckGripperName's text for an unknown name.
 Gripper LoadGripper(const std::string& name_or_path);
+// Empty when `name_or_path` is an existing file or a known gripper, else the one-line message
+// listing the known grippers.
+std::string CheckGripperName(const std::string& name_or_path);
 std::vector<std::string> KnownGrippers();
 
 }  // namespace pbdvr::robot

@@ -34,17 +34,21 @@ Eigen::VectorXd Degrees(const Json& j, const std::string& key, const std::string
   return q;
 }
 
+// datasets/robots/<name>.json, where a base name is looked up.
+std::string BaseFileOfName(const std::string& name) {
+  return std::string(PBDVR_SOURCE_DIR) + "/datasets/robots/" + name + ".json";
+}
+
 }  // namespace
 
+std::string CheckMobileBaseName(const std::string& name_or_path) {
+  if (fs::exists(name_or_path) || fs::exists(BaseFileOfName(name_or_path))) return {};
+  return "unknown mobile base '" + name_or_path + "' (known: nomad200; or give a model file)";
+}
+
 MobileBaseModel LoadMobileBase(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (!fs::exists(path)) {
-    path = std::string(PBDVR_SOURCE_DIR) + "/datasets/robots/" + name_or_path + ".json";
-    if (!fs::exists(path)) {
-      throw UsageError("unknown mobile base '" + name_or_path +
-                       "' (known: nomad200; or give a model file)");
-    }
-  }
+  if (const std::string why = CheckMobileBaseName(name_or_path); !why.empty()) throw Error(why);
+  const std::string path = fs::exists(name_or_path) ? name_or_path : BaseFileOfName(name_or_path);
   const Json j = ReadJsonFile(path);
   if (!j.is_object()) Fail("{}: a mobile base model must be a JSON object", path);
   if (j.value("kind", "") != "mobile_base") Fail("{}: 'kind' must be \"mobile_base\"", path);

@@ -32,8 +32,11 @@ struct MobileBaseModel {
 };
 
 // "nomad200" (datasets/robots/nomad200.json) or a path. Throws pbdvr::Error naming the file and
-// field for a malformed model (UsageError for an unknown name).
+// field for a malformed model, or CheckMobileBaseName's text for an unknown name.
 MobileBaseModel LoadMobileBase(const std::string& name_or_path);
+// Empty when `name_or_path` is an existing file or a known base name, else the one-line
+// "unknown mobile base" message (the CLI uses it to tell a mistyped --base from a bad file).
+std::string CheckMobileBaseName(const std::string& name_or_path);
 
 // world_from_base as a 3D pose (z up, base frame on the floor at the base centre).
 Eigen::Isometry3d WorldFromBase(const BasePose& pose);

@@ -419,21 +419,30 @@ struct PlanPlaces {
   const MapTable* release_table = nullptr;  // null without a release phase
 };
 
+}  // namespace
+
+std::string CheckSpeedsForBase(const MobilePlanOptions& o, const MobileBaseModel& base) {
+  if (o.speed_mps > base.max_speed_mps) {
+    return fmt::format("mobile.speed_mps {} exceeds the {} maximum of {} m/s", o.speed_mps,
+                       base.name, base.max_speed_mps);
+  }
+  if (o.turn_rate_radps > base.max_turn_rate_radps) {
+    return fmt::format("mobile.turn_rate_radps {} exceeds the {} maximum of {} rad/s",
+                       o.turn_rate_radps, base.name, base.max_turn_rate_radps);
+  }
+  return {};
+}
+
+namespace {
+
 PlanPlaces CheckPlanInput(const MobilePlanOptions& o, const MobilePlanInput& in) {
-  if (const auto why = o.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = o.Check(); !why.empty()) throw Error(why);
   const MobileBaseModel& base = in.base;
   if (base.folded_q.size() != in.arm.dof()) {
     Fail("{}: the folded posture has {} joints, arm '{}' has {}", base.source, base.folded_q.size(),
          in.arm.name, in.arm.dof());
   }
-  if (o.speed_mps > base.max_speed_mps) {
-    throw UsageError(fmt::format("mobile.speed_mps {} exceeds the {} maximum of {} m/s",
-                                 o.speed_mps, base.name, base.max_speed_mps));
-  }
-  if (o.turn_rate_radps > base.max_turn_rate_radps) {
-    throw UsageError(fmt::format("mobile.turn_rate_radps {} exceeds the {} maximum of {} rad/s",
-                                 o.turn_rate_radps, base.name, base.max_turn_rate_radps));
-  }
+  if (const auto why = CheckSpeedsForBase(o, base); !why.empty()) throw Error(why);
   CheckVia(in.map, base, o.clearance_margin_m, in.approach_via, in.approach_via_source);
   PlanPlaces places;
   places.object = in.map.FindObject(in.object, &places.table);

@@ -131,6 +131,9 @@ const std::vector<std::string>& Algorithm2StepNames();
 // unknown object or table, an arm that is not the base's). Planning failures are verdicts.
 MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& options,
                                         const MobilePlanInput& input);
+// Empty when the options' speed and turn rate are within the base's maxima, else the one-line
+// problem (PlanMobileManipulation throws it; the CLI reports it as a usage error of its flags).
+std::string CheckSpeedsForBase(const MobilePlanOptions& options, const MobileBaseModel& base);
 
 // --- pieces, exposed for tests and the report ---
 

@@ -33,17 +33,13 @@ std::string ResolveFile(const std::string& name_or_path, const std::string& rela
   return {};
 }
 
-[[noreturn]] void UnknownRobot(const std::string& name) {
+std::string UnknownRobot(const std::string& name) {
   std::string names;
   for (const auto& n : KnownRobots()) names += (names.empty() ? "" : ", ") + n;
-  throw UsageError("unknown robot '" + name + "' (known: " + names +
-                   "; ARM+GRIPPER with a gripper of: " +
-                   [] {
-                     std::string g;
-                     for (const auto& n : KnownGrippers()) g += (g.empty() ? "" : ", ") + n;
-                     return g;
-                   }() +
-                   "; or give a model file)");
+  std::string grippers;
+  for (const auto& n : KnownGrippers()) grippers += (grippers.empty() ? "" : ", ") + n;
+  return "unknown robot '" + name + "' (known: " + names +
+         "; ARM+GRIPPER with a gripper of: " + grippers + "; or give a model file)";
 }
 
 RobotModel DhModelFromJson(const Json& j, const std::string& path) {
@@ -102,12 +98,10 @@ RobotModel CompositionFromJson(const Json& j, const std::string& path, int depth
     const fs::path p = fs::path(path).parent_path() / gripper_name;
     if (fs::is_regular_file(p)) gripper_name = p.string();
   }
-  Gripper gripper;
-  try {
-    gripper = LoadGripper(gripper_name);
-  } catch (const UsageError& e) {
-    Fail("{}: 'gripper': {}", path, e.what());
+  if (const std::string why = CheckGripperName(gripper_name); !why.empty()) {
+    Fail("{}: 'gripper': {}", path, why);
   }
+  Gripper gripper = LoadGripper(gripper_name);
   const Eigen::Isometry3d flange_from_gripper = j.contains("flange_from_gripper")
                                                     ? PoseFromJson(j["flange_from_gripper"], path)
                                                     : Eigen::Isometry3d::Identity();
@@ -210,21 +204,25 @@ RobotModel MountGripper(RobotModel arm, Gripper gripper,
   return arm;
 }
 
+std::string CheckRobotName(const std::string& name_or_path) {
+  if (name_or_path.empty()) return "empty robot name";
+  if (!ResolveFile(name_or_path, "").empty()) return {};
+  const size_t plus = name_or_path.find('+');
+  if (plus == std::string::npos) return UnknownRobot(name_or_path);
+  const std::string arm_name = name_or_path.substr(0, plus);
+  if (ResolveFile(arm_name, "").empty()) return UnknownRobot(arm_name);
+  return CheckGripperName(name_or_path.substr(plus + 1));
+}
+
 RobotModel LoadRobotModel(const std::string& name_or_path) {
-  if (name_or_path.empty()) throw UsageError("empty robot name");
+  if (const std::string why = CheckRobotName(name_or_path); !why.empty()) throw Error(why);
   const std::string path = ResolveFile(name_or_path, "");
   if (!path.empty()) return LoadFile(path, 0);
   const size_t plus = name_or_path.find('+');
-  if (plus != std::string::npos) {
-    const std::string arm_name = name_or_path.substr(0, plus);
-    const std::string gripper_name = name_or_path.substr(plus + 1);
-    const std::string arm_path = ResolveFile(arm_name, "");
-    if (arm_path.empty()) UnknownRobot(arm_name);
-    RobotModel m = MountGripper(LoadFile(arm_path, 0), LoadGripper(gripper_name));
-    m.source = name_or_path;
-    return m;
-  }
-  UnknownRobot(name_or_path);
+  RobotModel m = MountGripper(LoadFile(ResolveFile(name_or_path.substr(0, plus), ""), 0),
+                              LoadGripper(name_or_path.substr(plus + 1)));
+  m.source = name_or_path;
+  return m;
 }
 
 }  // namespace pbdvr::robot

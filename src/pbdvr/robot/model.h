@@ -60,8 +60,12 @@ struct RobotModel {
 // An arm: "puma560", "manus", "spider" (datasets/robots/<name>.json or .urdf) or a path to a
 // DH .json or a .urdf file; an arm with a gripper: "ARM+GRIPPER" ("puma560+barrett") or a
 // composition file {"arm": ..., "gripper": ...}. Throws pbdvr::Error naming the file and the
-// field for a malformed model, UsageError listing the known names for an unknown one.
+// field for a malformed model, or CheckRobotName's text for an unknown name.
 RobotModel LoadRobotModel(const std::string& name_or_path);
+// Empty when LoadRobotModel finds a file for `name_or_path` (its arm and gripper for
+// "ARM+GRIPPER"; the files may still be malformed), else the one-line message listing the
+// known names. Whether an unknown name is a command-line mistake is the caller's to say.
+std::string CheckRobotName(const std::string& name_or_path);
 // Arm and composition names in datasets/robots (grippers: KnownGrippers()).
 std::vector<std::string> KnownRobots();
 // The arm with `gripper` mounted at flange_from_gripper: the gripper is re-expressed in the

@@ -509,8 +509,8 @@ void FoldIntoSteps(const WaypointChecks& c, const std::vector<Sample>& samples,
 ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                                         const SimulateOptions& simulate, const RobotModel& model,
                                         const TaskProgram& program, const scene::Scene& scene) {
-  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
-  if (const auto why = simulate.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = options.Check(); !why.empty()) throw Error(why);
+  if (const auto why = simulate.Check(); !why.empty()) throw Error(why);
   for (const auto& t : program.tasks) {
     const std::string where =
         fmt::format("{}: task {} ({} of '{}')", program.source, t.index, t.type, t.object);

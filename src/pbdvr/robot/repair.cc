@@ -459,8 +459,8 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
                               const RobotModel& model, const nurbs::Curve& curve,
                               const traj::TrajectoryExportOptions& timing,
                               const scene::Scene& scene) {
-  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
-  if (const auto why = simulate.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = options.Check(); !why.empty()) throw Error(why);
+  if (const auto why = simulate.Check(); !why.empty()) throw Error(why);
   if (curve.empty()) Fail("repair: the trajectory has no curve");
   const Checker check(options, simulate, model, scene);
   RepairResult result;

@@ -177,7 +177,7 @@ Eigen::Isometry3d SimulateOptions::WorldFromBase() const {
 SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotModel& model,
                                     const std::vector<TimedPose>& waypoints,
                                     const scene::Scene* scene) {
-  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = options.Check(); !why.empty()) throw Error(why);
   if (waypoints.empty()) Fail("simulate: the trajectory has no waypoints");
   const Eigen::Isometry3d world_from_base = options.WorldFromBase();
   const Eigen::Isometry3d base_from_world = world_from_base.inverse();

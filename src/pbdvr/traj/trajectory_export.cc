@@ -119,7 +119,7 @@ std::string RobotTrajectory::summary() const {
 RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const nurbs::Curve& curve,
                                  const nurbs::Points& demo_points,
                                  const std::optional<Eigen::Isometry3d>& frame_from_curve) {
-  if (const std::string e = options.Check(); !e.empty()) throw UsageError(e);
+  if (const std::string e = options.Check(); !e.empty()) throw Error(e);
   if (curve.empty()) Fail("trajectory: the curve is empty");
   RobotTrajectory out;
   out.curve = frame_from_curve ? curve.Transformed(*frame_from_curve) : curve;

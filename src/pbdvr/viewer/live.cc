@@ -357,8 +357,13 @@ LiveView::LiveView(LiveSetup setup, capture::SampleTap* tap, Send send,
       send_(std::move(send)),
       extra_status_(std::move(extra_status)),
       state_(std::make_unique<LiveState>(setup_)) {
-  if (!(setup_.frame_rate_hz > 0 && setup_.frame_rate_hz <= 1000))
-    throw UsageError("live frame rate must be in (0, 1000] Hz");
+  if (const std::string why = setup_.Check(); !why.empty()) throw Error(why);
+}
+
+std::string LiveSetup::Check() const {
+  if (!(frame_rate_hz > 0 && frame_rate_hz <= 1000))
+    return "live frame rate must be in (0, 1000] Hz";
+  return {};
 }
 
 LiveView::~LiveView() { Stop(); }

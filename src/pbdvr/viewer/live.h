@@ -43,6 +43,9 @@ struct LiveSetup {
   // and the grasping events, object poses and trial events go to the session (record).
   std::optional<guidance::FixtureTaskOptions> fixtures;
   bool record = false;  // hand the derived rows to the capture (SampleTap::PostDerived)
+
+  // Empty when valid (frame_rate_hz in (0, 1000]), else the one-line problem.
+  std::string Check() const;
 };
 
 // The peg-in-hole task of `setup.fixtures` on the scene: the peg and container resolved (by

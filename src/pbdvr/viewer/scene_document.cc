@@ -114,7 +114,7 @@ InputKind DetectInputKind(const std::string& path) {
 
 Json BuildSceneDocument(const ViewOptions& options, const std::vector<std::string>& paths) {
   if (paths.empty()) Fail("no input to view");
-  if (const auto why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const auto why = options.Check(); !why.empty()) throw Error(why);
   std::vector<std::pair<std::string, InputKind>> inputs;
   std::vector<std::string> demo_csvs;
   bool has_learn = false;

@@ -1,0 +1,23 @@
+#include "cli_robots.h"
+
+#include "pbdvr/core/error.h"
+
+namespace pbdvr::cli {
+
+void CheckRobotArg(const std::string& name_or_path) {
+  if (std::string why = robot::CheckRobotName(name_or_path); !why.empty()) throw UsageError(why);
+}
+
+robot::RobotModel RobotFromArg(const std::string& name_or_path) {
+  CheckRobotArg(name_or_path);
+  return robot::LoadRobotModel(name_or_path);
+}
+
+robot::MobileBaseModel MobileBaseFromArg(const std::string& name_or_path) {
+  if (std::string why = robot::CheckMobileBaseName(name_or_path); !why.empty()) {
+    throw UsageError(why);
+  }
+  return robot::LoadMobileBase(name_or_path);
+}
+
+}  // namespace pbdvr::cli
