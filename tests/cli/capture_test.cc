@@ -110,8 +110,10 @@ class CaptureCli : public ::testing::Test {
   std::vector<std::string> CaptureArgs(const std::string& out) {
     // The emulators answer within microseconds, but under ctest -j2 on a loaded 2-core host
     // their thread can wait past the 0.5 s a real glove gets (CI saw it once): give them 5 s.
-    return {"capture", "--glove", dir_.Path("glove"), "--tracker", dir_.Path("tracker"),
-            "-o", out, "--glove.reply_timeout_s", "5", "--tracker.reply_timeout_s", "5"};
+    return {
+        "capture", "--glove", dir_.Path("glove"),        "--tracker", dir_.Path("tracker"),
+        "-o",      out,       "--glove.reply_timeout_s", "5",         "--tracker.reply_timeout_s",
+        "5"};
   }
   TempDir dir_;
   std::unique_ptr<Child> glove_, tracker_;
