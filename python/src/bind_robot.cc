@@ -14,6 +14,13 @@ namespace {
 
 using namespace pbdvr::robot;
 
+// A name the caller gave: an unknown one is their usage error, as on the command line (the
+// library throws a plain Error for it).
+RobotModel RobotFromName(const std::string& name_or_path) {
+  RequireValid(CheckRobotName(name_or_path));
+  return LoadRobotModel(name_or_path);
+}
+
 Eigen::VectorXd Joints(const RobotModel& r, const py::handle& q) {
   return ToVector(q, "q", r.dof());
 }
@@ -98,7 +105,7 @@ void BindRobot(py::module_& m) {
   py::class_<RobotModel>(m, "Robot",
                          "A serial arm, optionally with a gripper: 'puma560', 'manus', 'spider', "
                          "'ARM+GRIPPER' (e.g. 'puma560+barrett'), or a DH .json / .urdf path.")
-      .def(py::init(&LoadRobotModel), py::arg("name_or_path"))
+      .def(py::init(&RobotFromName), py::arg("name_or_path"))
       .def_readonly("name", &RobotModel::name)
       .def_readonly("source", &RobotModel::source)
       .def_property_readonly("dof", &RobotModel::dof)
