@@ -30,7 +30,9 @@ class SeededSe2Sampler : public ob::StateSampler {
   }
   void sampleUniform(ob::State* state) override {
     auto* s = state->as<Se2State>();
-    s->setXY(rng_.uniformReal(bounds_[0], bounds_[2]), rng_.uniformReal(bounds_[1], bounds_[3]));
+    // y before x: the order GCC gave these unsequenced arguments, fixed for every compiler.
+    const double y = rng_.uniformReal(bounds_[1], bounds_[3]);
+    s->setXY(rng_.uniformReal(bounds_[0], bounds_[2]), y);
     s->setYaw(rng_.uniformReal(-M_PI, M_PI));
   }
   void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {

@@ -47,7 +47,9 @@ std::vector<Eigen::Vector2d> Clicks(const std::vector<Eigen::Vector2d>& intended
   for (size_t k = 0; k < intended.size(); ++k) {
     Eigen::Vector2d p = intended[k];
     if (!(keep_first && k == 0)) {
-      p += Eigen::Vector2d(rng.Normal(0, kClickNoiseM), rng.Normal(0, kClickNoiseM));
+      // y before x: the order GCC gave these unsequenced arguments, fixed for every compiler.
+      const double dy = rng.Normal(0, kClickNoiseM);
+      p += Eigen::Vector2d(rng.Normal(0, kClickNoiseM), dy);
     }
     // Millimetre clicks, as read off the screen.
     out.emplace_back(std::round(p.x() * 1000) / 1000, std::round(p.y() * 1000) / 1000);

@@ -122,7 +122,9 @@ std::vector<Eigen::Vector3d> Ch4RouteShape(int shape) {
   if (shape >= 0 && shape < 3) return RouteVia(shape);
   Rng rng = Rng::Derive(0x726f757465, static_cast<uint64_t>(shape));
   const Eigen::Vector3d start(0.0, rng.Uniform(-0.1, 0.3), 0.03);
-  const Eigen::Vector3d goal(rng.Uniform(0.45, 0.7), rng.Uniform(-0.15, 0.35), 0.03);
+  // y before x: the order GCC gave these unsequenced arguments, fixed for every compiler.
+  const double goal_y = rng.Uniform(-0.15, 0.35);
+  const Eigen::Vector3d goal(rng.Uniform(0.45, 0.7), goal_y, 0.03);
   const Eigen::Vector3d along = goal - start;
   const Eigen::Vector3d side = Eigen::Vector3d(-along.y(), along.x(), 0.0).normalized();
   std::vector<Eigen::Vector3d> via = {start};

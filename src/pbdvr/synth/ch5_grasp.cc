@@ -195,8 +195,9 @@ grasp::Posture DrawTrial(const Ch5GraspModel& m, const GraspSkill& skill, const 
     if (normal.norm() < 1e-6) normal = a;
     normal.normalize();
     const double s = skill.normal_noise_deg * kDeg;
-    normal = (normal + Eigen::Vector3d(rng.Normal(0, s), rng.Normal(0, s), rng.Normal(0, s)))
-                 .normalized();
+    // z, y, x: the order GCC gave these unsequenced arguments, fixed for every compiler.
+    const double nz = rng.Normal(0, s), ny = rng.Normal(0, s), nx = rng.Normal(0, s);
+    normal = (normal + Eigen::Vector3d(nx, ny, nz)).normalized();
     p.normals.push_back({std::string(grasp::HandParts()[part]), normal});
   }
   return p;

@@ -123,8 +123,10 @@ session::TrackerSample MeasureTracker(const Eigen::Isometry3d& transmitter_from_
   out.t_ns = t_ns + static_cast<int64_t>(std::llround(model.latency_s * 1e9));
 
   // Always draw all six numbers so the stream does not depend on the noise levels.
-  const Eigen::Vector3d dp(rng.Normal(), rng.Normal(), rng.Normal());
-  const Eigen::Vector3d dr(rng.Normal(), rng.Normal(), rng.Normal());
+  // Each vector z, y, x: the order GCC gave the unsequenced arguments, fixed for every compiler.
+  const double pz = rng.Normal(), py = rng.Normal(), px = rng.Normal();
+  const double rz = rng.Normal(), ry = rng.Normal(), rx = rng.Normal();
+  const Eigen::Vector3d dp(px, py, pz), dr(rx, ry, rz);
 
   Eigen::Vector3d p = transmitter_from_receiver.translation() + model.position_noise_rms_m * dp;
   for (int i = 0; i < 3; ++i) p[i] = Quantise(p[i], model.position_resolution_m);
