@@ -109,38 +109,51 @@ Points MakePath(Shape shape, int count, double noise, uint64_t seed) {
         break;
     }
     if (noise > 0 && i > 0 && i + 1 < count) {
-      q += Eigen::Vector3d(rng.Normal(0, noise), rng.Normal(0, noise), rng.Normal(0, noise));
+      // z, y, x: the order GCC gave these unsequenced arguments (clang's was x, y, z, and the
+      // data differed by compiler), fixed for every compiler.
+      const double dz = rng.Normal(0, noise), dy = rng.Normal(0, noise);
+      q += Eigen::Vector3d(rng.Normal(0, noise), dy, dz);
     }
     pts.push_back(q);
   }
   return pts;
 }
 
-// Upper bound on the distance from q to the curve: the nearest of 64 samples per non-empty span,
-// refined by golden section between its neighbours (a point of the curve, so never below the
-// true distance). Independent of the fit's own Newton projection.
+// Upper bound on the distance from q to the curve, independent of the fit's own Newton
+// projection: samples 16 per non-empty span, then halved until neighbours are at most `spacing`
+// apart (a fit may cross a short span at 100 m per unit parameter: 64 samples there were 24 mm
+// apart, and the nearest one lay on another part of the curve); each local minimum of the
+// sampled distance within 2 spacings of the nearest is refined by golden section between its
+// neighbours. Every candidate is a point of the curve, so never below the true distance.
 struct Sampled {
   std::vector<double> u;
   Points x;
 };
-Sampled SampleCurve(const Curve& c) {
+Sampled SampleCurve(const Curve& c, double spacing) {
   Sampled s;
   const auto& k = c.knots();
   for (size_t i = 0; i + 1 < k.size(); ++i) {
     if (!(k[i + 1] > k[i])) continue;
-    for (int j = 0; j < 64; ++j) s.u.push_back(k[i] + (k[i + 1] - k[i]) * j / 64.0);
+    for (int j = 0; j < 16; ++j) s.u.push_back(k[i] + (k[i + 1] - k[i]) * j / 16.0);
   }
   s.u.push_back(c.u_max());
   for (double u : s.u) s.x.push_back(c.Evaluate(u));
+  for (int round = 0; round < 30; ++round) {
+    Sampled finer;
+    for (size_t i = 0; i < s.u.size(); ++i) {
+      finer.u.push_back(s.u[i]), finer.x.push_back(s.x[i]);
+      if (i + 1 == s.u.size() || (s.x[i + 1] - s.x[i]).norm() <= spacing) continue;
+      const double mid = 0.5 * (s.u[i] + s.u[i + 1]);
+      finer.u.push_back(mid), finer.x.push_back(c.Evaluate(mid));
+    }
+    const bool done = finer.u.size() == s.u.size();
+    s = std::move(finer);
+    if (done) break;
+  }
   return s;
 }
 
-double SampledDistance(const Curve& c, const Sampled& s, const Point& q) {
-  size_t best = 0;
-  for (size_t i = 1; i < s.x.size(); ++i) {
-    if ((s.x[i] - q).squaredNorm() < (s.x[best] - q).squaredNorm()) best = i;
-  }
-  double lo = s.u[best > 0 ? best - 1 : 0], hi = s.u[std::min(best + 1, s.u.size() - 1)];
+double GoldenSection(const Curve& c, const Point& q, double lo, double hi) {
   for (int it = 0; it < 80; ++it) {
     const double a = lo + (hi - lo) * 0.381966, b = lo + (hi - lo) * 0.618034;
     if ((c.Evaluate(a) - q).norm() < (c.Evaluate(b) - q).norm()) {
@@ -149,7 +162,28 @@ double SampledDistance(const Curve& c, const Sampled& s, const Point& q) {
       lo = a;
     }
   }
-  return std::min((s.x[best] - q).norm(), (c.Evaluate(0.5 * (lo + hi)) - q).norm());
+  return (c.Evaluate(0.5 * (lo + hi)) - q).norm();
+}
+
+double SampledDistance(const Curve& c, const Sampled& s, const Point& q, double spacing) {
+  const size_t n = s.x.size();
+  double nearest2 = kInf;
+  std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
+  // Squared distances of samples i - 1, i, i + 1 (the ends count as their own neighbours).
+  double prev = (s.x[0] - q).squaredNorm(), here = prev;
+  for (size_t i = 0; i < n; ++i) {
+    const double next = i + 1 < n ? (s.x[i + 1] - q).squaredNorm() : here;
+    nearest2 = std::min(nearest2, here);
+    if (here <= prev && here <= next) minima.emplace_back(here, i);
+    prev = here, here = next;
+  }
+  const double nearest = std::sqrt(nearest2), reach = nearest + 2 * spacing;
+  double best = nearest;
+  for (const auto& [d2, i] : minima) {
+    if (d2 > reach * reach) continue;
+    best = std::min(best, GoldenSection(c, q, s.u[i > 0 ? i - 1 : 0], s.u[std::min(i + 1, n - 1)]));
+  }
+  return best;
 }
 
 void ExpectSameCurve(const Curve& a, const Curve& b) {
@@ -313,6 +347,17 @@ struct Case {
   double noise_m, tolerance_m;
 };
 
+// The reference itself: q on a long fast span, between two of its first 64 samples (15.6 mm from
+// each), while another span passes 10 mm away; the distance is 0, not those 10 mm (what the
+// clang build's circle fit at p = 5 met, 3.46 mm reported for a point the curve passes through).
+TEST(ErrorBoundShapes, DenseSamplingFindsThePointOnAFastSpan) {
+  const Points ctrl = {{-1, 0, 0}, {1, 0, 0}, {0.015625, 0.01, -0.001}, {0.015625, 0.01, 0.001}};
+  const Curve curve(1, {0, 0, 0.5, 0.9, 1, 1}, ctrl);
+  const Point q(0.015625, 0, 0);
+  const double spacing = 1e-3;
+  EXPECT_LT(SampledDistance(curve, SampleCurve(curve, spacing), q, spacing), 1e-9);
+}
+
 TEST(ErrorBoundShapes, EveryPointWithinTheToleranceByDenseSampling) {
   const Case cases[] = {
       {"noisy wave", Shape::kWave, 300, 0.004, 0.005},
@@ -337,9 +382,10 @@ TEST(ErrorBoundShapes, EveryPointWithinTheToleranceByDenseSampling) {
       EXPECT_LE(r.max_error_m, c.tolerance_m);
       // At worst (E below the data's scatter) the polyline through the data raised to degree p.
       EXPECT_LE(r.num_control_points, (c.count - 1) * p + 1);
-      const Sampled s = SampleCurve(r.curve);
+      const double spacing = c.tolerance_m;
+      const Sampled s = SampleCurve(r.curve, spacing);
       double worst = 0.0;
-      for (const auto& q : pts) worst = std::max(worst, SampledDistance(r.curve, s, q));
+      for (const auto& q : pts) worst = std::max(worst, SampledDistance(r.curve, s, q, spacing));
       EXPECT_LE(worst, c.tolerance_m * (1 + 1e-9));
       EXPECT_EQ(r.curve.Evaluate(0), pts.front());
       EXPECT_LT((r.curve.Evaluate(1) - pts.back()).norm(), 1e-12);
