@@ -15,6 +15,15 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 constexpr double kInf = std::numeric_limits<double>::infinity();
 typedef double V8d __attribute__((vector_size(64)));
 
+// No a * b + c fused into one rounding in the distance kernels (an FMA clone would otherwise
+// give other sums than the default clone): GCC's optimize attribute, which clang ignores with
+// a warning; clang takes `#pragma clang fp contract(off)` at the top of the body instead.
+#if defined(__clang__)
+#define PBDVR_KMEANS_NO_CONTRACT
+#else
+#define PBDVR_KMEANS_NO_CONTRACT , optimize("fp-contract=off")
+#endif
+
 // A bound proves that the assigned centre stays nearest only when it wins by this relative
 // margin: rounding in the bounds is ~1e-13 after hundreds of updates, far below it.
 constexpr double kMargin = 1e-9;
@@ -25,8 +34,11 @@ bool ProvablyNearest(double upper, double lower) {
 
 // d2[i] = min(d2[i], SquaredDistance(point i, c)) over column-major points (n x dim):
 // vectorised across points, each point's sum still in coordinate order.
-__attribute__((target_clones("default", "avx2", "avx512f"), optimize("fp-contract=off"))) void
+__attribute__((target_clones("default", "avx2", "avx512f") PBDVR_KMEANS_NO_CONTRACT)) void
 UpdateNearest(const double* x, Eigen::Index n, int dim, const double* c, double* d2) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
   constexpr Eigen::Index kChunk = 256;
   double acc[kChunk];
   for (Eigen::Index first = 0; first < n; first += kChunk) {
@@ -101,8 +113,11 @@ double SquaredDistance(const double* a, const double* b, int dim) {
   return sum;
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f"), optimize("fp-contract=off"))) void
+__attribute__((target_clones("default", "avx2", "avx512f") PBDVR_KMEANS_NO_CONTRACT)) void
 DistancesToCenters(const double* x, const double* ct, int k, int dim, double* out) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
   // Eight centres at a time, their sums held in one vector (GCC's generic vectors: one
   // AVX-512 register, or two or four narrower ones in the other clones).
   int j = 0;
