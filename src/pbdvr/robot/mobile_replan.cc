@@ -38,15 +38,18 @@ class SeededSe2Sampler : public ob::StateSampler {
   void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
     const auto* n = near->as<Se2State>();
     auto* s = state->as<Se2State>();
+    // y before x, as in sampleUniform.
+    const double dy = rng_.uniformReal(-distance, distance);
     s->setXY(std::clamp(n->getX() + rng_.uniformReal(-distance, distance), bounds_[0], bounds_[2]),
-             std::clamp(n->getY() + rng_.uniformReal(-distance, distance), bounds_[1], bounds_[3]));
+             std::clamp(n->getY() + dy, bounds_[1], bounds_[3]));
     s->setYaw(std::remainder(n->getYaw() + rng_.uniformReal(-M_PI, M_PI), 2 * M_PI));
   }
   void sampleGaussian(ob::State* state, const ob::State* mean, double sd) override {
     const auto* m = mean->as<Se2State>();
     auto* s = state->as<Se2State>();
+    const double dy = rng_.gaussian(0, sd);  // y before x, as in sampleUniform
     s->setXY(std::clamp(m->getX() + rng_.gaussian(0, sd), bounds_[0], bounds_[2]),
-             std::clamp(m->getY() + rng_.gaussian(0, sd), bounds_[1], bounds_[3]));
+             std::clamp(m->getY() + dy, bounds_[1], bounds_[3]));
     s->setYaw(std::remainder(m->getYaw() + rng_.gaussian(0, sd), 2 * M_PI));
   }
 

@@ -57,8 +57,10 @@ std::string RunReach(const GeneratorRequest& request) {
     Eigen::Vector3d side = (goal - start).cross(Eigen::Vector3d::UnitZ());
     if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
     side.normalize();
-    const Eigen::Vector3d mid = 0.5 * (start + goal) + rng.Normal(0.0, 0.03) * side +
-                                Eigen::Vector3d(0, 0, std::abs(rng.Normal(0.0, 0.03)));
+    // Up before sideways: the order GCC gave these unsequenced operands, fixed for every compiler.
+    const double up = std::abs(rng.Normal(0.0, 0.03));
+    const Eigen::Vector3d mid =
+        0.5 * (start + goal) + rng.Normal(0.0, 0.03) * side + Eigen::Vector3d(0, 0, up);
     auto path =
         std::make_shared<MotionPath>(std::vector<Eigen::Vector3d>{start, mid, goal}, motion, rng);
     const double yaw = rng.Uniform(-0.5, 0.5);
