@@ -2,6 +2,7 @@
 // variants, streaming and polling, faults.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -282,6 +283,12 @@ TEST(GloveDriver, UnpluggedDeviceThrowsDeviceLost) {
     }
   }
   EXPECT_TRUE(lost);
+  // The device node goes with the device: a reopen finds nothing rather than whichever pty
+  // the kernel hands out next under the freed number (a capture test once talked to another
+  // test's glove that way).
+  struct stat st {};
+  EXPECT_NE(::lstat(emu.port().c_str(), &st), 0) << emu.port();
+  EXPECT_THROW(driver.Open(), Error);
 }
 
 class TrackerTest : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};

@@ -53,22 +53,26 @@ PtyLink::PtyLink(std::string link_path) : link_path_(std::move(link_path)) {
   }
 }
 
-PtyLink::~PtyLink() {
-  Unplug();
-  if (!link_path_.empty()) {
-    char target[256] = {};
-    const ssize_t n = ::readlink(link_path_.c_str(), target, sizeof target - 1);
-    if (n > 0 && slave_path_ == std::string(target, static_cast<size_t>(n))) {
-      ::unlink(link_path_.c_str());
-    }
-  }
-}
+PtyLink::~PtyLink() { Unplug(); }
 
 void PtyLink::Unplug() {
+  RemoveLink();  // first, so that the link never names a closed pty
   if (slave_keep_fd_ >= 0) ::close(slave_keep_fd_);
   slave_keep_fd_ = -1;
   if (master_fd_ >= 0) ::close(master_fd_);
   master_fd_ = -1;
+}
+
+// An unplugged USB serial adapter takes its device node with it. Leaving the symlink would
+// also be wrong in a worse way: once the pty is closed the kernel reuses its number, and a
+// driver reopening the stale link would talk to whichever emulator got /dev/pts/N next.
+void PtyLink::RemoveLink() {
+  if (link_path_.empty()) return;
+  char target[256] = {};
+  const ssize_t n = ::readlink(link_path_.c_str(), target, sizeof target - 1);
+  if (n > 0 && slave_path_ == std::string(target, static_cast<size_t>(n))) {
+    ::unlink(link_path_.c_str());
+  }
 }
 
 }  // namespace pbdvr::devices

@@ -21,11 +21,14 @@ class PtyLink {
   const std::string& link_path() const { return link_path_; }
   // The port the driver should open: the link when there is one, else the slave.
   const std::string& port() const { return link_path_.empty() ? slave_path_ : link_path_; }
-  // "Unplugs" the device for good: closes the master so that the driver sees a hang-up.
+  // "Unplugs" the device for good: removes the symlink and closes the master, so that the
+  // driver sees a hang-up and a reopen finds no device.
   void Unplug();
   bool unplugged() const { return master_fd_ < 0; }
 
  private:
+  void RemoveLink();  // only if it still names our slave
+
   std::string link_path_, slave_path_;
   int master_fd_ = -1;
   int slave_keep_fd_ = -1;  // held open so that the master never sees a hang-up on reopen
