@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <regex>
 #include <set>
 
 #include "pbdvr/core/atomic_file.h"
@@ -31,6 +32,7 @@ namespace {
 
 using testing::Ch3Exp1Simulation;
 using testing::Ch3Exp2Session;
+using testing::Ch3Exp3Session;
 
 TEST(ViewerBase64, KnownVectors) {
   EXPECT_EQ(Base64Encode("Man"), "TWFu");
@@ -254,6 +256,62 @@ TEST_F(ViewerSessionDocument, ContactsHighlightPhalanges) {
   for (const auto& e : doc_["events"]) tasks += e["kind"] == "task";
   EXPECT_EQ(tasks,
             3u);  // ch3-exp2: cylinder into the container, yellow box moved, blue box stacked
+}
+
+// The pose of `id` shown at time t: its last track pose at or before t (its fixed pose
+// without a track).
+Eigen::Isometry3d ShownPose(const Json& doc, const Json& node, double t) {
+  std::vector<double> pose = node["pose"].get<std::vector<double>>();
+  if (node.contains("track")) {
+    const auto clock = DecodeNumbers(doc["clocks"].at(node["track"]["clock"].get<std::string>()));
+    const auto poses = DecodeNumbers(node["track"]["poses"]);
+    for (size_t k = 0; k < clock.size() && clock[k] <= t + 1e-9; ++k) {
+      pose.assign(poses.begin() + 7 * k, poses.begin() + 7 * k + 7);
+    }
+  }
+  Eigen::Isometry3d w = Eigen::Isometry3d::Identity();
+  w.translation() = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+  w.linear() = Eigen::Quaterniond(pose[3], pose[4], pose[5], pose[6]).normalized().matrix();
+  return w;
+}
+
+// Experiment 3's stacking (thesis ch. 3): with the snap fixture, a box released nearly on top
+// of another is shown resting on it, centred, and the timeline says so; without it the same
+// release stays where the hand let go. Reference: the scene's box sizes.
+TEST(ViewerSessionSnap, StackedBoxesAreShownOnTheirSupport) {
+  const std::string path = Ch3Exp3Session();
+  ASSERT_FALSE(path.empty()) << "pbdvr synth ch3-exp3 failed";
+  const scene::Scene sc = task::SessionScene(session::SessionReader(path), "");
+  ViewOptions snap;
+  snap.grasp.snap_fixture = true;
+  const Json with = BuildSceneDocument(snap, {path});
+  const Json without = BuildSceneDocument(ViewOptions{}, {path});
+  static const std::regex re("release (\\w+) on (\\w+)");
+  int snapped = 0;
+  for (const auto& e : with["events"]) {
+    std::smatch m;
+    const std::string label = e["label"];
+    if (!std::regex_match(label, m, re)) continue;
+    const double t = e["t_s"].get<double>() + 1e-6;
+    const std::string box_name = m[1], support_name = m[2];
+    const Json* box = FindById(with["nodes"], box_name);
+    const Json* support = FindById(with["nodes"], support_name);
+    ASSERT_TRUE(box && support) << label;
+    const Eigen::Isometry3d b = ShownPose(with, *box, t), s = ShownPose(with, *support, t);
+    const double on_top = s.translation().z() + sc.Require(support_name, "test").HalfHeight() +
+                          sc.Require(box_name, "test").HalfHeight();
+    EXPECT_NEAR(b.translation().z(), on_top, 1e-6) << label;
+    EXPECT_LT((b.translation() - s.translation()).head<2>().norm(), 1e-6) << label;
+    // Without the fixture the box is left above or beside its support, as the hand let go.
+    const Eigen::Isometry3d free = ShownPose(without, *FindById(without["nodes"], box_name), t);
+    EXPECT_GT((free.translation() - b.translation()).norm(), 1e-3) << label;
+    ++snapped;
+  }
+  EXPECT_GT(snapped, 0) << "no release snapped in ch3-exp3";
+  for (const auto& e : without["events"]) {
+    if (e["kind"] != "release") continue;
+    EXPECT_EQ(e["label"].get<std::string>().find(" on "), std::string::npos) << e["label"];
+  }
 }
 
 TEST(ViewerSimulationDocument, RobotLinksAreTheRobotsForwardKinematics) {

@@ -42,6 +42,8 @@ inline std::string Made(const std::string& name, const std::string& command_with
 }
 
 inline std::string Ch3Exp2Session() { return Made("s.db", "synth ch3-exp2 --seed 1 -o {out}"); }
+// Stacking with the visual snap fixture (boxes released 1-2 cm above their support).
+inline std::string Ch3Exp3Session() { return Made("e3.db", "synth ch3-exp3 --seed 1 -o {out}"); }
 // One peg-in-hole task of thesis ch. 6 as glove and tracker samples (seed 2: aid sound, an
 // error then a success).
 inline std::string Ch6DevicesSession() {

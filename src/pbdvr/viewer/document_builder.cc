@@ -106,6 +106,16 @@ void DocumentBuilder::AddEvent(double t_s, const std::string& kind, const std::s
   doc_["events"].push_back(std::move(e));
 }
 
+std::string GraspEventLabel(const session::Event& e) {
+  std::string label = e.kind + " " + e.object;
+  if (e.kind != "release" || e.data_json.empty()) return label;
+  const Json data = Json::parse(e.data_json, nullptr, /*allow_exceptions=*/false);
+  if (data.is_object() && data.contains("snapped_on") && data["snapped_on"].is_string()) {
+    label += " on " + data["snapped_on"].get<std::string>();
+  }
+  return label;
+}
+
 void DocumentBuilder::AddLegend(const std::string& label, const std::string& color) {
   if (!legend_.insert(label + color).second) return;
   doc_["legend"].push_back({{"label", label}, {"color", color}});

@@ -82,6 +82,11 @@ void AddSceneFile(DocumentBuilder& b, const std::string& path);
 Json HandSegmentShape(const hand::HandSegment& segment);
 Eigen::Isometry3d HandSegmentNodePose(const hand::HandSegment& segment);
 
+// The timeline label of a grasping event: "grasp cylinder", "release blue_box", and for a
+// release the snap fixture moved onto a support, "release blue_box on yellow_box" (the session
+// view and the live view say the same).
+std::string GraspEventLabel(const session::Event& e);
+
 // x, y, z of every sample, flat.
 std::vector<double> DemoPoints(const session::Demonstration& d);
 

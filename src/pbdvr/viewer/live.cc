@@ -35,7 +35,7 @@ Json EventMessage(const session::Event& e) {
           {"t_s", NsToSeconds(e.t_ns)},
           {"kind", e.kind},
           {"object", e.object},
-          {"label", e.kind + " " + e.object}};
+          {"label", GraspEventLabel(e)}};
 }
 
 const scene::SceneObject& PickLive(const scene::Scene& scene, const std::string& name,

@@ -215,7 +215,7 @@ void AddStations(DocumentBuilder& b, const session::SessionReader& reader,
 }
 
 void AddTimeline(DocumentBuilder& b, const session::SessionReader& reader, const Grasping& g) {
-  for (const auto& e : g.events) b.AddEvent(NsToSeconds(e.t_ns), e.kind, e.kind + " " + e.object);
+  for (const auto& e : g.events) b.AddEvent(NsToSeconds(e.t_ns), e.kind, GraspEventLabel(e));
   for (const auto& gap : reader.Gaps()) {
     b.AddEvent(NsToSeconds(gap.t_start_ns), "gap",
                fmt::format("gap (device {}): {}", gap.device_id, gap.reason),
