@@ -184,6 +184,10 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
       if (!st->scene.empty()) {
         L.scene = scene::ReadScene(st->scene);
         L.scene_source = st->scene;
+        // The live environment's grasps and releases go into the session with the samples
+        // (the events `pbdvr grasping --recompute` finds in them), as a demonstration in the
+        // thesis's environment leaves its grasps in the log.
+        L.record = true;
       }
       if (!setup.frames.empty()) L.world_from_transmitter = setup.frames.front().parent_from_name;
     }

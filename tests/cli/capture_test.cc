@@ -566,6 +566,11 @@ TEST_F(CaptureCli, LiveViewGraspsAreTheOfflineGraspsOfTheCapturedFile) {
     EXPECT_EQ(events[i]["object"], rows[i].substr(b + 1)) << i;
     EXPECT_NEAR(events[i]["t_s"].get<double>(), t_s, 1.0 / 60) << i;
   }
+  // The live environment wrote the same grasps and releases into the session itself.
+  EXPECT_EQ(SqlRows(dir_.Path("cap.db"),
+                    "select t_ns, kind, object from events where kind in ('grasp','release') "
+                    "order by rowid"),
+            rows);
 }
 
 }  // namespace
