@@ -21,6 +21,8 @@ scripts/install-deps.sh
 stamp "release build"
 # Unity builds (PBDVR_UNITY_BUILD): names that would clash in a batch, before the compiler.
 /usr/bin/python3 scripts/check_unity_names.py
+# Sources are listed in CMake, never globbed: a file no CMakeLists.txt names would not be built.
+/usr/bin/python3 scripts/check_sources_listed.py
 cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"

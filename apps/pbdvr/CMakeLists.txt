@@ -1,6 +1,29 @@
 # The CLI is thin: every cmd_<group>.cc defines pbdvr::cli::AddCommands_<group>(app, ctx); the
-# table of groups is generated from the file names, so adding a command group is adding a file.
-file(GLOB PBDVR_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+# table of groups is generated from the file names below, so adding a command group is adding
+# a file and its name here (scripts/check_sources_listed.py catches a file left out).
+set(PBDVR_CMD_SOURCES
+  cmd_bridge.cc
+  cmd_calibrate_glove.cc
+  cmd_calibrate_registration.cc
+  cmd_capture.cc
+  cmd_emulate.cc
+  cmd_export.cc
+  cmd_fixtures.cc
+  cmd_grasp.cc
+  cmd_hmm.cc
+  cmd_learn.cc
+  cmd_mobile.cc
+  cmd_models.cc
+  cmd_nurbs.cc
+  cmd_report.cc
+  cmd_robot.cc
+  cmd_run.cc
+  cmd_session.cc
+  cmd_synth.cc
+  cmd_tasks.cc
+  cmd_view.cc
+  cmd_workflow.cc
+  cmd_workflow_tables.cc)
 set(_groups "")
 set(_kept "")
 foreach(f ${PBDVR_CMD_SOURCES})

@@ -1,6 +1,17 @@
 # Google Benchmark binaries, one per <topic>_bench.cc, in build/bench/. Never run by ctest:
 # speed is measured, not asserted.
-file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+set(_benches
+  capture_bench.cc
+  cluster_bench.cc
+  guidance_bench.cc
+  learn_bench.cc
+  mobile_bench.cc
+  nurbs_bench.cc
+  nurbs_errbound_bench.cc
+  robot_bench.cc
+  signal_hmm_bench.cc
+  simulate_bench.cc
+  synth_bench.cc)
 set(_all "")
 foreach(m ${PBDVR_MODULES})
   if(TARGET pbdvr_${m})

@@ -1,5 +1,25 @@
 # End-to-end tests of the pbdvr binary: one executable per <group>_test.cc, label "cli".
-file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+set(_cli_tests
+  array_import_test.cc
+  capture_test.cc
+  examples_test.cc
+  fixtures_test.cc
+  grasp_test.cc
+  hmm_test.cc
+  learn_test.cc
+  mobile_test.cc
+  models_test.cc
+  nurbs_test.cc
+  realdata_test.cc
+  robot_test.cc
+  session_test.cc
+  synth_test.cc
+  tasks_test.cc
+  taxonomy_test.cc
+  threads_report_test.cc
+  threads_test.cc
+  view_test.cc
+  workflow_test.cc)
 foreach(f ${_cli_tests})
   get_filename_component(n ${f} NAME_WE)
   string(REGEX REPLACE "_test$" "" g ${n})
