@@ -38,6 +38,30 @@ TEST(Rng, DistributionsHaveTheirMoments) {
   for (int c : counts) EXPECT_NEAR(c, 10000, 400);
 }
 
+// The vector draws take z first, then y, then x, on every compiler: a twin generator drawing
+// the scalars one statement at a time gives the same components.
+TEST(Rng, VectorsDrawZThenYThenX) {
+  Rng a(11), b(11);
+  for (int i = 0; i < 5; ++i) {  // odd count: the polar method's spare moves between vectors
+    const Eigen::Vector3d n = a.NormalVector3();
+    const double nz = b.Normal();
+    const double ny = b.Normal();
+    const double nx = b.Normal();
+    EXPECT_EQ(n, Eigen::Vector3d(nx, ny, nz));
+    const Eigen::Vector3d s = a.NormalVector3(0.25);
+    const double sz = b.Normal(0.0, 0.25);
+    const double sy = b.Normal(0.0, 0.25);
+    const double sx = b.Normal(0.0, 0.25);
+    EXPECT_EQ(s, Eigen::Vector3d(sx, sy, sz));
+    const Eigen::Vector3d u = a.UniformVector3(-2.0, 3.0);
+    const double uz = b.Uniform(-2.0, 3.0);
+    const double uy = b.Uniform(-2.0, 3.0);
+    const double ux = b.Uniform(-2.0, 3.0);
+    EXPECT_EQ(u, Eigen::Vector3d(ux, uy, uz));
+    EXPECT_TRUE((u.array() >= -2.0).all() && (u.array() < 3.0).all());
+  }
+}
+
 TEST(Rng, ShuffleIsAPermutation) {
   Rng r(3);
   std::vector<int> v(50);

@@ -32,6 +32,27 @@ double Rng::Normal() {
   return u * m;
 }
 
+Eigen::Vector3d Rng::NormalVector3() {
+  const double z = Normal();
+  const double y = Normal();
+  const double x = Normal();
+  return {x, y, z};
+}
+
+Eigen::Vector3d Rng::NormalVector3(double sd) {
+  const double z = Normal(0.0, sd);
+  const double y = Normal(0.0, sd);
+  const double x = Normal(0.0, sd);
+  return {x, y, z};
+}
+
+Eigen::Vector3d Rng::UniformVector3(double lo, double hi) {
+  const double z = Uniform(lo, hi);
+  const double y = Uniform(lo, hi);
+  const double x = Uniform(lo, hi);
+  return {x, y, z};
+}
+
 Rng Rng::Derive(uint64_t seed, uint64_t stream) {
   uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;

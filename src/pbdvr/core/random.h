@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace pbdvr {
 
 class Rng {
@@ -24,6 +26,13 @@ class Rng {
   double Normal();
   double Normal(double mean, double sd) { return mean + sd * Normal(); }
   bool Bernoulli(double p) { return Uniform() < p; }
+  // Random 3-vectors, their components drawn z first, then y, then x. The arguments of
+  // Vector3d(Normal(), Normal(), Normal()) are unsequenced (GCC evaluated them right to left,
+  // clang left to right, and the data differed by compiler); this is GCC's order, kept so that
+  // its outputs stay the same, now on every compiler.
+  Eigen::Vector3d NormalVector3();                       // standard normal components
+  Eigen::Vector3d NormalVector3(double sd);              // each Normal(0, sd)
+  Eigen::Vector3d UniformVector3(double lo, double hi);  // each Uniform(lo, hi)
 
   template <class T>
   void Shuffle(std::vector<T>& v) {
