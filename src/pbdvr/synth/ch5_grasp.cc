@@ -195,9 +195,7 @@ grasp::Posture DrawTrial(const Ch5GraspModel& m, const GraspSkill& skill, const 
     if (normal.norm() < 1e-6) normal = a;
     normal.normalize();
     const double s = skill.normal_noise_deg * kDeg;
-    // z, y, x: the order GCC gave these unsequenced arguments, fixed for every compiler.
-    const double nz = rng.Normal(0, s), ny = rng.Normal(0, s), nx = rng.Normal(0, s);
-    normal = (normal + Eigen::Vector3d(nx, ny, nz)).normalized();
+    normal = (normal + rng.NormalVector3(s)).normalized();
     p.normals.push_back({std::string(grasp::HandParts()[part]), normal});
   }
   return p;

@@ -123,10 +123,8 @@ session::TrackerSample MeasureTracker(const Eigen::Isometry3d& transmitter_from_
   out.t_ns = t_ns + static_cast<int64_t>(std::llround(model.latency_s * 1e9));
 
   // Always draw all six numbers so the stream does not depend on the noise levels.
-  // Each vector z, y, x: the order GCC gave the unsequenced arguments, fixed for every compiler.
-  const double pz = rng.Normal(), py = rng.Normal(), px = rng.Normal();
-  const double rz = rng.Normal(), ry = rng.Normal(), rx = rng.Normal();
-  const Eigen::Vector3d dp(px, py, pz), dr(rx, ry, rz);
+  const Eigen::Vector3d dp = rng.NormalVector3();
+  const Eigen::Vector3d dr = rng.NormalVector3();
 
   Eigen::Vector3d p = transmitter_from_receiver.translation() + model.position_noise_rms_m * dp;
   for (int i = 0; i < 3; ++i) p[i] = Quantise(p[i], model.position_resolution_m);

@@ -114,11 +114,7 @@ MotionPath::MotionPath(const std::vector<Eigen::Vector3d>& via, const MotionOpti
   Rng wiggle_rng = Rng::Derive(seed, 4);
 
   for (size_t i = 1; i + 1 < via_.size(); ++i) {
-    // Drawn z, y, x: the order GCC gave the unsequenced constructor arguments (clang's was x,
-    // y, z, and the demonstrations differed by compiler); kept so GCC's outputs stay the same.
-    const double dz = jitter_rng.Normal(), dy = jitter_rng.Normal(), dx = jitter_rng.Normal();
-    const Eigen::Vector3d d(dx, dy, dz);
-    via_[i] += options.via_jitter_m * d;
+    via_[i] += options.via_jitter_m * jitter_rng.NormalVector3();
   }
 
   std::vector<Eigen::Vector3d> pts;
@@ -209,9 +205,7 @@ MotionPath::MotionPath(const std::vector<Eigen::Vector3d>& via, const MotionOpti
         const Eigen::Vector3d tangent = PathTangent(ArcAt(t + 0.5 * wiggle_len_s));
         Eigen::Vector3d dir;
         do {
-          // z, y, x as in the jitter above (one order on every compiler).
-          const double wz = wiggle_rng.Normal(), wy = wiggle_rng.Normal();
-          dir = Eigen::Vector3d(wiggle_rng.Normal(), wy, wz);
+          dir = wiggle_rng.NormalVector3();
           dir -= dir.dot(tangent) * tangent;
         } while (dir.norm() < 1e-3);
         wiggle_t0_.push_back(t);
