@@ -183,6 +183,28 @@ std::vector<Key> Plan(const scene::Scene& scene, const std::vector<Step>& steps,
 // Experiment definitions: the demonstrated steps, jittered by the seed.
 std::vector<Step> Steps(int experiment, const scene::Scene& scene, Rng& rng) {
   auto jit = [&](double m) { return rng.Uniform(-m, m); };
+  // Each place draws its jitters yaw first, then z (when it has one), y, x: the order GCC gave
+  // the unsequenced arguments of At(x + jit(), y + jit(), z, jit()), fixed for every compiler.
+  auto jittered_at = [&](double x, double y, double z, double yaw, double m_xy, double m_yaw) {
+    const double dyaw = jit(m_yaw);
+    const double dy = jit(m_xy);
+    const double dx = jit(m_xy);
+    return At(x + dx, y + dy, z, yaw + dyaw);
+  };
+  // The cylinder's place in the container hole: y, then x.
+  auto into = [&](const Isometry3d& c, double z) {
+    const double dy = jit(0.004);
+    const double dx = jit(0.004);
+    return At(c.translation().x() + dx, c.translation().y() + dy, z);
+  };
+  // A box released 1.2-2 cm above the one below it, a few mm off: yaw, z, y, x.
+  auto above = [&](const Isometry3d& below) {
+    const double dyaw = jit(0.1);
+    const double dz = rng.Uniform(0.012, 0.02);
+    const double dy = jit(0.006);
+    const double dx = jit(0.006);
+    return below * At(dx, dy, kBox + dz, dyaw);
+  };
   const double zb = kTableZ + 0.5 * kBox;
   std::vector<Step> s;
   if (experiment == 1) {
@@ -191,37 +213,32 @@ std::vector<Step> Steps(int experiment, const scene::Scene& scene, Rng& rng) {
     const char* colours[] = {"red", "green", "blue", "yellow"};
     const double xs[] = {-0.27, -0.09, 0.09, 0.27};
     for (int i = 0; i < 4; ++i) {
-      s.push_back({std::string(colours[i]) + "_box",
-                   At(xs[i] + jit(0.01), 0.12 + jit(0.01), zb, jit(0.4))});
+      s.push_back({std::string(colours[i]) + "_box", jittered_at(xs[i], 0.12, zb, 0.0, 0.01, 0.4)});
     }
     for (int i = 0; i < 4; ++i) {
-      s.push_back({std::string(colours[i]) + "_box",
-                   At(xs[3 - i] + jit(0.01), -0.12 + jit(0.01), zb, jit(0.4))});
+      s.push_back(
+          {std::string(colours[i]) + "_box", jittered_at(xs[3 - i], -0.12, zb, 0.0, 0.01, 0.4)});
     }
   } else if (experiment == 2) {
     // The cylinder into the container (bottom 3 cm into the hole), the yellow box to a new place,
     // the blue box on top of the yellow one.
     const Isometry3d c = scene.Require("container", "ch3").world_from_object;
     const double top = c.translation().z() + 0.04;
-    s.push_back({"cylinder", At(c.translation().x() + jit(0.004), c.translation().y() + jit(0.004),
-                                top - 0.03 + 0.04)});
-    const Isometry3d yellow = At(0.22 + jit(0.01), 0.12 + jit(0.01), zb, jit(0.3));
+    s.push_back({"cylinder", into(c, top - 0.03 + 0.04)});
+    const Isometry3d yellow = jittered_at(0.22, 0.12, zb, 0.0, 0.01, 0.3);
     s.push_back({"yellow_box", yellow});
-    s.push_back({"blue_box", yellow * At(jit(0.004), jit(0.004), kBox, jit(0.1))});
+    s.push_back({"blue_box", yellow * jittered_at(0.0, 0.0, kBox, 0.0, 0.004, 0.1)});
   } else {
     // Experiment 3: the blue box turned on the table, the yellow and red boxes released nearly
     // on top (1 to 2 cm above, a few mm off: the snap fixture aligns them), the cylinder into
     // the container.
-    const Isometry3d blue = At(0.05 + jit(0.01), 0.03 + jit(0.01), zb, 0.5 + jit(0.1));
+    const Isometry3d blue = jittered_at(0.05, 0.03, zb, 0.5, 0.01, 0.1);
     s.push_back({"blue_box", blue});
     const Isometry3d yellow_true = blue * At(0, 0, kBox);  // where the fixture puts it
-    s.push_back({"yellow_box",
-                 blue * At(jit(0.006), jit(0.006), kBox + rng.Uniform(0.012, 0.02), jit(0.1))});
-    s.push_back({"red_box", yellow_true * At(jit(0.006), jit(0.006),
-                                             kBox + rng.Uniform(0.012, 0.02), jit(0.1))});
+    s.push_back({"yellow_box", above(blue)});
+    s.push_back({"red_box", above(yellow_true)});
     const Isometry3d c = scene.Require("container", "ch3").world_from_object;
-    s.push_back({"cylinder", At(c.translation().x() + jit(0.004), c.translation().y() + jit(0.004),
-                                c.translation().z() + 0.04 - 0.03 + 0.04)});
+    s.push_back({"cylinder", into(c, c.translation().z() + 0.04 - 0.03 + 0.04)});
   }
   return s;
 }
