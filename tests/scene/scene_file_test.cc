@@ -2,6 +2,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
 #include "testing/scenes.h"
 
@@ -86,6 +87,46 @@ TEST(SceneFile, YawAndTilt) {
   EXPECT_NEAR(Tilt(testing::At(0, 0, 0, 2.0)), 0.0, 1e-7);
   Eigen::Isometry3d p(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
   EXPECT_NEAR(Tilt(p), 0.3, 1e-12);
+}
+
+TEST(MakeObject, SetsTheFieldsGiven) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.1, -0.2, 0.75);
+  pose.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const SceneObject c = MakeObject("cup", Role::kContainer, Shape::kContainer,
+                                   Eigen::Vector3d(0.1, 0.12, 0.06), pose, "#112233");
+  EXPECT_EQ(c.name, "cup");
+  EXPECT_EQ(c.role, Role::kContainer);
+  EXPECT_EQ(c.shape, Shape::kContainer);
+  EXPECT_EQ(c.size_m, Eigen::Vector3d(0.1, 0.12, 0.06));
+  EXPECT_EQ(c.colour, "#112233");
+  EXPECT_EQ(c.world_from_object.matrix(), pose.matrix());
+  EXPECT_EQ(c.hole_radius_m, 0.0);  // the hole is the caller's to set
+  EXPECT_EQ(c.hole_depth_m, 0.0);
+}
+
+// An upright box: centred where asked, its faces half its extents away along the world axes. A
+// ball centred outside each face reaches 1 cm into the box (penetration depth is exact to
+// rounding for a sphere whose centre lies outside the other part, geometry.h).
+TEST(MakeObject, UprightBoxSpansItsExtentsAboutItsCentre) {
+  const Eigen::Vector3d centre(0.4, 0.1, 0.8), size(0.2, 0.1, 0.06);
+  const SceneObject b = MakeObject("b", Role::kObstacle, Shape::kBox, size, centre, "red");
+  EXPECT_EQ(b.world_from_object.translation(), centre);
+  EXPECT_EQ(b.world_from_object.linear(), Eigen::Matrix3d::Identity());
+  EXPECT_DOUBLE_EQ(b.HalfHeight(), 0.03);
+  EXPECT_EQ(b.HalfFootprint(), Eigen::Vector2d(0.1, 0.05));
+  const std::vector<ConvexPart> parts = ConvexParts(b);
+  ASSERT_EQ(parts.size(), 1u);
+  const Eigen::Isometry3d world_from_part = b.world_from_object * parts[0].object_from_part;
+  const ConvexPart ball = MakeSphere(0.03, Eigen::Isometry3d::Identity());
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {-1.0, 1.0}) {
+      Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+      at.translation() = centre + sign * (0.5 * size[axis] + 0.02) * Eigen::Vector3d::Unit(axis);
+      EXPECT_NEAR(Distance(parts[0], world_from_part, ball, at).distance_m, -0.01, 1e-9)
+          << "axis " << axis << " sign " << sign;
+    }
+  }
 }
 
 }  // namespace

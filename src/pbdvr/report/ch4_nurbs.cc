@@ -331,20 +331,15 @@ void Experiment3(ThesisReport& report, const ScratchDir& scratch, std::string& p
   for (const auto& d : demos) {
     for (const auto& p : d) lo_m = lo_m.cwiseMin(p), hi_m = hi_m.cwiseMax(p);
   }
-  scene::SceneObject table;
-  table.name = "table";
-  table.role = scene::Role::kTable;
-  table.shape = scene::Shape::kPlane;
-  table.size_m = {hi_m.x() - lo_m.x() + 0.1, hi_m.y() - lo_m.y() + 0.1, 0.0};
-  table.world_from_object.translation() = Eigen::Vector3d(
-      0.5 * (lo_m.x() + hi_m.x()), 0.5 * (lo_m.y() + hi_m.y()), center.z() - half.z());
-  scene::SceneObject box;
-  box.name = "obstacle";
-  box.role = scene::Role::kObstacle;
-  box.shape = scene::Shape::kBox;
-  box.size_m = 2 * half;
-  box.colour = "#bcbd22";  // not the edited curve's red
-  box.world_from_object.translation() = center;
+  const scene::SceneObject table =
+      scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane,
+                        {hi_m.x() - lo_m.x() + 0.1, hi_m.y() - lo_m.y() + 0.1, 0.0},
+                        Eigen::Vector3d(0.5 * (lo_m.x() + hi_m.x()), 0.5 * (lo_m.y() + hi_m.y()),
+                                        center.z() - half.z()),
+                        "grey");
+  // Its colour is not the edited curve's red.
+  const scene::SceneObject box = scene::MakeObject("obstacle", scene::Role::kObstacle,
+                                                   scene::Shape::kBox, 2 * half, center, "#bcbd22");
   workspace.objects = {table, box};
   scene::WriteScene(scratch.Path("exp3/scene.json"), workspace);
   ViewerFigure f;

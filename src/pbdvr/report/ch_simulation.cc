@@ -64,21 +64,9 @@ robot::SimulateOptions Placement(double x, double y, double z, double yaw_deg) {
   return o;
 }
 
-scene::SceneObject Object(const std::string& name, scene::Role role, scene::Shape shape,
-                          const Eigen::Vector3d& size, const Eigen::Vector3d& centre,
-                          const std::string& colour) {
-  scene::SceneObject o;
-  o.name = name;
-  o.role = role;
-  o.shape = shape;
-  o.size_m = size;
-  o.colour = colour;
-  o.world_from_object.translation() = centre;
-  return o;
-}
-
 scene::SceneObject TableObject(const Eigen::Vector3d& centre, double x, double y) {
-  return Object("table", scene::Role::kTable, scene::Shape::kPlane, {x, y, 0}, centre, "grey");
+  return scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane, {x, y, 0}, centre,
+                           "grey");
 }
 
 // Experiments 1-3 (generic_ch4_exp1.cc, synth/ch4_nurbs.cc): table, box and cylinder.
@@ -86,11 +74,12 @@ scene::Scene Ch4Exp1Scene(bool with_cylinder) {
   scene::Scene s;
   s.name = "ch4-exp1";
   s.objects.push_back(TableObject({0.3, 0, 0}, 1.0, 0.8));
-  s.objects.push_back(Object("obstacle_box", scene::Role::kObstacle, scene::Shape::kBox,
-                             {0.10, 0.10, 0.18}, {0.45, 0.0, 0.09}, "red"));
+  s.objects.push_back(scene::MakeObject("obstacle_box", scene::Role::kObstacle, scene::Shape::kBox,
+                                        {0.10, 0.10, 0.18}, {0.45, 0.0, 0.09}, "red"));
   if (with_cylinder) {
-    s.objects.push_back(Object("obstacle_cylinder", scene::Role::kObstacle, scene::Shape::kCylinder,
-                               {0.045, 0.045, 0.22}, {0.22, 0.02, 0.11}, "blue"));
+    s.objects.push_back(scene::MakeObject("obstacle_cylinder", scene::Role::kObstacle,
+                                          scene::Shape::kCylinder, {0.045, 0.045, 0.22},
+                                          {0.22, 0.02, 0.11}, "blue"));
   }
   return s;
 }
@@ -100,11 +89,12 @@ scene::Scene Ch4Exp4Scene() {
   scene::Scene s;
   s.name = "ch4-exp4";
   s.objects.push_back(TableObject({0.3, 0.1, 0}, 1.0, 0.8));
-  s.objects.push_back(Object("box", scene::Role::kObstacle, scene::Shape::kBox, c.box_size_m,
-                             c.box_center_m, "red"));
-  s.objects.push_back(Object("cylinder", scene::Role::kObstacle, scene::Shape::kCylinder,
-                             {c.cylinder_radius_m, c.cylinder_radius_m, c.cylinder_height_m},
-                             c.cylinder_center_m, "blue"));
+  s.objects.push_back(scene::MakeObject("box", scene::Role::kObstacle, scene::Shape::kBox,
+                                        c.box_size_m, c.box_center_m, "red"));
+  s.objects.push_back(
+      scene::MakeObject("cylinder", scene::Role::kObstacle, scene::Shape::kCylinder,
+                        {c.cylinder_radius_m, c.cylinder_radius_m, c.cylinder_height_m},
+                        c.cylinder_center_m, "blue"));
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -131,6 +132,25 @@ void CheckScene(const Scene& s) {
 
 std::string_view RoleName(Role role) { return kRoles[static_cast<int>(role)]; }
 std::string_view ShapeName(Shape shape) { return kShapes[static_cast<int>(shape)]; }
+
+SceneObject MakeObject(std::string name, Role role, Shape shape, const Eigen::Vector3d& size_m,
+                       const Eigen::Isometry3d& world_from_object, std::string colour) {
+  SceneObject o;
+  o.name = std::move(name);
+  o.role = role;
+  o.shape = shape;
+  o.size_m = size_m;
+  o.colour = std::move(colour);
+  o.world_from_object = world_from_object;
+  return o;
+}
+
+SceneObject MakeObject(std::string name, Role role, Shape shape, const Eigen::Vector3d& size_m,
+                       const Eigen::Vector3d& centre_m, std::string colour) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = centre_m;
+  return MakeObject(std::move(name), role, shape, size_m, pose, std::move(colour));
+}
 
 double SceneObject::HalfHeight() const {
   switch (shape) {

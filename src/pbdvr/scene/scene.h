@@ -45,6 +45,14 @@ struct SceneObject {
   bool movable() const { return role == Role::kGraspable; }
 };
 
+// An object with the given fields, the rest defaulted (a container's hole is the caller's to
+// set): the one builder of scenes made in code (synth generators, report chapters).
+SceneObject MakeObject(std::string name, Role role, Shape shape, const Eigen::Vector3d& size_m,
+                       const Eigen::Isometry3d& world_from_object, std::string colour);
+// The same with an upright pose: the object's centre at `centre_m`, its axes the world's.
+SceneObject MakeObject(std::string name, Role role, Shape shape, const Eigen::Vector3d& size_m,
+                       const Eigen::Vector3d& centre_m, std::string colour);
+
 struct Scene {
   std::string name;
   std::string source;  // file it came from, for messages

@@ -41,46 +41,26 @@ Isometry3d At(double x, double y, double z, double yaw = 0.0) {
 }
 
 scene::SceneObject Table() {
-  scene::SceneObject t;
-  t.name = "table";
-  t.role = scene::Role::kTable;
-  t.shape = scene::Shape::kPlane;
-  t.size_m = {1.0, 0.7, 0.0};
-  t.colour = "grey";
-  t.world_from_object = At(0, 0, kTableZ);
-  return t;
+  return scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane, {1.0, 0.7, 0.0},
+                           At(0, 0, kTableZ), "grey");
 }
 
 scene::SceneObject Box(const std::string& colour, double x, double y, double yaw = 0.0) {
-  scene::SceneObject b;
-  b.name = colour + "_box";
-  b.shape = scene::Shape::kBox;
-  b.size_m = Vector3d::Constant(kBox);
-  b.colour = colour;
-  b.world_from_object = At(x, y, kTableZ + 0.5 * kBox, yaw);
-  return b;
+  return scene::MakeObject(colour + "_box", scene::Role::kGraspable, scene::Shape::kBox,
+                           Vector3d::Constant(kBox), At(x, y, kTableZ + 0.5 * kBox, yaw), colour);
 }
 
 scene::SceneObject Peg(double x, double y) {
-  scene::SceneObject c;
-  c.name = "cylinder";
-  c.shape = scene::Shape::kCylinder;
-  c.size_m = {0.012, 0.012, 0.08};
-  c.colour = "green";
-  c.world_from_object = At(x, y, kTableZ + 0.04);
-  return c;
+  return scene::MakeObject("cylinder", scene::Role::kGraspable, scene::Shape::kCylinder,
+                           {0.012, 0.012, 0.08}, At(x, y, kTableZ + 0.04), "green");
 }
 
 scene::SceneObject Container(double x, double y) {
-  scene::SceneObject c;
-  c.name = "container";
-  c.role = scene::Role::kContainer;
-  c.shape = scene::Shape::kContainer;
-  c.size_m = {0.12, 0.12, 0.08};
+  scene::SceneObject c =
+      scene::MakeObject("container", scene::Role::kContainer, scene::Shape::kContainer,
+                        {0.12, 0.12, 0.08}, At(x, y, kTableZ + 0.04), "white");
   c.hole_radius_m = 0.02;
   c.hole_depth_m = 0.06;
-  c.colour = "white";
-  c.world_from_object = At(x, y, kTableZ + 0.04);
   return c;
 }
 

@@ -236,30 +236,17 @@ scene::Scene Ch6PegInHoleScene() {
   scene::Scene s;
   s.name = "ch6-peg-in-hole";
   s.source = s.name;
-  scene::SceneObject table;
-  table.name = "table";
-  table.role = scene::Role::kTable;
-  table.shape = scene::Shape::kPlane;
-  table.size_m = {1.3, 0.6, 0.0};
-  table.colour = "grey";
-  table.world_from_object = Ch6At({0, 0, kCh6TableZ});
-  s.objects.push_back(table);
-  scene::SceneObject peg;
-  peg.name = "peg";
-  peg.shape = scene::Shape::kCylinder;
-  peg.size_m = {kCh6PegRadius, kCh6PegRadius, kCh6PegHeight};
-  peg.colour = "blue";
-  peg.world_from_object = Ch6At({-0.45, 0.0, kCh6TableZ + 0.5 * kCh6PegHeight});
-  s.objects.push_back(peg);
-  scene::SceneObject box;
-  box.name = "container";
-  box.role = scene::Role::kContainer;
-  box.shape = scene::Shape::kContainer;
-  box.size_m = {0.10, 0.10, 0.08};
+  s.objects.push_back(scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane,
+                                        {1.3, 0.6, 0.0}, Vector3d(0, 0, kCh6TableZ), "grey"));
+  s.objects.push_back(scene::MakeObject("peg", scene::Role::kGraspable, scene::Shape::kCylinder,
+                                        {kCh6PegRadius, kCh6PegRadius, kCh6PegHeight},
+                                        Vector3d(-0.45, 0.0, kCh6TableZ + 0.5 * kCh6PegHeight),
+                                        "blue"));
+  scene::SceneObject box =
+      scene::MakeObject("container", scene::Role::kContainer, scene::Shape::kContainer,
+                        {0.10, 0.10, 0.08}, Vector3d(0.45, 0.0, kCh6TableZ + 0.04), "white");
   box.hole_radius_m = guidance::HoleRadiusForIndex(kCh6FirstId, kCh6PegRadius, 1.0);
   box.hole_depth_m = 0.06;
-  box.colour = "white";
-  box.world_from_object = Ch6At({0.45, 0.0, kCh6TableZ + 0.04});
   s.objects.push_back(box);
   return s;
 }
