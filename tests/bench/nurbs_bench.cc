@@ -17,8 +17,8 @@ Points NoisyPath(int count) {
   pts.reserve(count);
   for (int i = 0; i < count; ++i) {
     const double t = static_cast<double>(i) / (count - 1);
-    pts.emplace_back(0.5 * t + rng.Normal(0, 0.002), 0.2 * std::sin(6.0 * t) + rng.Normal(0, 0.002),
-                     0.1 * std::cos(4.0 * t) + rng.Normal(0, 0.002));
+    pts.push_back(Eigen::Vector3d(0.5 * t, 0.2 * std::sin(6.0 * t), 0.1 * std::cos(4.0 * t)) +
+                  rng.NormalVector3(0.002));
   }
   return pts;
 }

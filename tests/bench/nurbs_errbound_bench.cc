@@ -46,7 +46,7 @@ Points Helix(int count) {
     const double t = static_cast<double>(i) / (count - 1), a = 8 * M_PI * t;
     pts[i] = {0.1 * std::cos(a), 0.1 * std::sin(a), 0.2 * t};
     if (i > 0 && i + 1 < count) {
-      pts[i] += Eigen::Vector3d(rng.Normal(0, 0.001), rng.Normal(0, 0.001), rng.Normal(0, 0.001));
+      pts[i] += rng.NormalVector3(0.001);
     }
   }
   return pts;

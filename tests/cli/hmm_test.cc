@@ -23,8 +23,11 @@ std::string MakeSequences(int count, int length, uint64_t seed, bool integer = f
         text += "s" + std::to_string(k) + "," + std::to_string(state) + "," +
                 std::to_string((state + (rng.Bernoulli(0.2) ? 1 : 0)) % 3) + "\n";
       } else {
-        text += "s" + std::to_string(k) + "," + std::to_string(5.0 * state + rng.Normal(0, 0.5)) +
-                "," + std::to_string(-2.0 * state + rng.Normal(0, 0.5)) + "\n";
+        // o2's noise before o1's: GCC's order of the old unsequenced operands.
+        const double o2 = -2.0 * state + rng.Normal(0, 0.5);
+        const double o1 = 5.0 * state + rng.Normal(0, 0.5);
+        text +=
+            "s" + std::to_string(k) + "," + std::to_string(o1) + "," + std::to_string(o2) + "\n";
       }
     }
   }

@@ -158,8 +158,9 @@ TEST(CyberGloveProtocol, EachDamagedRecordCountsAsOneLostRecord) {
         std::string rec = EncodeRecord(MakeRecord(f.values, rng), f);
         const bool stray = rng.Bernoulli(0.3);
         if (stray) {
-          stream += junk.substr(static_cast<size_t>(rng.UniformInt(0, 5)),
-                                static_cast<size_t>(rng.UniformInt(1, 6)));
+          // The length before the start: GCC's order of the old call arguments.
+          const auto length = static_cast<size_t>(rng.UniformInt(1, 6));
+          stream += junk.substr(static_cast<size_t>(rng.UniformInt(0, 5)), length);
         }
         if (rng.Bernoulli(0.25)) {
           const int64_t lose = rng.UniformInt(1, 3);

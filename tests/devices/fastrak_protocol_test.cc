@@ -28,9 +28,10 @@ std::vector<Record> Decode(const std::string& bytes, const std::vector<int>& ite
 Record RandomRecord(Rng& rng, int station) {
   Record r;
   r.station = station;
-  r.position =
-      Eigen::Vector3d(rng.Uniform(-150, 150), rng.Uniform(-150, 150), rng.Uniform(-150, 150));
-  Eigen::Quaterniond q(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+  r.position = rng.UniformVector3(-150, 150);
+  // z, y, x, w: GCC's order of the old constructor arguments.
+  const double qz = rng.Normal(), qy = rng.Normal(), qx = rng.Normal(), qw = rng.Normal();
+  Eigen::Quaterniond q(qw, qx, qy, qz);
   q.normalize();
   if (q.w() < 0) q.coeffs() *= -1;
   r.quaternion = q;

@@ -23,10 +23,11 @@ std::vector<PointPair> Pairs(int n, double noise_m, uint64_t seed) {
   std::vector<PointPair> pairs;
   for (int i = 0; i < n; ++i) {
     PointPair p;
-    p.transmitter_m =
-        Eigen::Vector3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), rng.Uniform(-0.3, 0.3));
-    p.world_m = Truth() * p.transmitter_m +
-                noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    const double z = rng.Uniform(-0.3, 0.3);  // z, y, x as Rng's vectors
+    const double y = rng.Uniform(-0.5, 0.5);
+    const double x = rng.Uniform(-0.5, 0.5);
+    p.transmitter_m = Eigen::Vector3d(x, y, z);
+    p.world_m = Truth() * p.transmitter_m + noise_m * rng.NormalVector3();
     pairs.push_back(p);
   }
   return pairs;

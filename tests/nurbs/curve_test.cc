@@ -190,7 +190,7 @@ TEST(Curve, ClosestPointMatchesBruteForce) {
   const Curve c = RandomCurve(3, 9, 77);
   Rng rng(5);
   for (int t = 0; t < 20; ++t) {
-    const Point q(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const Point q = rng.UniformVector3(-1, 1);
     double brute = 1e300;
     for (int i = 0; i <= 20000; ++i) brute = std::min(brute, (c.Evaluate(i / 20000.0) - q).norm());
     double d = 0.0;
@@ -208,7 +208,10 @@ TEST(Curve, BatchDistancesEqualOneByOne) {
   const Curve c = RandomCurve(3, 9, 78);
   Rng rng(6);
   Points qs;
-  for (int t = 0; t < 150; ++t) qs.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0.3);
+  for (int t = 0; t < 150; ++t) {
+    const double y = rng.Uniform(-1, 1);  // y first: GCC's order of the old call arguments
+    qs.emplace_back(rng.Uniform(-1, 1), y, 0.3);
+  }
   const std::vector<double> batch = DistancesTo(c, qs);
   ASSERT_EQ(batch.size(), qs.size());
   for (size_t i = 0; i < qs.size(); ++i) EXPECT_EQ(batch[i], c.DistanceTo(qs[i])) << i;

@@ -109,10 +109,7 @@ Points MakePath(Shape shape, int count, double noise, uint64_t seed) {
         break;
     }
     if (noise > 0 && i > 0 && i + 1 < count) {
-      // z, y, x: the order GCC gave these unsequenced arguments (clang's was x, y, z, and the
-      // data differed by compiler), fixed for every compiler.
-      const double dz = rng.Normal(0, noise), dy = rng.Normal(0, noise);
-      q += Eigen::Vector3d(rng.Normal(0, noise), dy, dz);
+      q += rng.NormalVector3(noise);
     }
     pts.push_back(q);
   }

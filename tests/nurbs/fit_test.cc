@@ -25,8 +25,8 @@ Points NoisyPath(int count, uint64_t seed, double noise = 0.003) {
   Points pts;
   for (int i = 0; i < count; ++i) {
     const double t = static_cast<double>(i) / (count - 1);
-    pts.emplace_back(0.5 * t + rng.Normal(0, noise), 0.2 * std::sin(3.0 * t) + rng.Normal(0, noise),
-                     0.1 * t * t + rng.Normal(0, noise));
+    pts.push_back(Eigen::Vector3d(0.5 * t, 0.2 * std::sin(3.0 * t), 0.1 * t * t) +
+                  rng.NormalVector3(noise));
   }
   return pts;
 }
@@ -113,8 +113,7 @@ TEST(LeastSquares, RecoversACurveOfTheSameDegreeAndKnots) {
                                               : CenteredLeastSquaresKnots(u, p, count);
       Rng prng(100 + p);
       Points ctrl;
-      for (int i = 0; i < count; ++i)
-        ctrl.emplace_back(prng.Uniform(), prng.Uniform(), prng.Uniform());
+      for (int i = 0; i < count; ++i) ctrl.push_back(prng.UniformVector3(0.0, 1.0));
       const Curve truth(p, knots, ctrl);
       Points pts;
       for (double x : u) pts.push_back(truth.Evaluate(x));

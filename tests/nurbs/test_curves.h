@@ -42,7 +42,7 @@ inline Curve RandomCurve(int degree, int count, uint64_t seed, bool rational = f
   Points pts;
   std::vector<double> w;
   for (int i = 0; i < count; ++i) {
-    pts.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    pts.push_back(rng.UniformVector3(-1, 1));
     if (rational) w.push_back(rng.Uniform(0.5, 2.0));
   }
   return Curve(degree, knots, pts, w);

@@ -59,7 +59,8 @@ TEST(FloorMap, DistanceMatchesBruteForce) {
   const Polygon2 l_shape = {{0, 0}, {3, 0}, {3, 1}, {1, 1}, {1, 3}, {0, 3}};
   Rng rng(5);
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector2d p(rng.Uniform(-2, 5), rng.Uniform(-2, 5));
+    const double y = rng.Uniform(-2, 5);  // y first: GCC's order of the old call arguments
+    const Eigen::Vector2d p(rng.Uniform(-2, 5), y);
     const double ref = BruteForceBoundaryDistance(l_shape, p);
     const double signed_d = SignedDistanceToPolygon(l_shape, p);
     EXPECT_NEAR(std::abs(signed_d), ref, 1e-3) << p.transpose();

@@ -148,14 +148,17 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
 TEST(Kinematics, GeneralJointJacobianMatchesFiniteDifferences) {
   // Random origins on both sides of the motion, random axes, revolute and prismatic mixed.
   Rng rng(17);
+  // Drawn axis (z, y, x), angle, then z, y, x of the origin: GCC's order when these were
+  // unsequenced call arguments, so the robot stays the one the test was written with.
   auto random_pose = [&rng] {
+    const Eigen::Vector3d axis = rng.NormalVector3().normalized();
+    const double angle = rng.Uniform(-M_PI, M_PI);
+    const double z = rng.Uniform(0, 0.4);
+    const double y = rng.Uniform(-0.3, 0.3);
+    const double x = rng.Uniform(-0.3, 0.3);
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() =
-        Eigen::AngleAxisd(rng.Uniform(-M_PI, M_PI),
-                          Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized())
-            .toRotationMatrix();
-    t.translation() =
-        Eigen::Vector3d(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3), rng.Uniform(0, 0.4));
+    t.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    t.translation() = Eigen::Vector3d(x, y, z);
     return t;
   };
   RobotModel m;
@@ -167,7 +170,7 @@ TEST(Kinematics, GeneralJointJacobianMatchesFiniteDifferences) {
     j.prismatic = i % 3 == 1;
     j.parent_from_origin = random_pose();
     j.origin_from_child = random_pose();
-    j.axis = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    j.axis = rng.NormalVector3().normalized();
     j.offset = rng.Uniform(-0.2, 0.2);
     j.lower = -1;
     j.upper = 1;

@@ -24,7 +24,7 @@ Eigen::MatrixXd LineDistances(const std::vector<double>& x) {
 
 Eigen::MatrixXd RandomDistances(Rng& rng, int m) {
   std::vector<Eigen::Vector3d> p;
-  for (int i = 0; i < m; ++i) p.emplace_back(rng.Uniform(), rng.Uniform(), rng.Uniform());
+  for (int i = 0; i < m; ++i) p.push_back(rng.UniformVector3(0.0, 1.0));
   Eigen::MatrixXd d(m, m);
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < m; ++j) d(i, j) = (p[i] - p[j]).norm();

@@ -16,7 +16,7 @@ namespace {
 
 Path3 RandomPath(Rng& rng, int n) {
   Path3 p;
-  for (int i = 0; i < n; ++i) p.emplace_back(rng.Normal(), rng.Normal(), rng.Normal());
+  for (int i = 0; i < n; ++i) p.push_back(rng.NormalVector3());
   return p;
 }
 
