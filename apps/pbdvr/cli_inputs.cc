@@ -24,7 +24,7 @@ void PositionArgs::AddTo(Flags& flags) {
   csv.input.Describe(flags.registry, "input");
   flags.AddCheck([this] {
     if (no_plausibility_check) csv.input.plausibility_check = false;
-    return csv.input.Check();
+    return csv.Check();
   });
 }
 

@@ -32,8 +32,8 @@ struct PositionArgs {
   session::DemoCsvOptions csv;
   bool no_plausibility_check = false;
 
-  // Adds the [input] options to `flags` (before flags.Bind) with a check that first applies
-  // --no-plausibility-check.
+  // Adds the [input] options to `flags` (before flags.Bind) with a check (csv.Check(): the rate
+  // and [input]) that first applies --no-plausibility-check.
   void AddTo(Flags& flags);
   // --no-plausibility-check (and --rate-hz, --planar unless `only_check`).
   void AddFlags(CLI::App* cmd, bool only_check = false);

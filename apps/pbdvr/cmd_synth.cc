@@ -85,6 +85,10 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       PrintList();
       return;
     }
+    // The library says only that a name is unknown; here it was typed: a usage error.
+    if (const std::string why = synth::CheckGeneratorName(st->name); !why.empty()) {
+      throw UsageError(why);
+    }
     const synth::Generator& generator = synth::FindGenerator(st->name);
     synth::GeneratorRequest request;
     request.seed = ParseSeed(st->seed);
@@ -107,6 +111,10 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
     request.sessions_per_subject = st->sessions_per_subject;
     if (!request.overwrite && std::filesystem::exists(request.out)) {
       Fail("{}: already exists (use --overwrite to replace it)", request.out);
+    }
+    // What the generator would refuse in the fields typed here (--subjects, --from).
+    if (const std::string why = synth::CheckRequest(generator, request); !why.empty()) {
+      throw UsageError(why);
     }
     fmt::print("{}\n", generator.run(request));
   });

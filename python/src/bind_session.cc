@@ -256,6 +256,9 @@ void BindSession(py::module_& m) {
         session::DemoCsvOptions o;
         o.rate_hz = rate_hz;
         o.planar = planar;
+        // The caller's arguments: usage errors, as on the command line (the library throws Error).
+        RequireValid(session::CheckDemonstrationInputs(paths));
+        RequireValid(o.Check());
         py::gil_scoped_release release;
         return session::LoadDemonstrations(paths, o);
       },
@@ -276,6 +279,7 @@ void BindSession(py::module_& m) {
         o.rate_hz = rate_hz;
         o.planar = planar;
         o.overwrite = overwrite;
+        RequireValid(session::CheckImportCsv(files, o));  // the caller's usage errors
         py::gil_scoped_release release;
         session::ImportCsv(files, out, o);
       },

@@ -96,5 +96,19 @@ TEST(SynthCli, MissingArguments) {
   EXPECT_EQ(ListDir(tmp.dir()), std::vector<std::string>{"file"});
 }
 
+// The generators throw a plain pbdvr::Error for these (issue 17); typed on the command line,
+// they stay usage errors with the library's words.
+TEST(SynthCli, RequestProblemsAreUsageErrors) {
+  TempDir tmp;
+  const auto big = RunPbdvr({"synth", "cohort", "--subjects", "100001", "-o", tmp.Path("c")});
+  EXPECT_EQ(big.exit_code, 2) << big.err;
+  EXPECT_EQ(big.err, "pbdvr: usage error: cohort.subjects must be in 1..100000\n");
+  const auto no_from = RunPbdvr({"synth", "registration-pairs", "-o", tmp.Path("p.csv")});
+  EXPECT_EQ(no_from.exit_code, 2) << no_from.err;
+  EXPECT_EQ(no_from.err,
+            "pbdvr: usage error: synth registration-pairs: --from SESSION is needed\n");
+  EXPECT_TRUE(ListDir(tmp.dir()).empty());
+}
+
 }  // namespace
 }  // namespace pbdvr::testing

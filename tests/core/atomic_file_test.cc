@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr {
@@ -56,6 +57,15 @@ TEST(AtomicDir, ReplacesOnlyWhenComplete) {
   EXPECT_TRUE(fs::exists(d / "c.txt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(d.parent_path()), fs::directory_iterator()), 1);
   EXPECT_THROW(ReadFile((d / "missing").string()), Error);
+}
+
+// An empty path is a library Error (issue 17): the CLI and the bindings know whether it was typed.
+TEST(AtomicFile, EmptyPathsAreLibraryErrors) {
+  using pbdvr::testing::LibraryErrorOf;
+  EXPECT_EQ(LibraryErrorOf([] { AtomicFile f(""); }), "empty output path");
+  EXPECT_EQ(LibraryErrorOf([] { AtomicPath p(""); }), "empty output path");
+  EXPECT_EQ(LibraryErrorOf([] { AtomicDir d(""); }), "empty output folder");
+  EXPECT_EQ(LibraryErrorOf([] { RequireRegularFile("", "a file"); }), "empty input path");
 }
 
 }  // namespace

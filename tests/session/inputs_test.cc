@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 #include "pbdvr/core/error.h"
@@ -116,7 +117,7 @@ TEST_F(Inputs, ProblemsAreOneLineNamingThePath) {
     EXPECT_NE(e.find(c.expect), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
-  EXPECT_THROW(ExpandInputs({}), UsageError);
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([] { ExpandInputs({}); }), "no input given");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 #include "pbdvr/core/error.h"
@@ -101,7 +102,7 @@ TEST(Positions, ColumnsMapTheUsersNames) {
   EXPECT_NE(ErrorOf(both, In("m", "x=px")).find("also has a column 'x'"), std::string::npos);
   for (const char* bad : {"x", "w=px", "x=", "x=a,x=b"}) {
     SCOPED_TRACE(bad);
-    EXPECT_THROW(ParseColumnMap(bad), UsageError);
+    EXPECT_FALSE(pbdvr::testing::LibraryErrorOf([&] { ParseColumnMap(bad); }).empty());
     EXPECT_FALSE(In("m", bad).input.Check().empty());
   }
   EXPECT_FALSE(In("km").input.Check().empty());

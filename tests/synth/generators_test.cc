@@ -15,6 +15,7 @@
 #include "pbdvr/session/session.h"
 #include "pbdvr/synth/ch6_devices.h"
 #include "pbdvr/synth/registry.h"
+#include "testing/library_error.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::synth {
@@ -50,12 +51,33 @@ TEST(Registry, NamesAreUniqueAndKnown) {
   }
   EXPECT_TRUE(names.count("reach"));
   EXPECT_TRUE(names.count("ch4-exp1"));
-  try {
-    FindGenerator("nope");
-    FAIL() << "no throw";
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("ch4-exp1"), std::string::npos);
-  }
+  const std::string unknown = pbdvr::testing::LibraryErrorOf([] { FindGenerator("nope"); });
+  EXPECT_NE(unknown.find("ch4-exp1"), std::string::npos);
+  EXPECT_EQ(CheckGeneratorName("nope"), unknown);
+  EXPECT_EQ(CheckGeneratorName("reach"), "");
+}
+
+// Former UsageError sites (issue 17): the generators throw pbdvr::Error, and Generator::check
+// gives the same text before any work, for the CLI to report as a usage error.
+TEST(Generators, RequestProblemsAreLibraryErrors) {
+  GeneratorRequest request;
+  request.out = (fs::temp_directory_path() / "pbdvr_never_written").string();
+  const Generator& pairs = FindGenerator("registration-pairs");
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { pairs.run(request); }),
+            "synth registration-pairs: --from SESSION is needed");
+  EXPECT_EQ(CheckRequest(pairs, request), "synth registration-pairs: --from SESSION is needed");
+  const Generator& cohort = FindGenerator("cohort");
+  request.subjects = 100001;
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { cohort.run(request); }),
+            "cohort.subjects must be in 1..100000");
+  EXPECT_EQ(CheckRequest(cohort, request), "cohort.subjects must be in 1..100000");
+  request.subjects = 2;
+  EXPECT_EQ(CheckRequest(cohort, request), "");
+  EXPECT_EQ(CheckRequest(FindGenerator("reach"), request), "");  // no check: nothing to say
+  EXPECT_FALSE(fs::exists(request.out));
+  request.out.clear();
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { FindGenerator("ch3-mobile").run(request); }),
+            "ch3-mobile needs -o OUTDIR");
 }
 
 // Axis-aligned box of an object from its size_json (cylinders by their bounding box).

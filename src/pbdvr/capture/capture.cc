@@ -150,8 +150,8 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
                          const std::string& path, const std::function<bool()>& should_stop,
                          const std::function<void(const CaptureStatus&)>& on_status,
                          SampleTap* tap) {
-  if (const std::string problem = options.Check(); !problem.empty()) throw UsageError(problem);
-  if (path.empty()) throw UsageError("no output session path");
+  if (const std::string problem = options.Check(); !problem.empty()) throw Error(problem);
+  if (path.empty()) throw Error("no output session path");
   if (fs::exists(path) && !options.overwrite) {
     Fail("{}: already exists (use --overwrite to replace it)", path);
   }

@@ -177,7 +177,7 @@ CalibrationFit CalibrateGlove(devices::CyberGloveDriver& driver,
                               const GloveCalibrationOptions& options,
                               const std::vector<Posture>& postures,
                               const std::function<void(const Posture&, size_t)>& prompt) {
-  if (const std::string p = options.Check(); !p.empty()) throw UsageError(p);
+  if (const std::string p = options.Check(); !p.empty()) throw Error(p);
   std::vector<std::vector<std::vector<uint8_t>>> samples(postures.size());
   std::vector<cg::Record> records;
   for (size_t k = 0; k < postures.size(); ++k) {

@@ -45,7 +45,7 @@ void RemoveQuietly(const std::string& path) {
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
-  if (path_.empty()) throw UsageError("empty output path");
+  if (path_.empty()) throw Error("empty output path");
   if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
   temp_path_ = TempSibling(path_, "tmp");
@@ -78,7 +78,7 @@ void WriteFileAtomic(const std::string& path, std::string_view contents) {
 }
 
 AtomicPath::AtomicPath(std::string path) : path_(std::move(path)) {
-  if (path_.empty()) throw UsageError("empty output path");
+  if (path_.empty()) throw Error("empty output path");
   if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
   temp_path_ = TempSibling(path_, "tmp");
@@ -100,7 +100,7 @@ void AtomicPath::Commit() {
 }
 
 AtomicDir::AtomicDir(std::string dir) : dir_(std::move(dir)) {
-  if (dir_.empty()) throw UsageError("empty output folder");
+  if (dir_.empty()) throw Error("empty output folder");
   while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
   EnsureParent(dir_);
   if (fs::exists(dir_) && !fs::is_directory(dir_)) {
@@ -176,7 +176,7 @@ std::string KindOf(mode_t mode) {
 }  // namespace
 
 void RequireRegularFile(const std::string& path, std::string_view expected) {
-  if (path.empty()) throw UsageError("empty input path");
+  if (path.empty()) throw Error("empty input path");
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) Fail("{}: no such file", path);

@@ -15,7 +15,8 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A command line that cannot be run as given (exit code 2).
+// A command line that cannot be run as given (exit code 2). Thrown by the CLI and the Python
+// bindings only, where a value is known to be typed by the user; library code throws Error.
 class UsageError : public Error {
  public:
   using Error::Error;

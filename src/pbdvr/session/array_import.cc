@@ -69,18 +69,18 @@ std::vector<char> ParseColumns(const std::string& spec) {
     name.erase(0, name.find_first_not_of(" \t"));
     name.erase(name.find_last_not_of(" \t") + 1);
     if (name != "t" && name != "x" && name != "y" && name != "z" && name != "-") {
-      throw UsageError(
+      throw Error(
           fmt::format("columns: '{}' is not one of t, x, y, z or - (skip) in '{}'", name, spec));
     }
     if (name != "-" && std::count(roles.begin(), roles.end(), name[0]) > 0) {
-      throw UsageError(fmt::format("columns: '{}' appears twice in '{}'", name, spec));
+      throw Error(fmt::format("columns: '{}' appears twice in '{}'", name, spec));
     }
     roles.push_back(name[0]);
     start = end + 1;
   }
   if (std::count(roles.begin(), roles.end(), 'x') == 0 ||
       std::count(roles.begin(), roles.end(), 'y') == 0) {
-    throw UsageError(fmt::format("columns '{}' must name x and y", spec));
+    throw Error(fmt::format("columns '{}' must name x and y", spec));
   }
   return roles;
 }
@@ -578,7 +578,7 @@ bool IsArrayFile(const std::string& path) {
 
 std::vector<Demonstration> ReadArrayDemonstrations(const std::string& path,
                                                    const ArrayImportOptions& options) {
-  if (const std::string why = options.Check(); !why.empty()) throw UsageError(why);
+  if (const std::string why = options.Check(); !why.empty()) throw Error(why);
   const std::string ext = Extension(path);
   std::vector<Demonstration> demos;
   if (ext == ".mat") {

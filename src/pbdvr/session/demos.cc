@@ -106,12 +106,16 @@ std::vector<Demonstration> ExtractDemonstrations(const SessionReader& session, i
   return demos;
 }
 
+std::string DemoCsvOptions::Check() const {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {
+    return fmt::format("rate must be a positive number of Hz, got {}", rate_hz);
+  }
+  return input.Check();
+}
+
 std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
                                                  const DemoCsvOptions& options) {
-  if (!(options.rate_hz > 0) || !std::isfinite(options.rate_hz)) {
-    throw UsageError(fmt::format("rate must be a positive number of Hz, got {}", options.rate_hz));
-  }
-  if (std::string why = options.input.Check(); !why.empty()) throw UsageError(why);
+  if (std::string why = options.Check(); !why.empty()) throw Error(why);
   CsvTable t = ReadCsv(path);
   ApplyColumnMap(t, options.input);
   const int c_demo = t.RequireColumn("demo");
@@ -212,9 +216,13 @@ bool IsSessionFile(const std::string& path) {
   return in.gcount() == 16 && std::string(header, 15) == "SQLite format 3";
 }
 
+std::string CheckDemonstrationInputs(const std::vector<std::string>& inputs) {
+  return inputs.empty() ? "no input given (sessions or demonstrations CSV)" : "";
+}
+
 std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& inputs,
                                               const DemoCsvOptions& options) {
-  if (inputs.empty()) throw UsageError("no input given (sessions or demonstrations CSV)");
+  if (std::string why = CheckDemonstrationInputs(inputs); !why.empty()) throw Error(why);
   InputList list;
   for (const auto& in : inputs) list.inputs.push_back({in, {}});
   return LoadDemonstrations(list, options);
@@ -222,7 +230,7 @@ std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& in
 
 std::vector<Demonstration> LoadDemonstrations(const InputList& inputs,
                                               const DemoCsvOptions& options) {
-  if (inputs.inputs.empty()) throw UsageError("no input given (sessions or demonstrations CSV)");
+  if (inputs.inputs.empty()) throw Error(CheckDemonstrationInputs({}));
   std::vector<Demonstration> all;
   for (const auto& in : inputs.inputs) {
     RequireRegularFile(in.path, "a session or demonstrations CSV file");

@@ -37,6 +37,9 @@ struct DemoCsvOptions {
   // misnamed z column in 3D data stays an error.
   bool planar = false;
   PositionInputOptions input;  // units, column names, plausibility check
+
+  // Empty, or the problem: a rate that is not a positive number of Hz, or input.Check().
+  std::string Check() const;
 };
 
 // Reads `demo,t,x,y,z` (or `demo,t,x,y` with options.planar), the columns renamed by
@@ -61,6 +64,8 @@ std::vector<Demonstration> LoadDemonstrations(const std::vector<std::string>& in
 // The same over expanded inputs (inputs.h): each demonstration carries its input's labels.
 std::vector<Demonstration> LoadDemonstrations(const InputList& inputs,
                                               const DemoCsvOptions& options = {});
+// Empty, or LoadDemonstrations' message for an empty list of inputs.
+std::string CheckDemonstrationInputs(const std::vector<std::string>& inputs);
 // The plausibility check of positions.h over demonstrations of one file.
 void CheckPlausibleDemonstrations(const std::vector<Demonstration>& demos,
                                   const std::string& source, const PositionInputOptions& options,

@@ -203,7 +203,7 @@ bool IsManifestCsv(const std::string& path) {
 }
 
 InputList ExpandInputs(const std::vector<std::string>& args, const ExpandOptions& options) {
-  if (args.empty()) throw UsageError("no input given");
+  if (args.empty()) throw Error("no input given");
   Expander e(options);
   for (const auto& a : args) e.Arg(a);
   InputList list = e.Take();

@@ -58,7 +58,12 @@ PlainTextKind ParsePlainTextKind(const std::string& name) {
   if (name == "tracker") return PlainTextKind::kTracker;
   if (name == "glove") return PlainTextKind::kGlove;
   if (name == "events") return PlainTextKind::kEvents;
-  throw UsageError("--what must be demos, tracker, glove or events, not '" + name + "'");
+  throw Error(CheckPlainTextKind(name));
+}
+
+std::string CheckPlainTextKind(const std::string& name) {
+  if (name == "demos" || name == "tracker" || name == "glove" || name == "events") return {};
+  return "--what must be demos, tracker, glove or events, not '" + name + "'";
 }
 
 size_t ExportCsv(const std::string& session_path, PlainTextKind kind, const std::string& out) {
@@ -122,10 +127,14 @@ size_t ExportCsv(const std::string& session_path, PlainTextKind kind, const std:
   return rows;
 }
 
+std::string CheckImportCsv(const std::vector<std::string>& files, const ImportOptions& options) {
+  if (files.empty()) return "import: no CSV file given";
+  return options.input.Check();
+}
+
 void ImportCsv(const std::vector<std::string>& files, const std::string& session_path,
                const ImportOptions& options) {
-  if (files.empty()) throw UsageError("import: no CSV file given");
-  if (std::string why = options.input.Check(); !why.empty()) throw UsageError(why);
+  if (std::string why = CheckImportCsv(files, options); !why.empty()) throw Error(why);
   std::vector<CsvTable> tables;
   bool demos = false, other = false;
   std::set<std::string> mapped;
@@ -147,7 +156,7 @@ void ImportCsv(const std::vector<std::string>& files, const std::string& session
   }
   if (demos) {
     if (other || files.size() > 1) {
-      throw UsageError("import: give demonstrations CSV alone (one file)");
+      throw Error("import: give demonstrations CSV alone (one file)");
     }
     DemoCsvOptions o;
     o.rate_hz = options.rate_hz;

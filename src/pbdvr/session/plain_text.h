@@ -14,8 +14,10 @@ namespace pbdvr::session {
 
 enum class PlainTextKind { kDemos, kTracker, kGlove, kEvents };
 
-// Parses "demos|tracker|glove|events" (throws UsageError otherwise).
+// Parses "demos|tracker|glove|events" (throws CheckPlainTextKind's message otherwise).
 PlainTextKind ParsePlainTextKind(const std::string& name);
+// Empty when ParsePlainTextKind takes `name`, else the one-line message (naming --what).
+std::string CheckPlainTextKind(const std::string& name);
 
 // Writes one kind of a session's data as CSV (atomically). Returns the number of rows.
 size_t ExportCsv(const std::string& session_path, PlainTextKind kind, const std::string& out);
@@ -34,5 +36,7 @@ struct ImportOptions {
 // mixed with the other kinds (their session layout is derived from the demos).
 void ImportCsv(const std::vector<std::string>& files, const std::string& session_path,
                const ImportOptions& options);
+// Empty, or what ImportCsv refuses before reading a file: no file, or options.input.Check().
+std::string CheckImportCsv(const std::vector<std::string>& files, const ImportOptions& options);
 
 }  // namespace pbdvr::session

@@ -90,17 +90,17 @@ std::vector<std::pair<std::string, std::string>> ParseColumnMap(std::string_view
     if (item.empty()) continue;
     const size_t eq = item.find('=');
     if (eq == std::string_view::npos) {
-      throw UsageError(fmt::format("--columns: '{}' is not NAME=COLUMN (e.g. x=px)", item));
+      throw Error(fmt::format("--columns: '{}' is not NAME=COLUMN (e.g. x=px)", item));
     }
     const std::string key(Trimmed(item.substr(0, eq)));
     const std::string value(Trimmed(item.substr(eq + 1)));
     if (!MappableColumns().count(key)) {
-      throw UsageError(
+      throw Error(
           fmt::format("--columns: '{}' is not one of demo, t, x, y, z, device_id, station", key));
     }
-    if (value.empty()) throw UsageError(fmt::format("--columns: '{}=' names no column", key));
+    if (value.empty()) throw Error(fmt::format("--columns: '{}=' names no column", key));
     if (!seen.insert(key).second) {
-      throw UsageError(fmt::format("--columns: '{}' is mapped twice", key));
+      throw Error(fmt::format("--columns: '{}' is mapped twice", key));
     }
     out.emplace_back(key, value);
   }

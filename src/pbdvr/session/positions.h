@@ -49,7 +49,7 @@ struct PositionInputOptions {
 
 inline constexpr size_t kMinStepsForSpeed = 20;
 
-// The parsed `columns` map: (pbdvr name, file name) pairs; throws UsageError when malformed.
+// The parsed `columns` map: (pbdvr name, file name) pairs; throws pbdvr::Error when malformed.
 std::vector<std::pair<std::string, std::string>> ParseColumnMap(std::string_view columns);
 
 // Renames the file's columns to pbdvr's names as `columns` says and returns the pbdvr names it

@@ -154,7 +154,7 @@ SessionWriter::SessionWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)
 
 std::unique_ptr<SessionWriter> SessionWriter::Create(const std::string& path,
                                                      WriterOptions options) {
-  if (path.empty()) throw UsageError("empty session path");
+  if (path.empty()) throw Error("empty session path");
   if (fs::exists(path)) {
     if (!options.overwrite) Fail("{}: already exists (use --overwrite to replace it)", path);
     if (fs::is_directory(path)) Fail("{}: is a folder, not a session file", path);

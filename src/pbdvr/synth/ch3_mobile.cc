@@ -68,7 +68,7 @@ session::ObjectInfo MobileTable(const std::string& name, const Eigen::Vector3d& 
 }
 
 std::string RunCh3Mobile(const GeneratorRequest& request) {
-  if (request.out.empty()) throw UsageError("ch3-mobile needs -o OUTDIR");
+  if (request.out.empty()) throw Error("ch3-mobile needs -o OUTDIR");
   if (std::filesystem::exists(request.out) && !request.overwrite) {
     Fail("{} exists (use --overwrite to replace it)", request.out);
   }

@@ -61,7 +61,7 @@ MotionOptions BaseMotion() {
 
 std::string Write(const GeneratorRequest& request, const std::vector<session::Demonstration>& d,
                   const std::string& name) {
-  if (request.out.empty()) throw UsageError(name + ": an output CSV path is required (-o)");
+  if (request.out.empty()) throw Error(name + ": an output CSV path is required (-o)");
   if (!request.overwrite && std::filesystem::exists(request.out)) {
     Fail("{}: {} exists (use --overwrite to replace it)", name, request.out);
   }

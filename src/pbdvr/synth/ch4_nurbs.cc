@@ -41,7 +41,7 @@ session::Demonstration ToDemo(const std::vector<MotionSample>& samples, int inde
 }
 
 void RequireFolder(const GeneratorRequest& request) {
-  if (request.out.empty()) throw UsageError("ch4 NURBS generators need -o OUTDIR");
+  if (request.out.empty()) throw Error("ch4 NURBS generators need -o OUTDIR");
   if (std::filesystem::exists(request.out) && !request.overwrite) {
     Fail("{} exists (use --overwrite to replace it)", request.out);
   }

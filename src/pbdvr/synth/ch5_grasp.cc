@@ -212,7 +212,7 @@ std::string SubjectsCsv(const std::vector<GraspSubject>& subjects) {
 }
 
 std::string RunCh5Grasp(const GeneratorRequest& request) {
-  if (request.out.empty()) throw UsageError("ch5-grasp writes a folder: give -o DIR");
+  if (request.out.empty()) throw Error("ch5-grasp writes a folder: give -o DIR");
   if (std::filesystem::exists(request.out) && !request.overwrite) {
     Fail("{}: exists (use --overwrite to replace it)", request.out);
   }

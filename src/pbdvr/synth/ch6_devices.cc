@@ -119,7 +119,7 @@ std::vector<Ch6Key> Ch6Plan(const scene::Scene& scene, const std::vector<Vector3
 }
 
 std::string WriteCh6Devices(const GeneratorRequest& r) {
-  if (r.out.empty()) throw UsageError("ch6-devices: an output path is required (-o)");
+  if (r.out.empty()) throw Error("ch6-devices: an output path is required (-o)");
   if (!r.overwrite && std::filesystem::exists(r.out)) {
     Fail("ch6-devices: {} exists (use --overwrite to replace it)", r.out);
   }

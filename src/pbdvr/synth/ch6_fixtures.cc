@@ -25,7 +25,7 @@ namespace pbdvr::synth {
 namespace {
 
 void CheckOut(const GeneratorRequest& r, const std::string& name) {
-  if (r.out.empty()) throw UsageError(name + ": an output path is required (-o)");
+  if (r.out.empty()) throw Error(name + ": an output path is required (-o)");
   if (!r.overwrite && std::filesystem::exists(r.out)) {
     Fail("{}: {} exists (use --overwrite to replace it)", name, r.out);
   }

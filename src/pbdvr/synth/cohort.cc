@@ -254,12 +254,21 @@ void WriteFixtures(const std::string& path, const CohortSession& s, Rng& rng) {
   w->Close();
 }
 
-std::string RunCohortGenerator(const GeneratorRequest& request) {
+CohortOptions CohortOptionsOf(const GeneratorRequest& request) {
   CohortOptions options;
   if (request.subjects > 0) options.subjects = request.subjects;
   if (request.sessions_per_subject > 0) options.sessions_per_subject = request.sessions_per_subject;
   options.random_seed = request.seed;
-  if (auto why = options.Check(); !why.empty()) throw UsageError(why);
+  return options;
+}
+
+std::string CheckCohortRequest(const GeneratorRequest& request) {
+  return CohortOptionsOf(request).Check();
+}
+
+std::string RunCohortGenerator(const GeneratorRequest& request) {
+  const CohortOptions options = CohortOptionsOf(request);
+  if (auto why = options.Check(); !why.empty()) throw Error(why);
   return WriteCohort(options, request.out, request.overwrite);
 }
 
@@ -320,8 +329,8 @@ std::string CohortManifestCsv(const std::vector<CohortSession>& sessions) {
 }
 
 std::string WriteCohort(const CohortOptions& options, const std::string& dir, bool overwrite) {
-  if (auto why = options.Check(); !why.empty()) throw UsageError(why);
-  if (dir.empty()) throw UsageError("synth cohort: an output folder is required (-o)");
+  if (auto why = options.Check(); !why.empty()) throw Error(why);
+  if (dir.empty()) throw Error("synth cohort: an output folder is required (-o)");
   if (!overwrite && std::filesystem::exists(dir)) {
     Fail("synth cohort: {} exists (use --overwrite to replace it)", dir);
   }
@@ -355,6 +364,7 @@ std::vector<Generator> CohortGenerators() {
               "grasps and ch6 trials, with manifest.csv (--subjects, --sessions-per-subject)",
               RunCohortGenerator};
   g.sized = true;
+  g.check = CheckCohortRequest;
   return {g};
 }
 

@@ -108,6 +108,12 @@ devices::TrackerSource SyntheticTrackerSource(uint64_t random_seed) {
   };
 }
 
+std::string CheckReplaySensors(int sensors, const std::string& session_path, int session_sensors) {
+  if (sensors == 0 || sensors == session_sensors) return {};
+  return fmt::format("--sensors {} but {} holds a {}-sensor glove", sensors, session_path,
+                     session_sensors);
+}
+
 ReplayedGlove ReplayGloveSource(const std::string& session_path, int sensors) {
   const session::SessionReader r(session_path);
   auto samples = std::make_shared<std::vector<session::GloveSample>>(r.GloveSamples());
@@ -116,9 +122,8 @@ ReplayedGlove ReplayGloveSource(const std::string& session_path, int sensors) {
   if (n != 18 && n != 22) {
     Fail("{}: glove samples have {} raw values (18 or 22 expected)", session_path, n);
   }
-  if (sensors != 0 && sensors != n) {
-    throw UsageError(
-        fmt::format("--sensors {} but {} holds a {}-sensor glove", sensors, session_path, n));
+  if (const std::string why = CheckReplaySensors(sensors, session_path, n); !why.empty()) {
+    throw Error(why);
   }
   ReplayedGlove out;
   out.sensors = n;
@@ -146,13 +151,16 @@ devices::TrackerSource ReplayTrackerSource(const std::string& session_path, int 
   };
 }
 
+std::string CheckPostureHold(double hold_s) {
+  // calibrate glove allows settle_s and hold_s up to 60 s each: one posture at most 120 s.
+  if (hold_s > 0 && hold_s <= 120) return {};
+  return fmt::format("--postures {}: the hold time must be in (0, 120] s", hold_s);
+}
+
 devices::GloveSource PostureGloveSource(const cg::Calibration& calibration, int sensors,
                                         double hold_s) {
-  // calibrate glove allows settle_s and hold_s up to 60 s each: one posture at most 120 s.
-  if (!(hold_s > 0 && hold_s <= 120)) {
-    throw UsageError(fmt::format("--postures {}: the hold time must be in (0, 120] s", hold_s));
-  }
-  if (const std::string p = calibration.Check(sensors); !p.empty()) throw UsageError(p);
+  if (const std::string why = CheckPostureHold(hold_s); !why.empty()) throw Error(why);
+  if (const std::string p = calibration.Check(sensors); !p.empty()) throw Error(p);
   const auto& postures = capture::StandardPostures();
   auto raws = std::make_shared<std::vector<std::vector<uint8_t>>>();
   for (const auto& p : postures) raws->push_back(cg::AnglesToRaw(p.angles_rad, calibration));

@@ -26,8 +26,12 @@ struct ReplayedGlove {
   devices::cyberglove::Calibration calibration;  // the session's, for the posture source
 };
 // A session's glove records. `sensors` 0 takes the session's count; another count than the
-// session's is a usage error. Throws naming the file when it has no usable glove samples.
+// session's throws CheckReplaySensors' message. Throws naming the file when it has no usable
+// glove samples.
 ReplayedGlove ReplayGloveSource(const std::string& session_path, int sensors);
+// Empty when `sensors` is 0 or the `session_sensors` of the glove in `session_path`, else the
+// one-line message.
+std::string CheckReplaySensors(int sensors, const std::string& session_path, int session_sensors);
 // A session's tracker records of stations 1..stations, looped; a station the session lacks
 // repeats station 1.
 devices::TrackerSource ReplayTrackerSource(const std::string& session_path, int stations);
@@ -38,5 +42,7 @@ devices::TrackerSource ReplayTrackerSource(const std::string& session_path, int 
 // `calibration` up to the raw byte's quantisation.
 devices::GloveSource PostureGloveSource(const devices::cyberglove::Calibration& calibration,
                                         int sensors, double hold_s);
+// Empty when PostureGloveSource takes `hold_s` (in (0, 120] s), else the one-line message.
+std::string CheckPostureHold(double hold_s);
 
 }  // namespace pbdvr::synth

@@ -46,8 +46,12 @@ std::vector<Eigen::Vector3d> MarkedPoints(const std::vector<session::ObjectInfo>
   return points;
 }
 
+std::string CheckRegistrationFrom(const GeneratorRequest& request) {
+  return request.from.empty() ? "synth registration-pairs: --from SESSION is needed" : "";
+}
+
 std::string RegistrationPairs(const GeneratorRequest& request) {
-  if (request.from.empty()) throw UsageError("synth registration-pairs: --from SESSION is needed");
+  if (const std::string why = CheckRegistrationFrom(request); !why.empty()) throw Error(why);
   const session::SessionReader reader(request.from);
   const auto world_from_transmitter = reader.Transform("world", "transmitter");
   if (!world_from_transmitter) {
@@ -78,6 +82,7 @@ std::vector<Generator> RegistrationGenerators() {
       "point pairs (tracker reading, known world point) that register --from SESSION's tracker "
       "(for pbdvr calibrate registration)";
   g.run = RegistrationPairs;
+  g.check = CheckRegistrationFrom;
   g.needs_session = true;
   return {g};
 }

@@ -40,13 +40,24 @@ const std::vector<Generator>& Generators() {
   return all;
 }
 
-const Generator& FindGenerator(const std::string& name) {
+std::string CheckGeneratorName(const std::string& name) {
   std::string names;
   for (const auto& g : Generators()) {
-    if (g.name == name) return g;
+    if (g.name == name) return {};
     names += (names.empty() ? "" : ", ") + g.name;
   }
-  throw UsageError("unknown generator '" + name + "' (available: " + names + ")");
+  return "unknown generator '" + name + "' (available: " + names + ")";
+}
+
+const Generator& FindGenerator(const std::string& name) {
+  for (const auto& g : Generators()) {
+    if (g.name == name) return g;
+  }
+  throw Error(CheckGeneratorName(name));
+}
+
+std::string CheckRequest(const Generator& generator, const GeneratorRequest& request) {
+  return generator.check ? generator.check(request) : std::string();
 }
 
 }  // namespace pbdvr::synth

@@ -32,10 +32,18 @@ struct Generator {
   bool sized = false;          // takes --subjects / --sessions-per-subject (a whole study)
   bool per_subject = false;    // takes --subject (one subject's session)
   bool needs_session = false;  // takes --from SESSION (measures that session's set-up)
+  // Empty, or what is wrong with the request's fields, found before any work; run() throws
+  // the same text as a pbdvr::Error. The CLI reports it as a usage error (the fields were
+  // typed there). Unset: nothing to check.
+  std::function<std::string(const GeneratorRequest&)> check;
 };
 
 const std::vector<Generator>& Generators();
-// Throws pbdvr::UsageError listing the known names when `name` is unknown.
+// Throws pbdvr::Error listing the known names when `name` is unknown.
 const Generator& FindGenerator(const std::string& name);
+// Empty when `name` is a generator, else FindGenerator's message.
+std::string CheckGeneratorName(const std::string& name);
+// generator.check(request), or empty when the generator has no check.
+std::string CheckRequest(const Generator& generator, const GeneratorRequest& request);
 
 }  // namespace pbdvr::synth

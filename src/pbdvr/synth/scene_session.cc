@@ -322,7 +322,7 @@ SceneSessionResult WriteSceneSession(const std::string& path, bool overwrite,
                                      const SceneSetup& setup,
                                      const std::vector<Demonstration>& demos,
                                      const SceneSessionOptions& options, uint64_t seed) {
-  if (path.empty()) throw UsageError("no output path given");
+  if (path.empty()) throw Error("no output path given");
   if (!overwrite && std::filesystem::exists(path)) {
     Fail("{}: already exists (use --overwrite to replace it)", path);
   }
