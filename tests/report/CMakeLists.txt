@@ -1,2 +1,3 @@
-pbdvr_add_test(report_test SOURCES table_test.cc index_test.cc viewer_figure_test.cc
+pbdvr_add_test(report_test
+  SOURCES table_test.cc index_test.cc viewer_figure_test.cc status_names_test.cc
   DEPS pbdvr_report pbdvr_viewer)

@@ -362,4 +362,14 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
   return result;
 }
 
+std::string_view ToString(CaptureResult::Status status) {
+  switch (status) {
+    case CaptureResult::Status::kCompleted:
+      return "completed";
+    case CaptureResult::Status::kStopped:
+      return "stopped";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::capture

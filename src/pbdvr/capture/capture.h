@@ -136,6 +136,8 @@ struct CaptureResult {
   std::vector<DeviceReport> devices;
   std::vector<session::Gap> gaps;
 };
+// The status as a name in lower snake case (e.g. "stopped"); empty for a value outside the enum.
+std::string_view ToString(CaptureResult::Status status);
 
 // Runs a capture into `path` until duration_s, or until should_stop() returns true (polled
 // every few milliseconds). on_status (optional) runs every status_interval_s. A tap (optional)

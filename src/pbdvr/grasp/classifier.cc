@@ -444,4 +444,20 @@ GraspClassifyResult ClassifyPostures(const GraspClassifyOptions& options, const 
   return result;
 }
 
+std::string_view ToString(GraspTrainResult::Status status) {
+  switch (status) {
+    case GraspTrainResult::Status::kOk:
+      return "ok";
+  }
+  return {};
+}
+
+std::string_view ToString(GraspClassifyResult::Status status) {
+  switch (status) {
+    case GraspClassifyResult::Status::kOk:
+      return "ok";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::grasp

@@ -63,6 +63,8 @@ struct GraspTrainResult {
   std::string message;
   std::string summary;  // one line
 };
+// The status as a name in lower snake case (e.g. "ok"); empty for a value outside the enum.
+std::string_view ToString(GraspTrainResult::Status status);
 
 // Trains the classes that have training postures (any subset of the taxonomy). Throws
 // pbdvr::Error when a feature name is unknown or missing from the data, or no posture matches
@@ -110,6 +112,8 @@ struct GraspClassifyResult {
   std::string message;
   std::string summary;
 };
+// The status as a name in lower snake case (e.g. "ok"); empty for a value outside the enum.
+std::string_view ToString(GraspClassifyResult::Status status);
 
 // The rules: options.heuristics_file, else `taxonomy_rules` (a taxonomy file's), else table
 // 5.1 for the thesis taxonomy (none for another). Rules that need contact counts or normals

@@ -196,4 +196,14 @@ std::string PregraspPlanCsv(const PregraspPlan& plan) {
   return out.str();
 }
 
+std::string_view ToString(PregraspPlan::Status status) {
+  switch (status) {
+    case PregraspPlan::Status::kOk:
+      return "ok";
+    case PregraspPlan::Status::kToleranceNotMet:
+      return "tolerance_not_met";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::grasp

@@ -61,6 +61,9 @@ struct PregraspPlan {
   std::array<double, kBarrettDofs> preshape_rad{};  // flexions x fraction, spread as is
   std::array<double, 3> preshape_distal_rad{};
 };
+// The status as a name in lower snake case (e.g. "tolerance_not_met"); empty for a value outside
+// the enum.
+std::string_view ToString(PregraspPlan::Status status);
 
 PregraspPlan PlanPregrasp(const PregraspOptions& options, const std::string& session_path);
 Json PregraspPlanToJson(const PregraspPlan& plan);

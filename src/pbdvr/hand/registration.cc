@@ -97,13 +97,23 @@ std::string RegistrationToJsonText(const RegistrationResult& r) {
                   {"rms_residual_m", r.rms_residual_m},
                   {"max_residual_m", r.max_residual_m},
                   {"residuals_m", r.residuals_m},
-                  {"status", r.status == RegistrationResult::Status::kOk ? "ok" : "poor_fit"}};
+                  {"status", ToString(r.status)}};
   return j.dump(2) + "\n";
 }
 
 Eigen::Isometry3d ReadRegistration(const std::string& path) {
   const Json j = ReadJsonFile(path);
   return PoseFromJson(JsonRequire(j, "world_from_transmitter", path), path);
+}
+
+std::string_view ToString(RegistrationResult::Status status) {
+  switch (status) {
+    case RegistrationResult::Status::kOk:
+      return "ok";
+    case RegistrationResult::Status::kPoorFit:
+      return "poor_fit";
+  }
+  return {};
 }
 
 }  // namespace pbdvr::hand

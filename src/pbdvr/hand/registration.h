@@ -39,6 +39,8 @@ struct RegistrationResult {
   double max_residual_m = 0.0;
   std::string summary;
 };
+// The status as a name in lower snake case (e.g. "poor_fit"); empty for a value outside the enum.
+std::string_view ToString(RegistrationResult::Status status);
 
 // Throws pbdvr::Error for fewer than min_points pairs, non-finite coordinates or degenerate
 // (collinear or coincident) points.

@@ -458,4 +458,14 @@ DiscreteTrainResult TrainDiscreteHmm(const HmmTrainOptions& options,
   return RefineDiscreteHmm(options, std::move(model), sequences);
 }
 
+std::string_view ToString(TrainStatus status) {
+  switch (status) {
+    case TrainStatus::kConverged:
+      return "converged";
+    case TrainStatus::kMaxIterations:
+      return "max_iterations";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::hmm

@@ -61,6 +61,9 @@ struct HmmTrainOptions {
 };
 
 enum class TrainStatus { kConverged, kMaxIterations };
+// The status as a name in lower snake case (e.g. "max_iterations"); empty for a value outside the
+// enum.
+std::string_view ToString(TrainStatus status);
 
 // loglik_history[k] = sum over sequences of log P(O | lambda_k), lambda_0 the initial model
 // and lambda_k the model after k re-estimations (figure 4.12 of the thesis); it has

@@ -45,6 +45,9 @@ enum class FitStatus {
   kOk,               // fitted; for error-bounded fits, every point within the tolerance
   kToleranceNotMet,  // error-bounded fit could not reach the tolerance (curve still returned)
 };
+// The status as a name in lower snake case (e.g. "tolerance_not_met"); empty for a value outside
+// the enum.
+std::string_view ToString(FitStatus status);
 
 struct FitResult {
   FitStatus status = FitStatus::kOk;

@@ -274,4 +274,14 @@ Deviation MeasureDeviation(const Curve& curve, const Points& points) {
   return d;
 }
 
+std::string_view ToString(FitStatus status) {
+  switch (status) {
+    case FitStatus::kOk:
+      return "ok";
+    case FitStatus::kToleranceNotMet:
+      return "tolerance_not_met";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::nurbs

@@ -527,4 +527,16 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
   return result;
 }
 
+std::string_view ToString(RepairStatus status) {
+  switch (status) {
+    case RepairStatus::kUnchanged:
+      return "unchanged";
+    case RepairStatus::kRepaired:
+      return "repaired";
+    case RepairStatus::kFailed:
+      return "failed";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::robot

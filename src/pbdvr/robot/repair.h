@@ -61,6 +61,8 @@ struct RepairOptions {
 };
 
 enum class RepairStatus { kUnchanged, kRepaired, kFailed };
+// The status as a name in lower snake case (e.g. "failed"); empty for a value outside the enum.
+std::string_view ToString(RepairStatus status);
 
 struct RepairedSection {
   double u_start = 0.0, u_end = 0.0;  // parameter interval replaced (same in both curves)

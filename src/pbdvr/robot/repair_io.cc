@@ -47,9 +47,7 @@ Json RepairedTrajectoryJson(const RepairResult& r, const RepairOptions& options)
                         {"path", path}});
   }
   j["repair"] = {
-      {"status", r.status == RepairStatus::kRepaired    ? "repaired"
-                 : r.status == RepairStatus::kUnchanged ? "unchanged"
-                                                        : "failed"},
+      {"status", ToString(r.status)},
       {"message", r.message},
       {"planner",
        "OMPL RRT-Connect, Cartesian R^3 tool point, seeded PathSimplifier + greedy shortcut"},

@@ -465,4 +465,14 @@ GraspingResult RunVirtualGrasping(const GraspOptions& options, const Scene& scen
   return grasping.Finish();
 }
 
+std::string_view ToString(GraspingResult::Status status) {
+  switch (status) {
+    case GraspingResult::Status::kOk:
+      return "ok";
+    case GraspingResult::Status::kNoGrasps:
+      return "no_grasps";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::scene

@@ -87,6 +87,8 @@ struct GraspingResult {
   int snaps = 0;
   std::string summary;
 };
+// The status as a name in lower snake case (e.g. "no_grasps"); empty for a value outside the enum.
+std::string_view ToString(GraspingResult::Status status);
 
 // Runs the grasp state machine over the frames (time order; throws on unsorted time). One
 // object is held at a time; objects do not fall when released (as in the thesis's virtual

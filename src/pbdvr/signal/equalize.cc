@@ -146,4 +146,14 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
   return result;
 }
 
+std::string_view ToString(EqualizeStatus status) {
+  switch (status) {
+    case EqualizeStatus::kOk:
+      return "ok";
+    case EqualizeStatus::kUnchanged:
+      return "unchanged";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::signal

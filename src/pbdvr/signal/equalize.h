@@ -30,6 +30,8 @@ struct EqualizeOptions {
 };
 
 enum class EqualizeStatus { kOk, kUnchanged };
+// The status as a name in lower snake case (e.g. "unchanged"); empty for a value outside the enum.
+std::string_view ToString(EqualizeStatus status);
 
 struct EqualizeResult {
   std::vector<Eigen::MatrixXd> demos;  // each N x columns

@@ -276,4 +276,14 @@ VqResult TrainCodebook(const VqOptions& options, const Eigen::Ref<const Eigen::M
   return std::move(TrainCodebooks(options, {Eigen::MatrixXd(frames)}, {options.random_seed})[0]);
 }
 
+std::string_view ToString(VqStatus status) {
+  switch (status) {
+    case VqStatus::kOk:
+      return "ok";
+    case VqStatus::kCapped:
+      return "capped";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::signal

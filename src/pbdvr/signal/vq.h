@@ -47,6 +47,8 @@ struct Codebook {
 };
 
 enum class VqStatus { kOk, kCapped };
+// The status as a name in lower snake case (e.g. "capped"); empty for a value outside the enum.
+std::string_view ToString(VqStatus status);
 
 struct VqResult {
   Codebook codebook;

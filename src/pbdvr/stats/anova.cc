@@ -79,4 +79,18 @@ std::string AnovaResult::Summary() const {
   return fmt::format("F({}, {}) = {:.4g}, p = {:.4g}", df_between, df_within, f, p_value);
 }
 
+std::string_view ToString(AnovaResult::Status status) {
+  switch (status) {
+    case AnovaResult::Status::kOk:
+      return "ok";
+    case AnovaResult::Status::kTooFewGroups:
+      return "too_few_groups";
+    case AnovaResult::Status::kTooFewSamples:
+      return "too_few_samples";
+    case AnovaResult::Status::kNoWithinVariance:
+      return "no_within_variance";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::stats

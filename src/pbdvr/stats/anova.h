@@ -3,6 +3,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pbdvr::stats {
@@ -20,6 +21,9 @@ struct AnovaResult {
   bool ok() const { return status == Status::kOk; }
   std::string Summary() const;
 };
+// The status as a name in lower snake case (e.g. "no_within_variance"); empty for a value outside
+// the enum.
+std::string_view ToString(AnovaResult::Status status);
 
 // Groups with no samples are ignored. F needs >= 2 non-empty groups, more samples than groups,
 // and a non-zero within-group sum of squares (otherwise F is undefined and status says why).

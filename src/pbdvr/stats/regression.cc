@@ -59,4 +59,16 @@ std::string LineFit::Summary() const {
   return fmt::format("y = {:.4g} + {:.4g} x, r^2 = {:.3f}, n = {}", intercept, slope, r2, n);
 }
 
+std::string_view ToString(LineFit::Status status) {
+  switch (status) {
+    case LineFit::Status::kOk:
+      return "ok";
+    case LineFit::Status::kTooFewPoints:
+      return "too_few_points";
+    case LineFit::Status::kConstantX:
+      return "constant_x";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::stats

@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace pbdvr::stats {
 
@@ -22,6 +23,8 @@ struct LineFit {
   bool has_intervals() const { return ok() && n >= 3; }
   std::string Summary() const;
 };
+// The status as a name in lower snake case (e.g. "constant_x"); empty for a value outside the enum.
+std::string_view ToString(LineFit::Status status);
 
 // Throws pbdvr::Error when x and y differ in length or hold a non-finite value.
 LineFit FitLine(std::span<const double> x, std::span<const double> y, double level = 0.95);

@@ -271,4 +271,14 @@ RecognitionResult RecogniseTasks(const RecognitionOptions& options,
   return result;
 }
 
+std::string_view ToString(RecognitionResult::Status status) {
+  switch (status) {
+    case RecognitionResult::Status::kComplete:
+      return "complete";
+    case RecognitionResult::Status::kIssues:
+      return "issues";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::task

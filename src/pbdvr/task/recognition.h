@@ -73,6 +73,8 @@ struct RecognitionResult {
   std::vector<Issue> issues;
   std::string summary;
 };
+// The status as a name in lower snake case (e.g. "issues"); empty for a value outside the enum.
+std::string_view ToString(RecognitionResult::Status status);
 
 // The demonstration as recognition needs it: the scene (initial layout), the grasp and release
 // events, and object poses over time (at least the pose at every grasp and release).

@@ -237,4 +237,12 @@ void WriteTrajectoryFiles(const RobotTrajectory& t, const std::string& json_path
   json.Commit();
 }
 
+std::string_view ToString(ExportStatus status) {
+  switch (status) {
+    case ExportStatus::kOk:
+      return "ok";
+  }
+  return {};
+}
+
 }  // namespace pbdvr::traj

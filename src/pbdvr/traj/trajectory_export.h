@@ -48,6 +48,8 @@ struct Waypoint {
 };
 
 enum class ExportStatus { kOk };
+// The status as a name in lower snake case (e.g. "ok"); empty for a value outside the enum.
+std::string_view ToString(ExportStatus status);
 
 struct RobotTrajectory {
   ExportStatus status = ExportStatus::kOk;
