@@ -44,10 +44,9 @@ TEST(SessionLibraryErrors, ChecksGiveTheSameTextWithoutThrowing) {
   EXPECT_EQ(CheckDemonstrationInputs({}), "no input given (sessions or demonstrations CSV)");
   EXPECT_EQ(CheckDemonstrationInputs({"a.db"}), "");
   EXPECT_EQ(CheckImportCsv({}, {}), "import: no CSV file given");
-  ImportOptions km;
-  km.input.units = "km";
-  EXPECT_EQ(CheckImportCsv({"a.csv"}, km), km.input.Check());
-  EXPECT_FALSE(km.input.Check().empty());
+  ImportOptions bad_span;
+  bad_span.input.max_span_m = -1;
+  EXPECT_EQ(CheckImportCsv({"a.csv"}, bad_span), "max_span_m must be positive");
   DemoCsvOptions o;
   EXPECT_EQ(o.Check(), "");
   o.rate_hz = -1;

@@ -35,7 +35,7 @@ struct Generator {
   // Empty, or what is wrong with the request's fields, found before any work; run() throws
   // the same text as a pbdvr::Error. The CLI reports it as a usage error (the fields were
   // typed there). Unset: nothing to check.
-  std::function<std::string(const GeneratorRequest&)> check;
+  std::function<std::string(const GeneratorRequest&)> check = nullptr;
 };
 
 const std::vector<Generator>& Generators();
