@@ -150,8 +150,8 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
                          const std::string& path, const std::function<bool()>& should_stop,
                          const std::function<void(const CaptureStatus&)>& on_status,
                          SampleTap* tap) {
-  if (const std::string problem = options.Check(); !problem.empty()) throw UsageError(problem);
-  if (path.empty()) throw UsageError("no output session path");
+  if (const std::string problem = options.Check(); !problem.empty()) throw Error(problem);
+  if (path.empty()) throw Error("no output session path");
   if (fs::exists(path) && !options.overwrite) {
     Fail("{}: already exists (use --overwrite to replace it)", path);
   }
@@ -360,6 +360,16 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
   result.summary = fmt::format("captured {:.1f} s ({}): {}; {} gaps -> {}", result.duration_s,
                                result.message, parts, all_gaps.size(), path);
   return result;
+}
+
+std::string_view ToString(CaptureResult::Status status) {
+  switch (status) {
+    case CaptureResult::Status::kCompleted:
+      return "completed";
+    case CaptureResult::Status::kStopped:
+      return "stopped";
+  }
+  return {};
 }
 
 }  // namespace pbdvr::capture
