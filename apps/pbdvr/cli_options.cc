@@ -51,8 +51,12 @@ void Flags::Bind(CLI::App* cmd) {
 void Flags::Resolve() {
   binding_->Resolve();
   for (const auto& check : checks_) {
-    if (std::string why = check(); !why.empty()) throw UsageError(why);
+    RequireValid(check());
   }
+}
+
+void RequireValid(const std::string& why) {
+  if (!why.empty()) throw UsageError(why);
 }
 
 CLI::App* GetOrAddGroup(CLI::App& app, const std::string& name, const std::string& description) {

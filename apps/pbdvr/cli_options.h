@@ -97,6 +97,10 @@ struct StageFlags : Flags {
   }
 };
 
+// Throws UsageError(why) when `why` is not empty: a Check() of a value typed on the command line
+// (the Python bindings' RequireValid does the same for their arguments).
+void RequireValid(const std::string& why);
+
 // The subcommand `name` of `app`, created with `description` if no other group made it yet
 // (several files add subcommands under one group, e.g. `calibrate glove`, `calibrate
 // registration`).

@@ -153,7 +153,7 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
       if (o.glove_port.empty() || o.tracker_port.empty())
         throw UsageError("--fixtures needs --glove and --tracker (the virtual hand)");
       st->fixture_task.fixture = st->fixtures;
-      if (const std::string why = st->fixture_task.Check(); !why.empty()) throw UsageError(why);
+      RequireValid(st->fixture_task.Check());
       st->live.fixtures = st->fixture_task;
       st->live.record = true;
       // One attempt after another: the peg goes back to its start after each release.
@@ -164,17 +164,14 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
 
     // The live view: everything it needs is checked and served before the devices start.
     const bool view = cmd_view_given(st);
-    if (const std::string why = st->live.Check(); (view || fixtures) && !why.empty()) {
-      throw UsageError(why);
-    }
+    if (view || fixtures) RequireValid(st->live.Check());
     std::unique_ptr<viewer::ViewerServer> server;
     std::unique_ptr<capture::SampleTap> tap;
     std::unique_ptr<viewer::LiveView> live;
     if (view || fixtures) {
       auto& L = st->live;
-      for (const std::string& why : {L.view.hand.Check(), L.view.grasp.Check()}) {
-        if (!why.empty()) throw UsageError(why);
-      }
+      RequireValid(L.view.hand.Check());
+      RequireValid(L.view.grasp.Check());
       if (L.head_station < 0 || L.head_station > st->stations)
         throw UsageError(fmt::format("--view.head-station {}: not one of the {} stations (1..{})",
                                      L.head_station, st->stations, st->stations));

@@ -150,10 +150,7 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
       if (!a->replay.empty()) {
         // Read with any count, then compared here: the count was typed (a usage error).
         auto replayed = synth::ReplayGloveSource(a->replay, 0);
-        if (const std::string why = synth::CheckReplaySensors(sensors, a->replay, replayed.sensors);
-            !why.empty()) {
-          throw UsageError(why);
-        }
+        RequireValid(synth::CheckReplaySensors(sensors, a->replay, replayed.sensors));
         sensors = replayed.sensors;
         source = std::move(replayed.source);
         calibration = replayed.calibration;
@@ -164,9 +161,7 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
         calibration.right_handed = !a->left;
       }
       if (postures->count() > 0) {  // the source refuses a hold time that is not positive
-        if (const std::string why = synth::CheckPostureHold(a->postures_hold_s); !why.empty()) {
-          throw UsageError(why);
-        }
+        RequireValid(synth::CheckPostureHold(a->postures_hold_s));
         source = synth::PostureGloveSource(calibration, o.sensors, a->postures_hold_s);
       } else if (!source) {
         source = synth::SyntheticGloveSource(o.sensors, a->seed);

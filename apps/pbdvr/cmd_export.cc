@@ -46,9 +46,7 @@ void AddCommands_export(CLI::App& app, Context& ctx) {
       return;
     }
     RequireRegularFile(st->path, "a session file");
-    if (const std::string why = session::CheckPlainTextKind(st->what); !why.empty()) {
-      throw UsageError(why);  // typed on the command line
-    }
+    RequireValid(session::CheckPlainTextKind(st->what));  // typed on the command line
     const auto kind = session::ParsePlainTextKind(st->what);
     const size_t rows = session::ExportCsv(st->path, kind, st->out);
     fmt::print("wrote {}: {} rows of {}\n", st->out, rows, st->what);

@@ -71,9 +71,7 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
     robot::MobilePlanInput in;
     in.map = robot::ReadFloorMap(st->map);
     in.base = MobileBaseFromArg(st->base);
-    if (const auto why = robot::CheckSpeedsForBase(st->options, in.base); !why.empty()) {
-      throw UsageError(why);
-    }
+    RequireValid(robot::CheckSpeedsForBase(st->options, in.base));
     in.arm = robot::LoadRobotModel(in.base.arm_model);
     in.approach_via = robot::ReadViaCsv(st->via);
     in.approach_via_source = st->via;

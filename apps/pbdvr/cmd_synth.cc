@@ -86,9 +86,7 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       return;
     }
     // The library says only that a name is unknown; here it was typed: a usage error.
-    if (const std::string why = synth::CheckGeneratorName(st->name); !why.empty()) {
-      throw UsageError(why);
-    }
+    RequireValid(synth::CheckGeneratorName(st->name));
     const synth::Generator& generator = synth::FindGenerator(st->name);
     synth::GeneratorRequest request;
     request.seed = ParseSeed(st->seed);
@@ -113,9 +111,7 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
       Fail("{}: already exists (use --overwrite to replace it)", request.out);
     }
     // What the generator would refuse in the fields typed here (--subjects, --from).
-    if (const std::string why = synth::CheckRequest(generator, request); !why.empty()) {
-      throw UsageError(why);
-    }
+    RequireValid(synth::CheckRequest(generator, request));
     fmt::print("{}\n", generator.run(request));
   });
   (void)ctx;
