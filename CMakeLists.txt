@@ -33,10 +33,11 @@ if(PBDVR_SANITIZE)
   # glibc and ASan both return 16-byte-aligned blocks on x86-64: say so, as those builds did.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
-if(PBDVR_BUILD_FUZZERS)
-  # Coverage and sanitizers in every library a fuzz target links, not only in the target's own
-  # file: libFuzzer steers by the coverage of the code under test (the CSV and session readers).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+if(PBDVR_BUILD_FUZZERS AND NOT PBDVR_SANITIZE)
+  # Sanitizers in every library a fuzz target links; the coverage libFuzzer steers by is added
+  # to the fuzzed libraries only (tests/fuzz/CMakeLists.txt), so the fuzz targets can also be
+  # built in the sanitizer build of the unit tests (scripts/test.sh does).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

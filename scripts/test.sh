@@ -3,13 +3,15 @@
 #   1. Release build of everything, all ctest suites (unit, cli, slow), the Python tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests (clang when
 #      present), run;
-#   3. libFuzzer targets (CSV importer, session reader) for a bounded time, when clang is present;
+#   3. libFuzzer targets (CSV importer, session reader; built in stage 2) for a bounded time, when
+#      clang is present;
 #   4. clang-format check of every C++ file.
 # Environment: JOBS (default: nproc), FUZZ_SECONDS (default 20 per target), SKIP_SANITIZERS=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+fuzz_bin=""  # where the fuzz targets are, once a stage has built them
 start=$(date +%s)
 stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
 # A fresh build folder is configured for Ninja (scripts/install-deps.sh installs it); one that
@@ -54,25 +56,44 @@ if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
     sanitizer_compiler=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)
     sanitizer_cxx="clang++"
   fi
+  # With clang the libFuzzer targets are built here too (coverage only in the two libraries they
+  # fuzz), instead of in a third build that compiled core and session again.
+  fuzz_targets=()
+  if [ "$sanitizer_cxx" = "clang++" ]; then
+    sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
+    fuzz_targets=(fuzz_csv fuzz_session)
+  fi
   stamp "sanitizer build (ASan + UBSan, unit tests, $sanitizer_cxx)"
   cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON -DPBDVR_BUILD_BENCHMARKS=OFF \
     > build-asan.configure.log 2>&1 \
     || { cat build-asan.configure.log; exit 1; }
-  cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests
+  cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests "${fuzz_targets[@]}"
+  [ ${#fuzz_targets[@]} -eq 0 ] || fuzz_bin=build-asan/bin
   stamp "tests (sanitizers)"
+  # The unit tests, less seven that repeat one algorithm over many seeds or scenes (3 to 50 s
+  # each under the sanitizers, 180 s of the stage's 455 s): they run in the Release stage, and
+  # their code runs here in the smaller tests of the same modules.
+  heavy='^(BaumWelch\.HeldOutLikelihoodNearTheGeneratingModel|Ch3Seeds\.EveryExperimentRecognisedOnSeeds1To5'
+  heavy+='|Repair\.CollidingSectionIsReplannedAndTheRestKept|ProgramSim\.ThesisSceneWithPegInHoleRunsAtTheDocumentedPlacement'
+  heavy+='|ProgramSim\.UnreachablePlaceIsNamed|LiveState\.OnlineGraspingGivesTheOfflineEvents'
+  heavy+='|Selection\.WigglyDemoIsRejectedOnVariedRoutes)$'
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -L unit --output-on-failure -j"$JOBS" --timeout 900
+    ctest --test-dir build-asan -L unit -E "$heavy" --output-on-failure -j"$JOBS" --timeout 900
 fi
 
 if command -v clang++ > /dev/null 2>&1; then
   stamp "fuzzing (${FUZZ_SECONDS}s per target)"
-  cmake $(generator build-fuzz) -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_C_COMPILER=clang \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBDVR_BUILD_FUZZERS=ON -DPBDVR_BUILD_TESTS=OFF \
-    -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_ONLY="core;session" -DPBDVR_ONLY_COMMANDS="session" \
-    > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
-  cmake --build build-fuzz -j"$JOBS" --target fuzz_csv fuzz_session
+  if [ -z "$fuzz_bin" ]; then
+    # No sanitizer stage (SKIP_SANITIZERS=1): a build of the two fuzzed libraries only.
+    fuzz_bin=build-fuzz/bin
+    cmake $(generator build-fuzz) -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ \
+      -DCMAKE_C_COMPILER=clang \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBDVR_BUILD_FUZZERS=ON -DPBDVR_BUILD_TESTS=OFF \
+      -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_ONLY="core;session" -DPBDVR_ONLY_COMMANDS="session" \
+      > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
+    cmake --build build-fuzz -j"$JOBS" --target fuzz_csv fuzz_session
+  fi
   corpus=$(mktemp -d)
   mkdir -p "$corpus/csv" "$corpus/session"
   cp tests/fuzz/corpus/csv/* "$corpus/csv/"
@@ -81,7 +102,7 @@ if command -v clang++ > /dev/null 2>&1; then
   build/bin/pbdvr import tests/fuzz/corpus/csv/demos.csv -o "$corpus/session/demos.db"
   build/bin/pbdvr import tests/fuzz/corpus/csv/tracker.csv -o "$corpus/session/tracker.db"
   for target in csv session; do
-    build-fuzz/bin/fuzz_$target -max_total_time="$FUZZ_SECONDS" -max_len=131072 \
+    "$fuzz_bin/fuzz_$target" -max_total_time="$FUZZ_SECONDS" -max_len=131072 \
       -print_final_stats=0 "$corpus/$target" 2>&1 | tail -n 2
   done
   rm -rf "$corpus" /tmp/pbdvr-fuzz-*

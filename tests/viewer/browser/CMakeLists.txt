@@ -3,5 +3,6 @@
 if(PBDVR_BUILD_TESTS AND PBDVR_VIEWER)
   add_test(NAME viewer.browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:pbdvr> ${PBDVR_VIEWER_DIR})
-  set_tests_properties(viewer.browser PROPERTIES LABELS viewer TIMEOUT 300)
+  # The longest single test (about 80 s): COST makes ctest -j start it first, not last.
+  set_tests_properties(viewer.browser PROPERTIES LABELS viewer TIMEOUT 300 COST 1000)
 endif()
