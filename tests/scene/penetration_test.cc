@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "pbdvr/core/random.h"
 #include "pbdvr/scene/geometry.h"
 
 namespace pbdvr::scene {
@@ -27,9 +27,12 @@ Isometry3d Pose(const Vector3d& t, const Eigen::Quaterniond& q = Eigen::Quaterni
   return m;
 }
 
-Eigen::Quaterniond RandomRotation(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+// A uniformly random rotation: a normalised 4-vector of standard normals, drawn one per
+// statement so that every compiler makes the same rotations.
+Eigen::Quaterniond RandomRotation(Rng& rng) {
+  const double w = rng.Normal();
+  const Vector3d xyz = rng.NormalVector3();
+  return Eigen::Quaterniond(w, xyz.x(), xyz.y(), xyz.z()).normalized();
 }
 
 // Penetration depth of two boxes by brute force over the 15 separating axes (vertices
@@ -116,13 +119,15 @@ TEST(Penetration, AxisAlignedBoxes) {
 }
 
 TEST(Penetration, RotatedBoxesMatchBruteForceSat) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-0.06, 0.06), s(0.02, 0.15);
+  Rng rng(7);
   int intersecting = 0;
   for (int i = 0; i < 300; ++i) {
-    const Vector3d size_a(s(rng), s(rng), s(rng)), size_b(s(rng), s(rng), s(rng));
-    const Isometry3d wa = Pose(Vector3d(u(rng), u(rng), u(rng)), RandomRotation(rng));
-    const Isometry3d wb = Pose(Vector3d(u(rng), u(rng), u(rng)), RandomRotation(rng));
+    const Vector3d size_a = rng.UniformVector3(0.02, 0.15);
+    const Vector3d size_b = rng.UniformVector3(0.02, 0.15);
+    const Vector3d ta = rng.UniformVector3(-0.06, 0.06);
+    const Isometry3d wa = Pose(ta, RandomRotation(rng));
+    const Vector3d tb = rng.UniformVector3(-0.06, 0.06);
+    const Isometry3d wb = Pose(tb, RandomRotation(rng));
     const double depth = SatDepth(size_a, wa, size_b, wb);
     if (depth < 1e-4) continue;  // separated or grazing: GJK's business
     ++intersecting;
@@ -175,8 +180,7 @@ TEST(Penetration, CylinderOnABoxFace) {
 TEST(Penetration, SeparatedPairsAreFclGjkDistances) {
   // The same pairs through fcl::distance (signed-distance request, as Distance() did before):
   // separated parts never reach EPA there, and our GJK call must give identical numbers.
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Rng rng(11);
   const fcl::Boxd fbox(0.1, 0.05, 0.08);
   const fcl::Cylinderd fcyl(0.03, 0.12);
   const ConvexPart box = MakeBox(Vector3d(0.1, 0.05, 0.08), Isometry3d::Identity());
@@ -184,7 +188,8 @@ TEST(Penetration, SeparatedPairsAreFclGjkDistances) {
   int separated = 0;
   for (int i = 0; i < 50; ++i) {
     const Isometry3d wa = Pose(Vector3d::Zero(), RandomRotation(rng));
-    const Isometry3d wb = Pose(Vector3d(u(rng), u(rng), u(rng)), RandomRotation(rng));
+    const Vector3d tb = rng.UniformVector3(-0.3, 0.3);
+    const Isometry3d wb = Pose(tb, RandomRotation(rng));
     if (BoundingDistance(box, wa, cyl, wb) < 0.01) continue;
     ++separated;
     fcl::DistanceRequestd request;
@@ -205,17 +210,17 @@ TEST(Penetration, SeparatedPairsAreFclGjkDistances) {
 TEST(Penetration, NearlyTouchingPairsNeverAbort) {
   // Boxes and cylinders resting on each other within 1e-9 m, in random yaw: the nearly
   // degenerate contacts where libccd's EPA asserted. The depth is at most the 1e-9 m sink.
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> yaw(-M_PI, M_PI), off(-1e-9, 1e-9);
+  Rng rng(3);
   const ConvexPart slab = MakeBox(Vector3d(0.4, 0.4, 0.02), Isometry3d::Identity());
   const ConvexPart box = MakeBox(Vector3d(0.05, 0.05, 0.05), Isometry3d::Identity());
   const ConvexPart cyl = MakeCylinder(0.02, 0.08, Isometry3d::Identity());
   for (int i = 0; i < 100; ++i) {
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw(rng), Vector3d::UnitZ()));
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.Uniform(-M_PI, M_PI), Vector3d::UnitZ()));
+    const double box_sink = rng.Uniform(-1e-9, 1e-9), cyl_sink = rng.Uniform(-1e-9, 1e-9);
     const PartDistance db =
-        Distance(slab, Pose(Vector3d::Zero()), box, Pose(Vector3d(0.01, 0, 0.035 + off(rng)), q));
+        Distance(slab, Pose(Vector3d::Zero()), box, Pose(Vector3d(0.01, 0, 0.035 + box_sink), q));
     const PartDistance dc =
-        Distance(slab, Pose(Vector3d::Zero()), cyl, Pose(Vector3d(0, 0.02, 0.05 + off(rng)), q));
+        Distance(slab, Pose(Vector3d::Zero()), cyl, Pose(Vector3d(0, 0.02, 0.05 + cyl_sink), q));
     EXPECT_LE(std::abs(db.distance_m), 2e-6);
     EXPECT_LE(std::abs(dc.distance_m), 2e-6);
   }

@@ -12,6 +12,8 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <functional>
+#include <memory>
 #include <set>
 #include <thread>
 
@@ -54,30 +56,30 @@ bool WaitFor(const std::function<bool()>& ok) {
   return ok();
 }
 
-TEST(LiveServer, RefusesAWrongTokenAndIsAbsentWithoutLive) {
+// A started server on a free loopback port with the token "tok", with or without /live.
+std::unique_ptr<ViewerServer> StartServer(bool live) {
   ServerOptions o;
   o.token = "tok";
-  o.live = true;
-  ViewerServer server(o, TestBundle(), Json::object());
-  server.Start();
+  o.live = live;
+  auto server = std::make_unique<ViewerServer>(o, TestBundle(), Json::object());
+  server->Start();
+  return server;
+}
+
+TEST(LiveServer, RefusesAWrongTokenAndIsAbsentWithoutLive) {
+  const auto live = StartServer(true);
   Client bad;
-  EXPECT_FALSE(bad.Connect(server.port(), "nope"));
+  EXPECT_FALSE(bad.Connect(live->port(), "nope"));
   Client good;
-  EXPECT_TRUE(good.Connect(server.port(), "tok"));
-  ServerOptions plain;
-  plain.token = "tok";
-  ViewerServer view(plain, TestBundle(), Json::object());
-  view.Start();
+  EXPECT_TRUE(good.Connect(live->port(), "tok"));
+  const auto view = StartServer(false);
   Client none;
-  EXPECT_FALSE(none.Connect(view.port(), "tok"));
+  EXPECT_FALSE(none.Connect(view->port(), "tok"));
 }
 
 TEST(LiveServer, SendsEventsInOrderAndTheNewestFrameAndCountsAcks) {
-  ServerOptions o;
-  o.token = "tok";
-  o.live = true;
-  ViewerServer server(o, TestBundle(), Json::object());
-  server.Start();
+  const auto owned = StartServer(true);
+  ViewerServer& server = *owned;
   Client c;
   ASSERT_TRUE(c.Connect(server.port(), "tok"));
   ASSERT_TRUE(WaitFor([&] { return server.live_stats().clients == 1; }));

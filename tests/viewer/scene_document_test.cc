@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <regex>
 #include <set>
 
@@ -19,6 +18,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
+#include "pbdvr/core/random.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/robot/program_sim.h"
@@ -47,11 +47,10 @@ TEST(ViewerBase64, KnownVectors) {
 }
 
 TEST(ViewerBase64, FloatArraysRoundTrip) {
-  std::mt19937 rng(7);
-  std::normal_distribution<double> n(0.0, 3.0);
+  Rng rng(7);
   for (size_t count : {0u, 1u, 2u, 3u, 100u, 1001u}) {
     std::vector<double> v(count);
-    for (auto& x : v) x = n(rng);
+    for (auto& x : v) x = rng.Normal(0.0, 3.0);
     const Json encoded = EncodeNumbers(v, 1);
     ASSERT_TRUE(count == 0 || encoded.is_string());
     const auto back = DecodeNumbers(encoded);
@@ -79,11 +78,10 @@ TEST(ViewerBase64, Float64AndLittleEndianLayout) {
 }
 
 TEST(ViewerDecimation, OnePerSlotKeepsEndsAndNeverExceedsTheRate) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(0.0, 0.004);
+  Rng rng(3);
   std::vector<double> t;
   double x = 0.25;
-  for (int i = 0; i < 5000; ++i) t.push_back(x += 1.0 / 120.0 + jitter(rng));
+  for (int i = 0; i < 5000; ++i) t.push_back(x += 1.0 / 120.0 + rng.Uniform(0.0, 0.004));
   for (double rate : {1.0, 25.0, 60.0, 119.0, 1000.0}) {
     const auto kept = DecimateIndices(t, rate);
     ASSERT_GE(kept.size(), 2u);

@@ -32,58 +32,60 @@ export async function openViewer(page, url, timeout = 30000) {
   return { ...state, errors, readyMs: Date.now() - t0 };
 }
 
-// Reads the WebGL canvas back (the renderer keeps its drawing buffer) and counts the sampled
-// pixels that differ from the clear colour; `sum` tells two pictures apart.
-export async function canvasStats(page) {
-  await page.evaluate(
-    () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))),
-  );
-  return page.evaluate(() => {
+// The WebGL canvas's pixels as drawn now (the renderer keeps its drawing buffer): RGBA bytes,
+// read in the page once and counted here.
+async function readCanvas(page) {
+  const { width, height, base64 } = await page.evaluate(() => {
     const c = document.querySelector("#stage canvas");
     const off = document.createElement("canvas");
     off.width = c.width;
     off.height = c.height;
     const g = off.getContext("2d");
     g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, off.width, off.height).data;
-    let drawn = 0;
-    let samples = 0;
-    let sum = 0;
-    for (let i = 0; i < d.length; i += 4 * 5) {
-      samples++;
-      const dist = Math.abs(d[i] - 0x1d) + Math.abs(d[i + 1] - 0x21) + Math.abs(d[i + 2] - 0x27);
-      if (dist > 24) drawn++;
-      sum = (sum * 31 + d[i] * 7 + d[i + 1] * 3 + d[i + 2]) % 1000000007;
-    }
-    return { drawn, samples, fraction: drawn / samples, sum, width: c.width, height: c.height };
+    const bytes = g.getImageData(0, 0, off.width, off.height).data;
+    let text = "";
+    for (let i = 0; i < bytes.length; i += 0x8000)
+      text += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+    return { width: c.width, height: c.height, base64: btoa(text) };
   });
+  return { width, height, data: Buffer.from(base64, "base64") };
+}
+
+const nextFrames = (page) =>
+  page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+// Counts the sampled pixels (every fifth) that differ from the clear colour after the next two
+// frames; `sum` tells two pictures apart.
+export async function canvasStats(page) {
+  await nextFrames(page);
+  const { width, height, data: d } = await readCanvas(page);
+  let drawn = 0;
+  let samples = 0;
+  let sum = 0;
+  for (let i = 0; i < d.length; i += 4 * 5) {
+    samples++;
+    const dist = Math.abs(d[i] - 0x1d) + Math.abs(d[i + 1] - 0x21) + Math.abs(d[i + 2] - 0x27);
+    if (dist > 24) drawn++;
+    sum = (sum * 31 + d[i] * 7 + d[i + 1] * 3 + d[i + 2]) % 1000000007;
+  }
+  return { drawn, samples, fraction: drawn / samples, sum, width, height };
 }
 
 // Pixels of the canvas whose channels all lie in a box [rLo, rHi, gLo, gHi, bLo, bHi]
 // (inclusive), read back as drawn now.
-export function boxPixels(page, box) {
-  return page.evaluate(([rLo, rHi, gLo, gHi, bLo, bHi]) => {
-    const c = document.querySelector("#stage canvas");
-    const off = document.createElement("canvas");
-    off.width = c.width;
-    off.height = c.height;
-    const g2 = off.getContext("2d");
-    g2.drawImage(c, 0, 0);
-    const d = g2.getImageData(0, 0, off.width, off.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
-      if (r >= rLo && r <= rHi && g >= gLo && g <= gHi && b >= bLo && b <= bHi) n++;
-    }
-    return n;
-  }, box);
+export async function boxPixels(page, [rLo, rHi, gLo, gHi, bLo, bHi]) {
+  const { data: d } = await readCanvas(page);
+  let n = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+    if (r >= rLo && r <= rHi && g >= gLo && g <= gHi && b >= bLo && b <= bHi) n++;
+  }
+  return n;
 }
 
 // Pixels of one colour (within tol per channel) in the canvas: e.g. the editor's pink span.
 export async function colourPixels(page, [r, g, b], tol = 40) {
-  await page.evaluate(
-    () => new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res))),
-  );
+  await nextFrames(page);
   return boxPixels(page, [r - tol, r + tol, g - tol, g + tol, b - tol, b + tol]);
 }
 
