@@ -42,7 +42,10 @@ bool EnterPressed() {
   return false;
 }
 
-struct CaptureState {
+// The capture's Options are checked in the callback, after the plain flags (--glove-sensors,
+// --stations) are applied and the missing-device case has its own message; the fixture task is
+// checked only with --fixtures, which names its aid. The others are checked on Resolve().
+struct CaptureState : Flags {
   capture::CaptureOptions options;
   std::string out, calibration, scene, registration;
   int glove_sensors = 0;
@@ -53,8 +56,6 @@ struct CaptureState {
   std::string fixtures;  // --fixtures FIXTURE: the peg-in-hole task of thesis ch. 6
   guidance::FixtureTaskOptions fixture_task;
   viewer::LiveSetup live;
-  OptionRegistry registry;
-  std::unique_ptr<OptionBinding> binding;
 };
 
 }  // namespace
@@ -96,15 +97,15 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   st->fixture_task.Describe(st->registry, "fixtures");
   st->registry.Add("view", "head_station", &st->live.head_station,
                    "with --view: the camera follows this tracker station (0: mouse only)");
-  st->registry.Alias("view.head_station", "view.head-station");
+  st->Alias("view.head_station", "view.head-station");
   st->registry.Add("view", "frame_rate_hz", &st->live.frame_rate_hz,
                    "with --view: most frames per second sent to the page");
-  st->live.view.hand.Describe(st->registry, "hand");
-  st->live.view.grasp.Describe(st->registry, "grasp");
+  st->Add(st->live.view.hand, "hand");
+  st->Add(st->live.view.grasp, "grasp");
   st->options.Describe(st->registry, "capture");
   st->options.glove.Describe(st->registry, "glove");
   st->options.tracker.Describe(st->registry, "tracker");
-  st->binding = std::make_unique<OptionBinding>(cmd, &st->registry);
+  st->Bind(cmd);
   SetExamples(
       cmd,
       {"pbdvr emulate cyberglove --link glove --duration 4 & pbdvr emulate fastrak --link "
@@ -125,14 +126,14 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
     return cmd->count("--view") > 0;
   };
   cmd->callback([st, &ctx, cmd, cmd_view_given] {
-    st->binding->Resolve();
+    st->Resolve();
     auto& o = st->options;
     if (o.glove_port.empty() && o.tracker_port.empty()) {
       throw UsageError("give --glove and/or --tracker");
     }
     if (st->glove_sensors != 0) o.glove.sensors = st->glove_sensors;
     o.tracker.stations = st->stations;
-    if (const std::string p = o.Check(); !p.empty()) throw UsageError(p);
+    RequireValid(o.Check());
     capture::CaptureSetup setup;
     if (!st->calibration.empty())
       setup.calibration = capture::ReadGloveCalibration(st->calibration);
@@ -170,8 +171,6 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
     std::unique_ptr<viewer::LiveView> live;
     if (view || fixtures) {
       auto& L = st->live;
-      RequireValid(L.view.hand.Check());
-      RequireValid(L.view.grasp.Check());
       if (L.head_station < 0 || L.head_station > st->stations)
         throw UsageError(fmt::format("--view.head-station {}: not one of the {} stations (1..{})",
                                      L.head_station, st->stations, st->stations));
