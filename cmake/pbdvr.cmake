@@ -10,6 +10,22 @@ function(pbdvr_add_library module)
   target_compile_features(pbdvr_${module} PUBLIC cxx_std_20)
 endfunction()
 
+# The pbdvr binary the tests run (PBDVR_BINARY): this build's, or PBDVR_TEST_BINARY when given.
+# The sanitizer build of the unit tests gives the Release build's, so it does not compile the
+# command-line program only for the viewer tests to make their data with it.
+set(PBDVR_TEST_BINARY "" CACHE FILEPATH "pbdvr binary the tests run (empty: this build's)")
+if(PBDVR_TEST_BINARY)
+  set(PBDVR_TEST_BINARY_PATH "${PBDVR_TEST_BINARY}")
+else()
+  set(PBDVR_TEST_BINARY_PATH "$<TARGET_FILE:pbdvr>")
+endif()
+# pbdvr_add_test_binary_dependency(<test>): <test> runs PBDVR_BINARY, so build it first.
+function(pbdvr_add_test_binary_dependency name)
+  if(TARGET ${name} AND NOT PBDVR_TEST_BINARY)
+    add_dependencies(${name} pbdvr)
+  endif()
+endfunction()
+
 # pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
 #   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
 #   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders).
@@ -32,7 +48,7 @@ function(pbdvr_add_test name)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
   target_compile_definitions(${name} PRIVATE
     PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PBDVR_BINARY="$<TARGET_FILE:pbdvr>")
+    PBDVR_BINARY="${PBDVR_TEST_BINARY_PATH}")
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})

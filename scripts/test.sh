@@ -63,9 +63,12 @@ if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
     sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
     fuzz_targets=(fuzz_csv fuzz_session)
   fi
+  # The viewer's unit tests make their data with the Release build's pbdvr (PBDVR_TEST_BINARY):
+  # the command-line program is not compiled a second time for them.
   stamp "sanitizer build (ASan + UBSan, unit tests, $sanitizer_cxx)"
   cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON -DPBDVR_BUILD_BENCHMARKS=OFF \
+    -DPBDVR_TEST_BINARY="$PWD/build/bin/pbdvr" \
     > build-asan.configure.log 2>&1 \
     || { cat build-asan.configure.log; exit 1; }
   cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests "${fuzz_targets[@]}"

@@ -1,5 +1,3 @@
 pbdvr_add_test(bridge_test SOURCES server_test.cc DEPS pbdvr_bridge)
 pbdvr_add_test(bridge_cli_test SOURCES execute_test.cc DEPS pbdvr_bridge LABELS cli)
-if(TARGET bridge_cli_test)
-  add_dependencies(bridge_cli_test pbdvr)
-endif()
+pbdvr_add_test_binary_dependency(bridge_cli_test)
