@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "hmm/test_models.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/hmm/sample.h"
@@ -91,6 +92,37 @@ BENCHMARK(BM_BaumWelch)
     ->Args({100, 200})
     ->Args({1000, 48})
     ->Unit(benchmark::kMillisecond);
+
+// TrainGmmHmm on the issue-14 data of tests/hmm/train_test.cc (HeldOutLikelihoodNearTheGenerating-
+// Model, seed 4: 12 sequences of 40-400 frames from a Q = 10, M = 2, D = 3 left-right model) with
+// {restarts, split_merge}: {4, 0} the defaults before split and merge, {2, 6} the defaults now,
+// {1, 0} the selection stage's (traj/selection.h). Starts and moves run in parallel: compare the
+// process CPU time.
+void BM_TrainIssue14(benchmark::State& state) {
+  const hmm::GaussianMixtureHmm truth = hmm::testing::RandomLeftRightGmm(10, 2, 3, 4);
+  Rng rng(104);
+  std::vector<Eigen::MatrixXd> seqs;
+  for (int k = 0; k < 12; ++k) {
+    seqs.push_back(hmm::SampleGmmHmm(truth, static_cast<int>(rng.UniformInt(40, 400)), rng).obs);
+  }
+  hmm::HmmTrainOptions opt;
+  opt.random_seed = 4;
+  opt.restarts = static_cast<int>(state.range(0));
+  opt.split_merge = static_cast<int>(state.range(1));
+  double loglik = 0.0;
+  for (auto _ : state) {
+    const hmm::GmmTrainResult r = hmm::TrainGmmHmm(opt, seqs);
+    loglik = r.loglik_history.back();
+    benchmark::DoNotOptimize(r.loglik_history);
+  }
+  state.counters["train_loglik"] = loglik;
+}
+BENCHMARK(BM_TrainIssue14)
+    ->Args({4, 0})
+    ->Args({2, 6})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 // One Baum-Welch iteration exactly (fixed count), the unit cost at the thesis's size.
 void BM_BaumWelchIteration(benchmark::State& state) {

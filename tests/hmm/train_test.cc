@@ -217,12 +217,12 @@ double PerFrame(const GaussianMixtureHmm& model, const std::vector<Eigen::Matrix
 }
 
 TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
-  // Issue 14 part 2, seeds 1 to 10 (default options: thesis Q = 10, M = 2, 4 starts). The goal
-  // is 2% of the generating model's held-out log-likelihood per frame. Measured here: mean gap
-  // 1.55%, worst 2.45% (seed 4; 3 of 10 seeds above 2%); before the change-point start (start
-  // 1): mean 2.00%, worst 3.31%. Baum-Welch started from the generating model itself reaches a
-  // mean gap of 1.00% (worst 1.25%): that much is the overfitting of 12 sequences; the rest is
-  // search, as the seeds above 2% stop at a training likelihood below that run's.
+  // Issue 14 part 2, seeds 1 to 10 (default options: thesis Q = 10, M = 2, 2 starts, 6
+  // split-and-merge moves). The goal is 2% of the generating model's held-out log-likelihood per
+  // frame. Measured here: mean gap 1.30%, worst 1.85% (seed 7). Before the moves (4 starts):
+  // mean 1.55%, worst 2.45% (seed 4; 3 seeds above 2%); before the change-point start: mean
+  // 2.00%, worst 3.31%. Baum-Welch started from the generating model itself reaches a mean gap of
+  // 1.00% (worst 1.25%): that much is the overfitting of 12 sequences.
   double total_gap = 0.0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const GaussianMixtureHmm truth = testing::RandomLeftRightGmm(10, 2, 3, seed);
@@ -235,13 +235,45 @@ TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
     const double ours = PerFrame(r.model, held_out), best = PerFrame(truth, held_out);
     const double gap = (best - ours) / std::abs(best);
     total_gap += gap;
-    EXPECT_LT(gap, 0.0275) << "seed " << seed << ": " << ours << " vs " << best;
-    // The kept run is the best of the starts and not below the segmental k-means start.
+    EXPECT_LT(gap, 0.02) << "seed " << seed << ": " << ours << " vs " << best;
+    // The kept run is at least the best of the starts and not below the segmental k-means start.
     EXPECT_GE(r.loglik_history.back(), r.start_loglik) << "seed " << seed;
     ASSERT_EQ(r.final_loglik_per_start.size(), static_cast<size_t>(opt.restarts));
     for (double f : r.final_loglik_per_start) EXPECT_LE(f, r.loglik_history.back());
+    EXPECT_LE(r.iterations, opt.max_iterations);
   }
-  EXPECT_LT(total_gap / 10.0, 0.0165);
+  EXPECT_LT(total_gap / 10.0, 0.014);
+}
+
+TEST(BaumWelch, SplitAndMergeHelpOnAnErgodicModel) {
+  // A differently shaped family: 5-state ergodic models with overlapping random means
+  // (testing::RandomGmm), 12 sequences of 40-200 frames, seeds 1-4. Measured held-out gaps with
+  // the default options (2 starts, 6 moves): 1.56, 2.85, 1.23, 1.38% (mean 1.75%); without the
+  // moves (split_merge = 0): 2.60, 4.10, 1.23, 1.34% (mean 2.32%); 4 starts without moves (the
+  // defaults before): mean 1.82%, worst 2.52%. Baum-Welch from the generating model: 0.4-0.7%.
+  double total_gap = 0.0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    const GaussianMixtureHmm truth = testing::RandomGmm(5, 2, 3, seed);
+    Rng rng(100 + seed);
+    std::vector<Eigen::MatrixXd> train, held_out;
+    for (auto* set : {&train, &held_out}) {
+      for (int k = 0; k < 12; ++k) {
+        set->push_back(SampleGmmHmm(truth, static_cast<int>(rng.UniformInt(40, 200)), rng).obs);
+      }
+    }
+    HmmTrainOptions opt;
+    opt.num_states = 5;
+    opt.topology = "ergodic";
+    opt.random_seed = seed;
+    const GmmTrainResult r = TrainGmmHmm(opt, train);
+    ExpectNonDecreasing(r.loglik_history);
+    const double best = PerFrame(truth, held_out);
+    const double gap = (best - PerFrame(r.model, held_out)) / std::abs(best);
+    total_gap += gap;
+    EXPECT_LT(gap, 0.03) << "seed " << seed;
+    for (double f : r.final_loglik_per_start) EXPECT_LE(f, r.loglik_history.back());
+  }
+  EXPECT_LT(total_gap / 4.0, 0.0185);
 }
 
 TEST(BaumWelch, StartsGiveTheSameBytesForAnyThreadCount) {
@@ -270,8 +302,13 @@ TEST(BaumWelch, StartsGiveTheSameBytesForAnyThreadCount) {
   // Start 0 does not depend on how many other starts there are.
   opt.restarts = 1;
   const GmmTrainResult one = TrainGmmHmm(opt, seqs);
-  EXPECT_EQ(one.loglik_history.back(), runs[0].final_loglik_per_start[0]);
-  EXPECT_GE(runs[0].loglik_history.back(), one.loglik_history.back());
+  EXPECT_EQ(one.final_loglik_per_start[0], runs[0].final_loglik_per_start[0]);
+  opt.split_merge = 0;
+  const GmmTrainResult plain = TrainGmmHmm(opt, seqs);
+  EXPECT_EQ(plain.loglik_history.back(), runs[0].final_loglik_per_start[0]);
+  EXPECT_EQ(plain.moves, 0);
+  EXPECT_GE(one.loglik_history.back(), plain.loglik_history.back());
+  EXPECT_GE(runs[0].loglik_history.back(), plain.loglik_history.back());
 }
 
 TEST(Init, SegmentTransmatCountsDurations) {
@@ -288,6 +325,28 @@ TEST(Init, SegmentTransmatCountsDurations) {
   EXPECT_EQ(a(2, 2), 1.0);
   EXPECT_EQ(a(0, 2), 0.0);
   EXPECT_EQ(a(1, 0), 0.0);
+}
+
+TEST(Init, SplitMergeJoinsTheAlikeAndCutsTheMixed) {
+  // 1-D, 3 states: states 0 and 1 hold the same level (0), state 2 holds two levels (5, then 9)
+  // in each sequence. The best move merges 0 and 1 and cuts 2 where its level changes.
+  Eigen::MatrixXd x(12, 1);
+  x << 0.1, -0.1, 0.0, 0.1, -0.1, 0.0, 5.0, 5.1, 4.9, 9.0, 9.1, 8.9;
+  const internal::Segmentation seg = {{0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 2, 2}};
+  const auto moved =
+      internal::SplitMerge({x}, seg, 3, Topology::kLeftRight, Eigen::RowVectorXd::Ones(1), 0);
+  ASSERT_TRUE(moved.has_value());
+  EXPECT_EQ((*moved)[0], (std::vector<int>{0, 0, 0, 0, 0, 0, 1, 1, 1, 2, 2, 2}));
+  // Left-right moves merge neighbours only: (0,1) split 2 and (1,2) split 0; no third.
+  EXPECT_TRUE(
+      internal::SplitMerge({x}, seg, 3, Topology::kLeftRight, Eigen::RowVectorXd::Ones(1), 1)
+          .has_value());
+  EXPECT_FALSE(
+      internal::SplitMerge({x}, seg, 3, Topology::kLeftRight, Eigen::RowVectorXd::Ones(1), 2)
+          .has_value());
+  EXPECT_FALSE(internal::SplitMerge({x}, {{0, 0, 1, 1}}, 2, Topology::kLeftRight,
+                                    Eigen::RowVectorXd::Ones(1), 0)
+                   .has_value());
 }
 
 // Least total squared deviation from the run means over every way to cut `x` into q runs.

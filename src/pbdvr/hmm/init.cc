@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/signal/vq.h"
@@ -97,7 +98,120 @@ double TotalLogLikelihood(const GaussianMixtureHmm& model,
   return ll;
 }
 
+// Sums of the scaled frames of one group: count, sum and sum of squared norms.
+struct Moments {
+  double n = 0.0;
+  Eigen::RowVectorXd sum;
+  double sq = 0.0;
+  void Add(const Eigen::RowVectorXd& x) {
+    n += 1.0;
+    sum += x;
+    sq += x.squaredNorm();
+  }
+  // Sum of squared deviations from the group mean.
+  double Cost() const { return n > 0.0 ? sq - sum.squaredNorm() / n : 0.0; }
+};
+
+Moments Join(const Moments& a, const Moments& b) { return {a.n + b.n, a.sum + b.sum, a.sq + b.sq}; }
+
+// Per sequence and run [begin, end) of state s, the first frame of the run's second piece under
+// its best cut (end when the run has one frame); adds the fall in cost to *gain.
+struct Cut {
+  size_t sequence;
+  Eigen::Index at, end;
+};
+
+std::vector<Cut> BestCuts(const std::vector<Eigen::MatrixXd>& sequences, const Segmentation& seg,
+                          int s, const Eigen::RowVectorXd& inv, double* gain) {
+  std::vector<Cut> cuts;
+  *gain = 0.0;
+  for (size_t k = 0; k < seg.size(); ++k) {
+    const auto n = static_cast<Eigen::Index>(seg[k].size());
+    for (Eigen::Index a = 0; a < n;) {
+      if (seg[k][static_cast<size_t>(a)] != s) {
+        ++a;
+        continue;
+      }
+      Eigen::Index b = a;
+      while (b < n && seg[k][static_cast<size_t>(b)] == s) ++b;
+      Moments whole{0.0, Eigen::RowVectorXd::Zero(inv.size()), 0.0};
+      for (Eigen::Index t = a; t < b; ++t) whole.Add(sequences[k].row(t).cwiseProduct(inv));
+      Moments left{0.0, Eigen::RowVectorXd::Zero(inv.size()), 0.0};
+      double best = 0.0;
+      Eigen::Index at = b;
+      for (Eigen::Index c = a + 1; c < b; ++c) {
+        left.Add(sequences[k].row(c - 1).cwiseProduct(inv));
+        const Moments right{whole.n - left.n, whole.sum - left.sum, whole.sq - left.sq};
+        const double fall = whole.Cost() - left.Cost() - right.Cost();
+        if (fall > best) {
+          best = fall;
+          at = c;
+        }
+      }
+      *gain += best;
+      cuts.push_back({k, at, b});
+      a = b;
+    }
+  }
+  return cuts;
+}
+
 }  // namespace
+
+std::optional<Segmentation> SplitMerge(const std::vector<Eigen::MatrixXd>& sequences,
+                                       const Segmentation& segmentation, int num_states,
+                                       Topology topology, const Eigen::RowVectorXd& scale,
+                                       int rank) {
+  const int q = num_states;
+  if (q < 3 || rank < 0) return std::nullopt;
+  const Eigen::RowVectorXd inv = scale.cwiseMax(1e-300).cwiseInverse().cwiseSqrt();
+  std::vector<Moments> state(static_cast<size_t>(q),
+                             Moments{0.0, Eigen::RowVectorXd::Zero(scale.size()), 0.0});
+  for (size_t k = 0; k < segmentation.size(); ++k) {
+    for (size_t t = 0; t < segmentation[k].size(); ++t) {
+      state[static_cast<size_t>(segmentation[k][t])].Add(
+          sequences[k].row(static_cast<Eigen::Index>(t)).cwiseProduct(inv));
+    }
+  }
+  std::vector<double> gain(static_cast<size_t>(q));
+  std::vector<std::vector<Cut>> cuts;
+  for (int s = 0; s < q; ++s) cuts.push_back(BestCuts(sequences, segmentation, s, inv, &gain[s]));
+  // (score, merged i, merged j > i, split s); ties in index order, so the ranking is fixed.
+  std::vector<std::tuple<double, int, int, int>> moves;
+  for (int i = 0; i < q; ++i) {
+    for (int j = i + 1; j < q; ++j) {
+      if (topology == Topology::kLeftRight && j != i + 1) continue;
+      const double cost =
+          Join(state[static_cast<size_t>(i)], state[static_cast<size_t>(j)]).Cost() -
+          state[static_cast<size_t>(i)].Cost() - state[static_cast<size_t>(j)].Cost();
+      for (int s = 0; s < q; ++s) {
+        if (s == i || s == j || gain[static_cast<size_t>(s)] <= 0.0) continue;
+        moves.emplace_back(gain[static_cast<size_t>(s)] - cost, i, j, s);
+      }
+    }
+  }
+  std::stable_sort(moves.begin(), moves.end(),
+                   [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+  if (static_cast<size_t>(rank) >= moves.size()) return std::nullopt;
+  const auto [score, mi, mj, ms] = moves[static_cast<size_t>(rank)];
+  // New labels in the old order: j joins i, s is followed by its second piece.
+  std::vector<int> first(static_cast<size_t>(q));
+  int next = 0;
+  for (int old = 0; old < q; ++old) {
+    if (old == mj) continue;
+    first[static_cast<size_t>(old)] = next;
+    next += old == ms ? 2 : 1;
+  }
+  first[static_cast<size_t>(mj)] = first[static_cast<size_t>(mi)];
+  Segmentation out = segmentation;
+  for (auto& s : out) {
+    for (int& label : s) label = first[static_cast<size_t>(label)];
+  }
+  for (const Cut& c : cuts[static_cast<size_t>(ms)]) {
+    for (Eigen::Index t = c.at; t < c.end; ++t) ++out[c.sequence][static_cast<size_t>(t)];
+  }
+  return out;
+}
 
 Segmentation EvenSegmentation(const std::vector<Eigen::MatrixXd>& sequences, int num_states) {
   Segmentation seg;
@@ -232,7 +346,8 @@ Eigen::VectorXd SegmentPrior(Topology topology, int num_states, const Segmentati
 }
 
 Start SegmentalKMeans(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
-                      Segmentation segmentation, const Eigen::RowVectorXd& floor, uint64_t seed) {
+                      Segmentation segmentation, const Eigen::RowVectorXd& floor, uint64_t seed,
+                      int max_rounds) {
   const int q = options.num_states, m = options.num_mixtures;
   const int d = static_cast<int>(sequences[0].cols());
   GaussianMixtureHmm model;
@@ -244,7 +359,7 @@ Start SegmentalKMeans(const HmmTrainOptions& options, const std::vector<Eigen::M
   model.variances.assign(static_cast<size_t>(q), Eigen::MatrixXd::Ones(m, d));
   FitToSegments(options, sequences, segmentation, floor, seed, &model);
   Start best{model, TotalLogLikelihood(model, sequences)};
-  for (int round = 0; round < kMaxSegmentalRounds; ++round) {
+  for (int round = 0; round < std::min(max_rounds, kMaxSegmentalRounds); ++round) {
     Segmentation next;
     for (const auto& s : sequences) next.push_back(Viterbi(model, s).states);
     if (next == segmentation) break;

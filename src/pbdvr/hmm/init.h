@@ -15,6 +15,7 @@
 // over Q that an even split implies for every state.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,18 @@ Eigen::MatrixXd SegmentTransmat(Topology topology, int num_states, int max_jump,
                                 const Segmentation& segmentation);
 Eigen::VectorXd SegmentPrior(Topology topology, int num_states, const Segmentation& segmentation);
 
+// A split-and-merge move on a segmentation (Ueda et al. 2000's SMEM, applied to HMM states):
+// two states merge into one and a third is cut in two, so the number of states stays Q. Costs
+// are sums of squared deviations from the state means, each dimension divided by `scale`: a
+// merge costs the rise of that sum, a split of state s gains its fall when every run of s is cut
+// at its best point in time (the frames from there on go to the new state, placed right after
+// s). Left-right: only neighbours merge. Moves are ranked by gain minus cost; `rank` picks one
+// (0 = the best). nullopt: no such move (fewer than 3 states or `rank` too large).
+std::optional<Segmentation> SplitMerge(const std::vector<Eigen::MatrixXd>& sequences,
+                                       const Segmentation& segmentation, int num_states,
+                                       Topology topology, const Eigen::RowVectorXd& scale,
+                                       int rank);
+
 struct Start {
   GaussianMixtureHmm model;
   double loglik = 0.0;  // total training log-likelihood of `model`
@@ -59,6 +72,7 @@ struct Start {
 // Segmental k-means from `segmentation`; k-means of state j seeded from Rng::Derive(seed, j).
 // `floor` is the per-dimension variance floor of train.h.
 Start SegmentalKMeans(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
-                      Segmentation segmentation, const Eigen::RowVectorXd& floor, uint64_t seed);
+                      Segmentation segmentation, const Eigen::RowVectorXd& floor, uint64_t seed,
+                      int max_rounds = 10);
 
 }  // namespace pbdvr::hmm::internal

@@ -260,6 +260,7 @@ std::string HmmTrainOptions::Check() const {
   }
   if (kmeans_attempts < 1) return "kmeans_attempts must be >= 1";
   if (restarts < 1) return "restarts must be >= 1";
+  if (split_merge < 0) return "split_merge must be >= 0";
   return {};
 }
 
@@ -284,6 +285,9 @@ void HmmTrainOptions::Describe(OptionRegistry& registry, std::string_view sectio
   registry.Add(section, "restarts", &restarts,
                "Gaussian mixtures: Baum-Welch runs from different segmentations and seeds, the "
                "best training likelihood kept (1 = the even segmental k-means start only)");
+  registry.Add(section, "split_merge", &split_merge,
+               "Gaussian mixtures: split-and-merge moves (merge two states, cut one in two) "
+               "tried on the best run, kept when it trains better (0 = none)");
   registry.Add(section, "random_seed", &random_seed,
                "seed of the starts (random segmentations and k-means)");
 }
@@ -320,6 +324,69 @@ Result IterateBaumWelch(const HmmTrainOptions& options, Model model, const EStep
   return result;
 }
 
+// Split and merge (init.h) on the kept run: from its Viterbi segmentation, merge two states and
+// cut a third in two, fit one k-means per state (no segmental rounds: they mostly undo the
+// move) and run Baum-Welch; keep the run if it trains better, else try the next-ranked move.
+// On left-right data a local optimum typically spends several states on the long rest at the
+// end and one state on several moving ones, which Baum-Welch alone never undoes. Moves are tried
+// kMovesPerRound at a time (in parallel; the better improving one wins, ties to the better
+// rank), each for kTrialIterations, and only the winner is run on (to max_iterations in all): a
+// rejected move costs a few iterations, not a whole run. Each tried move has its own seed, so the
+// result does not depend on the thread count.
+constexpr int kMovesPerRound = 2;
+constexpr int kTrialIterations = 5;
+
+template <typename BaumWelch>
+void SplitAndMerge(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
+                   const Eigen::RowVectorXd& floor, const Eigen::RowVectorXd& noise,
+                   size_t first_stream, const BaumWelch& baum_welch, GmmTrainResult* result) {
+  const Topology topology = ParseTopology(options.topology);
+  int rank = 0;
+  for (int tried = 0; tried < options.split_merge;) {
+    internal::Segmentation seg;
+    for (const auto& s : sequences) seg.push_back(Viterbi(result->model, s).states);
+    const int batch = std::min(kMovesPerRound, options.split_merge - tried);
+    std::vector<std::optional<GmmTrainResult>> trials(static_cast<size_t>(batch));
+    ParallelFor(static_cast<size_t>(batch), [&](size_t b) {
+      std::optional<internal::Segmentation> moved = internal::SplitMerge(
+          sequences, seg, options.num_states, topology, noise, rank + static_cast<int>(b));
+      if (!moved) return;
+      Rng rng = Rng::Derive(options.random_seed, first_stream + static_cast<size_t>(tried) + b);
+      const internal::Start s = internal::SegmentalKMeans(options, sequences, std::move(*moved),
+                                                          floor, rng.NextU64(), /*max_rounds=*/0);
+      trials[b] = baum_welch(s.model, std::min(kTrialIterations, options.max_iterations));
+    });
+    tried += batch;
+    std::optional<size_t> win;
+    for (size_t b = 0; b < trials.size(); ++b) {
+      if (!trials[b]) continue;
+      const double ll = trials[b]->loglik_history.back();
+      if (ll > (win ? trials[*win]->loglik_history.back() : result->loglik_history.back())) win = b;
+    }
+    if (!trials[0]) break;  // no move of this rank: none further either
+    if (!win) {
+      rank += batch;
+      continue;
+    }
+    GmmTrainResult run = std::move(*trials[*win]);
+    if (run.status != TrainStatus::kConverged) {
+      GmmTrainResult rest = baum_welch(run.model, options.max_iterations - run.iterations);
+      run.loglik_history.insert(run.loglik_history.end(), rest.loglik_history.begin() + 1,
+                                rest.loglik_history.end());
+      run.iterations += rest.iterations;
+      run.status = rest.status;
+      run.model = std::move(rest.model);
+      run.message =
+          run.status == TrainStatus::kConverged
+              ? ""
+              : fmt::format("no convergence within {} iterations", options.max_iterations);
+    }
+    run.moves = result->moves + 1;
+    *result = std::move(run);
+    rank = 0;
+  }
+}
+
 }  // namespace
 
 GmmTrainResult RefineGmmHmm(const HmmTrainOptions& options, GaussianMixtureHmm model,
@@ -351,6 +418,16 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
   const auto starts = static_cast<size_t>(options.restarts);
   std::vector<internal::Start> start(starts);
   std::vector<GmmTrainResult> runs(starts);
+  const auto baum_welch = [&](const GaussianMixtureHmm& model, int max_iterations) {
+    HmmTrainOptions o = options;
+    o.max_iterations = max_iterations;
+    return IterateBaumWelch<GmmTrainResult>(
+        o, model, [&](const GaussianMixtureHmm& m) { return GmmEStep(m, sequences); },
+        [&](const GmmStats& st, GaussianMixtureHmm* m) {
+          GmmMStep(st, sequences.size(), floor, m);
+        },
+        /*show_progress=*/false);
+  };
   ParallelFor(starts, [&](size_t r) {
     // Each start has its own stream, so it is the same whatever thread runs it.
     Rng rng = Rng::Derive(options.random_seed, r);
@@ -359,13 +436,7 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
         : r == 1 ? internal::ChangePointSegmentation(sequences, options.num_states, noise)
                  : internal::RandomSegmentation(sequences, options.num_states, rng);
     start[r] = internal::SegmentalKMeans(options, sequences, std::move(seg), floor, rng.NextU64());
-    runs[r] = IterateBaumWelch<GmmTrainResult>(
-        options, start[r].model,
-        [&](const GaussianMixtureHmm& m) { return GmmEStep(m, sequences); },
-        [&](const GmmStats& st, GaussianMixtureHmm* m) {
-          GmmMStep(st, sequences.size(), floor, m);
-        },
-        /*show_progress=*/false);
+    runs[r] = baum_welch(start[r].model, options.max_iterations);
   });
   size_t best = 0;
   for (size_t r = 1; r < starts; ++r) {
@@ -374,6 +445,7 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
   std::vector<double> finals;
   for (const auto& r : runs) finals.push_back(r.loglik_history.back());
   GmmTrainResult result = std::move(runs[best]);
+  SplitAndMerge(options, sequences, floor, noise, starts, baum_welch, &result);
   result.start = static_cast<int>(best);
   result.start_loglik = start[0].loglik;
   result.final_loglik_per_start = std::move(finals);
@@ -384,11 +456,13 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
     result.loglik_history = {start[0].loglik};
     result.iterations = 0;
     result.start = 0;
+    result.moves = 0;
   }
   result.summary =
       Summary("Gaussian-mixture", result.model.num_states, options.topology, sequences.size(),
               result.iterations, result.status, result.loglik_history.back()) +
-      (starts > 1 ? fmt::format(" (best of {} starts: start {})", starts, result.start) : "");
+      (starts > 1 ? fmt::format(" (best of {} starts: start {})", starts, result.start) : "") +
+      (result.moves > 0 ? fmt::format(" after {} split-and-merge move(s)", result.moves) : "");
   return result;
 }
 

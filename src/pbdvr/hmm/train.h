@@ -12,11 +12,20 @@
 // restarts-1 cut each sequence into Q runs of random lengths; each start is refined by segmental
 // k-means (k-means mixtures per state, duration-informed transitions from the segment counts,
 // Viterbi re-segmentation until it settles) and then trained by Baum-Welch. The run with the
-// highest final training likelihood is kept (ties: the lowest start), and never one below the
-// training likelihood of the segmental k-means start of start 0 (that start itself is returned
-// then). Starts run in parallel (pbdvr::ParallelFor); each has its own seed, so the result does not
-// depend on the thread count. Discrete models start from the per-state symbol counts of the
-// even split.
+// highest final training likelihood is kept (ties: the lowest start). Then up to split_merge
+// split-and-merge moves (init.h: two states merged, a third cut in two in time) are tried on the
+// kept run's Viterbi segmentation, each run for a few Baum-Welch iterations; a move whose run
+// trains better replaces the kept run (and is run on to convergence), so the kept likelihood
+// only rises. Never kept: a run below the training likelihood of the segmental k-means start of
+// start 0 (that start itself is returned then). Starts and moves run in parallel
+// (pbdvr::ParallelFor); each has its own seed, so the result does not depend on the thread
+// count. Discrete models start from the per-state symbol counts of the even split.
+//
+// Why split and merge (issue 14, sequences of a left-right model that end in a long rest):
+// Baum-Welch from any segmentation tends to stop where several states share the rest at the end
+// and one state spans several moving ones; more random starts hardly help (12 starts: held-out
+// gap mean 1.49%, worst 2.07%), a move does (2 starts + 6 moves: mean 1.30%, worst 1.85%; Baum-
+// Welch from the generating model itself: mean 1.00%).
 //
 // Variance floor: every re-estimated variance of dimension d is at least
 //   max(variance_floor, relative_variance_floor * pooled variance of dimension d),
@@ -53,7 +62,8 @@ struct HmmTrainOptions {
   double relative_variance_floor = 1e-3;  // floor as a fraction of the pooled variance
   double probability_floor = 1e-5;        // discrete models: floor on emission probabilities
   int kmeans_attempts = 3;                // k-means restarts of the mixture initialisation
-  int restarts = 4;          // Gaussian mixtures: Baum-Welch runs from different starts
+  int restarts = 2;          // Gaussian mixtures: Baum-Welch runs from different starts
+  int split_merge = 6;       // Gaussian mixtures: split-and-merge moves tried on the best run
   uint64_t random_seed = 1;  // segmentations and k-means of the starts
 
   std::string Check() const;
@@ -80,6 +90,7 @@ struct TrainResult {
   int start = 0;              // the start whose run was kept (0 .. restarts - 1)
   double start_loglik = 0.0;  // training log-likelihood of the segmental k-means start 0
   std::vector<double> final_loglik_per_start;  // after Baum-Welch, per start (train only)
+  int moves = 0;                               // split-and-merge moves kept (train only)
 };
 using GmmTrainResult = TrainResult<GaussianMixtureHmm>;
 using DiscreteTrainResult = TrainResult<DiscreteHmm>;

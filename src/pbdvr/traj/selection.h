@@ -47,9 +47,11 @@ struct FeatureOptions {
   // the inconsistent one too. Measured on ch4-exp5 (seed 1, 10 seeds of k-means/Baum-Welch):
   // the wiggly demonstration is rejected 7+ times with 1 start, 6 with 2, 2 with 8 (its demo 5
   // drew one wiggle then; with the >= 3 it draws since issue 14: 10, 9 and 8 of 10).
+  // No split-and-merge moves either (they raise the training likelihood the same way).
   hmm::HmmTrainOptions hmm = [] {
     hmm::HmmTrainOptions o;
     o.restarts = 1;
+    o.split_merge = 0;
     return o;
   }();
 };
