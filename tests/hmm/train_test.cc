@@ -223,19 +223,30 @@ TEST(BaumWelch, HeldOutLikelihoodNearTheGeneratingModel) {
   // mean 1.55%, worst 2.45% (seed 4; 3 seeds above 2%); before the change-point start: mean
   // 2.00%, worst 3.31%. Baum-Welch started from the generating model itself reaches a mean gap of
   // 1.00% (worst 1.25%): that much is the overfitting of 12 sequences.
-  double total_gap = 0.0;
-  for (uint64_t seed = 1; seed <= 10; ++seed) {
+  // The seeds train in parallel (each trains the same whatever the thread count), the checks
+  // follow on this thread.
+  const HmmTrainOptions opt;
+  std::vector<GmmTrainResult> runs(10);
+  std::vector<double> ours(10), best(10);
+  ParallelFor(10, [&](size_t i) {
+    const uint64_t seed = i + 1;
     const GaussianMixtureHmm truth = testing::RandomLeftRightGmm(10, 2, 3, seed);
     Rng rng(100 + seed);
     const auto train = DrawSet(truth, 12, rng), held_out = DrawSet(truth, 12, rng);
-    HmmTrainOptions opt;
-    opt.random_seed = seed;
-    const GmmTrainResult r = TrainGmmHmm(opt, train);
+    HmmTrainOptions o = opt;
+    o.random_seed = seed;
+    runs[i] = TrainGmmHmm(o, train);
+    ours[i] = PerFrame(runs[i].model, held_out);
+    best[i] = PerFrame(truth, held_out);
+  });
+  double total_gap = 0.0;
+  for (size_t i = 0; i < 10; ++i) {
+    const int seed = static_cast<int>(i) + 1;
+    const GmmTrainResult& r = runs[i];
     ExpectNonDecreasing(r.loglik_history);
-    const double ours = PerFrame(r.model, held_out), best = PerFrame(truth, held_out);
-    const double gap = (best - ours) / std::abs(best);
+    const double gap = (best[i] - ours[i]) / std::abs(best[i]);
     total_gap += gap;
-    EXPECT_LT(gap, 0.02) << "seed " << seed << ": " << ours << " vs " << best;
+    EXPECT_LT(gap, 0.02) << "seed " << seed << ": " << ours[i] << " vs " << best[i];
     // The kept run is at least the best of the starts and not below the segmental k-means start.
     EXPECT_GE(r.loglik_history.back(), r.start_loglik) << "seed " << seed;
     ASSERT_EQ(r.final_loglik_per_start.size(), static_cast<size_t>(opt.restarts));
