@@ -13,6 +13,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
+#include "pbdvr/synth/ch4_nurbs.h"
 #include "pbdvr/synth/ch6_devices.h"
 #include "pbdvr/synth/registry.h"
 #include "testing/library_error.h"
@@ -218,6 +219,32 @@ TEST(Ch6Devices, TheShippedSceneIsTheGenerators) {
   EXPECT_NEAR((box.world_from_object.translation() - peg.world_from_object.translation()).norm(),
               0.90, 1e-12);
   EXPECT_NEAR(std::log2(0.90 / (2 * (box.hole_radius_m - peg.size_m.x()))), 5.81, 1e-9);
+}
+
+// datasets/scenes/ch4-exp1.json and ch4-exp3.json (where the thesis report simulates the robot)
+// are the workspace of the ch4-exp1..3 generators, and the ch4-exp1 session records that
+// workspace with the small box added: one scene, in Ch4NurbsScene.
+TEST(Ch4Nurbs, TheShippedScenesAreTheGenerators) {
+  for (const int e : {1, 3}) {
+    const std::string file =
+        std::string(PBDVR_SOURCE_DIR "/datasets/scenes/ch4-exp") + std::to_string(e) + ".json";
+    EXPECT_EQ(scene::SceneToJson(scene::ReadScene(file))["objects"],
+              scene::SceneToJson(Ch4NurbsScene(e))["objects"])
+        << file;
+  }
+  TempDir tmp;
+  RunGenerator("ch4-exp1", 1, tmp.Path("a.db"));
+  const scene::Scene recorded =
+      scene::SceneFromSessionObjects(session::SessionReader(tmp.Path("a.db")).Objects(), "a.db");
+  const scene::Scene workspace = Ch4NurbsScene(1);
+  for (const auto& o : workspace.objects) {
+    const auto& r = recorded.Require(o.name, "ch4-exp1 session");
+    EXPECT_EQ(r.world_from_object.matrix(), o.world_from_object.matrix()) << o.name;
+    EXPECT_EQ(r.size_m, o.size_m) << o.name;
+  }
+  EXPECT_EQ(recorded.objects.size(), workspace.objects.size() + 1);  // and the graspable box
+  EXPECT_EQ(recorded.Require("table", "test").world_from_object.translation(),
+            Eigen::Vector3d(0.3, 0.0, 0.0));
 }
 
 }  // namespace

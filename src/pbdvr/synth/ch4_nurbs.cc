@@ -16,18 +16,35 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/session/demos.h"
+#include "pbdvr/synth/ch4_nurbs.h"
 #include "pbdvr/synth/motion.h"
 #include "pbdvr/synth/registry.h"
 
 namespace pbdvr::synth {
+
+scene::Scene Ch4NurbsScene(int experiment) {
+  if (experiment != 1 && experiment != 3) Fail("Ch4NurbsScene: no experiment {}", experiment);
+  scene::Scene s;
+  s.name = fmt::format("ch4-exp{}", experiment);
+  s.objects = {
+      scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane, {1.0, 0.8, 0.0},
+                        Eigen::Vector3d(0.3, 0.0, 0.0), "grey"),
+      scene::MakeObject("obstacle_box", scene::Role::kObstacle, scene::Shape::kBox,
+                        {0.10, 0.10, 0.18}, Eigen::Vector3d(0.45, 0.0, 0.09), "red"),
+  };
+  if (experiment == 1) {
+    s.objects.push_back(scene::MakeObject("obstacle_cylinder", scene::Role::kObstacle,
+                                          scene::Shape::kCylinder, {0.045, 0.045, 0.22},
+                                          Eigen::Vector3d(0.22, 0.02, 0.11), "blue"));
+  }
+  return s;
+}
+
 namespace {
 
-// The workspace of experiment 1 (generic_ch4_exp1.cc): pick and place on either side of the
-// obstacles, box obstacle centred at (0.45, 0, 0.09) with size 0.10 x 0.10 x 0.18 m.
+// Pick and place on either side of the obstacles (generic_ch4_exp1.cc).
 const Eigen::Vector3d kPick(0.34, -0.25, 0.025);
 const Eigen::Vector3d kPlace(0.34, 0.25, 0.025);
-const Eigen::Vector3d kObstacleCenter(0.45, 0.0, 0.09);
-const Eigen::Vector3d kObstacleSize(0.10, 0.10, 0.18);
 
 session::Demonstration ToDemo(const std::vector<MotionSample>& samples, int index) {
   session::Demonstration d;
@@ -88,6 +105,9 @@ std::string RunCh4Exp2(const GeneratorRequest& request) {
 
 std::string RunCh4Exp3(const GeneratorRequest& request) {
   RequireFolder(request);
+  const scene::SceneObject& box = Ch4NurbsScene(3).Require("obstacle_box", "ch4-exp3");
+  const Eigen::Vector3d center = box.world_from_object.translation();
+  const Eigen::Vector3d size = box.size_m;
   // The object is carried straight through the box obstacle (thesis: "deliberately").
   const std::vector<Eigen::Vector3d> via = {
       kPick, {0.40, -0.15, 0.11}, {0.45, 0.0, 0.12}, {0.40, 0.15, 0.11}, kPlace};
@@ -98,12 +118,12 @@ std::string RunCh4Exp3(const GeneratorRequest& request) {
   AtomicDir dir(request.out);
   session::WriteDemonstrationsCsv(dir.Path("demo.csv"), {demo});
   Json obstacle = {{"name", "obstacle_box"},
-                   {"center", {kObstacleCenter.x(), kObstacleCenter.y(), kObstacleCenter.z()}},
-                   {"size", {kObstacleSize.x(), kObstacleSize.y(), kObstacleSize.z()}}};
+                   {"center", {center.x(), center.y(), center.z()}},
+                   {"size", {size.x(), size.y(), size.z()}}};
   WriteFileAtomic(dir.Path("obstacle.json"), obstacle.dump(2) + "\n");
   int inside = 0;
   for (const auto& p : demo.position_m) {
-    inside += ((p - kObstacleCenter).cwiseAbs().array() <= 0.5 * kObstacleSize.array()).all();
+    inside += ((p - center).cwiseAbs().array() <= 0.5 * size.array()).all();
   }
   dir.Commit();
   return fmt::format("1 demonstration of {} points, {} inside the box obstacle -> {}/demo.csv",

@@ -4,8 +4,7 @@
 // 20 ms (50 Hz, thesis 4.3: the rate was lowered for these experiments), the glove at its
 // native 150 records/s.
 
-#include <fmt/format.h>
-
+#include "pbdvr/synth/ch4_nurbs.h"
 #include "pbdvr/synth/registry.h"
 #include "pbdvr/synth/scene_session.h"
 
@@ -14,18 +13,6 @@ namespace {
 
 constexpr double kTrackerRateHz = 50.0;  // 20 ms sampling, thesis 4.3
 constexpr double kBoxSideM = 0.05;       // the small cubic box
-
-session::ObjectInfo Object(const std::string& name, const std::string& role,
-                           const std::string& shape, const std::string& size_json,
-                           const Eigen::Vector3d& centre) {
-  session::ObjectInfo o;
-  o.name = name;
-  o.role = role;
-  o.shape = shape;
-  o.size_json = size_json;
-  o.initial_pose = Eigen::Isometry3d(Eigen::Translation3d(centre));
-  return o;
-}
 
 std::string RunCh4Exp1(const GeneratorRequest& request) {
   Rng rng(request.seed);
@@ -40,17 +27,12 @@ std::string RunCh4Exp1(const GeneratorRequest& request) {
 
   const Eigen::Vector3d pick(0.34, -0.25, 0.5 * kBoxSideM);
   const Eigen::Vector3d place(0.34, 0.25, 0.5 * kBoxSideM);
-  setup.objects = {
-      Object("table", "table", "plane", R"({"x":1.0,"y":0.8,"colour":"grey"})",
-             Eigen::Vector3d::Zero()),
-      Object("box", "graspable", "box",
-             fmt::format(R"({{"x":{0},"y":{0},"z":{0},"colour":"yellow"}})", kBoxSideM), pick),
-      Object("obstacle_box", "obstacle", "box", R"({"x":0.10,"y":0.10,"z":0.18,"colour":"red"})",
-             Eigen::Vector3d(0.45, 0.0, 0.09)),
-      Object("obstacle_cylinder", "obstacle", "cylinder",
-             R"({"radius":0.045,"height":0.22,"colour":"blue"})",
-             Eigen::Vector3d(0.22, 0.02, 0.11)),
-  };
+  // The workspace (datasets/scenes/ch4-exp1.json) and the small box at the pick position.
+  scene::Scene workspace = Ch4NurbsScene(1);
+  workspace.objects.insert(workspace.objects.begin() + 1,
+                           scene::MakeObject("box", scene::Role::kGraspable, scene::Shape::kBox,
+                                             Eigen::Vector3d::Constant(kBoxSideM), pick, "yellow"));
+  setup.objects = scene::ToSessionObjects(workspace);
 
   // The box is lifted, carried through the gap between the obstacles (x 0.265 .. 0.40) and
   // lowered onto the plane on the other side.
