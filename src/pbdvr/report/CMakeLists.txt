@@ -9,6 +9,6 @@ foreach(m ${PBDVR_MODULES})
   endif()
 endforeach()
 pbdvr_add_library(report
-  SOURCES common.cc table.cc study_tables.cc thesis_report.cc chapters.cc ${PBDVR_REPORT_CHAPTERS}
+  SOURCES common.cc experiments.cc table.cc study_tables.cc thesis_report.cc chapters.cc ${PBDVR_REPORT_CHAPTERS}
   DEPS ${_deps} pbdvr_core)
 target_compile_definitions(pbdvr_report PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -54,15 +54,15 @@ void BuildCh3Assembly(ThesisReport& report) {
   int all_match = 0;
   for (int e = 1; e <= 3; ++e) {
     const std::string name = fmt::format("ch3-exp{}", e);
-    synth::GeneratorRequest req;
-    req.seed = seed;
-    req.out = (scratch.dir() / (name + ".db")).string();
-    synth::FindGenerator(name).run(req);
+    const std::string db = scratch.Path(name + ".db");
+    GenerateSynthetic(name, seed, db);
     task::LoadOptions load;
     load.recompute = true;
     load.grasp.snap_fixture = e == 3;  // the visual fixture of experiment 3
-    const auto loaded = task::LoadDemonstration(req.out, load);
+    const auto loaded = task::LoadDemonstration(db, load);
     const auto rec = task::RecogniseTasks({}, loaded.demo);
+    // synth::Ch3Scene, of which datasets/scenes/ch3-*.json are the copies (tests/task), not
+    // the files: their JSON round trip changes a yaw in its last bit.
     const scene::Scene workspace = synth::Ch3Scene(e, e == 3);
     task::Program program = task::GenerateProgram({}, rec.tasks, rec.issues, workspace);
     program.session = name;
@@ -122,7 +122,7 @@ void BuildCh3Assembly(ThesisReport& report) {
       f.thesis = "figures 2.2-2.6";
       f.title = fmt::format("Experiment 2 session: the virtual hand holding {} (synthetic)",
                             rec.tasks.front().object);
-      f.inputs = {req.out};
+      f.inputs = {db};
       f.time_s = 0.5e-9 *
                  static_cast<double>(rec.tasks.front().grasp_t_ns + rec.tasks.front().release_t_ns);
       page += report.DrawViewerFigure(std::move(f));
@@ -130,7 +130,7 @@ void BuildCh3Assembly(ThesisReport& report) {
     report.Record(
         {fmt::format("ch3 exp {}", e),
          fmt::format("Experiment {} (section 3.1.6): recognised tasks and program", e), true,
-         "ch3/ch3.md", fmt::format("synthetic (pbdvr synth {}, seed {})", name, seed),
+         "ch3/ch3.md", SyntheticSource(name, seed),
          match ? "recognised sequence equals the ground truth" : "MISMATCH with ground truth"});
   }
   report.WritePage("ch3/ch3.md", page);

@@ -12,6 +12,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/report/common.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/robot/floor_map.h"
 #include "pbdvr/robot/kinematics.h"
@@ -111,14 +112,12 @@ Chapter Ch3MobileChapter() {
                 seed);
             report.WriteTable(dir + "algorithm_2", steps);
 
-            const std::string map_path =
-                std::string(PBDVR_SOURCE_DIR) + "/datasets/maps/two_rooms.json";
+            const std::string map_path = RepositoryFile("datasets/maps/two_rooms.json");
             const bool fig =
                 report.DrawFigure("fig_3_6.py", {map_path, report.Path(dir + "plan.json"),
                                                  report.Path(dir + "figure_3_6_curves.csv"),
                                                  report.Path(dir + "figure_3_6.png")});
-            const std::string source =
-                fmt::format("synthetic (pbdvr synth ch3-mobile, seed {})", seed);
+            const std::string source = SyntheticSource("ch3-mobile", seed);
             const std::string note = fmt::format(
                 "approach {:.2f} m ({} replanned section(s)), release {:.2f} m ({} replanned), "
                 "{} of 12 steps pass",

@@ -16,6 +16,7 @@
 #include "pbdvr/core/progress.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/common.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/synth/ch4_learning.h"
@@ -65,6 +66,18 @@ void WritePathCsvs(ThesisReport& report, const std::string& stem, const traj::Le
   WriteFileAtomic(report.Path(stem + "_curves.csv"), curves.str());
 }
 
+// The path figure <stem>.png of a learn result (its CSVs beside it); returns what the index
+// links to: the picture, or the points when it was not drawn.
+std::string PathFigure(ThesisReport& report, const std::string& stem, const traj::LearnResult& r,
+                       const std::string& title) {
+  WritePathCsvs(report, stem, r);
+  const bool drawn =
+      report.DrawFigure("fig_ch4_learning.py",
+                        {"paths", report.Path(stem + "_points.csv"),
+                         report.Path(stem + "_curves.csv"), report.Path(stem + ".png"), title});
+  return stem + (drawn ? ".png" : "_points.csv");
+}
+
 // Figure 4.13 in the viewer: the learn output folder as `pbdvr learn` writes it and the
 // demonstrations CSV, in a scratch folder removed when done.
 std::string ViewerFigure413(ThesisReport& report, const std::vector<session::Demonstration>& demos,
@@ -89,7 +102,7 @@ std::string ViewerFigure413(ThesisReport& report, const std::vector<session::Dem
 
 void Experiment4(ThesisReport& report, std::string& page) {
   const uint64_t seed = report.options().random_seed;
-  traj::LearnOptions options;  // defaults = experiments/ch4-exp4.toml
+  traj::LearnOptions options = ExperimentLearn("ch4-exp4", "learn ");
   options.clustering.seed = seed;
   options.ApplySeed();
   const auto demos = synth::Ch4Exp4Demos(seed);
@@ -161,20 +174,15 @@ void Experiment4(ThesisReport& report, std::string& page) {
                  fmt::format("Baum-Welch iterations per cluster: {} (thesis: 4)", iterations)});
 
   // Figure 4.13: the demonstrations and one NURBS per cluster.
-  WritePathCsvs(report, dir + "figure_4_13", r);
-  const bool fig13 = report.DrawFigure(
-      "fig_ch4_learning.py",
-      {"paths", report.Path(dir + "figure_4_13_points.csv"),
-       report.Path(dir + "figure_4_13_curves.csv"), report.Path(dir + "figure_4_13.png"),
-       "Experiment 4: demonstrations and NURBS per cluster"});
+  const std::string link13 = PathFigure(report, dir + "figure_4_13", r,
+                                        "Experiment 4: demonstrations and NURBS per cluster");
   std::string fits;
   for (const auto& tr : r.trajectories) {
     fits += fmt::format("{}cluster {}: {} control points, max error {:.1f} mm",
                         fits.empty() ? "" : "; ", tr.cluster, tr.fit.num_control_points,
                         1e3 * tr.fit.max_error_m);
   }
-  report.Record({"figure 4.13", "NURBS curves and sampled points for experiment 4", true,
-                 dir + (fig13 ? "figure_4_13.png" : "figure_4_13_points.csv"),
+  report.Record({"figure 4.13", "NURBS curves and sampled points for experiment 4", true, link13,
                  SyntheticSource("ch4-exp4", seed), fits});
 
   page += fmt::format(
@@ -217,18 +225,19 @@ struct Rejection {
   double seconds = 0.0;                      // wall time, for the untracked timing file only
 };
 
-Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResult& clusters,
-                          uint64_t seed, int repetitions) {
+Rejection RepeatSelection(const traj::LearnOptions& settings, const std::string& mode,
+                          const traj::ClusterStageResult& clusters, uint64_t seed,
+                          int repetitions) {
   Rejection out;
   out.mode = mode;
   out.repetitions = repetitions;
   const auto t0 = std::chrono::steady_clock::now();
-  traj::SelectionOptions select;
+  traj::SelectionOptions select = settings.select;
   select.mode = mode;
   const int wiggly = WigglyIndex(clusters);
   std::vector<char> rejected(static_cast<size_t>(repetitions), 0);
   ParallelFor(rejected.size(), [&](size_t rep) {
-    traj::FeatureOptions f;
+    traj::FeatureOptions f = settings.features;
     const uint64_t s = Rng::Derive(seed, rep).NextU64();
     f.vq.random_seed = s;
     f.hmm.random_seed = s;
@@ -251,7 +260,8 @@ struct RouteStudy {
   std::vector<std::vector<int>> wiggles;                    // of demo 5, [shape][seed - 1]
 };
 
-RouteStudy MakeRouteStudy(int shapes, int seeds, int min_wiggles) {
+RouteStudy MakeRouteStudy(const traj::LearnOptions& settings, int shapes, int seeds,
+                          int min_wiggles) {
   RouteStudy study;
   study.shapes = shapes;
   study.seeds = seeds;
@@ -262,7 +272,7 @@ RouteStudy MakeRouteStudy(int shapes, int seeds, int min_wiggles) {
     for (int seed = 1; seed <= seeds; ++seed) {
       study.wiggles[static_cast<size_t>(shape)].push_back(synth::Ch4Exp5Wiggles(
           static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape), min_wiggles));
-      traj::ClusterStageOptions co;
+      traj::ClusterStageOptions co = settings.clustering;
       co.seed = static_cast<uint64_t>(seed);
       co.ApplySeed();
       study.data[static_cast<size_t>(shape)].push_back(traj::RunClusterStage(
@@ -273,21 +283,22 @@ RouteStudy MakeRouteStudy(int shapes, int seeds, int min_wiggles) {
   return study;
 }
 
-Rejection RouteRejection(const std::string& mode, const RouteStudy& study) {
+Rejection RouteRejection(const traj::LearnOptions& settings, const std::string& mode,
+                         const RouteStudy& study) {
   Rejection out;
   out.mode = mode;
   out.generator = study.min_wiggles > 0 ? fmt::format("Poisson, at least {}", study.min_wiggles)
                                         : std::string("Poisson (before)");
   out.repetitions = study.shapes * study.seeds;
   const auto t0 = std::chrono::steady_clock::now();
-  traj::SelectionOptions select;
+  traj::SelectionOptions select = settings.select;
   select.mode = mode;
   std::vector<char> rejected(static_cast<size_t>(out.repetitions), 0);
   ParallelFor(rejected.size(), [&](size_t i) {
     const auto& clusters =
         study.data[i / static_cast<size_t>(study.seeds)][i % static_cast<size_t>(study.seeds)];
     const uint64_t seed = i % static_cast<size_t>(study.seeds) + 1;
-    traj::FeatureOptions f;
+    traj::FeatureOptions f = settings.features;
     f.vq.random_seed = seed;
     f.hmm.random_seed = seed;
     const std::vector<int> one_cluster(clusters.equalized.size(), 1);
@@ -349,17 +360,15 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
 void Experiment5(ThesisReport& report, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   const std::string dir = "ch4_learning/";
-  traj::LearnOptions options;
+  // The thesis mode's step; the repetitions below vary the mode and the seeds only.
+  traj::LearnOptions options = ExperimentLearn("ch4-exp5", "{out}/thesis");
   options.clustering.seed = seed;
   options.ApplySeed();
   const auto demos = synth::Ch4Exp5Demos(seed);
   const traj::LearnResult r = traj::RunLearn(options, demos);
-  WritePathCsvs(report, dir + "figure_4_15", r);
-  const bool fig15 = report.DrawFigure(
-      "fig_ch4_learning.py",
-      {"paths", report.Path(dir + "figure_4_15_points.csv"),
-       report.Path(dir + "figure_4_15_curves.csv"), report.Path(dir + "figure_4_15.png"),
-       "Experiment 5: demonstrations (5 = wiggly) and the NURBS of the selected ones"});
+  const std::string link15 =
+      PathFigure(report, dir + "figure_4_15", r,
+                 "Experiment 5: demonstrations (5 = wiggly) and the NURBS of the selected ones");
   std::string selected;
   for (const auto& c : r.selection.clusters) {
     for (size_t k = 0; k < c.members.size(); ++k) {
@@ -368,8 +377,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
       }
     }
   }
-  report.Record({"figure 4.15", "NURBS and sampled points for experiment 5", true,
-                 dir + (fig15 ? "figure_4_15.png" : "figure_4_15_points.csv"),
+  report.Record({"figure 4.15", "NURBS and sampled points for experiment 5", true, link15,
                  SyntheticSource("ch4-exp5", seed),
                  fmt::format("{} cluster(s) (thesis: 1); selected demos {}",
                              r.clusters.clustering.num_clusters, selected)});
@@ -378,11 +386,11 @@ void Experiment5(ThesisReport& report, std::string& page) {
   const int reps = quick ? 20 : kThesisExp5Repetitions;
   std::vector<Rejection> same_data, routes;
   for (const std::string mode : kModes) {
-    same_data.push_back(RepeatSelection(mode, r.clusters, seed, reps));
+    same_data.push_back(RepeatSelection(options, mode, r.clusters, seed, reps));
   }
   for (const int min_wiggles : {0, synth::kCh4Exp5MinWiggles}) {
-    const RouteStudy study = MakeRouteStudy(quick ? 3 : 12, quick ? 2 : 25, min_wiggles);
-    for (const std::string mode : kModes) routes.push_back(RouteRejection(mode, study));
+    const RouteStudy study = MakeRouteStudy(options, quick ? 3 : 12, quick ? 2 : 25, min_wiggles);
+    for (const std::string mode : kModes) routes.push_back(RouteRejection(options, mode, study));
   }
   const int route_shapes = quick ? 3 : 12, route_seeds = quick ? 2 : 25;
 

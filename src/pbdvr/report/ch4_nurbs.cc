@@ -16,9 +16,9 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/nurbs/curve_io.h"
-#include "pbdvr/nurbs/demo_points.h"
-#include "pbdvr/nurbs/fit.h"
+#include "pbdvr/nurbs/demo_fit.h"
 #include "pbdvr/report/common.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
@@ -28,13 +28,10 @@
 namespace pbdvr::report {
 namespace {
 
-// Settings of the three experiments (the same as experiments/ch4-exp{1,2,3}.toml).
-constexpr int kExp1ControlPoints = 12;
-constexpr int kSparseControlPoints = 6;
-constexpr int kDenseControlPoints = 16;
-constexpr double kDenseTolerance = 0.05;  // E for the error-bounded fit of the dense set (m)
-constexpr int kExp3ControlPoints = 9;
-constexpr double kClearance = 0.02;  // wanted clearance above the obstacle after editing (m)
+// The fits' settings are those of experiments/ch4-exp{1,2,3}.toml (ExperimentFit). The
+// experiment-3 file moves chosen control points by set amounts; the report lifts them until
+// the curve clears the obstacle by this much (m), which no file holds.
+constexpr double kClearance = 0.02;
 
 std::vector<nurbs::Points> DemoPoints(const std::string& path) {
   std::vector<nurbs::Points> out;
@@ -117,38 +114,41 @@ void WriteNurbsCurves(ThesisReport& report, const std::string& stem,
   WriteFileAtomic(report.Path(stem + "_control.csv"), polygon.str());
 }
 
-nurbs::FitResult Lsq(const std::vector<nurbs::Points>& demos, int control_points) {
-  const auto pts = nurbs::OrderDemonstrationPoints(demos, "distance");
-  nurbs::LeastSquaresOptions o;
-  o.num_control_points = control_points;
-  return nurbs::FitLeastSquares(o, pts.points, pts.params);
+// The points and curves of a thesis figure (<stem>_points.csv, _curves.csv, _control.csv) and
+// its picture; returns what the index links to: the picture, or the curves when not drawn.
+std::string PathsFigure(ThesisReport& report, const std::string& stem,
+                        const std::vector<nurbs::Points>& demos,
+                        const std::vector<std::pair<std::string, nurbs::Curve>>& curves,
+                        const std::string& title) {
+  WritePoints(report, stem + "_points.csv", demos);
+  WriteNurbsCurves(report, stem, curves);
+  const bool drawn = report.DrawFigure(
+      "fig_ch4_nurbs.py", {"paths", report.Path(stem + "_points.csv"),
+                           report.Path(stem + "_curves.csv"), report.Path(stem + ".png"), title});
+  return stem + (drawn ? ".png" : "_curves.csv");
 }
 
 void Experiment1(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   GenerateSynthetic("ch4-exp1", seed, scratch.Path("exp1.db"));
   const auto demos = DemoPoints(scratch.Path("exp1.db"));
-  const nurbs::FitResult fit = Lsq(demos, kExp1ControlPoints);
+  const nurbs::DemoFitOptions options = ExperimentFit("ch4-exp1", "nurbs fit");
+  const nurbs::FitResult fit = nurbs::FitDemonstrations(options, demos);
   const std::string dir = "ch4_nurbs/";
-  WritePoints(report, dir + "figure_4_4_points.csv", demos);
-  WriteNurbsCurves(report, dir + "figure_4_4", {{"least squares", fit.curve}});
-  const bool fig = report.DrawFigure(
-      "fig_ch4_nurbs.py",
-      {"paths", report.Path(dir + "figure_4_4_points.csv"),
-       report.Path(dir + "figure_4_4_curves.csv"), report.Path(dir + "figure_4_4.png"),
-       "Figure 4.4: least-squares NURBS and sampled points (experiment 1)"});
+  const std::string link =
+      PathsFigure(report, dir + "figure_4_4", demos, {{"least squares", fit.curve}},
+                  "Figure 4.4: least-squares NURBS and sampled points (experiment 1)");
   const std::string note = fmt::format(
       "{} samples, {} control points, max error {:.2f} mm, rms {:.2f} mm", demos[0].size(),
       fit.num_control_points, 1e3 * fit.max_error_m, 1e3 * fit.rms_error_m);
-  report.Record({"figure 4.4", "Least-squares NURBS with sampled points, experiment 1", true,
-                 dir + (fig ? "figure_4_4.png" : "figure_4_4_curves.csv"),
+  report.Record({"figure 4.4", "Least-squares NURBS with sampled points, experiment 1", true, link,
                  SyntheticSource("ch4-exp1", seed), note});
   page += fmt::format(
       "## Experiment 1: least squares on one demonstration (figure 4.4)\n\n"
       "One demonstration ({} tracker samples, order by distance from the start as in section "
       "4.3.3), degree 3, {} control points: {}. The thesis reports a tight fit; so does this.\n\n"
       "![figure 4.4](figure_4_4.png)\n\n",
-      demos[0].size(), kExp1ControlPoints, note);
+      demos[0].size(), options.lsq.num_control_points, note);
 }
 
 void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& page) {
@@ -156,12 +156,13 @@ void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& p
   GenerateSynthetic("ch4-exp2", seed, scratch.Path("exp2"));
   const auto sparse = DemoPoints(scratch.Path("exp2/sparse.csv"));
   const auto dense = DemoPoints(scratch.Path("exp2/dense.csv"));
-  const nurbs::FitResult lsq_sparse = Lsq(sparse, kSparseControlPoints);
-  const nurbs::FitResult lsq_dense = Lsq(dense, kDenseControlPoints);
-  const auto dense_pts = nurbs::OrderDemonstrationPoints(dense, "distance");
-  nurbs::ErrorBoundOptions eb;
-  eb.tolerance_m = kDenseTolerance;
-  const nurbs::FitResult eb_dense = nurbs::FitWithinErrorBound(eb, dense_pts.points);
+  // The three fits of the experiment file's steps (their outputs name them).
+  const nurbs::FitResult lsq_sparse =
+      nurbs::FitDemonstrations(ExperimentFit("ch4-exp2", "-o {out}/lsq_sparse.json"), sparse);
+  const nurbs::FitResult lsq_dense =
+      nurbs::FitDemonstrations(ExperimentFit("ch4-exp2", "-o {out}/lsq_dense.json"), dense);
+  const nurbs::DemoFitOptions eb = ExperimentFit("ch4-exp2", "-o {out}/errbound_dense.json");
+  const nurbs::FitResult eb_dense = nurbs::FitDemonstrations(eb, dense);
   size_t n_sparse = 0, n_dense = 0;
   for (const auto& d : sparse) n_sparse += d.size();
   for (const auto& d : dense) n_dense += d.size();
@@ -187,7 +188,7 @@ void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& p
   const Smoothness s_dense =
       row(fmt::format("dense ({:.1f}/demo)", n_dense / 4.0), "least squares", lsq_dense);
   const Smoothness s_eb = row(fmt::format("dense ({:.1f}/demo)", n_dense / 4.0),
-                              fmt::format("error bound E = {} m", kDenseTolerance), eb_dense);
+                              fmt::format("error bound E = {} m", eb.tolerance_m), eb_dense);
   t.note =
       "Bending energy = integral of curvature^2 over arc length (0 for a straight line); "
       "inflections = sign changes of the curvature in the best-fit plane. Points of the four "
@@ -195,30 +196,21 @@ void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& p
   const std::string dir = "ch4_nurbs/";
   const std::string table_md = report.WriteTable(dir + "experiment_2_smoothness", t);
 
-  WritePoints(report, dir + "figure_4_7_points.csv", sparse);
-  WriteNurbsCurves(report, dir + "figure_4_7", {{"least squares", lsq_sparse.curve}});
-  const bool fig7 = report.DrawFigure(
-      "fig_ch4_nurbs.py",
-      {"paths", report.Path(dir + "figure_4_7_points.csv"),
-       report.Path(dir + "figure_4_7_curves.csv"), report.Path(dir + "figure_4_7.png"),
-       "Figure 4.7: least squares, sparse data (experiment 2)"});
-  report.Record(
-      {"figure 4.7", "NURBS and sampled points, experiment 2, sparse data (least squares)", true,
-       dir + (fig7 ? "figure_4_7.png" : "figure_4_7_curves.csv"), SyntheticSource("ch4-exp2", seed),
-       fmt::format("bending energy {:.1f} /m, {} inflections", s_sparse.bending_energy,
-                   s_sparse.inflections)});
-  WritePoints(report, dir + "figure_4_8_points.csv", dense);
-  WriteNurbsCurves(report, dir + "figure_4_8",
-                   {{"least squares", lsq_dense.curve}, {"error bound", eb_dense.curve}});
-  const bool fig8 = report.DrawFigure(
-      "fig_ch4_nurbs.py",
-      {"paths", report.Path(dir + "figure_4_8_points.csv"),
-       report.Path(dir + "figure_4_8_curves.csv"), report.Path(dir + "figure_4_8.png"),
-       "Figure 4.8: dense data, least squares and error-bounded approximation"});
+  const std::string link7 =
+      PathsFigure(report, dir + "figure_4_7", sparse, {{"least squares", lsq_sparse.curve}},
+                  "Figure 4.7: least squares, sparse data (experiment 2)");
+  report.Record({"figure 4.7",
+                 "NURBS and sampled points, experiment 2, sparse data (least squares)", true, link7,
+                 SyntheticSource("ch4-exp2", seed),
+                 fmt::format("bending energy {:.1f} /m, {} inflections", s_sparse.bending_energy,
+                             s_sparse.inflections)});
+  const std::string link8 =
+      PathsFigure(report, dir + "figure_4_8", dense,
+                  {{"least squares", lsq_dense.curve}, {"error bound", eb_dense.curve}},
+                  "Figure 4.8: dense data, least squares and error-bounded approximation");
   report.Record(
       {"figure 4.8", "NURBS and sampled points, experiment 2, dense data (LSQ and global approx.)",
-       true, dir + (fig8 ? "figure_4_8.png" : "figure_4_8_curves.csv"),
-       SyntheticSource("ch4-exp2", seed),
+       true, link8, SyntheticSource("ch4-exp2", seed),
        fmt::format("bending energy LSQ {:.1f} vs error bound {:.1f} /m; inflections {} vs {}",
                    s_dense.bending_energy, s_eb.bending_energy, s_dense.inflections,
                    s_eb.inflections)});
@@ -251,7 +243,8 @@ void Experiment3(ThesisReport& report, const ScratchDir& scratch, std::string& p
   const Eigen::Vector3d half =
       0.5 * Eigen::Vector3d(obstacle["size"][0].get<double>(), obstacle["size"][1].get<double>(),
                             obstacle["size"][2].get<double>());
-  const nurbs::Curve before = Lsq(demos, kExp3ControlPoints).curve;
+  const nurbs::DemoFitOptions fit_options = ExperimentFit("ch4-exp3", "nurbs fit");
+  const nurbs::Curve before = nurbs::FitDemonstrations(fit_options, demos).curve;
   // The editor's amendment: lift, step by step, the control point that weighs most on the
   // colliding samples until the curve clears the obstacle by kClearance.
   const Eigen::Vector3d grown = half + Eigen::Vector3d::Constant(kClearance);
@@ -317,7 +310,7 @@ void Experiment3(ThesisReport& report, const ScratchDir& scratch, std::string& p
       "One demonstration carried through the box obstacle; least squares with {} control "
       "points, then control points moved as with the thesis's editor (the same operation as "
       "`pbdvr nurbs edit --move`): {}.\n\n![figure 4.11](figure_4_11.png)\n\n",
-      kExp3ControlPoints, note);
+      fit_options.lsq.num_control_points, note);
 
   // The same in the viewer: the demonstration, both curves with their control points and the
   // obstacle box on the table (the scene `pbdvr view CURVE --edit --scene` shows).

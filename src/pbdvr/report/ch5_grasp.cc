@@ -13,6 +13,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/grasp/experiment.h"
+#include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/synth/ch5_grasp.h"
 
@@ -69,7 +70,7 @@ void BuildChapter5(ThesisReport& report) {
   for (const auto& s : data.subjects) {
     if (s.experienced) experienced.push_back(s.id);
   }
-  const std::string source = fmt::format("synthetic (pbdvr synth ch5-grasp, seed {})", seed);
+  const std::string source = SyntheticSource("ch5-grasp", seed);
 
   // Figure 5.3: mean variance of every joint over the experienced users' training postures.
   const auto variance = MeanJointVariance(data.training.postures);

@@ -18,6 +18,7 @@
 #include "pbdvr/guidance/fitts.h"
 #include "pbdvr/guidance/peg_in_hole.h"
 #include "pbdvr/guidance/simulation.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/stats/descriptive.h"
 
@@ -26,13 +27,16 @@ namespace {
 
 using namespace pbdvr::guidance;
 
-const std::string kThesisDir = std::string(PBDVR_SOURCE_DIR) + "/datasets/thesis/";
+// A transcribed table of the thesis (datasets/thesis/FILE).
+std::string ThesisData(const std::string& file) {
+  return RepositoryFile("datasets/thesis/" + file);
+}
 
 // (experiment, fixture, id) -> column -> value, from a transcribed thesis table.
 using Published = std::map<std::tuple<int, std::string, double>, std::map<std::string, double>>;
 
 Published ReadPublished(const std::string& file) {
-  const CsvTable t = ReadCsv(kThesisDir + file);
+  const CsvTable t = ReadCsv(ThesisData(file));
   const int ce = t.RequireColumn("experiment"), cf = t.RequireColumn("fixture"),
             ci = t.RequireColumn("id");
   Published p;
@@ -120,7 +124,7 @@ void Build(ThesisReport& report) {
     t.columns = {"experiment",          "subjects (pbdvr)", "subjects (thesis)",
                  "age range (thesis)",  "avg age (thesis)", "gender (thesis)",
                  "left-handed (thesis)"};
-    const CsvTable th = ReadCsv(kThesisDir + "ch6_table6_1_subjects.csv");
+    const CsvTable th = ReadCsv(ThesisData("ch6_table6_1_subjects.csv"));
     for (size_t r = 0; r < th.num_rows(); ++r) {
       const int e = static_cast<int>(th.Integer(r, th.RequireColumn("experiment")));
       t.AddRow(
@@ -237,8 +241,8 @@ void Build(ThesisReport& report) {
 
   // Tables 6.8 and 6.9 from the thesis's own means.
   {
-    auto rows = ReadSummaryCsv(kThesisDir + "ch6_table6_2_exp1_times.csv");
-    const auto exp2 = ReadSummaryCsv(kThesisDir + "ch6_table6_3_exp2_times.csv");
+    auto rows = ReadSummaryCsv(ThesisData("ch6_table6_2_exp1_times.csv"));
+    const auto exp2 = ReadSummaryCsv(ThesisData("ch6_table6_3_exp2_times.csv"));
     rows.insert(rows.end(), exp2.begin(), exp2.end());
     FittsOptions fo;
     fo.max_id = 6.81;
@@ -251,7 +255,7 @@ void Build(ThesisReport& report) {
       }
       return FitFitts(fo, s);
     }();
-    const CsvTable pub = ReadCsv(kThesisDir + "ch6_tables6_8_6_9_fitts.csv");
+    const CsvTable pub = ReadCsv(ThesisData("ch6_tables6_8_6_9_fitts.csv"));
     for (const auto& [measure, number, title] :
          {std::tuple{std::string("mean_time"), std::string("6.8"),
                      std::string("Linear regression analysis for the mean completion time")},

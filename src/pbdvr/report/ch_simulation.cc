@@ -6,7 +6,8 @@
 //
 // Robot and placement. The Puma 560 (Corke's DH table) with a 15 cm on-off gripper (a capsule
 // along the flange z; the bare-arm gripper of robot/program_sim.h). Chapter-4 workspaces have
-// the table plane at z = 0: the base stands 0.2 m below it, beside the table (experiments 1-3:
+// the table plane at z = 0 (datasets/scenes/ch4-exp1.json, ch4-exp3.json; experiment 4: the
+// scene of synth::Ch4Scene): the base stands 0.2 m below it, beside the table (experiments 1-3:
 // at (-0.3, 0) facing +x; experiment 4: at (0.3, -0.45) facing +y), where the tool reaches every
 // route with the tool pointing down. Chapter-3 workspaces use ThesisBasePlacement().
 
@@ -21,9 +22,9 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/grasp/pregrasp.h"
-#include "pbdvr/nurbs/demo_points.h"
-#include "pbdvr/nurbs/fit.h"
+#include "pbdvr/nurbs/demo_fit.h"
 #include "pbdvr/report/common.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/robot/kinematics.h"
 #include "pbdvr/robot/program_sim.h"
@@ -67,21 +68,6 @@ robot::SimulateOptions Placement(double x, double y, double z, double yaw_deg) {
 scene::SceneObject TableObject(const Eigen::Vector3d& centre, double x, double y) {
   return scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane, {x, y, 0}, centre,
                            "grey");
-}
-
-// Experiments 1-3 (generic_ch4_exp1.cc, synth/ch4_nurbs.cc): table, box and cylinder.
-scene::Scene Ch4Exp1Scene(bool with_cylinder) {
-  scene::Scene s;
-  s.name = "ch4-exp1";
-  s.objects.push_back(TableObject({0.3, 0, 0}, 1.0, 0.8));
-  s.objects.push_back(scene::MakeObject("obstacle_box", scene::Role::kObstacle, scene::Shape::kBox,
-                                        {0.10, 0.10, 0.18}, {0.45, 0.0, 0.09}, "red"));
-  if (with_cylinder) {
-    s.objects.push_back(scene::MakeObject("obstacle_cylinder", scene::Role::kObstacle,
-                                          scene::Shape::kCylinder, {0.045, 0.045, 0.22},
-                                          {0.22, 0.02, 0.11}, "blue"));
-  }
-  return s;
 }
 
 scene::Scene Ch4Exp4Scene() {
@@ -231,13 +217,12 @@ std::vector<Eigen::Vector3d> Samples(const nurbs::Curve& c, int n = 300) {
   return out;
 }
 
-nurbs::FitResult LsqOfDemos(const std::vector<session::Demonstration>& demos, int control_points) {
+// The fit of `step` of experiment NAME (experiments/NAME.toml) to the points of `demos`.
+nurbs::FitResult FitAsExperiment(const std::string& name, const std::string& step,
+                                 const std::vector<session::Demonstration>& demos) {
   std::vector<nurbs::Points> pts;
   for (const auto& d : demos) pts.push_back(d.position_m);
-  const auto ordered = nurbs::OrderDemonstrationPoints(pts, "distance");
-  nurbs::LeastSquaresOptions o;
-  o.num_control_points = control_points;
-  return nurbs::FitLeastSquares(o, ordered.points, ordered.params);
+  return nurbs::FitDemonstrations(ExperimentFit(name, step), pts);
 }
 
 const std::string kPumaNote =
@@ -251,7 +236,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
 
   // Experiment 4 (figure 4.14): the three learned trajectories, learned as ch4_learning.cc does.
   {
-    traj::LearnOptions options;
+    traj::LearnOptions options = ExperimentLearn("ch4-exp4", "learn ");
     options.clustering.seed = seed;
     options.ApplySeed();
     const traj::LearnResult learned = traj::RunLearn(options, synth::Ch4Exp4Demos(seed));
@@ -294,10 +279,11 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp1", seed, scratch.Path("exp1.db"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp1.db")});
-    const nurbs::FitResult fit = LsqOfDemos(demos, 12);
-    const scene::Scene s = Ch4Exp1Scene(true);
-    const Followed f =
-        Follow("experiment 1 (least squares, 12 control points)", fit.curve, puma, side, s);
+    const nurbs::FitResult fit = FitAsExperiment("ch4-exp1", "nurbs fit", demos);
+    const scene::Scene s = RepositoryScene("ch4-exp1");
+    const Followed f = Follow(
+        fmt::format("experiment 1 (least squares, {} control points)", fit.num_control_points),
+        fit.curve, puma, side, s);
     FigureData fig;
     fig.Scene(s);
     fig.Curve("learned", Samples(fit.curve));
@@ -319,15 +305,12 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp2", seed, scratch.Path("exp2"));
     const auto dense = session::LoadDemonstrations({scratch.Path("exp2/dense.csv")});
-    std::vector<nurbs::Points> pts;
-    for (const auto& d : dense) pts.push_back(d.position_m);
-    nurbs::ErrorBoundOptions eb;
-    eb.tolerance_m = 0.05;  // as ch4_nurbs.cc
-    const nurbs::FitResult fit =
-        nurbs::FitWithinErrorBound(eb, nurbs::OrderDemonstrationPoints(pts, "distance").points);
-    const scene::Scene s = Ch4Exp1Scene(true);
-    const Followed f =
-        Follow("experiment 2 (global approximation, E = 0.05 m)", fit.curve, puma, side, s);
+    const std::string step = "-o {out}/errbound_dense.json";
+    const nurbs::FitResult fit = FitAsExperiment("ch4-exp2", step, dense);
+    const scene::Scene s = RepositoryScene("ch4-exp1");  // "similar to that of experiment 1"
+    const Followed f = Follow(fmt::format("experiment 2 (global approximation, E = {} m)",
+                                          ExperimentFit("ch4-exp2", step).tolerance_m),
+                              fit.curve, puma, side, s);
     FigureData fig;
     fig.Scene(s);
     fig.Curve("learned", Samples(fit.curve));
@@ -352,15 +335,16 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp3", seed, scratch.Path("exp3"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp3/demo.csv")});
-    const nurbs::FitResult fit = LsqOfDemos(demos, 9);  // as ch4_nurbs.cc
-    const scene::Scene s = Ch4Exp1Scene(false);
+    const nurbs::FitResult fit = FitAsExperiment("ch4-exp3", "nurbs fit", demos);
+    const scene::Scene s = RepositoryScene("ch4-exp3");
     robot::RepairOptions options;
     options.tool_radius_m = kToolRadiusM;
     options.random_seed = seed;
     const robot::RepairResult repaired =
         robot::RepairTrajectory(options, side, puma, fit.curve, Timing(), s);
-    const Followed before =
-        Follow("demonstrated (least squares, 9 control points)", fit.curve, puma, side, s);
+    const Followed before = Follow(
+        fmt::format("demonstrated (least squares, {} control points)", fit.num_control_points),
+        fit.curve, puma, side, s);
     std::vector<Followed> rows{before};
     FigureData fig;
     fig.Scene(s);
@@ -450,6 +434,8 @@ void Chapter3(ThesisReport& report, const ScratchDir& scratch, std::string& page
     load.grasp.snap_fixture = e == 3;  // as ch3_assembly.cc
     const auto loaded = task::LoadDemonstration(db, load);
     const auto rec = task::RecogniseTasks({}, loaded.demo);
+    // synth::Ch3Scene, of which datasets/scenes/ch3-*.json are the copies (tests/task), not
+    // the files: their JSON round trip changes a yaw in its last bit.
     const scene::Scene workspace = synth::Ch3Scene(e, e == 3);
     task::Program program = task::GenerateProgram({}, rec.tasks, rec.issues, workspace);
     program.session = name;
