@@ -12,8 +12,9 @@ import re
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-# One folder per target: the module libraries, their tests, the Python module. apps/pbdvr,
-# tests/cli and tests/bench build one executable per file or share nothing at file scope.
+# One folder per target, with its sub-folders (src/pbdvr/robot/arm, ...): the module libraries,
+# their tests, the Python module. apps/pbdvr, tests/cli and tests/bench build one executable per
+# file or share nothing at file scope.
 TARGET_DIRS = sorted(
     [p for p in (ROOT / "src/pbdvr").iterdir() if p.is_dir()]
     + [p for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name not in ("cli", "bench", "fuzz")]
@@ -53,7 +54,9 @@ def main():
         if not d.exists():
             continue
         seen = {}
-        for f in sorted(d.glob("*.cc")):
+        for f in sorted(d.rglob("*.cc")):
+            if "node_modules" in f.parts:
+                continue
             for n in anonymous_names(f):
                 seen.setdefault(n, []).append(f.relative_to(ROOT).as_posix())
         for n, files in sorted(seen.items()):

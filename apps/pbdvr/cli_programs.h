@@ -1,8 +1,8 @@
 #pragma once
 // Task programs in the CLI (pbdvr simulate, pbdvr execute).
 
-#include "pbdvr/robot/program_sim.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/sim/program_sim.h"
+#include "pbdvr/robot/sim/simulate.h"
 
 namespace pbdvr::cli {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "pbdvr/robot/mobile_base.h"
-#include "pbdvr/robot/model.h"
+#include "pbdvr/robot/arm/model.h"
+#include "pbdvr/robot/mobile/mobile_base.h"
 
 namespace pbdvr::cli {
 

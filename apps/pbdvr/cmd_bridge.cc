@@ -14,8 +14,8 @@
 #include "pbdvr/bridge/robot_server.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/robot/model.h"
-#include "pbdvr/robot/program_sim.h"
+#include "pbdvr/robot/arm/model.h"
+#include "pbdvr/robot/sim/program_sim.h"
 
 namespace pbdvr::cli {
 namespace {

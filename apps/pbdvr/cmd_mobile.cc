@@ -12,8 +12,8 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/robot/floor_map.h"
-#include "pbdvr/robot/mobile_plan.h"
+#include "pbdvr/robot/mobile/floor_map.h"
+#include "pbdvr/robot/mobile/mobile_plan.h"
 
 namespace pbdvr::cli {
 

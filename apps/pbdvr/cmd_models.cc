@@ -7,8 +7,8 @@
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/json.h"
-#include "pbdvr/robot/model_info.h"
-#include "pbdvr/robot/urdf.h"
+#include "pbdvr/robot/arm/model_info.h"
+#include "pbdvr/robot/arm/urdf.h"
 
 namespace pbdvr::cli {
 

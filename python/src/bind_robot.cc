@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include "common.h"
-#include "pbdvr/robot/kinematics.h"
-#include "pbdvr/robot/model.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/arm/model.h"
+#include "pbdvr/robot/sim/simulate.h"
 #include "pbdvr/scene/scene.h"
 
 namespace pbdvr::python {

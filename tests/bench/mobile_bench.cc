@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "pbdvr/robot/floor_map.h"
-#include "pbdvr/robot/mobile_plan.h"
+#include "pbdvr/robot/mobile/floor_map.h"
+#include "pbdvr/robot/mobile/mobile_plan.h"
 
 namespace {
 

@@ -5,10 +5,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "pbdvr/robot/capsules.h"
-#include "pbdvr/robot/ik_trajectory.h"
-#include "pbdvr/robot/kinematics.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/arm/capsules.h"
+#include "pbdvr/robot/arm/ik_trajectory.h"
+#include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/sim/simulate.h"
 
 namespace {
 
@@ -16,7 +16,7 @@ using namespace pbdvr::robot;
 
 const char* const kArms[] = {"puma560", "manus", "spider"};
 
-// A tool-down circle each arm follows without flips (see tests/robot/ik_test.cc).
+// A tool-down circle each arm follows without flips (see tests/robot/arm/ik_test.cc).
 std::vector<Eigen::Isometry3d> Circle(int arm, int n) {
   const Eigen::Vector3d centres[] = {{0.5, 0.0, 0.3}, {0.5, 0.0, 0.0}, {1.0, 0.0, 0.6}};
   const double radii[] = {0.15, 0.12, 0.3};

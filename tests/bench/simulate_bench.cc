@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "pbdvr/nurbs/fit.h"
-#include "pbdvr/robot/program_sim.h"
-#include "pbdvr/robot/repair.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/repair/repair.h"
+#include "pbdvr/robot/sim/program_sim.h"
+#include "pbdvr/robot/sim/simulate.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/synth/ch3_assembly.h"
 #include "pbdvr/task/program.h"

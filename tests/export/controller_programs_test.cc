@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
-#include "pbdvr/robot/model.h"
+#include "pbdvr/robot/arm/model.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::exporter {

@@ -14,7 +14,7 @@
 #include "pbdvr/hand/registration.h"
 #include "pbdvr/hmm/train.h"
 #include "pbdvr/nurbs/fit.h"
-#include "pbdvr/robot/repair.h"
+#include "pbdvr/robot/repair/repair.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/signal/equalize.h"
 #include "pbdvr/signal/vq.h"

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pbdvr/core/json.h"
-#include "pbdvr/robot/program_sim.h"
+#include "pbdvr/robot/sim/program_sim.h"
 
 namespace pbdvr {
 class OptionRegistry;

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "pbdvr/robot/model.h"
+#include "pbdvr/robot/arm/model.h"
 
 namespace pbdvr {
 class OptionRegistry;

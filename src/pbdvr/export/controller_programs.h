@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "pbdvr/robot/model.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/arm/model.h"
+#include "pbdvr/robot/sim/simulate.h"
 
 namespace pbdvr {
 class OptionRegistry;

@@ -13,9 +13,9 @@
 #include "pbdvr/core/json.h"
 #include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
-#include "pbdvr/robot/floor_map.h"
-#include "pbdvr/robot/kinematics.h"
-#include "pbdvr/robot/mobile_plan.h"
+#include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/mobile/floor_map.h"
+#include "pbdvr/robot/mobile/mobile_plan.h"
 
 namespace pbdvr::report {
 namespace {

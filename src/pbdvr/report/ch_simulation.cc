@@ -5,7 +5,7 @@
 // Every number is computed from synthetic demonstrations (pbdvr synth, seeds as stated).
 //
 // Robot and placement. The Puma 560 (Corke's DH table) with a 15 cm on-off gripper (a capsule
-// along the flange z; the bare-arm gripper of robot/program_sim.h). Chapter-4 workspaces have
+// along the flange z; the bare-arm gripper of robot/sim/program_sim.h). Chapter-4 workspaces have
 // the table plane at z = 0: the base stands 0.2 m below it, beside the table (experiments 1-3:
 // at (-0.3, 0) facing +x; experiment 4: at (0.3, -0.45) facing +y), where the tool reaches every
 // route with the tool pointing down. Chapter-3 workspaces use ThesisBasePlacement().
@@ -25,10 +25,10 @@
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/report/common.h"
 #include "pbdvr/report/thesis_report.h"
-#include "pbdvr/robot/kinematics.h"
-#include "pbdvr/robot/program_sim.h"
-#include "pbdvr/robot/repair.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/repair/repair.h"
+#include "pbdvr/robot/sim/program_sim.h"
+#include "pbdvr/robot/sim/simulate.h"
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"

@@ -1,8 +1,23 @@
 # Robot models (arms, grippers, mobile base), kinematics, IK, planning (OMPL), simulation.
+# One library in sub-folders by what they hold, in this order; a sub-folder includes only the
+# ones before it (mobile and sim do not use each other):
+#   common/   helpers of the model-file readers (model_files) and the seeded OMPL RRT-Connect
+#             (ompl_rrt, used by mobile/ and repair/)
+#   gripper/  gripper models and finger kinematics
+#   arm/      the arm model (DH JSON, URDF), kinematics and IK, capsules, model info, IK along
+#             a path
+#   mobile/   the mobile base, floor maps, Algorithm 2 plans and their OMPL replanning
+#   sim/      trajectory and task-program simulation checks
+#   repair/   repair of colliding trajectories (uses sim/)
 set(_robot_sources
-  capsules.cc floor_map.cc gripper.cc ik_trajectory.cc kinematics.cc mobile_base.cc mobile_plan.cc
-  mobile_plan_io.cc mobile_replan.cc model.cc model_files.cc model_info.cc ompl_rrt.cc
-  program_sim.cc program_sim_io.cc repair.cc repair_io.cc simulate.cc urdf.cc)
+  common/model_files.cc common/ompl_rrt.cc
+  gripper/gripper.cc
+  arm/capsules.cc arm/ik_trajectory.cc arm/kinematics.cc arm/model.cc arm/model_info.cc
+  arm/urdf.cc
+  mobile/floor_map.cc mobile/mobile_base.cc mobile/mobile_plan.cc mobile/mobile_plan_io.cc
+  mobile/mobile_replan.cc
+  sim/program_sim.cc sim/program_sim_io.cc sim/simulate.cc
+  repair/repair.cc repair/repair_io.cc)
 pbdvr_add_library(robot SOURCES ${_robot_sources}
   DEPS pbdvr_core pbdvr_scene pbdvr_nurbs pbdvr_task pbdvr_traj)
 # OMPL, urdfdom and FCL stay private: none of their types appears in a public header.

@@ -6,13 +6,13 @@
 
 #include <Eigen/Geometry>
 
-#include "pbdvr/robot/model.h"
+#include "pbdvr/robot/arm/model.h"
 
 namespace pbdvr::viewer {
 
 class DocumentBuilder;
 
-// One capsule of the robot (robot/capsules.h) and its node poses (7 floats per sample,
+// One capsule of the robot (robot/arm/capsules.h) and its node poses (7 floats per sample,
 // world_from_node, SegmentNodePose of the capsule's ends).
 struct RobotLinkTrack {
   std::string part;

@@ -13,7 +13,7 @@
 
 #include "pbdvr/core/json.h"
 #include "pbdvr/hand/hand_model.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/sim/simulate.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/task/recognition.h"
 

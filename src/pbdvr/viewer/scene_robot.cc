@@ -10,10 +10,10 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
-#include "pbdvr/robot/capsules.h"
-#include "pbdvr/robot/floor_map.h"
-#include "pbdvr/robot/kinematics.h"
-#include "pbdvr/robot/program_sim.h"
+#include "pbdvr/robot/arm/capsules.h"
+#include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/mobile/floor_map.h"
+#include "pbdvr/robot/sim/program_sim.h"
 #include "pbdvr/viewer/document_builder.h"
 #include "pbdvr/viewer/robot_view.h"
 

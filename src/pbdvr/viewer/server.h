@@ -12,7 +12,7 @@
 #include <string>
 
 #include "pbdvr/core/json.h"
-#include "pbdvr/robot/simulate.h"
+#include "pbdvr/robot/sim/simulate.h"
 #include "pbdvr/traj/trajectory_export.h"
 
 namespace pbdvr::viewer {
