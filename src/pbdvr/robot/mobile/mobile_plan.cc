@@ -231,49 +231,83 @@ BasePose BasePoseAtTableEdge(const MapTable& table, const Eigen::Vector2d& targe
   return {position.x(), position.y(), std::atan2(to_target.y(), to_target.x())};
 }
 
-NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
-                              const MobileBaseModel& base, const std::vector<Eigen::Vector2d>& via,
-                              const BasePose& final_pose, const double* start_yaw_rad, double t0_s,
-                              const std::string& name) {
-  NavigationPlan nav;
-  nav.name = name;
-  nav.via = via;
+namespace {
+
+// The via points end at the final pose's position; the path is the curve through them.
+void InterpolateVia(const BasePose& final_pose, NavigationPlan* nav) {
   const Eigen::Vector2d final_xy(final_pose.x_m, final_pose.y_m);
-  if ((nav.via.back() - final_xy).norm() > 1e-3) {
-    nav.via.push_back(final_xy);
+  if ((nav->via.back() - final_xy).norm() > 1e-3) {
+    nav->via.push_back(final_xy);
   } else {
-    nav.via.back() = final_xy;
+    nav->via.back() = final_xy;
   }
   nurbs::Points points;
-  for (const auto& p : nav.via) points.emplace_back(p.x(), p.y(), 0.0);
+  for (const auto& p : nav->via) points.emplace_back(p.x(), p.y(), 0.0);
   nurbs::InterpolationOptions io;
-  nav.curve = nurbs::Interpolate(io, points);
+  nav->curve = nurbs::Interpolate(io, points);
+}
 
-  // The interpolated path, finely sampled at equal arc length, checked against the map.
-  const double fine = std::min(o.sample_spacing_m, 0.02);
-  const int n_fine = std::max(2, static_cast<int>(std::ceil(nav.curve.Length() / fine)) + 1);
-  const std::vector<double> params = nav.curve.EqualArcLengthParameters(n_fine);
-  std::vector<Eigen::Vector2d> path;
+// The interpolated path, finely sampled at equal arc length, checked against the map.
+struct FinePath {
+  double spacing_m = 0.0;  // the step asked for (also the replanner's resolution)
+  double ds_m = 0.0;       // the arc length between two samples
+  std::vector<double> params;
+  std::vector<Eigen::Vector2d> points;
   std::vector<bool> free;
-  for (double u : params) {
-    path.push_back(nav.curve.Evaluate(u).head<2>());
-    free.push_back(
-        IsBasePositionFree(map, path.back(), base.footprint_radius_m, o.clearance_margin_m));
-  }
-  const double ds = nav.curve.Length() / (n_fine - 1);
-  auto tangent_yaw = [&](size_t k) {
-    const Eigen::Vector3d d = nav.curve.Derivatives(params[k], 1)[1];
-    return std::atan2(d.y(), d.x());
-  };
+};
 
-  // Colliding runs, each widened by the backoff to free samples; planned one after another.
-  std::vector<Eigen::Vector2d> composed;
-  nav.collision_free = true;
+FinePath SampleFinePath(const MobilePlanOptions& o, const FloorMap& map,
+                        const MobileBaseModel& base, const nurbs::Curve& curve) {
+  FinePath f;
+  f.spacing_m = std::min(o.sample_spacing_m, 0.02);
+  const int n_fine = std::max(2, static_cast<int>(std::ceil(curve.Length() / f.spacing_m)) + 1);
+  f.params = curve.EqualArcLengthParameters(n_fine);
+  for (double u : f.params) {
+    f.points.push_back(curve.Evaluate(u).head<2>());
+    f.free.push_back(
+        IsBasePositionFree(map, f.points.back(), base.footprint_radius_m, o.clearance_margin_m));
+  }
+  f.ds_m = curve.Length() / (n_fine - 1);
+  return f;
+}
+
+double TangentYaw(const nurbs::Curve& curve, double u) {
+  const Eigen::Vector3d d = curve.Derivatives(u, 1)[1];
+  return std::atan2(d.y(), d.x());
+}
+
+// One try (number `attempt`, seeded by it) at replanning the fine samples a..b.
+ReplanResult ReplanFineSection(const MobilePlanOptions& o, const FloorMap& map,
+                               const MobileBaseModel& base, const nurbs::Curve& curve,
+                               const FinePath& f, size_t a, size_t b, int attempt) {
+  ReplanRequest rq;
+  rq.start = {f.points[a].x(), f.points[a].y(), TangentYaw(curve, f.params[a])};
+  rq.goal = {f.points[b].x(), f.points[b].y(), TangentYaw(curve, f.params[b])};
   // Arcs the base drives without stopping: speed over the turn rate, with 10% to spare for
   // the finite-difference headings of the sampled path.
-  const double radius =
+  rq.turning_radius_m =
       o.turning_radius_m > 0 ? o.turning_radius_m : 1.1 * o.speed_mps / o.turn_rate_radps;
-  const Eigen::Vector4d bounds = map.Bounds();
+  rq.state_space = o.state_space;
+  rq.planner = o.planner;
+  rq.max_planner_iterations = o.max_planner_iterations;
+  rq.random_seed = o.random_seed + 7919 * static_cast<uint64_t>(attempt) + 31 * a;
+  rq.bounds = map.Bounds();
+  rq.resolution_m = f.spacing_m;
+  const double r = base.footprint_radius_m, m = o.clearance_margin_m;
+  rq.is_free = [&map, r, m](double x, double y) { return IsBasePositionFree(map, {x, y}, r, m); };
+  return ReplanSection(rq);
+}
+
+// Colliding runs, each widened by the backoff to free samples; planned one after another.
+// Returns the path with the replanned sections in place; records them in nav->replanned and
+// clears nav->collision_free at the first run no attempt solves.
+std::vector<Eigen::Vector2d> ReplanCollidingRuns(const MobilePlanOptions& o, const FloorMap& map,
+                                                 const MobileBaseModel& base, const FinePath& f,
+                                                 NavigationPlan* nav) {
+  const std::vector<Eigen::Vector2d>& path = f.points;
+  const std::vector<bool>& free = f.free;
+  std::vector<Eigen::Vector2d> composed;
+  nav->collision_free = true;
   size_t next = 0;  // first sample of `path` not yet in `composed`
   for (size_t k = 0; k < path.size(); ++k) {
     if (free[k]) continue;
@@ -281,33 +315,19 @@ NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
     while (k1 + 1 < path.size() && !free[k1 + 1]) ++k1;
     bool solved = false;
     for (int attempt = 0; attempt < o.planner_attempts && !solved; ++attempt) {
-      const auto back = static_cast<size_t>(std::ceil(o.backoff_m * (1 << attempt) / ds));
+      const auto back = static_cast<size_t>(std::ceil(o.backoff_m * (1 << attempt) / f.ds_m));
       // Never back into the previous section: its end (free) is the lowest start.
       const size_t lo = next == 0 ? 0 : next - 1;
       size_t a = std::max(k > back ? k - back : 0, lo), b = std::min(path.size() - 1, k1 + back);
       while (a > lo && !free[a]) --a;
       while (b + 1 < path.size() && !free[b]) ++b;
       // Later colliding runs inside [a, b] are covered by this section.
-      ReplanRequest rq;
-      rq.start = {path[a].x(), path[a].y(), tangent_yaw(a)};
-      rq.goal = {path[b].x(), path[b].y(), tangent_yaw(b)};
-      rq.turning_radius_m = radius;
-      rq.state_space = o.state_space;
-      rq.planner = o.planner;
-      rq.max_planner_iterations = o.max_planner_iterations;
-      rq.random_seed = o.random_seed + 7919 * static_cast<uint64_t>(attempt) + 31 * a;
-      rq.bounds = bounds;
-      rq.resolution_m = fine;
-      const double r = base.footprint_radius_m, m = o.clearance_margin_m;
-      rq.is_free = [&map, r, m](double x, double y) {
-        return IsBasePositionFree(map, {x, y}, r, m);
-      };
-      const ReplanResult rr = ReplanSection(rq);
+      const ReplanResult rr = ReplanFineSection(o, map, base, nav->curve, f, a, b, attempt);
       if (!rr.solved) {
-        nav.message = fmt::format(
+        nav->message = fmt::format(
             "no collision-free path for the section from {:.2f} m to "
             "{:.2f} m: {}",
-            a * ds, b * ds, rr.message);
+            a * f.ds_m, b * f.ds_m, rr.message);
         continue;
       }
       solved = true;
@@ -316,26 +336,31 @@ NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
                         path.begin() + static_cast<long>(a));
       }
       composed.insert(composed.end(), rr.points.begin(), rr.points.end());
-      nav.replanned.push_back({a * ds, b * ds, static_cast<int>(rr.states.size()), rr.length_m});
+      nav->replanned.push_back(
+          {a * f.ds_m, b * f.ds_m, static_cast<int>(rr.states.size()), rr.length_m});
       next = b + 1;
       k = b;
     }
     if (!solved) {
-      nav.collision_free = false;
+      nav->collision_free = false;
       break;
     }
   }
   composed.insert(composed.end(), path.begin() + static_cast<long>(std::min(next, path.size())),
                   path.end());
+  return composed;
+}
+
+// Equal arc-length samples (and their headings) on each cusp-free piece of the composed path
+// (a Reeds-Shepp path may reverse): the spacing is equal within a piece, and the cusps
+// themselves are samples.
+void ResampleCuspFreePieces(const std::vector<Eigen::Vector2d>& composed, double spacing_m,
+                            std::vector<Eigen::Vector2d>* samples, std::vector<double>* yaw) {
   // Drop repeated points (section joints) before resampling.
   std::vector<Eigen::Vector2d> polyline;
   for (const auto& p : composed) {
     if (polyline.empty() || (p - polyline.back()).norm() > 1e-9) polyline.push_back(p);
   }
-  // Equal arc-length samples on each cusp-free piece (a Reeds-Shepp path may reverse): the
-  // spacing is equal within a piece, and the cusps themselves are samples.
-  std::vector<Eigen::Vector2d> samples;
-  std::vector<double> yaw;
   size_t piece_start = 0;
   for (size_t k = 1; k < polyline.size(); ++k) {
     const bool cusp = k + 1 < polyline.size() &&
@@ -343,64 +368,96 @@ NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
     if (!cusp && k + 1 < polyline.size()) continue;
     const std::vector<Eigen::Vector2d> piece(polyline.begin() + static_cast<long>(piece_start),
                                              polyline.begin() + static_cast<long>(k) + 1);
-    const auto piece_samples = ResamplePolyline(piece, o.sample_spacing_m);
+    const auto piece_samples = ResamplePolyline(piece, spacing_m);
     const auto piece_yaw = TangentHeadings(piece_samples);
-    const size_t skip = samples.empty() ? 0 : 1;  // the cusp is already the last sample
-    samples.insert(samples.end(), piece_samples.begin() + static_cast<long>(skip),
-                   piece_samples.end());
-    yaw.insert(yaw.end(), piece_yaw.begin() + static_cast<long>(skip), piece_yaw.end());
+    const size_t skip = samples->empty() ? 0 : 1;  // the cusp is already the last sample
+    samples->insert(samples->end(), piece_samples.begin() + static_cast<long>(skip),
+                    piece_samples.end());
+    yaw->insert(yaw->end(), piece_yaw.begin() + static_cast<long>(skip), piece_yaw.end());
     piece_start = k;
   }
+}
 
+// Drives the samples at constant speed from t0_s: a turn on the spot to the first heading
+// (from *start_yaw_rad when given), at each bend too sharp to drive and to `final_yaw_rad` at
+// the end. Fills nav's poses, stops, largest turn rate, clearance, length and duration.
+void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
+                  const std::vector<Eigen::Vector2d>& samples, const std::vector<double>& yaw,
+                  const double* start_yaw_rad, double final_yaw_rad, double t0_s,
+                  NavigationPlan* nav) {
   double t = t0_s;
   double current_yaw = start_yaw_rad ? *start_yaw_rad : yaw.front();
-  nav.poses.push_back({t, {samples[0].x(), samples[0].y(), current_yaw}});
+  nav->poses.push_back({t, {samples[0].x(), samples[0].y(), current_yaw}});
   const double dt = o.sample_spacing_m / o.speed_mps;  // nominal step
   const double turn_step = o.turn_rate_radps * dt;
   current_yaw =
-      TurnOnSpot(samples[0], current_yaw, yaw[0], o.turn_rate_radps, turn_step, &t, &nav.poses);
+      TurnOnSpot(samples[0], current_yaw, yaw[0], o.turn_rate_radps, turn_step, &t, &nav->poses);
   const double offset = current_yaw - yaw[0];  // keeps the unwrapped headings continuous
-  nav.min_clearance_m = std::numeric_limits<double>::infinity();
+  nav->min_clearance_m = std::numeric_limits<double>::infinity();
   double offset_k = offset;
   for (size_t k = 0; k < samples.size(); ++k) {
     if (k > 0) {
       // A bend sharper than the turn rate allows while driving (a Reeds-Shepp cusp, a sharp
       // via point): the synchronous drive stops and turns on the spot.
-      const double prev = nav.poses.back().pose.yaw_rad;
+      const double prev = nav->poses.back().pose.yaw_rad;
       const double dt_k = (samples[k] - samples[k - 1]).norm() / o.speed_mps;
       if (std::abs(yaw[k] + offset_k - prev) > o.turn_rate_radps * dt_k * (1 + 1e-9)) {
         const double reached = TurnOnSpot(samples[k - 1], prev, yaw[k] + offset_k,
-                                          o.turn_rate_radps, turn_step, &t, &nav.poses);
+                                          o.turn_rate_radps, turn_step, &t, &nav->poses);
         offset_k = reached - yaw[k];
-        ++nav.stops;
+        ++nav->stops;
       }
       t += dt_k;
-      nav.poses.push_back({t, {samples[k].x(), samples[k].y(), yaw[k] + offset_k}});
+      nav->poses.push_back({t, {samples[k].x(), samples[k].y(), yaw[k] + offset_k}});
       const double dyaw =
-          nav.poses.back().pose.yaw_rad - nav.poses[nav.poses.size() - 2].pose.yaw_rad;
-      nav.max_turn_rate_radps = std::max(nav.max_turn_rate_radps, std::abs(dyaw) / dt_k);
+          nav->poses.back().pose.yaw_rad - nav->poses[nav->poses.size() - 2].pose.yaw_rad;
+      nav->max_turn_rate_radps = std::max(nav->max_turn_rate_radps, std::abs(dyaw) / dt_k);
       const Eigen::Vector2d mid = 0.5 * (samples[k] + samples[k - 1]);
-      nav.min_clearance_m = std::min(nav.min_clearance_m, Clearance(map, mid));
+      nav->min_clearance_m = std::min(nav->min_clearance_m, Clearance(map, mid));
     }
-    nav.min_clearance_m = std::min(nav.min_clearance_m, Clearance(map, samples[k]));
+    nav->min_clearance_m = std::min(nav->min_clearance_m, Clearance(map, samples[k]));
   }
-  nav.path_length_m = 0.0;
+  nav->path_length_m = 0.0;
   for (size_t k = 1; k < samples.size(); ++k)
-    nav.path_length_m += (samples[k] - samples[k - 1]).norm();
-  TurnOnSpot(samples.back(), nav.poses.back().pose.yaw_rad, final_pose.yaw_rad, o.turn_rate_radps,
-             turn_step, &t, &nav.poses);
-  nav.duration_s = t - t0_s;
-  if (nav.collision_free &&
-      nav.min_clearance_m <= base.footprint_radius_m + o.clearance_margin_m - 1e-9) {
-    nav.collision_free = false;
-    nav.message =
-        fmt::format("clearance {:.3f} m below the footprint plus margin", nav.min_clearance_m);
+    nav->path_length_m += (samples[k] - samples[k - 1]).norm();
+  TurnOnSpot(samples.back(), nav->poses.back().pose.yaw_rad, final_yaw_rad, o.turn_rate_radps,
+             turn_step, &t, &nav->poses);
+  nav->duration_s = t - t0_s;
+}
+
+// The clearance check of the driven path and the one-line summary of the plan.
+void SummariseNavigation(const MobilePlanOptions& o, const MobileBaseModel& base,
+                         NavigationPlan* nav) {
+  if (nav->collision_free &&
+      nav->min_clearance_m <= base.footprint_radius_m + o.clearance_margin_m - 1e-9) {
+    nav->collision_free = false;
+    nav->message =
+        fmt::format("clearance {:.3f} m below the footprint plus margin", nav->min_clearance_m);
   }
-  if (nav.collision_free) {
-    nav.message = fmt::format(
+  if (nav->collision_free) {
+    nav->message = fmt::format(
         "{:.2f} m in {:.1f} s at {} m/s, {} section(s) replanned, {} stop(s) to turn",
-        nav.path_length_m, nav.duration_s, o.speed_mps, nav.replanned.size(), nav.stops);
+        nav->path_length_m, nav->duration_s, o.speed_mps, nav->replanned.size(), nav->stops);
   }
+}
+
+}  // namespace
+
+NavigationPlan PlanNavigation(const MobilePlanOptions& o, const FloorMap& map,
+                              const MobileBaseModel& base, const std::vector<Eigen::Vector2d>& via,
+                              const BasePose& final_pose, const double* start_yaw_rad, double t0_s,
+                              const std::string& name) {
+  NavigationPlan nav;
+  nav.name = name;
+  nav.via = via;
+  InterpolateVia(final_pose, &nav);
+  const FinePath fine = SampleFinePath(o, map, base, nav.curve);
+  const std::vector<Eigen::Vector2d> composed = ReplanCollidingRuns(o, map, base, fine, &nav);
+  std::vector<Eigen::Vector2d> samples;
+  std::vector<double> yaw;
+  ResampleCuspFreePieces(composed, o.sample_spacing_m, &samples, &yaw);
+  DriveSamples(o, map, samples, yaw, start_yaw_rad, final_pose.yaw_rad, t0_s, &nav);
+  SummariseNavigation(o, base, &nav);
   return nav;
 }
 
