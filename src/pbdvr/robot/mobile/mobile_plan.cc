@@ -647,86 +647,105 @@ class Algorithm2Run {
   double t_ = 0.0;
 };
 
+// Steps 1-3: the via points and the demonstrated task (CheckPlanInput has checked them).
+void InputSteps(const MobilePlanInput& in, const PlanPlaces& places, Algorithm2Run* run,
+                MobilePlanResult* res) {
+  run->Verdict(1, true, fmt::format("{} via points, all in free space", in.approach_via.size()));
+  run->Verdict(2, true,
+               res->has_release ? fmt::format("grasp {} on {}, release on {}", in.object,
+                                              places.table->name, places.release_table->name)
+                                : fmt::format("grasp {} on {}", in.object, places.table->name));
+  if (res->has_release) {
+    run->Verdict(3, true, fmt::format("{} via points, all in free space", in.release_via.size()));
+  } else {
+    res->steps[2].verdict = "skipped";
+    res->steps[2].detail = "no release phase requested";
+  }
+}
+
+// Steps 4-8, the approach: region of interest, navigation, fold-out, reach, grasp, fold-in.
+// Returns the work pose of the grasp.
+WorkPose ApproachAndGrasp(const MobilePlanOptions& o, const MobilePlanInput& in,
+                          const PlanPlaces& places, Algorithm2Run* run, MobilePlanResult* res) {
+  const MapTable& table = *places.table;
+  const Eigen::Vector3d grasp_point =
+      places.object->position_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
+  const WorkPose grasp =
+      FindWorkPose(o, in.map, in.base, in.arm, table, grasp_point, in.approach_via.back());
+  if (grasp.free) res->grasp_base_pose = grasp.pose;
+  run->Drive(4, in.approach_via, grasp, table, nullptr, "approach", &res->approach);
+  if (grasp.free) {
+    const ArmStep reach = run->FoldOutAndReach(5, grasp, grasp_point, "object " + in.object);
+    ArmStep g = run->Gripper(7, "grasp", grasp, reach);
+    g.ok = reach.ok;
+    g.detail = reach.ok ? in.object + " attached to the tool" : "nothing to grasp";
+    run->Record(g);
+    run->FoldIn(grasp, reach);
+  }
+  return grasp;
+}
+
+// Steps 9-12, the release: navigation from the grasp pose, fold-out, reach, release.
+void CarryAndRelease(const MobilePlanOptions& o, const MobilePlanInput& in,
+                     const PlanPlaces& places, const WorkPose& grasp, Algorithm2Run* run,
+                     MobilePlanResult* res) {
+  const MapTable& release_table = *places.release_table;
+  res->release_point_m = ReleasePoint(release_table, in.release_via.back(), o.release_inset_m,
+                                      places.object->size_m.z());
+  const Eigen::Vector3d release_tool =
+      res->release_point_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
+  const WorkPose place =
+      FindWorkPose(o, in.map, in.base, in.arm, release_table, release_tool, in.release_via.back());
+  std::vector<Eigen::Vector2d> via = {Eigen::Vector2d(grasp.pose.x_m, grasp.pose.y_m)};
+  for (const auto& p : in.release_via) {
+    if ((p - via.back()).norm() > 1e-2) via.push_back(p);
+  }
+  if (place.free) res->release_base_pose = place.pose;
+  run->Drive(9, via, place, release_table, &grasp.pose.yaw_rad, "release", &res->release);
+  if (!place.free) return;
+  const ArmStep reach = run->FoldOutAndReach(10, place, release_tool, "release point");
+  ArmStep r = run->Gripper(12, "release", place, reach);
+  const bool on_table = PolygonContains(release_table.polygon, res->release_point_m.head<2>());
+  r.ok = reach.ok && on_table;
+  r.detail = r.ok ? fmt::format("{} released on {} at ({:.2f}, {:.2f}, {:.3f})", in.object,
+                                release_table.name, res->release_point_m.x(),
+                                res->release_point_m.y(), res->release_point_m.z())
+                  : "release point not reached";
+  run->Record(r);
+}
+
+// Steps never reached (after a failure) or not requested; the verdict and its one line.
+void Conclude(const MobilePlanInput& in, double t_s, MobilePlanResult* res) {
+  for (auto& s : res->steps) {
+    if (s.verdict.empty()) {
+      s.verdict = "skipped";
+      s.detail = res->has_release || s.step < 9
+                     ? fmt::format("not run after step {} failed", res->failed_step)
+                     : "no release phase requested";
+    }
+  }
+  res->passed = res->failed_step == 0;
+  res->summary = res->passed
+                     ? fmt::format("mobile plan: pass ({}; {} steps, {:.1f} m driven, {:.1f} s)",
+                                   in.object, res->has_release ? 12 : 8,
+                                   res->approach.path_length_m + res->release.path_length_m, t_s)
+                     : fmt::format("mobile plan: fail at step {} ({}): {}", res->failed_step,
+                                   res->steps[res->failed_step - 1].name,
+                                   res->steps[res->failed_step - 1].detail);
+}
+
 }  // namespace
 
 MobilePlanResult PlanMobileManipulation(const MobilePlanOptions& o, const MobilePlanInput& in) {
   const PlanPlaces places = CheckPlanInput(o, in);
-  const MapTable& table = *places.table;
-  const MapObject& object = *places.object;
   MobilePlanResult res;
   res.has_release = places.release_table != nullptr;
-  res.object_m = object.position_m;
+  res.object_m = places.object->position_m;
   Algorithm2Run run(o, in, &res);
-  run.Verdict(1, true, fmt::format("{} via points, all in free space", in.approach_via.size()));
-  run.Verdict(2, true,
-              res.has_release ? fmt::format("grasp {} on {}, release on {}", in.object, table.name,
-                                            places.release_table->name)
-                              : fmt::format("grasp {} on {}", in.object, table.name));
-  if (res.has_release) {
-    run.Verdict(3, true, fmt::format("{} via points, all in free space", in.release_via.size()));
-  } else {
-    res.steps[2].verdict = "skipped";
-    res.steps[2].detail = "no release phase requested";
-  }
-
-  // Approach: region of interest, navigation, fold-out, reach, grasp, fold-in.
-  const Eigen::Vector3d grasp_point = object.position_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
-  const WorkPose grasp =
-      FindWorkPose(o, in.map, in.base, in.arm, table, grasp_point, in.approach_via.back());
-  if (grasp.free) res.grasp_base_pose = grasp.pose;
-  run.Drive(4, in.approach_via, grasp, table, nullptr, "approach", &res.approach);
-  if (grasp.free) {
-    const ArmStep reach = run.FoldOutAndReach(5, grasp, grasp_point, "object " + in.object);
-    ArmStep g = run.Gripper(7, "grasp", grasp, reach);
-    g.ok = reach.ok;
-    g.detail = reach.ok ? in.object + " attached to the tool" : "nothing to grasp";
-    run.Record(g);
-    run.FoldIn(grasp, reach);
-  }
-
-  if (res.has_release && grasp.free) {
-    const MapTable& release_table = *places.release_table;
-    res.release_point_m =
-        ReleasePoint(release_table, in.release_via.back(), o.release_inset_m, object.size_m.z());
-    const Eigen::Vector3d release_tool =
-        res.release_point_m + Eigen::Vector3d(0, 0, o.grasp_height_m);
-    const WorkPose place = FindWorkPose(o, in.map, in.base, in.arm, release_table, release_tool,
-                                        in.release_via.back());
-    std::vector<Eigen::Vector2d> via = {Eigen::Vector2d(grasp.pose.x_m, grasp.pose.y_m)};
-    for (const auto& p : in.release_via) {
-      if ((p - via.back()).norm() > 1e-2) via.push_back(p);
-    }
-    if (place.free) res.release_base_pose = place.pose;
-    run.Drive(9, via, place, release_table, &grasp.pose.yaw_rad, "release", &res.release);
-    if (place.free) {
-      const ArmStep reach = run.FoldOutAndReach(10, place, release_tool, "release point");
-      ArmStep r = run.Gripper(12, "release", place, reach);
-      const bool on_table = PolygonContains(release_table.polygon, res.release_point_m.head<2>());
-      r.ok = reach.ok && on_table;
-      r.detail = r.ok ? fmt::format("{} released on {} at ({:.2f}, {:.2f}, {:.3f})", in.object,
-                                    release_table.name, res.release_point_m.x(),
-                                    res.release_point_m.y(), res.release_point_m.z())
-                      : "release point not reached";
-      run.Record(r);
-    }
-  }
-  // Steps never reached (after a failure) or not requested.
-  for (auto& s : res.steps) {
-    if (s.verdict.empty()) {
-      s.verdict = "skipped";
-      s.detail = res.has_release || s.step < 9
-                     ? fmt::format("not run after step {} failed", res.failed_step)
-                     : "no release phase requested";
-    }
-  }
-  res.passed = res.failed_step == 0;
-  res.summary =
-      res.passed
-          ? fmt::format("mobile plan: pass ({}; {} steps, {:.1f} m driven, {:.1f} s)", in.object,
-                        res.has_release ? 12 : 8,
-                        res.approach.path_length_m + res.release.path_length_m, run.t())
-          : fmt::format("mobile plan: fail at step {} ({}): {}", res.failed_step,
-                        res.steps[res.failed_step - 1].name, res.steps[res.failed_step - 1].detail);
+  InputSteps(in, places, &run, &res);
+  const WorkPose grasp = ApproachAndGrasp(o, in, places, &run, &res);
+  if (res.has_release && grasp.free) CarryAndRelease(o, in, places, grasp, &run, &res);
+  Conclude(in, run.t(), &res);
   return res;
 }
 
