@@ -143,6 +143,53 @@ Eigen::Vector4d FloorMap::Bounds() const {
   return b;
 }
 
+namespace {
+
+// objects[k] of table `t` (still being read) of `map`.
+MapObject ParseMapObject(const Json& oj, const std::string& ow, const FloorMap& map,
+                         const MapTable& t) {
+  if (!oj.is_object()) Fail("{}: must be an object", ow);
+  MapObject o;
+  o.name = Name(oj, ow);
+  if (map.FindObject(o.name) || std::any_of(t.objects.begin(), t.objects.end(),
+                                            [&](const auto& x) { return x.name == o.name; })) {
+    Fail("{}.name: object '{}' defined twice", ow, o.name);
+  }
+  if (oj.contains("size")) {
+    const auto s = Numbers(oj["size"], ow + ".size", 3, 3);
+    o.size_m = Eigen::Vector3d(s[0], s[1], s[2]);
+    if ((o.size_m.array() <= 0).any()) Fail("{}.size: must be positive", ow);
+  }
+  if (!oj.contains("position")) Fail("{}.position: missing", ow);
+  const auto p = Numbers(oj["position"], ow + ".position", 2, 3);
+  // [x, y] stands the object on the table top.
+  o.position_m =
+      Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : t.height_m + 0.5 * o.size_m.z());
+  if (!PolygonContains(t.polygon, o.position_m.head<2>())) {
+    Fail("{}.position: ({}, {}) is not on table '{}'", ow, p[0], p[1], t.name);
+  }
+  return o;
+}
+
+MapTable ParseMapTable(const Json& tj, const std::string& where, const FloorMap& map) {
+  if (!tj.is_object()) Fail("{}: must be an object", where);
+  MapTable t;
+  t.name = Name(tj, where);
+  if (map.FindTable(t.name)) Fail("{}.name: table '{}' defined twice", where, t.name);
+  t.polygon = ParsePolygon(tj, where);
+  if (!tj.contains("height_m")) Fail("{}.height_m: missing", where);
+  t.height_m = FiniteNumber(tj["height_m"], where + ".height_m");
+  if (t.height_m <= 0) Fail("{}.height_m: must be positive", where);
+  const Json& objects = List(tj, "objects", where);
+  for (size_t k = 0; k < objects.size(); ++k) {
+    t.objects.push_back(
+        ParseMapObject(objects[k], fmt::format("{}.objects[{}]", where, k), map, t));
+  }
+  return t;
+}
+
+}  // namespace
+
 FloorMap ParseFloorMap(const std::string& json_text, const std::string& source) {
   Json j;
   try {
@@ -164,43 +211,7 @@ FloorMap ParseFloorMap(const std::string& json_text, const std::string& source) 
   }
   const Json& tables = List(j, "tables", source);
   for (size_t i = 0; i < tables.size(); ++i) {
-    const std::string where = fmt::format("{}: tables[{}]", source, i);
-    const Json& tj = tables[i];
-    if (!tj.is_object()) Fail("{}: must be an object", where);
-    MapTable t;
-    t.name = Name(tj, where);
-    if (map.FindTable(t.name)) Fail("{}.name: table '{}' defined twice", where, t.name);
-    t.polygon = ParsePolygon(tj, where);
-    if (!tj.contains("height_m")) Fail("{}.height_m: missing", where);
-    t.height_m = FiniteNumber(tj["height_m"], where + ".height_m");
-    if (t.height_m <= 0) Fail("{}.height_m: must be positive", where);
-    const Json& objects = List(tj, "objects", where);
-    for (size_t k = 0; k < objects.size(); ++k) {
-      const std::string ow = fmt::format("{}.objects[{}]", where, k);
-      const Json& oj = objects[k];
-      if (!oj.is_object()) Fail("{}: must be an object", ow);
-      MapObject o;
-      o.name = Name(oj, ow);
-      if (map.FindObject(o.name) || std::any_of(t.objects.begin(), t.objects.end(),
-                                                [&](const auto& x) { return x.name == o.name; })) {
-        Fail("{}.name: object '{}' defined twice", ow, o.name);
-      }
-      if (oj.contains("size")) {
-        const auto s = Numbers(oj["size"], ow + ".size", 3, 3);
-        o.size_m = Eigen::Vector3d(s[0], s[1], s[2]);
-        if ((o.size_m.array() <= 0).any()) Fail("{}.size: must be positive", ow);
-      }
-      if (!oj.contains("position")) Fail("{}.position: missing", ow);
-      const auto p = Numbers(oj["position"], ow + ".position", 2, 3);
-      // [x, y] stands the object on the table top.
-      o.position_m =
-          Eigen::Vector3d(p[0], p[1], p.size() == 3 ? p[2] : t.height_m + 0.5 * o.size_m.z());
-      if (!PolygonContains(t.polygon, o.position_m.head<2>())) {
-        Fail("{}.position: ({}, {}) is not on table '{}'", ow, p[0], p[1], t.name);
-      }
-      t.objects.push_back(o);
-    }
-    map.tables.push_back(std::move(t));
+    map.tables.push_back(ParseMapTable(tables[i], fmt::format("{}: tables[{}]", source, i), map));
   }
   const Json& regions = List(j, "regions", source);
   for (size_t i = 0; i < regions.size(); ++i) {
