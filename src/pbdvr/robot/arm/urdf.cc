@@ -68,25 +68,8 @@ double CollisionRadius(const urdf::Link& link, double fallback) {
   return r >= 0 ? r : fallback;
 }
 
-}  // namespace
-
-std::string UrdfOptions::Check() const {
-  if (!(default_link_radius_m >= 0)) return "urdf default_link_radius_m must not be negative";
-  if (!(default_max_velocity > 0)) return "urdf default_max_velocity must be positive";
-  return {};
-}
-
-void UrdfOptions::Describe(OptionRegistry& r, std::string_view s) {
-  r.Add(s, "tip", &tip, "tip link of the chain (default: the only leaf link)");
-  r.Add(s, "default_link_radius_m", &default_link_radius_m,
-        "capsule radius of links without collision geometry, m");
-  r.Add(s, "default_max_velocity", &default_max_velocity,
-        "joint speed limit when <limit velocity> is missing, rad/s or m/s");
-}
-
-RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
-                          const UrdfOptions& options) {
-  if (const std::string e = options.Check(); !e.empty()) Fail("{}: {}", source, e);
+// The URDF model of `xml`; urdfdom's first error (one line, naming `source`) otherwise.
+urdf::ModelInterfaceSharedPtr ParseUrdfXml(const std::string& xml, const std::string& source) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::string parse_error;
   {
@@ -106,40 +89,113 @@ RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
   if (!urdf) {
     Fail("{}: not a valid URDF{}", source, parse_error.empty() ? "" : ": " + OneLine(parse_error));
   }
-  const urdf::LinkConstSharedPtr root = urdf->getRoot();
-  if (!root) Fail("{}: URDF has no root link", source);
+  return urdf;
+}
 
+// The link named `tip_name`, or the only leaf link when the name is empty.
+urdf::LinkConstSharedPtr FindTip(const urdf::ModelInterface& urdf,
+                                 const urdf::LinkConstSharedPtr& root, const std::string& tip_name,
+                                 const std::string& source) {
   urdf::LinkConstSharedPtr tip;
-  if (!options.tip.empty()) {
-    tip = urdf->getLink(options.tip);
-    if (!tip) Fail("{}: unknown tip link '{}'", source, options.tip);
-  } else {
-    std::vector<urdf::LinkSharedPtr> links;
-    urdf->getLinks(links);
-    std::vector<std::string> leaves;
-    for (const auto& l : links) {
-      if (l->child_links.empty() && l != root) {
-        leaves.push_back(l->name);
-        tip = l;
-      }
-    }
-    if (leaves.empty())
-      Fail("{}: URDF has no chain (the root link '{}' has no child)", source, root->name);
-    if (leaves.size() > 1) {
-      std::sort(leaves.begin(), leaves.end());
-      std::string names;
-      for (const auto& n : leaves) names += (names.empty() ? "" : ", ") + n;
-      Fail("{}: URDF is a tree with {} leaf links ({}): choose the tip", source, leaves.size(),
-           names);
+  if (!tip_name.empty()) {
+    tip = urdf.getLink(tip_name);
+    if (!tip) Fail("{}: unknown tip link '{}'", source, tip_name);
+    return tip;
+  }
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf.getLinks(links);
+  std::vector<std::string> leaves;
+  for (const auto& l : links) {
+    if (l->child_links.empty() && l != root) {
+      leaves.push_back(l->name);
+      tip = l;
     }
   }
-  // Walk tip -> root, then build root -> tip.
+  if (leaves.empty())
+    Fail("{}: URDF has no chain (the root link '{}' has no child)", source, root->name);
+  if (leaves.size() > 1) {
+    std::sort(leaves.begin(), leaves.end());
+    std::string names;
+    for (const auto& n : leaves) names += (names.empty() ? "" : ", ") + n;
+    Fail("{}: URDF is a tree with {} leaf links ({}): choose the tip", source, leaves.size(),
+         names);
+  }
+  return tip;
+}
+
+// The joints from root to tip (walked tip -> root, then reversed).
+std::vector<urdf::JointConstSharedPtr> ChainToTip(const urdf::LinkConstSharedPtr& root,
+                                                  const urdf::LinkConstSharedPtr& tip,
+                                                  const std::string& source) {
   std::vector<urdf::JointConstSharedPtr> chain;
   for (urdf::LinkConstSharedPtr l = tip; l && l != root; l = l->getParent()) {
     if (!l->parent_joint) Fail("{}: link '{}' has no parent joint", source, l->name);
     chain.push_back(l->parent_joint);
   }
   std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+// A moving URDF joint's axis, limits, speed limit and child link radius (the caller sets its
+// parent_from_origin).
+Joint MovingJoint(const urdf::ModelInterface& urdf, const urdf::Joint& uj,
+                  const UrdfOptions& options, const std::string& where) {
+  if (uj.type != urdf::Joint::REVOLUTE && uj.type != urdf::Joint::CONTINUOUS &&
+      uj.type != urdf::Joint::PRISMATIC) {
+    Fail("{}: only revolute, continuous, prismatic and fixed joints form a serial arm", where);
+  }
+  Joint j;
+  j.name = uj.name;
+  j.prismatic = uj.type == urdf::Joint::PRISMATIC;
+  j.axis = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
+  if (!j.axis.allFinite() || j.axis.norm() < 1e-9)
+    Fail("{}: axis must be a non-zero vector", where);
+  j.axis.normalize();
+  if (uj.type == urdf::Joint::CONTINUOUS) {
+    j.lower = -M_PI;  // one turn either way: enough for IK, and Home() stays at 0
+    j.upper = M_PI;
+  } else {
+    if (!uj.limits) Fail("{}: missing <limit>", where);
+    j.lower = uj.limits->lower;
+    j.upper = uj.limits->upper;
+    if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower < j.upper)) {
+      Fail("{}: <limit> lower must be below upper", where);
+    }
+  }
+  j.max_velocity = options.default_max_velocity;
+  if (uj.limits && uj.limits->velocity > 0 && std::isfinite(uj.limits->velocity)) {
+    j.max_velocity = uj.limits->velocity;
+  }
+  const urdf::LinkConstSharedPtr child = urdf.getLink(uj.child_link_name);
+  j.link_radius_m = child ? CollisionRadius(*child, options.default_link_radius_m)
+                          : options.default_link_radius_m;
+  return j;
+}
+
+}  // namespace
+
+std::string UrdfOptions::Check() const {
+  if (!(default_link_radius_m >= 0)) return "urdf default_link_radius_m must not be negative";
+  if (!(default_max_velocity > 0)) return "urdf default_max_velocity must be positive";
+  return {};
+}
+
+void UrdfOptions::Describe(OptionRegistry& r, std::string_view s) {
+  r.Add(s, "tip", &tip, "tip link of the chain (default: the only leaf link)");
+  r.Add(s, "default_link_radius_m", &default_link_radius_m,
+        "capsule radius of links without collision geometry, m");
+  r.Add(s, "default_max_velocity", &default_max_velocity,
+        "joint speed limit when <limit velocity> is missing, rad/s or m/s");
+}
+
+RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
+                          const UrdfOptions& options) {
+  if (const std::string e = options.Check(); !e.empty()) Fail("{}: {}", source, e);
+  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdfXml(xml, source);
+  const urdf::LinkConstSharedPtr root = urdf->getRoot();
+  if (!root) Fail("{}: URDF has no root link", source);
+  const urdf::LinkConstSharedPtr tip = FindTip(*urdf, root, options.tip, source);
+  const std::vector<urdf::JointConstSharedPtr> chain = ChainToTip(root, tip, source);
 
   RobotModel m;
   m.name =
@@ -153,17 +209,7 @@ RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
       pending = pending * origin;
       continue;
     }
-    if (uj->type != urdf::Joint::REVOLUTE && uj->type != urdf::Joint::CONTINUOUS &&
-        uj->type != urdf::Joint::PRISMATIC) {
-      Fail("{}: only revolute, continuous, prismatic and fixed joints form a serial arm", where);
-    }
-    Joint j;
-    j.name = uj->name;
-    j.prismatic = uj->type == urdf::Joint::PRISMATIC;
-    j.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
-    if (!j.axis.allFinite() || j.axis.norm() < 1e-9)
-      Fail("{}: axis must be a non-zero vector", where);
-    j.axis.normalize();
+    Joint j = MovingJoint(*urdf, *uj, options, where);
     if (m.joints.empty()) {
       m.base_from_link0 = pending;
       j.parent_from_origin = origin;
@@ -171,24 +217,6 @@ RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
       j.parent_from_origin = pending * origin;
     }
     pending = Eigen::Isometry3d::Identity();
-    if (uj->type == urdf::Joint::CONTINUOUS) {
-      j.lower = -M_PI;  // one turn either way: enough for IK, and Home() stays at 0
-      j.upper = M_PI;
-    } else {
-      if (!uj->limits) Fail("{}: missing <limit>", where);
-      j.lower = uj->limits->lower;
-      j.upper = uj->limits->upper;
-      if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower < j.upper)) {
-        Fail("{}: <limit> lower must be below upper", where);
-      }
-    }
-    j.max_velocity = options.default_max_velocity;
-    if (uj->limits && uj->limits->velocity > 0 && std::isfinite(uj->limits->velocity)) {
-      j.max_velocity = uj->limits->velocity;
-    }
-    const urdf::LinkConstSharedPtr child = urdf->getLink(uj->child_link_name);
-    j.link_radius_m = child ? CollisionRadius(*child, options.default_link_radius_m)
-                            : options.default_link_radius_m;
     m.joints.push_back(j);
   }
   if (m.joints.empty()) {
