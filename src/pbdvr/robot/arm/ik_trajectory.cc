@@ -22,10 +22,12 @@ void IkTrajectoryOptions::Describe(OptionRegistry& r, std::string_view s) {
   ik.Describe(r, s);
 }
 
-IkTrajectoryResult SolveIkTrajectory(const RobotModel& model,
-                                     const std::vector<Eigen::Isometry3d>& targets,
-                                     const Eigen::VectorXd& seed, const IkTrajectoryOptions& o,
-                                     const std::vector<double>& t_s) {
+namespace {
+
+// A valid seed for the model, finite waypoints and, when given, one increasing time each.
+void CheckIkTrajectoryInput(const RobotModel& model, const std::vector<Eigen::Isometry3d>& targets,
+                            const Eigen::VectorXd& seed, const IkTrajectoryOptions& o,
+                            const std::vector<double>& t_s) {
   if (const std::string e = o.Check(); !e.empty()) Fail("IK trajectory: {}", e);
   if (seed.size() != model.dof()) {
     Fail("IK trajectory: seed has {} joints, {} has {}", seed.size(), model.name, model.dof());
@@ -43,6 +45,15 @@ IkTrajectoryResult SolveIkTrajectory(const RobotModel& model,
       }
     }
   }
+}
+
+}  // namespace
+
+IkTrajectoryResult SolveIkTrajectory(const RobotModel& model,
+                                     const std::vector<Eigen::Isometry3d>& targets,
+                                     const Eigen::VectorXd& seed, const IkTrajectoryOptions& o,
+                                     const std::vector<double>& t_s) {
+  CheckIkTrajectoryInput(model, targets, seed, o, t_s);
   IkTrajectoryResult r;
   const Eigen::VectorXd vmax = model.MaxVelocity();
   Eigen::VectorXd previous = seed;

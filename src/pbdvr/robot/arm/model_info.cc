@@ -13,10 +13,9 @@ namespace {
 
 Json Point(const Eigen::Vector3d& p) { return Json::array({p.x(), p.y(), p.z()}); }
 
-}  // namespace
-
-ModelInfo DescribeModel(const RobotModel& model, const Eigen::VectorXd& q, double closure,
-                        double spread_rad) {
+// Joint values within the limits, closure in [0, 1], spread within the gripper's range.
+void CheckPosture(const RobotModel& model, const Eigen::VectorXd& q, double closure,
+                  double spread_rad) {
   if (q.size() != model.dof()) {
     Fail("{}: {} joint values given, the robot has {}", model.name, q.size(), model.dof());
   }
@@ -37,11 +36,9 @@ ModelInfo DescribeModel(const RobotModel& model, const Eigen::VectorXd& q, doubl
     Fail("{}: gripper spread must be within [{:.6g}, {:.6g}] rad", model.name,
          model.gripper->spread_lower_rad, model.gripper->spread_upper_rad);
   }
-  ModelInfo info;
-  Json& j = info.json;
-  j["robot"] = model.name;
-  j["source"] = model.source;
-  j["dof"] = model.dof();
+}
+
+Json JointsInfo(const RobotModel& model) {
   Json joints = Json::array();
   for (const Joint& joint : model.joints) {
     joints.push_back({{"name", joint.name},
@@ -54,7 +51,40 @@ ModelInfo DescribeModel(const RobotModel& model, const Eigen::VectorXd& q, doubl
                       {"parent_from_origin", PoseToJson(joint.parent_from_origin)},
                       {"origin_from_child", PoseToJson(joint.origin_from_child)}});
   }
-  j["joints"] = joints;
+  return joints;
+}
+
+// The gripper's entry of the JSON (fingertips in the base frame) and its part of the summary.
+std::string DescribeGripper(const RobotModel& model, const Eigen::VectorXd& q, double closure,
+                            double spread_rad, Json* j) {
+  const Gripper& gripper = *model.gripper;
+  const Eigen::Isometry3d& flange = LinkFrames(model, q)[static_cast<size_t>(model.dof())];
+  Json tips = Json::array();
+  for (const auto& t : FingerTips(gripper, closure, spread_rad)) tips.push_back(Point(flange * t));
+  (*j)["gripper"] = {{"name", gripper.name},
+                     {"kind", gripper.kind},
+                     {"closure", closure},
+                     {"spread_rad", spread_rad},
+                     {"max_opening_m", gripper.max_opening_m},
+                     {"fingertip_span_m", FingertipSpan(gripper, closure, spread_rad)},
+                     {"fingertips", tips}};
+  return fmt::format(
+      "; gripper {} ({} fingers, max opening {:.4f} m, span {:.4f} m at closure {:.2f})",
+      gripper.name, gripper.fingers.size(), gripper.max_opening_m,
+      FingertipSpan(gripper, closure, spread_rad), closure);
+}
+
+}  // namespace
+
+ModelInfo DescribeModel(const RobotModel& model, const Eigen::VectorXd& q, double closure,
+                        double spread_rad) {
+  CheckPosture(model, q, closure, spread_rad);
+  ModelInfo info;
+  Json& j = info.json;
+  j["robot"] = model.name;
+  j["source"] = model.source;
+  j["dof"] = model.dof();
+  j["joints"] = JointsInfo(model);
   j["q"] = std::vector<double>(q.data(), q.data() + q.size());
   Json frames = Json::array();
   for (const auto& f : LinkFrames(model, q)) frames.push_back(PoseToJson(f));
@@ -67,24 +97,8 @@ ModelInfo DescribeModel(const RobotModel& model, const Eigen::VectorXd& q, doubl
         {{"part", c.part}, {"a", Point(c.a_m)}, {"b", Point(c.b_m)}, {"radius", c.radius_m}});
   }
   j["capsules"] = capsules;
-  std::string gripper_text;
-  if (model.gripper) {
-    const Eigen::Isometry3d& flange = LinkFrames(model, q)[static_cast<size_t>(model.dof())];
-    Json tips = Json::array();
-    for (const auto& t : FingerTips(*model.gripper, closure, spread_rad))
-      tips.push_back(Point(flange * t));
-    j["gripper"] = {{"name", model.gripper->name},
-                    {"kind", model.gripper->kind},
-                    {"closure", closure},
-                    {"spread_rad", spread_rad},
-                    {"max_opening_m", model.gripper->max_opening_m},
-                    {"fingertip_span_m", FingertipSpan(*model.gripper, closure, spread_rad)},
-                    {"fingertips", tips}};
-    gripper_text = fmt::format(
-        "; gripper {} ({} fingers, max opening {:.4f} m, span {:.4f} m at closure {:.2f})",
-        model.gripper->name, model.gripper->fingers.size(), model.gripper->max_opening_m,
-        FingertipSpan(*model.gripper, closure, spread_rad), closure);
-  }
+  const std::string gripper_text =
+      model.gripper ? DescribeGripper(model, q, closure, spread_rad, &j) : std::string();
   const Eigen::Vector3d p = tool.translation();
   info.summary =
       fmt::format("{}: {} joints, tool at ({:.4f}, {:.4f}, {:.4f}) m, {} capsules{}", model.name,
