@@ -73,6 +73,62 @@ double EnclosingDiameter(const std::vector<Eigen::Vector2d>& p) {
   return best;
 }
 
+FingerJoint FingerJointFromJson(const Json& jj, const std::string& jw) {
+  if (!jj.is_object()) Fail("{}: must be an object", jw);
+  FingerJoint joint;
+  const std::string type = jj.value("type", "fixed");
+  if (type == "fixed") {
+    joint.type = FingerJoint::Type::kFixed;
+  } else if (type == "revolute") {
+    joint.type = FingerJoint::Type::kRevolute;
+    joint.open_value = ModelNumber(jj, "open_deg", jw, 0, true) * kDeg;
+    joint.closed_value = ModelNumber(jj, "closed_deg", jw, 0, true) * kDeg;
+  } else if (type == "prismatic") {
+    joint.type = FingerJoint::Type::kPrismatic;
+    joint.open_value = ModelNumber(jj, "open", jw, 0, true);
+    joint.closed_value = ModelNumber(jj, "closed", jw, 0, true);
+  } else {
+    Fail("{}: type must be fixed, revolute or prismatic, not '{}'", jw, type);
+  }
+  if (joint.type != FingerJoint::Type::kFixed) {
+    joint.axis = Vector(jj, "axis", jw);
+    if (joint.axis.norm() < 1e-9) Fail("{}: 'axis' must not be zero", jw);
+    joint.axis.normalize();
+  }
+  joint.link_m = jj.contains("link") ? Vector(jj, "link", jw) : Eigen::Vector3d::Zero();
+  joint.radius_m = ModelNumber(jj, "radius", jw, 0.01, false);
+  if (joint.radius_m < 0) Fail("{}: 'radius' must not be negative", jw);
+  return joint;
+}
+
+// fingers[f] of the gripper file `path`.
+Finger FingerFromJson(const Json& jf, const std::string& path, size_t f) {
+  const std::string where = fmt::format("{}: fingers[{}]", path, f);
+  if (!jf.is_object()) Fail("{}: must be an object", where);
+  Finger finger;
+  finger.name = jf.value("name", fmt::format("finger {}", f + 1));
+  finger.flange_from_base = PoseFromJson(JsonRequire(jf, "base", where), where);
+  finger.spread_sign = ModelNumber(jf, "spread_sign", where, 0, false);
+  const Json& joints = JsonRequire(jf, "joints", where);
+  if (!joints.is_array() || joints.empty()) Fail("{}: 'joints' must be a non-empty list", where);
+  for (size_t k = 0; k < joints.size(); ++k) {
+    finger.joints.push_back(FingerJointFromJson(joints[k], fmt::format("{}.joints[{}]", where, k)));
+  }
+  return finger;
+}
+
+// The optional "spread" entry: the limits and default of the finger spread.
+void SpreadFromJson(const Json& spread, const std::string& path, Gripper* g) {
+  const std::string where = path + ": spread";
+  g->spread_lower_rad = ModelNumber(spread, "lower_deg", where, 0, true) * kDeg;
+  g->spread_upper_rad = ModelNumber(spread, "upper_deg", where, 0, true) * kDeg;
+  g->default_spread_rad = ModelNumber(spread, "default_deg", where, 0, false) * kDeg;
+  if (!(g->spread_lower_rad <= g->spread_upper_rad)) Fail("{}: lower_deg above upper_deg", where);
+  if (g->default_spread_rad < g->spread_lower_rad || g->default_spread_rad > g->spread_upper_rad) {
+    Fail("{}: default_deg outside the limits", where);
+  }
+}
+
 Gripper GripperFromJson(const Json& j, const std::string& path) {
   if (!j.is_object()) Fail("{}: a gripper must be a JSON object", path);
   Gripper g;
@@ -90,59 +146,11 @@ Gripper GripperFromJson(const Json& j, const std::string& path) {
   g.palm_b_m = Vector(palm, "b", palm_where);
   g.palm_radius_m = ModelNumber(palm, "radius", palm_where, 0, true);
   if (!(g.palm_radius_m > 0)) Fail("{}: 'radius' must be positive", palm_where);
-  if (j.contains("spread")) {
-    const std::string where = path + ": spread";
-    g.spread_lower_rad = ModelNumber(j["spread"], "lower_deg", where, 0, true) * kDeg;
-    g.spread_upper_rad = ModelNumber(j["spread"], "upper_deg", where, 0, true) * kDeg;
-    g.default_spread_rad = ModelNumber(j["spread"], "default_deg", where, 0, false) * kDeg;
-    if (!(g.spread_lower_rad <= g.spread_upper_rad)) Fail("{}: lower_deg above upper_deg", where);
-    if (g.default_spread_rad < g.spread_lower_rad || g.default_spread_rad > g.spread_upper_rad) {
-      Fail("{}: default_deg outside the limits", where);
-    }
-  }
+  if (j.contains("spread")) SpreadFromJson(j["spread"], path, &g);
   const Json& fingers = JsonRequire(j, "fingers", path);
   if (!fingers.is_array() || fingers.empty()) Fail("{}: 'fingers' must be a non-empty list", path);
-  for (size_t f = 0; f < fingers.size(); ++f) {
-    const std::string where = fmt::format("{}: fingers[{}]", path, f);
-    const Json& jf = fingers[f];
-    if (!jf.is_object()) Fail("{}: must be an object", where);
-    Finger finger;
-    finger.name = jf.value("name", fmt::format("finger {}", f + 1));
-    finger.flange_from_base = PoseFromJson(JsonRequire(jf, "base", where), where);
-    finger.spread_sign = ModelNumber(jf, "spread_sign", where, 0, false);
-    const Json& joints = JsonRequire(jf, "joints", where);
-    if (!joints.is_array() || joints.empty()) Fail("{}: 'joints' must be a non-empty list", where);
-    for (size_t k = 0; k < joints.size(); ++k) {
-      const std::string jw = fmt::format("{}.joints[{}]", where, k);
-      const Json& jj = joints[k];
-      if (!jj.is_object()) Fail("{}: must be an object", jw);
-      FingerJoint joint;
-      const std::string type = jj.value("type", "fixed");
-      if (type == "fixed") {
-        joint.type = FingerJoint::Type::kFixed;
-      } else if (type == "revolute") {
-        joint.type = FingerJoint::Type::kRevolute;
-        joint.open_value = ModelNumber(jj, "open_deg", jw, 0, true) * kDeg;
-        joint.closed_value = ModelNumber(jj, "closed_deg", jw, 0, true) * kDeg;
-      } else if (type == "prismatic") {
-        joint.type = FingerJoint::Type::kPrismatic;
-        joint.open_value = ModelNumber(jj, "open", jw, 0, true);
-        joint.closed_value = ModelNumber(jj, "closed", jw, 0, true);
-      } else {
-        Fail("{}: type must be fixed, revolute or prismatic, not '{}'", jw, type);
-      }
-      if (joint.type != FingerJoint::Type::kFixed) {
-        joint.axis = Vector(jj, "axis", jw);
-        if (joint.axis.norm() < 1e-9) Fail("{}: 'axis' must not be zero", jw);
-        joint.axis.normalize();
-      }
-      joint.link_m = jj.contains("link") ? Vector(jj, "link", jw) : Eigen::Vector3d::Zero();
-      joint.radius_m = ModelNumber(jj, "radius", jw, 0.01, false);
-      if (joint.radius_m < 0) Fail("{}: 'radius' must not be negative", jw);
-      finger.joints.push_back(joint);
-    }
-    g.fingers.push_back(std::move(finger));
-  }
+  for (size_t f = 0; f < fingers.size(); ++f)
+    g.fingers.push_back(FingerFromJson(fingers[f], path, f));
   g.max_opening_m = FingertipSpan(g, 0.0, g.default_spread_rad);
   return g;
 }
