@@ -504,6 +504,29 @@ void FoldIntoSteps(const WaypointChecks& c, const std::vector<Sample>& samples,
   }
 }
 
+// Every object and target the program names is in the scene.
+void RequireProgramObjects(const TaskProgram& program, const scene::Scene& scene) {
+  for (const auto& t : program.tasks) {
+    const std::string where =
+        fmt::format("{}: task {} ({} of '{}')", program.source, t.index, t.type, t.object);
+    scene.Require(t.object, where);
+    if (!t.target.empty()) scene.Require(t.target, where);
+  }
+}
+
+std::string ProgramSummary(const RobotModel& model, const TaskProgram& program,
+                           const ProgramSimulationResult& result, size_t waypoints, double t_s) {
+  size_t failed = 0;
+  for (const auto& v : result.steps) failed += v.passed() ? 0 : 1;
+  return result.passed
+             ? fmt::format(
+                   "{}: pass, {} tasks ({} basic tasks, {} waypoints, {:.1f} s) reachable, "
+                   "within limits and collision-free",
+                   model.name, program.tasks.size(), result.steps.size(), waypoints, t_s)
+             : fmt::format("{}: FAIL, {} of {} basic tasks fail; first: {}", model.name, failed,
+                           result.steps.size(), result.failing_step);
+}
+
 }  // namespace
 
 ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
@@ -511,12 +534,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
                                         const TaskProgram& program, const scene::Scene& scene) {
   if (const auto why = options.Check(); !why.empty()) throw Error(why);
   if (const auto why = simulate.Check(); !why.empty()) throw Error(why);
-  for (const auto& t : program.tasks) {
-    const std::string where =
-        fmt::format("{}: task {} ({} of '{}')", program.source, t.index, t.type, t.object);
-    scene.Require(t.object, where);
-    if (!t.target.empty()) scene.Require(t.target, where);
-  }
+  RequireProgramObjects(program, scene);
   ProgramSimulationResult result;
   result.model = model;
   if (model.flange_from_tool.isApprox(Eigen::Isometry3d::Identity())) {
@@ -560,16 +578,7 @@ ProgramSimulationResult SimulateProgram(const ProgramSimOptions& options,
       CheckWaypoints(options, sim, result, samples, path.states(), gripper_ignore, scene);
   FoldIntoSteps(checks, samples, &result);
   result.final_poses = path.states().back();
-  size_t failed = 0;
-  for (const auto& v : result.steps) failed += v.passed() ? 0 : 1;
-  result.summary =
-      result.passed
-          ? fmt::format(
-                "{}: pass, {} tasks ({} basic tasks, {} waypoints, {:.1f} s) reachable, "
-                "within limits and collision-free",
-                model.name, program.tasks.size(), result.steps.size(), samples.size(), path.t())
-          : fmt::format("{}: FAIL, {} of {} basic tasks fail; first: {}", model.name, failed,
-                        result.steps.size(), result.failing_step);
+  result.summary = ProgramSummary(model, program, result, samples.size(), path.t());
   return result;
 }
 

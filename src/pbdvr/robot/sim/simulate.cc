@@ -174,6 +174,87 @@ Eigen::Isometry3d SimulateOptions::WorldFromBase() const {
   return t;
 }
 
+namespace {
+
+// IK for waypoint k at base_from_tool: restarts only for the first waypoint; later ones start
+// from the previous solution `q`, so that a trajectory never jumps to another IK branch
+// between neighbouring waypoints. `retry`: the fallbacks too (they are costly).
+IkResult SolveWaypoint(const SimulateOptions& options, const RobotModel& model,
+                       const Eigen::Isometry3d& base_from_tool, const Eigen::VectorXd& q, size_t k,
+                       bool retry) {
+  IkOptions ik = options.ik;
+  if (k > 0) ik.restarts = 0;
+  IkResult sol =
+      k == 0 ? FirstSolution(model, base_from_tool, ik) : SolveIk(model, base_from_tool, q, ik);
+  if (!sol.converged && retry) {
+    // Damped least squares crawls near a wrist singularity: a longer solve from the same
+    // seed (still no restart, so no jump to another branch).
+    ik.max_iterations *= 10;
+    sol = SolveIk(model, base_from_tool, q, ik);
+  }
+  if (!sol.converged && retry) {
+    // Stuck against a joint limit: the converged solution nearest to the previous one (a
+    // jump, if it is one, fails the joint speed check below).
+    IkResult near = SolveNear(model, base_from_tool, q, options.ik);
+    if (near.converged) sol = std::move(near);
+  }
+  return sol;
+}
+
+void CheckJointLimits(const RobotModel& model, const Eigen::VectorXd& qk, StepVerdict* v) {
+  for (int i = 0; i < model.dof(); ++i) {
+    if (qk[i] < model.joints[static_cast<size_t>(i)].lower - 1e-9 ||
+        qk[i] > model.joints[static_cast<size_t>(i)].upper + 1e-9) {
+      v->within_limits = false;
+      if (v->problem.empty()) v->problem = fmt::format("joint {} beyond its limits", i + 1);
+    }
+  }
+}
+
+// The joint speeds from q to qk in dt against vmax.
+void CheckJointSpeeds(const Eigen::VectorXd& vmax, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& qk, double dt, StepVerdict* v) {
+  const Eigen::VectorXd speed = (qk - q).cwiseAbs() / dt;
+  for (int i = 0; i < static_cast<int>(speed.size()); ++i) {
+    if (speed[i] > vmax[i]) {
+      v->velocity_ok = false;
+      if (v->problem.empty()) {
+        v->problem =
+            fmt::format("joint {} speed {:.2f} above its limit {:.2f}", i + 1, speed[i], vmax[i]);
+      }
+    }
+  }
+}
+
+void CheckSceneCollisions(const SimulateOptions& options, const RobotModel& model,
+                          const Eigen::Isometry3d& world_from_base, const Eigen::VectorXd& qk,
+                          const scene::Scene& scene, StepVerdict* v) {
+  CollisionExemptions ex;
+  if (options.gripper_may_touch_table) {
+    for (const auto& o : scene.objects) {
+      if (o.role == scene::Role::kTable) ex.gripper_ignore.push_back(o.name);
+    }
+  }
+  if (const auto hit =
+          FindArmCollision(model, world_from_base, qk, scene, options.collision_margin_m, ex)) {
+    v->collision_free = false;
+    if (v->problem.empty()) v->problem = *hit;
+  }
+}
+
+std::string SimulationSummary(const RobotModel& model, size_t waypoints,
+                              const SimulationResult& result) {
+  size_t failed = 0;
+  for (const auto& s : result.steps) failed += s.passed() ? 0 : 1;
+  return result.passed
+             ? fmt::format("{}: pass, {} waypoints reachable, within limits and collision-free",
+                           model.name, waypoints)
+             : fmt::format("{}: FAIL, {} of {} waypoints fail; first: {}", model.name, failed,
+                           waypoints, result.failing_step);
+}
+
+}  // namespace
+
 SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotModel& model,
                                     const std::vector<TimedPose>& waypoints,
                                     const scene::Scene* scene) {
@@ -189,26 +270,10 @@ SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotM
     Eigen::Isometry3d world_from_tool = Eigen::Isometry3d::Identity();
     world_from_tool.linear() = w.orientation.value_or(ToolDown()).normalized().toRotationMatrix();
     world_from_tool.translation() = w.position_m;
-    IkOptions ik = options.ik;
-    // Later waypoints start from the previous solution; restarts only for the first one, so
-    // that a trajectory never jumps to another IK branch between neighbouring waypoints.
-    if (k > 0) ik.restarts = 0;
-    IkResult sol = k == 0 ? FirstSolution(model, base_from_world * world_from_tool, ik)
-                          : SolveIk(model, base_from_world * world_from_tool, q, ik);
-    // The fallbacks are costly: only where the previous waypoint was reached.
+    // The fallbacks only where the previous waypoint was reached.
     const bool retry = k > 0 && result.steps.back().reachable;
-    if (!sol.converged && retry) {
-      // Damped least squares crawls near a wrist singularity: a longer solve from the same
-      // seed (still no restart, so no jump to another branch).
-      ik.max_iterations *= 10;
-      sol = SolveIk(model, base_from_world * world_from_tool, q, ik);
-    }
-    if (!sol.converged && retry) {
-      // Stuck against a joint limit: the converged solution nearest to the previous one (a
-      // jump, if it is one, fails the joint speed check below).
-      IkResult near = SolveNear(model, base_from_world * world_from_tool, q, options.ik);
-      if (near.converged) sol = std::move(near);
-    }
+    const IkResult sol =
+        SolveWaypoint(options, model, base_from_world * world_from_tool, q, k, retry);
     StepVerdict v;
     v.index = k;
     v.t_s = w.t_s;
@@ -219,39 +284,14 @@ SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotM
                               sol.orientation_error_rad);
     }
     const Eigen::VectorXd& qk = sol.q;
-    for (int i = 0; i < model.dof(); ++i) {
-      if (qk[i] < model.joints[static_cast<size_t>(i)].lower - 1e-9 ||
-          qk[i] > model.joints[static_cast<size_t>(i)].upper + 1e-9) {
-        v.within_limits = false;
-        if (v.problem.empty()) v.problem = fmt::format("joint {} beyond its limits", i + 1);
-      }
-    }
+    CheckJointLimits(model, qk, &v);
     if (k > 0) {
       const double dt = w.t_s - waypoints[k - 1].t_s;
       if (!(dt > 0)) Fail("simulate: waypoint {} time {} s does not increase", k, w.t_s);
-      const Eigen::VectorXd speed = (qk - q).cwiseAbs() / dt;
-      for (int i = 0; i < model.dof(); ++i) {
-        if (speed[i] > vmax[i]) {
-          v.velocity_ok = false;
-          if (v.problem.empty()) {
-            v.problem = fmt::format("joint {} speed {:.2f} above its limit {:.2f}", i + 1, speed[i],
-                                    vmax[i]);
-          }
-        }
-      }
+      CheckJointSpeeds(vmax, q, qk, dt, &v);
     }
     if (scene && options.check_collisions) {
-      CollisionExemptions ex;
-      if (options.gripper_may_touch_table) {
-        for (const auto& o : scene->objects) {
-          if (o.role == scene::Role::kTable) ex.gripper_ignore.push_back(o.name);
-        }
-      }
-      if (const auto hit = FindArmCollision(model, world_from_base, qk, *scene,
-                                            options.collision_margin_m, ex)) {
-        v.collision_free = false;
-        if (v.problem.empty()) v.problem = *hit;
-      }
+      CheckSceneCollisions(options, model, world_from_base, qk, *scene, &v);
     }
     q = qk;
     result.t_s.push_back(w.t_s);
@@ -262,14 +302,7 @@ SimulationResult SimulateTrajectory(const SimulateOptions& options, const RobotM
     }
     result.steps.push_back(std::move(v));
   }
-  size_t failed = 0;
-  for (const auto& s : result.steps) failed += s.passed() ? 0 : 1;
-  result.summary =
-      result.passed
-          ? fmt::format("{}: pass, {} waypoints reachable, within limits and collision-free",
-                        model.name, waypoints.size())
-          : fmt::format("{}: FAIL, {} of {} waypoints fail; first: {}", model.name, failed,
-                        waypoints.size(), result.failing_step);
+  result.summary = SimulationSummary(model, waypoints.size(), result);
   return result;
 }
 
