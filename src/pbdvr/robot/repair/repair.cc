@@ -376,6 +376,50 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> PlanningBounds(const RepairOptions& 
   return {lo, hi};
 }
 
+// The planned path shortcut over its densified vertices, so that the shortcuts may start and
+// end between the planner's vertices; two more rounds over the densified shortcut path
+// straighten its corners further.
+std::vector<Eigen::Vector3d> ShortcutPlan(const RepairOptions& options, const Checker& check,
+                                          const std::vector<Eigen::Vector3d>& planned,
+                                          const Eigen::VectorXd& q_hint, double margin) {
+  auto dense = [&](const std::vector<Eigen::Vector3d>& path) {
+    return std::max(
+        2, static_cast<int>(std::ceil(PolylineLength(path) / options.resample_step_m)) + 1);
+  };
+  std::vector<Eigen::Vector3d> path =
+      Shortcut(Resample(planned, dense(planned)), check, q_hint, margin, options.check_step_m);
+  for (int round = 0; round < 2; ++round) {
+    path = Shortcut(Resample(path, dense(path)), check, q_hint, margin, options.check_step_m);
+  }
+  return path;
+}
+
+// `repaired` with sec's parameter span replaced by a curve through sec->path_m, tangent to
+// `curve` at both ends.
+nurbs::Curve RefitSection(const RepairOptions& options, const nurbs::Curve& curve,
+                          const nurbs::Curve& repaired, const RepairedSection& sec) {
+  const double length = PolylineLength(sec.path_m);
+  const int p = curve.degree();
+  const int count =
+      std::max(p + 2, static_cast<int>(std::ceil(length / options.resample_step_m)) + 1);
+  nurbs::InterpolationOptions interp;
+  interp.degree = p;
+  interp.use_end_tangents = true;
+  interp.start_tangent = curve.Derivatives(sec.u_start, 1)[1].normalized() * length;
+  interp.end_tangent = curve.Derivatives(sec.u_end, 1)[1].normalized() * length;
+  const nurbs::Curve middle =
+      Remapped(nurbs::Interpolate(interp, Resample(sec.path_m, count)), sec.u_start, sec.u_end);
+  std::vector<nurbs::Curve> pieces;
+  if (sec.u_start > repaired.u_min() + 1e-12) {
+    pieces.push_back(nurbs::SplitCurve(repaired, sec.u_start).first);
+  }
+  pieces.push_back(middle);
+  if (sec.u_end < repaired.u_max() - 1e-12) {
+    pieces.push_back(nurbs::SplitCurve(repaired, sec.u_end).second);
+  }
+  return nurbs::JoinCurves(pieces);
+}
+
 // The planned path of `sec` (of `curve`, section number s), shortcut over its densified
 // vertices and refitted into `repaired`; on success the new curve, else nothing. Up to three
 // attempts, each with twice the plan margin of the one before.
@@ -396,39 +440,8 @@ std::optional<nurbs::Curve> ReplanSection(const RepairOptions& options, const Ch
     const auto planned =
         Plan(options, check, sec->start_m, sec->end_m, box.first, box.second, q_hint, margin, seed);
     if (planned.empty()) continue;
-    // Shortcut over the densified plan, so that the shortcuts may start and end between the
-    // planner's vertices; two more rounds over the densified shortcut path straighten its
-    // corners further.
-    auto dense = [&](const std::vector<Eigen::Vector3d>& path) {
-      return std::max(
-          2, static_cast<int>(std::ceil(PolylineLength(path) / options.resample_step_m)) + 1);
-    };
-    sec->path_m =
-        Shortcut(Resample(planned, dense(planned)), check, q_hint, margin, options.check_step_m);
-    for (int round = 0; round < 2; ++round) {
-      sec->path_m = Shortcut(Resample(sec->path_m, dense(sec->path_m)), check, q_hint, margin,
-                             options.check_step_m);
-    }
-    const double length = PolylineLength(sec->path_m);
-    const int p = curve.degree();
-    const int count =
-        std::max(p + 2, static_cast<int>(std::ceil(length / options.resample_step_m)) + 1);
-    nurbs::InterpolationOptions interp;
-    interp.degree = p;
-    interp.use_end_tangents = true;
-    interp.start_tangent = curve.Derivatives(sec->u_start, 1)[1].normalized() * length;
-    interp.end_tangent = curve.Derivatives(sec->u_end, 1)[1].normalized() * length;
-    const nurbs::Curve middle = Remapped(nurbs::Interpolate(interp, Resample(sec->path_m, count)),
-                                         sec->u_start, sec->u_end);
-    std::vector<nurbs::Curve> pieces;
-    if (sec->u_start > repaired.u_min() + 1e-12) {
-      pieces.push_back(nurbs::SplitCurve(repaired, sec->u_start).first);
-    }
-    pieces.push_back(middle);
-    if (sec->u_end < repaired.u_max() - 1e-12) {
-      pieces.push_back(nurbs::SplitCurve(repaired, sec->u_end).second);
-    }
-    nurbs::Curve candidate = nurbs::JoinCurves(pieces);
+    sec->path_m = ShortcutPlan(options, check, planned, q_hint, margin);
+    nurbs::Curve candidate = RefitSection(options, curve, repaired, *sec);
     const Samples check_new =
         RepairSample(candidate, sec->u_start, sec->u_end, options.check_step_m, check, q_hint,
                      options.clearance_m);
@@ -453,6 +466,49 @@ RepairResult FailedRepair(RepairResult result, const std::string& message,
   return result;
 }
 
+// The result of a repair with nothing to repair: the trajectory as it was.
+RepairResult UnchangedRepair(RepairResult result, const traj::TrajectoryExportOptions& timing,
+                             const nurbs::Curve& curve) {
+  result.status = RepairStatus::kUnchanged;
+  result.trajectory = traj::ExportTrajectory(timing, curve);
+  result.min_clearance_after_m = result.min_clearance_before_m;
+  result.summary =
+      fmt::format("repair: nothing to repair (tool sphere clearance {:.4f} m, arm collision-free)",
+                  result.min_clearance_before_m);
+  return result;
+}
+
+std::string RepairFailureMessage(const RepairOptions& options, const RepairedSection& sec) {
+  return fmt::format(
+      "cannot repair the collision between ({:.3f}, {:.3f}, {:.3f}) and ({:.3f}, "
+      "{:.3f}, {:.3f}) m: RRT-Connect found no collision-free path within {} "
+      "iterations",
+      sec.start_m.x(), sec.start_m.y(), sec.start_m.z(), sec.end_m.x(), sec.end_m.y(),
+      sec.end_m.z(), options.max_planner_iterations);
+}
+
+// The repaired curve's clearance, trajectory and summary.
+void FinishRepair(const RepairOptions& options, const Checker& check, const RobotModel& model,
+                  const traj::TrajectoryExportOptions& timing, RepairResult* result) {
+  result->status = RepairStatus::kRepaired;
+  const nurbs::Curve& repaired = result->curve;
+  const Samples after =
+      RepairSample(repaired, repaired.u_min(), repaired.u_max(), options.check_step_m, check,
+                   model.Home(), options.clearance_m);
+  result->min_clearance_after_m = *std::min_element(after.sphere.begin(), after.sphere.end());
+  result->trajectory = traj::ExportTrajectory(timing, repaired);
+  double replaced = 0, planned = 0;
+  for (const auto& sec : result->sections) {
+    replaced += sec.length_before_m;
+    planned += sec.length_after_m;
+  }
+  result->summary = fmt::format(
+      "repair: {} section(s) replanned ({:.3f} m of path replaced by {:.3f} m); tool sphere "
+      "clearance {:.4f} -> {:.4f} m; {}",
+      result->sections.size(), replaced, planned, result->min_clearance_before_m,
+      result->min_clearance_after_m, result->trajectory.summary());
+}
+
 }  // namespace
 
 RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOptions& simulate,
@@ -473,15 +529,7 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
   std::string failure;
   const auto sections = CollidingSections(options, check, before, pad, &failure);
   if (!failure.empty()) return FailedRepair(std::move(result), failure, timing, curve);
-  if (sections.empty()) {
-    result.status = RepairStatus::kUnchanged;
-    result.trajectory = traj::ExportTrajectory(timing, curve);
-    result.min_clearance_after_m = result.min_clearance_before_m;
-    result.summary = fmt::format(
-        "repair: nothing to repair (tool sphere clearance {:.4f} m, arm collision-free)",
-        result.min_clearance_before_m);
-    return result;
-  }
+  if (sections.empty()) return UnchangedRepair(std::move(result), timing, curve);
 
   const auto box = PlanningBounds(options, before);
   nurbs::Curve repaired = curve;
@@ -495,35 +543,13 @@ RepairResult RepairTrajectory(const RepairOptions& options, const SimulateOption
     sec.length_before_m = curve.ArcLength(sec.u_start, sec.u_end);
     auto candidate = ReplanSection(options, check, curve, repaired, before.q[a], s, box, &sec);
     if (!candidate) {
-      return FailedRepair(
-          std::move(result),
-          fmt::format("cannot repair the collision between ({:.3f}, {:.3f}, {:.3f}) and ({:.3f}, "
-                      "{:.3f}, {:.3f}) m: RRT-Connect found no collision-free path within {} "
-                      "iterations",
-                      sec.start_m.x(), sec.start_m.y(), sec.start_m.z(), sec.end_m.x(),
-                      sec.end_m.y(), sec.end_m.z(), options.max_planner_iterations),
-          timing, curve);
+      return FailedRepair(std::move(result), RepairFailureMessage(options, sec), timing, curve);
     }
     repaired = std::move(*candidate);
     result.sections.push_back(std::move(sec));
   }
-  result.status = RepairStatus::kRepaired;
   result.curve = repaired;
-  const Samples after =
-      RepairSample(repaired, repaired.u_min(), repaired.u_max(), options.check_step_m, check,
-                   model.Home(), options.clearance_m);
-  result.min_clearance_after_m = *std::min_element(after.sphere.begin(), after.sphere.end());
-  result.trajectory = traj::ExportTrajectory(timing, repaired);
-  double replaced = 0, planned = 0;
-  for (const auto& sec : result.sections) {
-    replaced += sec.length_before_m;
-    planned += sec.length_after_m;
-  }
-  result.summary = fmt::format(
-      "repair: {} section(s) replanned ({:.3f} m of path replaced by {:.3f} m); tool sphere "
-      "clearance {:.4f} -> {:.4f} m; {}",
-      result.sections.size(), replaced, planned, result.min_clearance_before_m,
-      result.min_clearance_after_m, result.trajectory.summary());
+  FinishRepair(options, check, model, timing, &result);
   return result;
 }
 
