@@ -59,6 +59,13 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
   cmd->add_flag("--write-failed", st->write_failed, "write plan.json also when the plan fails");
   cmd->add_option("-o,--output", st->out, "plan JSON to write")->required();
   st->Bind(cmd, "mobile");
+  // The flag's old name (hidden): a usage error that names the new one.
+  cmd->add_option_function<std::string>(
+         "--mobile.speed_mps",
+         [](const std::string&) {
+           throw UsageError("--mobile.speed_mps was renamed --mobile.speed_m_s");
+         })
+      ->group("");
   cmd->callback([st, &ctx] {
     st->Resolve();
     if (!st->release_table.empty() && !st->release_region.empty()) {

@@ -91,8 +91,14 @@ TEST(MobileCli, BadInputs) {
               c.Plan(c.d.Path("a.csv"), "blue_cube",
                      {"--release-via", c.d.Path("r.csv"), "--release-table", "altar"}),
               1, "unknown table 'altar'");
-  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--mobile.speed_mps", "3"}), 2,
+  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--mobile.speed_m_s", "3"}), 2,
               "exceeds the nomad200 maximum");
+  // The speed's old name, as a flag or a [mobile] key of a config file, names the new one.
+  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--mobile.speed_mps", "0.2"}), 2,
+              "--mobile.speed_mps was renamed --mobile.speed_m_s");
+  WriteText(c.d.Path("old.toml"), "[mobile]\nspeed_mps = 0.2\n");
+  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--config", c.d.Path("old.toml")}), 1,
+              "[mobile] has no key 'speed_mps' (did you mean 'speed_m_s'?)");
 }
 
 TEST(MobileCli, UnreachableObjectNamesStep6) {

@@ -1,5 +1,6 @@
 #include "pbdvr/core/options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -31,6 +32,39 @@ double ParseDouble(const std::string& s, std::string_view key, std::string_view 
     Fail("{}: option '{}': '{}' is not a finite number", source, key, s);
   }
   return v;
+}
+
+// Levenshtein distance: insertions, deletions and substitutions of one character.
+size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the key of `section` at most two edits from `name` (a typo or a
+// renamed key such as speed_mps -> speed_m_s), else empty.
+std::string DidYouMean(const std::vector<OptionRegistry::Field>& fields, const std::string& section,
+                       std::string_view name) {
+  std::string best;
+  size_t best_distance = 3;
+  for (const auto& f : fields) {
+    if (f.key.compare(0, section.size() + 1, section + ".") != 0) continue;
+    const std::string candidate = f.key.substr(section.size() + 1);
+    if (const size_t d = EditDistance(name, candidate); d < best_distance) {
+      best = candidate;
+      best_distance = d;
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
 std::string Quote(const std::string& s) {
@@ -183,7 +217,10 @@ void OptionRegistry::ApplyTomlText(std::string_view text, std::string_view sourc
     for (const auto& [name_key, value] : *table) {
       const std::string key = section + "." + std::string(name_key.str());
       const Field* f = Find(key);
-      if (!f) Fail("{}: [{}] has no key '{}'", source, section, name_key.str());
+      if (!f) {
+        Fail("{}: [{}] has no key '{}'{}", source, section, name_key.str(),
+             DidYouMean(fields_, section, name_key.str()));
+      }
       std::string text_value;
       if (auto s = value.as_string()) {
         text_value = s->get();

@@ -10,9 +10,28 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/robot/arm/kinematics.h"
+#include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
 namespace {
+
+// A base file with the speed's old key name: the error names the new one.
+TEST(MobileBase, OldSpeedKeyNamesTheNewOne) {
+  testing::TempDir d;
+  std::string text =
+      testing::ReadText(std::string(PBDVR_SOURCE_DIR) + "/datasets/robots/nomad200.json");
+  const std::string key = "\"max_speed_m_s\"";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "\"max_speed_mps\"");
+  testing::WriteText(d.Path("old.json"), text);
+  try {
+    LoadMobileBase(d.Path("old.json"));
+    ADD_FAILURE() << "the old key was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              d.Path("old.json") + ": 'max_speed_mps' was renamed 'max_speed_m_s'");
+  }
+}
 
 TEST(MobileBase, LoadsNomad200) {
   const MobileBaseModel base = LoadMobileBase("nomad200");

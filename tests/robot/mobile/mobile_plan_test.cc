@@ -72,9 +72,9 @@ TEST(MobilePlan, StraightViaPathIsTheLine) {
     EXPECT_NEAR(p.pose.y_m, 1.0, 1e-9);
     EXPECT_NEAR(p.pose.x_m, 0.5 + 0.05 * k, 1e-6);
     EXPECT_NEAR(p.pose.yaw_rad, 0.0, 1e-9);
-    EXPECT_NEAR(p.t_s, 0.05 * k / o.speed_mps, 1e-6);
+    EXPECT_NEAR(p.t_s, 0.05 * k / o.speed_m_s, 1e-6);
   }
-  EXPECT_NEAR(nav.duration_s, 2.0 / o.speed_mps, 1e-6);
+  EXPECT_NEAR(nav.duration_s, 2.0 / o.speed_m_s, 1e-6);
 }
 
 TEST(MobilePlan, ResamplePolylineEqualGaps) {
@@ -105,7 +105,7 @@ std::vector<double> ExpectConstantSpeed(const NavigationPlan& nav, const MobileP
     }
     steps.push_back(d);
     EXPECT_LE(d, o.sample_spacing_m + 1e-9) << k;
-    EXPECT_NEAR(d / dt, o.speed_mps, 1e-6) << k;
+    EXPECT_NEAR(d / dt, o.speed_m_s, 1e-6) << k;
     EXPECT_LE(std::abs(b.pose.yaw_rad - a.pose.yaw_rad) / dt, o.turn_rate_radps * (1 + 1e-6)) << k;
   }
   EXPECT_GT(steps.size(), 10u);
@@ -301,9 +301,9 @@ TEST(MobilePlan, BadInputThrowsNamingTheCause) {
   in.release_table = "no_such_table";
   EXPECT_THROW(PlanMobileManipulation(MobilePlanOptions{}, in), Error);
   MobilePlanOptions fast;
-  fast.speed_mps = 2.0;  // the Nomad does 0.5 m/s
+  fast.speed_m_s = 2.0;  // the Nomad does 0.5 m/s
   const std::string why = CheckSpeedsForBase(fast, TwoRoomsInput().base);
-  EXPECT_NE(why.find("mobile.speed_mps 2 exceeds the"), std::string::npos) << why;
+  EXPECT_NE(why.find("mobile.speed_m_s 2 exceeds the"), std::string::npos) << why;
   EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { PlanMobileManipulation(fast, TwoRoomsInput()); }),
             why);
   EXPECT_EQ(CheckSpeedsForBase(MobilePlanOptions{}, TwoRoomsInput().base), "");

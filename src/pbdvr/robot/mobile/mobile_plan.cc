@@ -132,7 +132,7 @@ WorkPose FindWorkPose(const MobilePlanOptions& o, const FloorMap& map, const Mob
 }  // namespace
 
 std::string MobilePlanOptions::Check() const {
-  if (!(speed_mps > 0)) return "mobile.speed_mps must be positive";
+  if (!(speed_m_s > 0)) return "mobile.speed_m_s must be positive";
   if (!(turn_rate_radps > 0)) return "mobile.turn_rate_radps must be positive";
   if (!(sample_spacing_m > 0)) return "mobile.sample_spacing_m must be positive";
   if (!(clearance_margin_m >= 0)) return "mobile.clearance_margin_m must not be negative";
@@ -152,7 +152,7 @@ std::string MobilePlanOptions::Check() const {
 }
 
 void MobilePlanOptions::Describe(OptionRegistry& r, std::string_view s) {
-  r.Add(s, "speed_mps", &speed_mps, "constant base speed along the path, m/s");
+  r.Add(s, "speed_m_s", &speed_m_s, "constant base speed along the path, m/s");
   r.Add(s, "turn_rate_radps", &turn_rate_radps, "constant turn rate for turns on the spot, rad/s");
   r.Add(s, "sample_spacing_m", &sample_spacing_m, "arc length between base poses, m");
   r.Add(s, "clearance_margin_m", &clearance_margin_m,
@@ -286,7 +286,7 @@ ReplanResult ReplanFineSection(const MobilePlanOptions& o, const FloorMap& map,
   // Arcs the base drives without stopping: speed over the turn rate, with 10% to spare for
   // the finite-difference headings of the sampled path.
   rq.turning_radius_m =
-      o.turning_radius_m > 0 ? o.turning_radius_m : 1.1 * o.speed_mps / o.turn_rate_radps;
+      o.turning_radius_m > 0 ? o.turning_radius_m : 1.1 * o.speed_m_s / o.turn_rate_radps;
   rq.state_space = o.state_space;
   rq.planner = o.planner;
   rq.max_planner_iterations = o.max_planner_iterations;
@@ -388,7 +388,7 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
   double t = t0_s;
   double current_yaw = start_yaw_rad ? *start_yaw_rad : yaw.front();
   nav->poses.push_back({t, {samples[0].x(), samples[0].y(), current_yaw}});
-  const double dt = o.sample_spacing_m / o.speed_mps;  // nominal step
+  const double dt = o.sample_spacing_m / o.speed_m_s;  // nominal step
   const double turn_step = o.turn_rate_radps * dt;
   current_yaw =
       TurnOnSpot(samples[0], current_yaw, yaw[0], o.turn_rate_radps, turn_step, &t, &nav->poses);
@@ -400,7 +400,7 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
       // A bend sharper than the turn rate allows while driving (a Reeds-Shepp cusp, a sharp
       // via point): the synchronous drive stops and turns on the spot.
       const double prev = nav->poses.back().pose.yaw_rad;
-      const double dt_k = (samples[k] - samples[k - 1]).norm() / o.speed_mps;
+      const double dt_k = (samples[k] - samples[k - 1]).norm() / o.speed_m_s;
       if (std::abs(yaw[k] + offset_k - prev) > o.turn_rate_radps * dt_k * (1 + 1e-9)) {
         const double reached = TurnOnSpot(samples[k - 1], prev, yaw[k] + offset_k,
                                           o.turn_rate_radps, turn_step, &t, &nav->poses);
@@ -437,7 +437,7 @@ void SummariseNavigation(const MobilePlanOptions& o, const MobileBaseModel& base
   if (nav->collision_free) {
     nav->message = fmt::format(
         "{:.2f} m in {:.1f} s at {} m/s, {} section(s) replanned, {} stop(s) to turn",
-        nav->path_length_m, nav->duration_s, o.speed_mps, nav->replanned.size(), nav->stops);
+        nav->path_length_m, nav->duration_s, o.speed_m_s, nav->replanned.size(), nav->stops);
   }
 }
 
@@ -479,9 +479,9 @@ struct PlanPlaces {
 }  // namespace
 
 std::string CheckSpeedsForBase(const MobilePlanOptions& o, const MobileBaseModel& base) {
-  if (o.speed_mps > base.max_speed_mps) {
-    return fmt::format("mobile.speed_mps {} exceeds the {} maximum of {} m/s", o.speed_mps,
-                       base.name, base.max_speed_mps);
+  if (o.speed_m_s > base.max_speed_m_s) {
+    return fmt::format("mobile.speed_m_s {} exceeds the {} maximum of {} m/s", o.speed_m_s,
+                       base.name, base.max_speed_m_s);
   }
   if (o.turn_rate_radps > base.max_turn_rate_radps) {
     return fmt::format("mobile.turn_rate_radps {} exceeds the {} maximum of {} rad/s",

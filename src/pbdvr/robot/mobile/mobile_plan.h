@@ -28,7 +28,7 @@ class OptionRegistry;
 namespace pbdvr::robot {
 
 struct MobilePlanOptions {
-  double speed_mps = 0.25;           // constant base speed along the path (<= base maximum)
+  double speed_m_s = 0.25;           // constant base speed along the path (<= base maximum)
   double turn_rate_radps = 0.75;     // largest turn rate; turns on the spot run at it (<= maximum)
   double sample_spacing_m = 0.05;    // arc length between consecutive base poses
   double clearance_margin_m = 0.05;  // the footprint disk grown by this must clear the map
