@@ -42,6 +42,13 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
+[[noreturn]] void NotAChoice(const std::string& key, const std::string& value,
+                             const std::vector<std::string>& choices) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
+  Fail("option '{}': '{}' is not one of {}", key, value, list);
+}
+
 }  // namespace
 
 OptionRegistry::Field& OptionRegistry::NewField(std::string_view section, std::string_view name,
@@ -131,11 +138,28 @@ void OptionRegistry::AddChoice(std::string_view section, std::string_view name, 
         return;
       }
     }
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
-    Fail("option '{}': '{}' is not one of {}", key, s, list);
+    NotAChoice(key, s, choices);
   };
   f.get = [field] { return Quote(*field); };
+  f.default_text = f.get();
+}
+
+void OptionRegistry::AddChoiceField(std::string_view section, std::string_view name,
+                                    std::vector<std::string> choices,
+                                    std::function<void(size_t)> set,
+                                    std::function<std::string()> current, std::string help) {
+  Field& f = NewField(section, name, "choice", std::move(help));
+  f.choices = choices;
+  f.set = [set = std::move(set), choices, key = f.key](const std::string& s) {
+    for (size_t i = 0; i < choices.size(); ++i) {
+      if (choices[i] == s) {
+        set(i);
+        return;
+      }
+    }
+    NotAChoice(key, s, choices);
+  };
+  f.get = [current = std::move(current)] { return Quote(current()); };
   f.default_text = f.get();
 }
 

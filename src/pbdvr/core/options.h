@@ -7,12 +7,20 @@
 //     r.Add(section, "states", &num_states, "number of hidden states Q");
 //   }
 //
+// A choice is an enum with a name table and a ToString (enum_names.h): flags, files, --help and
+// the resolved config see the names, the code compares enumerators:
+//
+//     r.AddEnum(section, "mode", &mode, kSelectionModeNames, "HMM observations");
+//
 // Precedence: defaults < TOML file(s) < command-line flags.
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pbdvr {
@@ -38,6 +46,22 @@ class OptionRegistry {
   void Add(std::string_view section, std::string_view name, std::string* field, std::string help);
   void AddChoice(std::string_view section, std::string_view name, std::string* field,
                  std::vector<std::string> choices, std::string help);
+  // A choice held as an enum: `names` (in --help's order) are the accepted values, exactly as
+  // AddChoice's strings (same type "choice", same error "option 'key': 'x' is not one of a|b").
+  // `names` must outlive the registry (a constexpr table); it may leave out enumerators that
+  // only the C++ API offers. The value is shown as ToString(*field) (found next to the enum),
+  // so such an enumerator still shows its name in the resolved config.
+  template <class E>
+  void AddEnum(std::string_view section, std::string_view name, E* field,
+               std::type_identity_t<std::span<const std::pair<E, std::string_view>>> names,
+               std::string help) {
+    static_assert(std::is_enum_v<E>);
+    std::vector<std::string> choices;
+    for (const auto& entry : names) choices.emplace_back(entry.second);
+    AddChoiceField(
+        section, name, std::move(choices), [field, names](size_t i) { *field = names[i].first; },
+        [field] { return std::string(ToString(*field)); }, std::move(help));
+  }
   // A short flag name for an existing key: `--threshold` for `cluster.threshold`.
   void Alias(std::string_view key, std::string_view alias);
 
@@ -56,6 +80,10 @@ class OptionRegistry {
  private:
   Field& NewField(std::string_view section, std::string_view name, std::string type,
                   std::string help);
+  // A choice among `choices`: set(i) stores choice i, current() names the stored value.
+  void AddChoiceField(std::string_view section, std::string_view name,
+                      std::vector<std::string> choices, std::function<void(size_t)> set,
+                      std::function<std::string()> current, std::string help);
   std::vector<Field> fields_;
 };
 
