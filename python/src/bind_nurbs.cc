@@ -104,18 +104,27 @@ py::dict FitBinding(const py::object& demos, const std::string& method, int degr
   nurbs::LeastSquaresOptions lo;
   lo.degree = degree;
   lo.num_control_points = control_points;
-  lo.parameterization = parameterization;
+  lo.parameterization =
+      ChoiceArg(parameterization, nurbs::kParameterizationNames,
+                lsq ? "least-squares parameterization must be chord, centripetal or uniform"
+                    : "error-bounded fit parameterization must be chord, centripetal or uniform");
   lo.parameter_correction_iterations = parameter_correction;
-  lo.knot_placement = knot_placement;
+  if (lsq) {  // the error-bounded fit has no knot placement
+    lo.knot_placement = ChoiceArg(knot_placement, nurbs::kKnotPlacementNames,
+                                  "knot placement must be centered or piegl");
+  }
   nurbs::ErrorBoundOptions eo;
   eo.degree = degree;
   eo.tolerance_m = tolerance;
-  eo.parameterization = parameterization;
+  eo.parameterization = lo.parameterization;
   RequireValid(lsq ? lo.Check() : eo.Check());
+  const nurbs::PointOrder point_order =
+      ChoiceArg(order, nurbs::kPointOrderNames,
+                fmt::format("unknown point order '{}' (distance or arclength)", order));
   nurbs::FitResult r;
   {
     py::gil_scoped_release release;
-    const nurbs::OrderedPoints pts = nurbs::OrderDemonstrationPoints(in, order);
+    const nurbs::OrderedPoints pts = nurbs::OrderDemonstrationPoints(in, point_order);
     r = lsq ? nurbs::FitLeastSquares(lo, pts.points, pts.params)
             : nurbs::FitWithinErrorBound(eo, pts.points, pts.params);
   }
@@ -234,7 +243,9 @@ void BindNurbs(py::module_& m) {
          const py::object& start_tangent, const py::object& end_tangent) {
         nurbs::InterpolationOptions o;
         o.degree = degree;
-        o.parameterization = parameterization;
+        o.parameterization =
+            ChoiceArg(parameterization, nurbs::kParameterizationNames,
+                      "interpolation parameterization must be chord or centripetal");
         if (!start_tangent.is_none() || !end_tangent.is_none()) {
           if (start_tangent.is_none() || end_tangent.is_none()) {
             throw UsageError("give both start_tangent and end_tangent, or neither");

@@ -154,7 +154,7 @@ void BindTraj(py::module_& m) {
       "distance_matrix",
       [](const py::object& paths, const std::string& metric) {
         DistanceOptions o;
-        o.metric = metric;
+        o.metric = ChoiceArg(metric, kDistanceMetricNames, "distance metric must be mean or dtw");
         RequireValid(o.Check());
         const auto p = ToPaths(paths);
         Eigen::MatrixXd d;

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 
@@ -54,6 +55,14 @@ py::array OutPose(const Eigen::Isometry3d& pose);  // 4 x 4
 void ApplyOptions(OptionRegistry& registry, const py::handle& options);
 // Raises pbdvr.UsageError when `why` is not empty (an Options::Check() result).
 void RequireValid(const std::string& why);
+// A choice given by name to a binding that takes it as an argument: the enumerator named
+// `text` in `names`, else pbdvr.UsageError(`why`) (the message Check() gave for the text when
+// the option was a string).
+template <class Table>
+auto ChoiceArg(const std::string& text, const Table& names, const std::string& why) {
+  if (const auto value = FromName(text, names)) return *value;
+  throw UsageError(why);
+}
 // The fields of a registry as a list of dicts (key, type, default, help, choices, aliases).
 py::list DescribeRegistry(const OptionRegistry& registry);
 

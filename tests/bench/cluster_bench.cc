@@ -86,7 +86,7 @@ void BM_DtwMatrix150x200(benchmark::State& state) {
   Threads(state);
   std::vector<traj::Path3> paths(Paths1500().begin(), Paths1500().begin() + 150);
   traj::DistanceOptions o;
-  o.metric = "dtw";
+  o.metric = traj::DistanceMetric::kDtw;
   for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix(o, paths));
   SetDefaultThreads(0);
 }

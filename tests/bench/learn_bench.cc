@@ -70,7 +70,7 @@ void BM_DtwMatrixExp4(benchmark::State& state) {
   std::vector<traj::Path3> paths;
   for (const auto& d : Exp4()) paths.push_back(d.position_m);
   traj::DistanceOptions o;
-  o.metric = "dtw";
+  o.metric = traj::DistanceMetric::kDtw;
   for (auto _ : state) benchmark::DoNotOptimize(traj::DistanceMatrix(o, paths));
 }
 
@@ -88,12 +88,13 @@ void BM_Selection(benchmark::State& state) {
   const auto& demos = Input(static_cast<int>(state.range(0)));
   const auto clusters = traj::RunClusterStage({}, demos);
   traj::SelectionOptions o;
-  o.mode = state.range(1) == 0 ? "thesis" : state.range(1) == 1 ? "discrete" : "continuous";
+  o.mode = static_cast<traj::SelectionMode>(state.range(1));  // thesis, discrete, continuous
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         traj::SelectConsistent(o, {}, clusters.equalized, clusters.clustering.labels));
   }
-  state.SetLabel((state.range(0) ? "1000x500 " : "ch4-exp4 ") + o.mode);
+  state.SetLabel((state.range(0) ? "1000x500 " : "ch4-exp4 ") +
+                 std::string(traj::ToString(o.mode)));
 }
 
 // STFT + k-means VQ (three codebooks of L = 64); range(1): threads (1, or 0 = every core).

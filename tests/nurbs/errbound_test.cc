@@ -199,7 +199,7 @@ TEST(KnotRemoval, SameAsRescanFromThePolyline) {
   for (Shape shape : {Shape::kWave, Shape::kHelix, Shape::kFigureEight}) {
     for (double tol : {0.001, 0.004, 0.02}) {
       const Points pts = MakePath(shape, 200, 0.002, 7);
-      const std::vector<double> u = ParameterizePoints(pts, "chord");
+      const std::vector<double> u = ParameterizePoints(pts, Parameterization::kChord);
       std::vector<double> knots = {0.0, 0.0};
       knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
       knots.insert(knots.end(), {1.0, 1.0});
@@ -246,7 +246,7 @@ TEST(KnotRemoval, SameAsRescanOnCubicsWithMultipleKnots) {
 // Several demonstrations: groups of points share one parameter.
 TEST(KnotRemoval, SameAsRescanWithRepeatedParameters) {
   const Points line = MakePath(Shape::kWave, 60, 0.0, 1);
-  std::vector<double> u = ParameterizePoints(line, "chord");
+  std::vector<double> u = ParameterizePoints(line, Parameterization::kChord);
   std::vector<double> knots = {0.0, 0.0};
   knots.insert(knots.end(), u.begin() + 1, u.end() - 1);
   knots.insert(knots.end(), {1.0, 1.0});
@@ -292,7 +292,7 @@ TEST(KnotRemoval, SameAsRescanOnDegenerateInputs) {
   for (int count : {2, 3, 4, 5}) {  // a straight segment: every interior knot removable
     Points pts;
     for (int i = 0; i < count; ++i) pts.push_back({0.1 * i, 0.05 * i, -0.02 * i});
-    const std::vector<double> u = ParameterizePoints(pts, "chord");
+    const std::vector<double> u = ParameterizePoints(pts, Parameterization::kChord);
     SCOPED_TRACE(::testing::Message() << "segment of " << count << " points");
     const Curve line = PolylineAt(pts, u);
     for (double tol : {0.0, 1e-9, 0.01}) ExpectRemovalAsRescan(line, u, tol);
@@ -302,13 +302,13 @@ TEST(KnotRemoval, SameAsRescanOnDegenerateInputs) {
   {  // repeated points: knots of multiplicity 2 and zero-length spans (uniform parameters)
     const Points pts = {{0, 0, 0},     {0.1, 0, 0},   {0.1, 0, 0},
                         {0.2, 0.1, 0}, {0.2, 0.1, 0}, {0.3, 0, 0}};
-    const std::vector<double> u = ParameterizePoints(pts, "uniform");
+    const std::vector<double> u = ParameterizePoints(pts, Parameterization::kUniform);
     SCOPED_TRACE("repeated points");
     for (double tol : {0.0, 0.01, 0.1}) ExpectRemovalAsRescan(PolylineAt(pts, u), u, tol);
   }
   {  // closed: the polyline ends where it starts
     Points pts = MakePath(Shape::kCircle, 9, 0.0, 1);
-    const std::vector<double> u = ParameterizePoints(pts, "chord");
+    const std::vector<double> u = ParameterizePoints(pts, Parameterization::kChord);
     SCOPED_TRACE("closed");
     for (double tol : {0.0, 0.01, 1.0}) ExpectRemovalAsRescan(PolylineAt(pts, u), u, tol);
   }

@@ -33,19 +33,19 @@ Points NoisyPath(int count, uint64_t seed, double noise = 0.003) {
 
 TEST(Parameterize, ChordAndCentripetal) {
   const Points pts = {{0, 0, 0}, {1, 0, 0}, {1, 4, 0}, {1, 4, 4}};
-  const auto chord = ParameterizePoints(pts, "chord");
+  const auto chord = ParameterizePoints(pts, Parameterization::kChord);
   EXPECT_DOUBLE_EQ(chord[1], 1.0 / 9);
   EXPECT_DOUBLE_EQ(chord[2], 5.0 / 9);
   EXPECT_DOUBLE_EQ(chord[3], 1.0);
-  const auto cen = ParameterizePoints(pts, "centripetal");
+  const auto cen = ParameterizePoints(pts, Parameterization::kCentripetal);
   EXPECT_DOUBLE_EQ(cen[1], 1.0 / 5);
   EXPECT_DOUBLE_EQ(cen[2], 3.0 / 5);
-  EXPECT_THROW(ParameterizePoints({{1, 1, 1}, {1, 1, 1}}, "chord"), Error);
+  EXPECT_THROW(ParameterizePoints({{1, 1, 1}, {1, 1, 1}}, Parameterization::kChord), Error);
 }
 
 TEST(Interpolate, PassesThroughItsPoints) {
   const Points pts = NoisyPath(12, 3, 0.01);
-  for (std::string param : {"chord", "centripetal"}) {
+  for (Parameterization param : {Parameterization::kChord, Parameterization::kCentripetal}) {
     for (int p : {1, 2, 3, 5}) {
       InterpolationOptions o;
       o.degree = p;
@@ -53,7 +53,8 @@ TEST(Interpolate, PassesThroughItsPoints) {
       const Curve c = Interpolate(o, pts);
       const auto u = ParameterizePoints(pts, param);
       for (size_t k = 0; k < pts.size(); ++k) {
-        EXPECT_LT((c.Evaluate(u[k]) - pts[k]).norm(), 1e-12) << param << " p=" << p << " k=" << k;
+        EXPECT_LT((c.Evaluate(u[k]) - pts[k]).norm(), 1e-12)
+            << ToString(param) << " p=" << p << " k=" << k;
       }
     }
   }
@@ -69,7 +70,7 @@ TEST(Interpolate, EndTangentsAreMatched) {
   EXPECT_EQ(c.num_control_points(), 8);
   EXPECT_LT((c.Derivatives(0, 1)[1] - o.start_tangent).norm(), 1e-11);
   EXPECT_LT((c.Derivatives(1, 1)[1] - o.end_tangent).norm(), 1e-11);
-  const auto u = ParameterizePoints(pts, "chord");
+  const auto u = ParameterizePoints(pts, Parameterization::kChord);
   for (size_t k = 0; k < pts.size(); ++k) EXPECT_LT((c.Evaluate(u[k]) - pts[k]).norm(), 1e-12);
 }
 
@@ -101,7 +102,7 @@ TEST(LeastSquaresKnots, Eq969Table) {
 }
 
 TEST(LeastSquares, RecoversACurveOfTheSameDegreeAndKnots) {
-  for (std::string placement : {"centered", "piegl"}) {
+  for (KnotPlacement placement : {KnotPlacement::kCentered, KnotPlacement::kPiegl}) {
     for (int p : {2, 3, 4}) {
       Rng rng(p);
       std::vector<double> u(60);
@@ -109,8 +110,9 @@ TEST(LeastSquares, RecoversACurveOfTheSameDegreeAndKnots) {
       std::sort(u.begin(), u.end());
       u.front() = 0.0, u.back() = 1.0;
       const int count = 9;
-      const auto knots = placement == "piegl" ? LeastSquaresKnots(u, p, count)
-                                              : CenteredLeastSquaresKnots(u, p, count);
+      const auto knots = placement == KnotPlacement::kPiegl
+                             ? LeastSquaresKnots(u, p, count)
+                             : CenteredLeastSquaresKnots(u, p, count);
       Rng prng(100 + p);
       Points ctrl;
       for (int i = 0; i < count; ++i) ctrl.push_back(prng.UniformVector3(0.0, 1.0));
@@ -124,7 +126,8 @@ TEST(LeastSquares, RecoversACurveOfTheSameDegreeAndKnots) {
       const FitResult r = FitLeastSquares(o, pts, u);
       ASSERT_EQ(r.curve.num_control_points(), count);
       for (int i = 0; i < count; ++i) {
-        EXPECT_LT((r.curve.control_points()[i] - ctrl[i]).norm(), 1e-10) << placement << p << i;
+        EXPECT_LT((r.curve.control_points()[i] - ctrl[i]).norm(), 1e-10)
+            << ToString(placement) << p << i;
         EXPECT_NEAR(r.curve.knots()[i], knots[i], 1e-15);
       }
       EXPECT_LT(r.max_error_m, 1e-10);
@@ -138,7 +141,7 @@ TEST(LeastSquares, MatchesADenseReferenceSolve) {
   o.num_control_points = 14;
   const FitResult r = FitLeastSquares(o, pts);
   // Reference: the overdetermined system N P = R solved by QR (no normal equations).
-  const auto u = ParameterizePoints(pts, "chord");
+  const auto u = ParameterizePoints(pts, Parameterization::kChord);
   const auto& knots = r.curve.knots();
   const int n = 13, p = 3, m = 199;
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m - 1, n - 1);
@@ -182,7 +185,7 @@ TEST(LeastSquares, ParameterCorrectionDoesNotIncreaseTheError) {
   const Points pts = NoisyPath(80, 21, 0.0);
   LeastSquaresOptions o;
   o.num_control_points = 6;
-  o.parameterization = "uniform";
+  o.parameterization = Parameterization::kUniform;
   const FitResult plain = FitLeastSquares(o, pts);
   o.parameter_correction_iterations = 5;
   const FitResult corrected = FitLeastSquares(o, pts);
@@ -322,7 +325,8 @@ TEST(DemoFit, RequiresItsSizeAndFitsAStraightSegment) {
   for (int i = 0; i <= 40; ++i) demos[0].push_back(Point(0.4, 0.2, 0.1) * (i / 40.0));
   for (int i = 0; i <= 25; ++i) demos[1].push_back(Point(0.4, 0.2, 0.1) * (i / 25.0));
   DemoFitOptions o;
-  EXPECT_EQ(o.order, "distance");  // the thesis's order (learn's stage defaults to arclength)
+  EXPECT_EQ(o.order,
+            PointOrder::kDistance);  // the thesis's order (learn's stage defaults to arclength)
   EXPECT_EQ(o.Check(), "--method lsq needs --control-points N");
   EXPECT_THROW(FitDemonstrations(o, demos), Error);
   o.lsq.num_control_points = 6;
@@ -336,7 +340,7 @@ TEST(DemoFit, RequiresItsSizeAndFitsAStraightSegment) {
     EXPECT_EQ(lsq.curve.control_points()[i], by_hand.curve.control_points()[i]);
   }
 
-  o.method = "errbound";
+  o.method = DemoFitMethod::kErrorBound;
   EXPECT_NE(o.Check(), "");  // no tolerance given
   o.tolerance_m = 0.001;
   o.lsq.degree = 2;

@@ -55,7 +55,7 @@ TEST(CurveJson, ErrorsNameTheKey) {
 
 TEST(DemoPoints, DistanceOrderSortsByDistanceFromTheStart) {
   const Points demo = {{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {3, 0, 0}};
-  const auto o = OrderDemonstrationPoints({demo}, "distance");
+  const auto o = OrderDemonstrationPoints({demo}, PointOrder::kDistance);
   ASSERT_EQ(o.points.size(), 4u);
   EXPECT_TRUE(o.params.empty());
   for (int i = 0; i < 4; ++i) EXPECT_EQ(o.points[i].x(), i);
@@ -65,7 +65,7 @@ TEST(DemoPoints, ArcLengthOrderHandlesPathsThatComeBack) {
   // A path out and back: by distance the return leg would interleave with the way out.
   const Points a = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   const Points b = {{0, 0, 0.1}, {1, 0, 0.1}, {1, 1, 0.1}, {0, 1, 0.1}};
-  const auto o = OrderDemonstrationPoints({a, b}, "arclength");
+  const auto o = OrderDemonstrationPoints({a, b}, PointOrder::kArcLength);
   ASSERT_EQ(o.points.size(), 10u);
   ASSERT_EQ(o.params.size(), 10u);
   EXPECT_EQ(o.params.front(), 0.0);
@@ -73,10 +73,12 @@ TEST(DemoPoints, ArcLengthOrderHandlesPathsThatComeBack) {
   EXPECT_TRUE(std::is_sorted(o.params.begin(), o.params.end()));
   EXPECT_NEAR(o.points.front().z(), 0.05, 1e-15);  // mean of the starts
   EXPECT_NEAR(o.points.back().y(), 1.0, 1e-15);
-  EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { OrderDemonstrationPoints({a}, "time"); }),
-            "unknown point order 'time' (distance or arclength)");
-  EXPECT_THROW(OrderDemonstrationPoints({}, "distance"), Error);
-  EXPECT_THROW(OrderDemonstrationPoints({Points{{1, 1, 1}, {1, 1, 1}}}, "arclength"), Error);
+  EXPECT_EQ(pbdvr::testing::LibraryErrorOf(
+                [&] { OrderDemonstrationPoints({a}, static_cast<PointOrder>(5)); }),
+            "unknown point order 5 (distance or arclength)");
+  EXPECT_THROW(OrderDemonstrationPoints({}, PointOrder::kDistance), Error);
+  EXPECT_THROW(OrderDemonstrationPoints({Points{{1, 1, 1}, {1, 1, 1}}}, PointOrder::kArcLength),
+               Error);
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ TEST(Equalize, ArcLengthSpacesSamplesUniformly) {
   for (int i = 0; i < 6; ++i) p.row(i) << s[i], 2.0 * s[i], 0.0;
   std::vector<Eigen::MatrixXd> demos{p, Ramp(5) * 0.1};
   EqualizeOptions opt;
-  opt.method = "arclength";
+  opt.method = EqualizeMethod::kArcLength;
   const EqualizeResult r = Equalize(opt, demos);
   ASSERT_EQ(r.length, 5);
   EXPECT_TRUE(r.kept_indices.empty());
@@ -85,7 +85,7 @@ TEST(Equalize, IdenticalAndStationaryDemos) {
   EXPECT_EQ(r.status, EqualizeStatus::kUnchanged);
   EXPECT_EQ(r.demos[0], same[0]);
   EqualizeOptions arc;
-  arc.method = "arclength";
+  arc.method = EqualizeMethod::kArcLength;
   std::vector<Eigen::MatrixXd> still{Eigen::MatrixXd::Ones(8, 3), Eigen::MatrixXd::Ones(5, 3)};
   const EqualizeResult s = Equalize(arc, still);
   EXPECT_EQ(s.demos[0], Eigen::MatrixXd::Ones(5, 3));
@@ -93,7 +93,7 @@ TEST(Equalize, IdenticalAndStationaryDemos) {
 
 TEST(Equalize, NoneRequiresEqualLengths) {
   EqualizeOptions opt;
-  opt.method = "none";
+  opt.method = EqualizeMethod::kNone;
   EXPECT_EQ(Equalize(opt, {Ramp(7), Ramp(7)}).demos[1], Ramp(7));
   EXPECT_THROW(Equalize(opt, {Ramp(7), Ramp(8)}), Error);
 }
@@ -108,7 +108,7 @@ TEST(Equalize, BadInput) {
   EXPECT_THROW(Equalize(opt, {Ramp(5), nan}), Error);
   opt.target_length = 9;
   EXPECT_THROW(Equalize(opt, {Ramp(5), Ramp(8)}), Error);
-  opt.method = "bogus";
+  opt.method = static_cast<EqualizeMethod>(9);  // no such method
   EXPECT_FALSE(opt.Check().empty());
 }
 

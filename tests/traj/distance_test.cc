@@ -81,7 +81,7 @@ TEST(DistanceMatrix, SymmetricWithZeroDiagonal) {
   Rng rng(7);
   std::vector<Path3> paths;
   for (int i = 0; i < 5; ++i) paths.push_back(RandomPath(rng, 9));
-  for (const std::string metric : {"mean", "dtw"}) {
+  for (const DistanceMetric metric : {DistanceMetric::kMean, DistanceMetric::kDtw}) {
     DistanceOptions o;
     o.metric = metric;
     const Eigen::MatrixXd d = DistanceMatrix(o, paths);
@@ -97,7 +97,7 @@ TEST(DistanceMatrix, SymmetricWithZeroDiagonal) {
     }
   }
   DistanceOptions bad;
-  bad.metric = "cosine";
+  bad.metric = static_cast<DistanceMetric>(7);  // no such metric
   EXPECT_FALSE(bad.Check().empty());
   EXPECT_THROW(DistanceMatrix(bad, paths), Error);
 }
@@ -141,7 +141,7 @@ TEST(DistanceMatrix, SameBitsForAnyThreadCount) {
   for (int i = 0; i < 41; ++i) paths.push_back(RandomPath(rng, 30));
   for (int i = 0; i < 12; ++i) short_paths.push_back(RandomPath(rng, 3 + i % 5));
   DistanceOptions dtw;
-  dtw.metric = "dtw";
+  dtw.metric = DistanceMetric::kDtw;
   SetDefaultThreads(1);
   const Eigen::MatrixXd mean1 = DistanceMatrix({}, paths), dtw1 = DistanceMatrix(dtw, short_paths);
   SetDefaultThreads(3);

@@ -59,10 +59,10 @@ TEST(Learn, Experiment4GivesTheThreeRoutesAsClustersOf5_3_4) {
 TEST(Learn, DtwAndArcLengthVariantsAgreeOnExperiment4) {
   const auto demos = synth::Ch4Exp4Demos(2);
   ClusterStageOptions o;
-  o.distance.metric = "dtw";
+  o.distance.metric = DistanceMetric::kDtw;
   const auto dtw = RunClusterStage(o, demos);
-  o.distance.metric = "mean";
-  o.equalize.method = "arclength";
+  o.distance.metric = DistanceMetric::kMean;
+  o.equalize.method = signal::EqualizeMethod::kArcLength;
   const auto arc = RunClusterStage(o, demos);
   EXPECT_EQ(LearnPartition(dtw.clustering.labels), LearnPartition(arc.clustering.labels));
   EXPECT_EQ(dtw.clustering.num_clusters, 3);

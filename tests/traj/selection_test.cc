@@ -32,14 +32,15 @@ TEST(Selection, KeepsTheHighestLogLikelihoodsOfEachCluster) {
   const auto demos = Exp5(3);
   // Two clusters: {0, 1, 4} and {2, 3}.
   const std::vector<int> labels = {1, 1, 2, 2, 1};
-  for (const std::string mode : {"thesis", "discrete", "continuous"}) {
+  for (const SelectionMode mode :
+       {SelectionMode::kThesis, SelectionMode::kDiscrete, SelectionMode::kContinuous}) {
     SelectionOptions o;
     o.mode = mode;
     FeatureOptions f;
     const SelectionResult r = SelectConsistent(o, f, demos, labels);
     ASSERT_EQ(r.clusters.size(), 2u);
     for (const auto& c : r.clusters) {
-      ASSERT_TRUE(c.trained) << mode;
+      ASSERT_TRUE(c.trained) << ToString(mode);
       ASSERT_EQ(c.loglik.size(), c.members.size());
       std::set<int> want, got(c.members.begin(), c.members.end());
       for (size_t i = 0; i < labels.size(); ++i) {
@@ -158,7 +159,7 @@ TEST(Selection, BadInputsAreErrors) {
   nan[2](7, 1) = std::nan("");
   EXPECT_THROW(SelectConsistent({}, {}, nan, {1, 1, 1, 1, 1}), Error);
   SelectionOptions bad;
-  bad.mode = "viterbi";
+  bad.mode = static_cast<SelectionMode>(7);  // no such mode
   EXPECT_THROW(SelectConsistent(bad, {}, demos, {1, 1, 1, 1, 1}), Error);
   bad = {};
   bad.num_selected = 0;
@@ -173,7 +174,8 @@ TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
   // runs and one in 11%, and the demo then was not the inconsistent one. Measured here: thesis
   // 71, discrete 78, continuous 74 of 80 (plain process: 69, 71, 71). The thesis mode stays
   // below the thesis's 94% (report: 91.0% of 300; 90.7% of 1200 over 30 routes x 40 seeds).
-  const char* const modes[] = {"thesis", "discrete", "continuous"};
+  const SelectionMode modes[] = {SelectionMode::kThesis, SelectionMode::kDiscrete,
+                                 SelectionMode::kContinuous};
   int runs = 0, rejected[3] = {0, 0, 0};
   for (int shape = 0; shape < 10; ++shape) {
     const auto via = synth::Ch4RouteShape(shape);

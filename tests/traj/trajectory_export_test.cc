@@ -61,7 +61,7 @@ TEST(TrajectoryExport, ShortPathGivesATriangle) {
 TEST(TrajectoryExport, MinimumJerkRespectsBothLimits) {
   for (double length : {0.05, 2.0}) {  // acceleration-limited, then speed-limited
     TrajectoryExportOptions o;
-    o.profile = "minjerk";
+    o.profile = SpeedProfile::kMinJerk;
     o.sample_period_s = 0.004;
     const RobotTrajectory t = ExportTrajectory(o, Line(length));
     const double speed_T = 1.875 * length / 0.1,
@@ -144,11 +144,22 @@ TEST(TrajectoryExport, FilesAndErrors) {
   EXPECT_FALSE(bad.Check().empty());
   EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { ExportTrajectory(bad, Line(1)); }), bad.Check());
   bad = {};
-  bad.profile = "cubic";
+  bad.profile = static_cast<SpeedProfile>(7);  // no such profile
   EXPECT_FALSE(bad.Check().empty());
   EXPECT_EQ(pbdvr::testing::LibraryErrorOf([&] { ExportTrajectory(bad, Line(1)); }), bad.Check());
   EXPECT_THROW(ExportTrajectory({}, nurbs::Curve(1, {0, 0, 1, 1}, {{1, 1, 1}, {1, 1, 1}})), Error);
   EXPECT_THROW(ExportTrajectory({}, Line(1), {{NAN, 0, 0}}), Error);
+}
+
+// The profile goes to and from JSON by name (robot::TrajectoryTiming assigns the JSON's
+// "profile" to the options); an unknown name fails Check() as the string field did.
+TEST(TrajectoryExport, ProfileJsonIsItsName) {
+  EXPECT_EQ(Json(SpeedProfile::kMinJerk), Json("minjerk"));
+  TrajectoryExportOptions o;
+  o.profile = Json("minjerk");
+  EXPECT_EQ(o.profile, SpeedProfile::kMinJerk);
+  o.profile = Json("cubic");
+  EXPECT_EQ(o.Check(), "trajectory profile must be trapezoid or minjerk");
 }
 
 }  // namespace

@@ -10,10 +10,9 @@ namespace pbdvr::nurbs {
 
 std::string DemoFitOptions::Check() const {
   // The messages name the flags of `pbdvr nurbs fit`, where these options are set.
-  if (method != "lsq" && method != "errbound") return "nurbs method must be lsq or errbound";
-  if (order != "distance" && order != "arclength")
-    return "nurbs order must be distance or arclength";
-  if (method == "lsq") {
+  if (ToString(method).empty()) return "nurbs method must be lsq or errbound";
+  if (ToString(order).empty()) return "nurbs order must be distance or arclength";
+  if (method == DemoFitMethod::kLeastSquares) {
     if (lsq.num_control_points <= 0) return "--method lsq needs --control-points N";
     return lsq.Check();
   }
@@ -24,21 +23,21 @@ std::string DemoFitOptions::Check() const {
 }
 
 void DemoFitOptions::Describe(OptionRegistry& r, std::string_view s) {
-  r.AddChoice(s, "method", &method, {"lsq", "errbound"},
-              "lsq: least squares with a set number of control points; errbound: global "
-              "approximation within the error bound --tolerance");
+  r.AddEnum(s, "method", &method, kDemoFitMethodNames,
+            "lsq: least squares with a set number of control points; errbound: global "
+            "approximation within the error bound --tolerance");
   r.Add(s, "degree", &lsq.degree, "curve degree p");
   r.Add(s, "control_points", &lsq.num_control_points, "lsq: number of control points");
   r.Add(s, "tolerance", &tolerance_m, "errbound: error bound E (m)");
-  r.AddChoice(s, "order", &order, {"distance", "arclength"},
-              "distance: sort all points by distance from the start (thesis 4.3.3); arclength: "
-              "each point at its normalized arc length within its demo");
-  r.AddChoice(s, "parameterization", &lsq.parameterization, {"chord", "centripetal"},
-              "parameters of the sorted points (order distance)");
+  r.AddEnum(s, "order", &order, kPointOrderNames,
+            "distance: sort all points by distance from the start (thesis 4.3.3); arclength: "
+            "each point at its normalized arc length within its demo");
+  r.AddEnum(s, "parameterization", &lsq.parameterization, kChordOrCentripetalNames,
+            "parameters of the sorted points (order distance)");
   r.Add(s, "parameter_correction", &lsq.parameter_correction_iterations,
         "lsq: re-project the points and refit this many times (0: off)");
-  r.AddChoice(s, "knot_placement", &lsq.knot_placement, {"centered", "piegl"},
-              "lsq: eq. 9.69 centered (reversal-symmetric) or as printed");
+  r.AddEnum(s, "knot_placement", &lsq.knot_placement, kKnotPlacementNames,
+            "lsq: eq. 9.69 centered (reversal-symmetric) or as printed");
 }
 
 ErrorBoundOptions DemoFitOptions::ErrorBound() const {
@@ -52,7 +51,7 @@ ErrorBoundOptions DemoFitOptions::ErrorBound() const {
 FitResult FitDemonstrations(const DemoFitOptions& options, const std::vector<Points>& demos) {
   if (const std::string why = options.Check(); !why.empty()) Fail("{}", why);
   const OrderedPoints pts = OrderDemonstrationPoints(demos, options.order);
-  return options.method == "lsq"
+  return options.method == DemoFitMethod::kLeastSquares
              ? FitLeastSquares(options.lsq, pts.points, pts.params)
              : FitWithinErrorBound(options.ErrorBound(), pts.points, pts.params);
 }

@@ -7,18 +7,26 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 
 namespace pbdvr::nurbs {
+
+enum class DemoFitMethod { kLeastSquares, kErrorBound };
+inline constexpr EnumName<DemoFitMethod> kDemoFitMethodNames[] = {
+    {DemoFitMethod::kLeastSquares, "lsq"}, {DemoFitMethod::kErrorBound, "errbound"}};
+// The method's option name ("lsq", "errbound"); empty for a value outside the enum.
+inline std::string_view ToString(DemoFitMethod m) { return NameOf(m, kDemoFitMethodNames); }
 
 // Neither fit's size has a default (the caller chooses it). `lsq`'s degree and
 // parameterization serve both fits. The order defaults to the thesis's "distance"; the learn
 // stage (traj::FitStageOptions) defaults to "arclength", which copes with paths that come back
 // toward their start.
 struct DemoFitOptions {
-  std::string method = "lsq";      // lsq | errbound
-  std::string order = "distance";  // distance | arclength (demo_points.h)
+  DemoFitMethod method = DemoFitMethod::kLeastSquares;
+  PointOrder order = PointOrder::kDistance;
   LeastSquaresOptions lsq = [] {
     LeastSquaresOptions o;
     o.num_control_points = 0;  // required with method lsq

@@ -7,9 +7,9 @@
 
 namespace pbdvr::nurbs {
 
-OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, std::string_view order) {
-  if (order != "distance" && order != "arclength") {
-    throw Error("unknown point order '" + std::string(order) + "' (distance or arclength)");
+OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, PointOrder order) {
+  if (ToString(order).empty()) {
+    Fail("unknown point order {} (distance or arclength)", static_cast<int>(order));
   }
   if (demos.empty()) Fail("no demonstration to fit");
   size_t total = 0;
@@ -33,7 +33,7 @@ OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, std::st
   };
   std::vector<Item> items;
   items.reserve(total);
-  if (order == "distance") {
+  if (order == PointOrder::kDistance) {
     for (const auto& d : demos) {
       for (const auto& q : d) items.push_back({q, (q - start).norm()});
     }
@@ -57,7 +57,7 @@ OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, std::st
   if (!single) out.points.push_back(start);
   for (const auto& it : items) out.points.push_back(it.q);
   if (!single) out.points.push_back(end);
-  if (order == "arclength") {
+  if (order == PointOrder::kArcLength) {
     if (!single) out.params.push_back(0.0);
     for (const auto& it : items) out.params.push_back(it.key);
     if (!single) out.params.push_back(1.0);

@@ -13,17 +13,24 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/nurbs/curve.h"
 
 namespace pbdvr::nurbs {
+
+enum class PointOrder { kDistance, kArcLength };
+inline constexpr EnumName<PointOrder> kPointOrderNames[] = {{PointOrder::kDistance, "distance"},
+                                                            {PointOrder::kArcLength, "arclength"}};
+// The order's option name ("distance", "arclength"); empty for a value outside the enum.
+inline std::string_view ToString(PointOrder o) { return NameOf(o, kPointOrderNames); }
 
 struct OrderedPoints {
   Points points;
   std::vector<double> params;  // empty for "distance" (the fit parameterizes the sorted list)
 };
 
-// Throws pbdvr::Error for an unknown order, no demonstration, an empty demonstration, or
+// Throws pbdvr::Error for a value outside the enum, no demonstration, an empty demonstration, or
 // non-finite coordinates; a one-point demonstration is allowed only when others have more.
-OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, std::string_view order);
+OrderedPoints OrderDemonstrationPoints(const std::vector<Points>& demos, PointOrder order);
 
 }  // namespace pbdvr::nurbs

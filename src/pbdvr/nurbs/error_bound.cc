@@ -85,8 +85,7 @@ std::string ErrorBoundOptions::Check() const {
   if (!(tolerance_m > 0.0) || !std::isfinite(tolerance_m)) {
     return fmt::format("error bound E = {} must be positive (metres)", tolerance_m);
   }
-  if (parameterization != "chord" && parameterization != "centripetal" &&
-      parameterization != "uniform") {
+  if (ToString(parameterization).empty()) {
     return "error-bounded fit parameterization must be chord, centripetal or uniform";
   }
   if (max_refinements < 0) return "max refinements must be >= 0";
@@ -97,8 +96,8 @@ void ErrorBoundOptions::Describe(OptionRegistry& registry, std::string_view sect
   registry.Add(section, "degree", &degree, "final curve degree p");
   registry.Add(section, "tolerance", &tolerance_m,
                "error bound E: largest distance of a point to the curve (m)");
-  registry.AddChoice(section, "parameterization", &parameterization,
-                     {"chord", "centripetal", "uniform"}, "parameters of the data points");
+  registry.AddEnum(section, "parameterization", &parameterization, kParameterizationNames,
+                   "parameters of the data points");
   registry.Add(section, "max_refinements", &max_refinements,
                "extra-knot passes when the final refit exceeds E");
 }

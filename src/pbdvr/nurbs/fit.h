@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/nurbs/curve.h"
 
 namespace pbdvr {
@@ -24,14 +25,25 @@ class OptionRegistry;
 
 namespace pbdvr::nurbs {
 
-// Parameters u_k in [0, 1] for points (P&T 9.5 chord length; 9.6 centripetal); "uniform" is
-// equally spaced. Throws pbdvr::Error when all points coincide.
-std::vector<double> ParameterizePoints(const Points& points, std::string_view method);
+// Parameters u_k in [0, 1] for points: chord length (P&T 9.5), centripetal (9.6) or uniform
+// (equally spaced).
+enum class Parameterization { kChord, kCentripetal, kUniform };
+inline constexpr EnumName<Parameterization> kParameterizationNames[] = {
+    {Parameterization::kChord, "chord"},
+    {Parameterization::kCentripetal, "centripetal"},
+    {Parameterization::kUniform, "uniform"}};
+// The choices of the interpolation and of `pbdvr nurbs fit` (no uniform).
+inline constexpr EnumNames<Parameterization> kChordOrCentripetalNames{kParameterizationNames, 2};
+// The option name ("chord", "centripetal", "uniform"); empty for a value outside the enum.
+inline std::string_view ToString(Parameterization p) { return NameOf(p, kParameterizationNames); }
+
+// Throws pbdvr::Error when all points coincide.
+std::vector<double> ParameterizePoints(const Points& points, Parameterization method);
 
 struct InterpolationOptions {
-  int degree = 3;                          // curve degree p (reduced to #points - 1 if needed)
-  std::string parameterization = "chord";  // chord | centripetal
-  bool use_end_tangents = false;           // also match start_tangent / end_tangent (P&T 9.2.2)
+  int degree = 3;  // curve degree p (reduced to #points - 1 if needed)
+  Parameterization parameterization = Parameterization::kChord;  // chord | centripetal
+  bool use_end_tangents = false;  // also match start_tangent / end_tangent (P&T 9.2.2)
   Eigen::Vector3d start_tangent = Eigen::Vector3d::Zero();  // dC/du at u = 0 (m)
   Eigen::Vector3d end_tangent = Eigen::Vector3d::Zero();    // dC/du at u = 1 (m)
   std::string Check() const;
@@ -61,17 +73,24 @@ struct FitResult {
   std::string summary() const;  // one line
 };
 
+// Interior knots of the least-squares fit (LeastSquaresOptions::knot_placement).
+enum class KnotPlacement { kCentered, kPiegl };
+inline constexpr EnumName<KnotPlacement> kKnotPlacementNames[] = {
+    {KnotPlacement::kCentered, "centered"}, {KnotPlacement::kPiegl, "piegl"}};
+inline std::string_view ToString(KnotPlacement k) { return NameOf(k, kKnotPlacementNames); }
+
 struct LeastSquaresOptions {
-  int degree = 3;                          // curve degree p
-  int num_control_points = 10;             // n + 1, at least p + 1 and at most the point count
-  std::string parameterization = "chord";  // chord | centripetal (ignored when params are given)
+  int degree = 3;               // curve degree p
+  int num_control_points = 10;  // n + 1, at least p + 1 and at most the point count
+  // Ignored when params are given.
+  Parameterization parameterization = Parameterization::kChord;
   // Parameter correction (off by default): after each fit every point is re-projected onto the
   // curve and the fit repeated with the new parameters (P&T 9.4.1 remark); ends stay at 0 and 1.
   int parameter_correction_iterations = 0;
   // Interior knots: "centered" (default) places knot j at the data parameters interpolated at
   // index j d - 1/2, the mirror-symmetric form of eq. 9.69, so that reversing the points gives
   // exactly the reversed curve; "piegl" is eq. 9.69 as printed (index j d - 1).
-  std::string knot_placement = "centered";
+  KnotPlacement knot_placement = KnotPlacement::kCentered;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };
@@ -94,10 +113,11 @@ std::vector<double> CenteredLeastSquaresKnots(const std::vector<double>& params,
                                               int num_control_points);
 
 struct ErrorBoundOptions {
-  int degree = 3;                          // final curve degree p
-  double tolerance_m = 0.01;               // E: largest allowed distance of a point to the curve
-  std::string parameterization = "chord";  // chord | centripetal (ignored when params are given)
-  int max_refinements = 50;                // extra-knot passes if the final refit exceeds E
+  int degree = 3;             // final curve degree p
+  double tolerance_m = 0.01;  // E: largest allowed distance of a point to the curve
+  // Ignored when params are given.
+  Parameterization parameterization = Parameterization::kChord;
+  int max_refinements = 50;  // extra-knot passes if the final refit exceeds E
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };

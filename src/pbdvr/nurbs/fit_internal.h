@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pbdvr/nurbs/curve.h"
+#include "pbdvr/nurbs/fit.h"
 
 namespace pbdvr::nurbs::internal {
 
@@ -15,7 +16,7 @@ void RequireParams(const Points& points, const std::vector<double>& params);
 // The fits' parameters: `given` when not empty (checked, and the points must not all
 // coincide), else the points parameterized by `parameterization`.
 std::vector<double> ResolveParams(const Points& points, const std::vector<double>& given,
-                                  const std::string& parameterization);
+                                  Parameterization parameterization);
 
 // Least-squares fit with a given clamped knot vector on [0, 1]: C(0) = Q0, C(1) = Qm and the
 // rest in the least-squares sense (P&T 9.4.1), banded normal equations through SimplicialLDLT.

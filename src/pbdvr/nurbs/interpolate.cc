@@ -35,7 +35,7 @@ void RequireParams(const Points& points, const std::vector<double>& params) {
 }
 
 std::vector<double> ResolveParams(const Points& points, const std::vector<double>& given,
-                                  const std::string& parameterization) {
+                                  Parameterization parameterization) {
   if (given.empty()) return ParameterizePoints(points, parameterization);
   RequireParams(points, given);
   bool distinct = false;
@@ -46,18 +46,18 @@ std::vector<double> ResolveParams(const Points& points, const std::vector<double
 
 }  // namespace internal
 
-std::vector<double> ParameterizePoints(const Points& points, std::string_view method) {
+std::vector<double> ParameterizePoints(const Points& points, Parameterization method) {
   if (points.size() < 2) Fail("curve fit: at least 2 points are needed (got {})", points.size());
   internal::RequireFinite(points, "curve fit");
   const size_t m = points.size() - 1;
   std::vector<double> u(points.size(), 0.0);
-  if (method == "uniform") {
+  if (method == Parameterization::kUniform) {
     for (size_t k = 0; k <= m; ++k) u[k] = static_cast<double>(k) / m;
     return u;
   }
-  const bool centripetal = method == "centripetal";
-  if (!centripetal && method != "chord") {
-    Fail("unknown parameterization '{}' (chord, centripetal or uniform)", method);
+  const bool centripetal = method == Parameterization::kCentripetal;
+  if (!centripetal && method != Parameterization::kChord) {
+    Fail("unknown parameterization {} (chord, centripetal or uniform)", static_cast<int>(method));
   }
   double total = 0.0;
   std::vector<double> step(m + 1, 0.0);
@@ -75,7 +75,8 @@ std::vector<double> ParameterizePoints(const Points& points, std::string_view me
 
 std::string InterpolationOptions::Check() const {
   if (degree < 1) return "interpolation degree must be at least 1";
-  if (parameterization != "chord" && parameterization != "centripetal") {
+  if (parameterization != Parameterization::kChord &&
+      parameterization != Parameterization::kCentripetal) {
     return "interpolation parameterization must be chord or centripetal";
   }
   if (use_end_tangents && degree < 2) return "end tangents need degree 2 or more";
@@ -87,8 +88,8 @@ std::string InterpolationOptions::Check() const {
 
 void InterpolationOptions::Describe(OptionRegistry& registry, std::string_view section) {
   registry.Add(section, "degree", &degree, "curve degree p");
-  registry.AddChoice(section, "parameterization", &parameterization, {"chord", "centripetal"},
-                     "parameters of the data points");
+  registry.AddEnum(section, "parameterization", &parameterization, kChordOrCentripetalNames,
+                   "parameters of the data points");
   registry.Add(section, "use_end_tangents", &use_end_tangents,
                "also match the start and end tangents");
 }

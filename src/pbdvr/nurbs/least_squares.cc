@@ -196,12 +196,11 @@ std::string LeastSquaresOptions::Check() const {
     return fmt::format("least squares needs at least degree + 1 = {} control points (got {})",
                        degree + 1, num_control_points);
   }
-  if (parameterization != "chord" && parameterization != "centripetal" &&
-      parameterization != "uniform") {
+  if (ToString(parameterization).empty()) {
     return "least-squares parameterization must be chord, centripetal or uniform";
   }
   if (parameter_correction_iterations < 0) return "parameter correction iterations must be >= 0";
-  if (knot_placement != "centered" && knot_placement != "piegl") {
+  if (ToString(knot_placement).empty()) {
     return "knot placement must be centered or piegl";
   }
   return {};
@@ -210,12 +209,12 @@ std::string LeastSquaresOptions::Check() const {
 void LeastSquaresOptions::Describe(OptionRegistry& registry, std::string_view section) {
   registry.Add(section, "degree", &degree, "curve degree p");
   registry.Add(section, "control_points", &num_control_points, "number of control points n+1");
-  registry.AddChoice(section, "parameterization", &parameterization,
-                     {"chord", "centripetal", "uniform"}, "parameters of the data points");
+  registry.AddEnum(section, "parameterization", &parameterization, kParameterizationNames,
+                   "parameters of the data points");
   registry.Add(section, "parameter_correction", &parameter_correction_iterations,
                "re-project points and refit this many times (0: off)");
-  registry.AddChoice(section, "knot_placement", &knot_placement, {"centered", "piegl"},
-                     "interior knots: eq. 9.69 centered (symmetric) or as printed");
+  registry.AddEnum(section, "knot_placement", &knot_placement, kKnotPlacementNames,
+                   "interior knots: eq. 9.69 centered (symmetric) or as printed");
 }
 
 std::string FitResult::summary() const {
@@ -236,7 +235,7 @@ FitResult FitLeastSquares(const LeastSquaresOptions& options, const Points& poin
       internal::ResolveParams(points, given_params, options.parameterization);
   const int p = options.degree;
   std::vector<double> knots =
-      options.knot_placement == "piegl"
+      options.knot_placement == KnotPlacement::kPiegl
           ? LeastSquaresKnots(params, p, options.num_control_points)
           : CenteredLeastSquaresKnots(params, p, options.num_control_points);
   RequireValidKnots(knots, p, points.size());

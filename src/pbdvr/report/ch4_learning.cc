@@ -132,8 +132,8 @@ void Experiment4(ThesisReport& report, std::string& page) {
       "Thesis columns: the published table 4.1. Log probabilities are not comparable in value: "
       "they depend on the data, the codebook and the emission densities.",
       SyntheticSource("ch4-exp4", seed), sizes, options.features.hmm.num_states,
-      options.features.hmm.num_mixtures, options.features.vq.codebook_size, options.select.mode,
-      options.select.num_selected);
+      options.features.hmm.num_mixtures, options.features.vq.codebook_size,
+      traj::ToString(options.select.mode), options.select.num_selected);
   const std::string table_md = report.WriteTable(dir + "table_4_1", t);
   report.Record({"table 4.1", "Results of trajectory clustering for experiment 4", true, table_md,
                  SyntheticSource("ch4-exp4", seed),
@@ -224,7 +224,7 @@ Rejection RepeatSelection(const std::string& mode, const traj::ClusterStageResul
   out.repetitions = repetitions;
   const auto t0 = std::chrono::steady_clock::now();
   traj::SelectionOptions select;
-  select.mode = mode;
+  select.mode = FromName(mode, traj::kSelectionModeNames).value();
   const int wiggly = WigglyIndex(clusters);
   std::vector<char> rejected(static_cast<size_t>(repetitions), 0);
   ParallelFor(rejected.size(), [&](size_t rep) {
@@ -281,7 +281,7 @@ Rejection RouteRejection(const std::string& mode, const RouteStudy& study) {
   out.repetitions = study.shapes * study.seeds;
   const auto t0 = std::chrono::steady_clock::now();
   traj::SelectionOptions select;
-  select.mode = mode;
+  select.mode = FromName(mode, traj::kSelectionModeNames).value();
   std::vector<char> rejected(static_cast<size_t>(out.repetitions), 0);
   ParallelFor(rejected.size(), [&](size_t i) {
     const auto& clusters =

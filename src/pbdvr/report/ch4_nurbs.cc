@@ -118,7 +118,7 @@ void WriteNurbsCurves(ThesisReport& report, const std::string& stem,
 }
 
 nurbs::FitResult Lsq(const std::vector<nurbs::Points>& demos, int control_points) {
-  const auto pts = nurbs::OrderDemonstrationPoints(demos, "distance");
+  const auto pts = nurbs::OrderDemonstrationPoints(demos, nurbs::PointOrder::kDistance);
   nurbs::LeastSquaresOptions o;
   o.num_control_points = control_points;
   return nurbs::FitLeastSquares(o, pts.points, pts.params);
@@ -158,7 +158,7 @@ void Experiment2(ThesisReport& report, const ScratchDir& scratch, std::string& p
   const auto dense = DemoPoints(scratch.Path("exp2/dense.csv"));
   const nurbs::FitResult lsq_sparse = Lsq(sparse, kSparseControlPoints);
   const nurbs::FitResult lsq_dense = Lsq(dense, kDenseControlPoints);
-  const auto dense_pts = nurbs::OrderDemonstrationPoints(dense, "distance");
+  const auto dense_pts = nurbs::OrderDemonstrationPoints(dense, nurbs::PointOrder::kDistance);
   nurbs::ErrorBoundOptions eb;
   eb.tolerance_m = kDenseTolerance;
   const nurbs::FitResult eb_dense = nurbs::FitWithinErrorBound(eb, dense_pts.points);

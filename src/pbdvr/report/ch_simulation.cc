@@ -234,7 +234,7 @@ std::vector<Eigen::Vector3d> Samples(const nurbs::Curve& c, int n = 300) {
 nurbs::FitResult LsqOfDemos(const std::vector<session::Demonstration>& demos, int control_points) {
   std::vector<nurbs::Points> pts;
   for (const auto& d : demos) pts.push_back(d.position_m);
-  const auto ordered = nurbs::OrderDemonstrationPoints(pts, "distance");
+  const auto ordered = nurbs::OrderDemonstrationPoints(pts, nurbs::PointOrder::kDistance);
   nurbs::LeastSquaresOptions o;
   o.num_control_points = control_points;
   return nurbs::FitLeastSquares(o, ordered.points, ordered.params);
@@ -323,8 +323,8 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
     for (const auto& d : dense) pts.push_back(d.position_m);
     nurbs::ErrorBoundOptions eb;
     eb.tolerance_m = 0.05;  // as ch4_nurbs.cc
-    const nurbs::FitResult fit =
-        nurbs::FitWithinErrorBound(eb, nurbs::OrderDemonstrationPoints(pts, "distance").points);
+    const nurbs::FitResult fit = nurbs::FitWithinErrorBound(
+        eb, nurbs::OrderDemonstrationPoints(pts, nurbs::PointOrder::kDistance).points);
     const scene::Scene s = Ch4Exp1Scene(true);
     const Followed f =
         Follow("experiment 2 (global approximation, E = 0.05 m)", fit.curve, puma, side, s);

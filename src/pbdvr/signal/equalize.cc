@@ -11,8 +11,9 @@
 namespace pbdvr::signal {
 
 std::string EqualizeOptions::Check() const {
-  if (method != "random" && method != "arclength" && method != "none") {
-    return "equalize method must be random, arclength or none (got '" + method + "')";
+  if (ToString(method).empty()) {
+    return "equalize method must be random, arclength or none (got " +
+           std::to_string(static_cast<int>(method)) + ")";
   }
   if (target_length < 0) return "target_length must be >= 0";
   if (target_length == 1) return "target_length must be 0 (shortest) or >= 2";
@@ -20,9 +21,9 @@ std::string EqualizeOptions::Check() const {
 }
 
 void EqualizeOptions::Describe(OptionRegistry& registry, std::string_view section) {
-  registry.AddChoice(section, "method", &method, {"random", "arclength", "none"},
-                     "equalization to a common length N: random undersampling (thesis), "
-                     "uniform arc-length resampling, or none");
+  registry.AddEnum(section, "method", &method, kEqualizeMethodNames,
+                   "equalization to a common length N: random undersampling (thesis), "
+                   "uniform arc-length resampling, or none");
   registry.Add(section, "target_length", &target_length,
                "common length N in samples (0 = the shortest demo)");
   registry.Add(section, "random_seed", &random_seed, "seed of the random undersampling");
@@ -94,7 +95,7 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
     all_equal = all_equal && d.rows() == demos[0].rows();
   }
   EqualizeResult result;
-  if (options.method == "none") {
+  if (options.method == EqualizeMethod::kNone) {
     if (!all_equal) {
       for (size_t i = 0; i < demos.size(); ++i) {
         if (demos[i].rows() != demos[0].rows()) {
@@ -121,7 +122,7 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
     const auto& d = demos[i];
     const int n = static_cast<int>(d.rows());
     changed = changed || n != length;
-    if (options.method == "arclength") {
+    if (options.method == EqualizeMethod::kArcLength) {
       // Every demo, the shortest too, so all are spaced uniformly along their paths.
       result.demos.push_back(ResampleArcLength(d, length));
       changed = true;
@@ -142,7 +143,7 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
   result.status = changed ? EqualizeStatus::kOk : EqualizeStatus::kUnchanged;
   result.message = changed ? "" : "all demos already had the common length";
   result.summary = fmt::format("equalized {} demos to N = {} samples ({})", demos.size(), length,
-                               options.method);
+                               ToString(options.method));
   return result;
 }
 

@@ -16,14 +16,23 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/options.h"
 
 namespace pbdvr::signal {
 
+enum class EqualizeMethod { kRandom, kArcLength, kNone };
+inline constexpr EnumName<EqualizeMethod> kEqualizeMethodNames[] = {
+    {EqualizeMethod::kRandom, "random"},
+    {EqualizeMethod::kArcLength, "arclength"},
+    {EqualizeMethod::kNone, "none"}};
+// The method's option name ("random", "arclength", "none"); empty for a value outside the enum.
+inline std::string_view ToString(EqualizeMethod m) { return NameOf(m, kEqualizeMethodNames); }
+
 struct EqualizeOptions {
-  std::string method = "random";  // random | arclength | none
-  int target_length = 0;          // N; 0 = the length of the shortest demo
-  uint64_t random_seed = 1;       // for method "random"
+  EqualizeMethod method = EqualizeMethod::kRandom;
+  int target_length = 0;     // N; 0 = the length of the shortest demo
+  uint64_t random_seed = 1;  // for method "random"
 
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);

@@ -11,13 +11,13 @@
 namespace pbdvr::traj {
 
 std::string DistanceOptions::Check() const {
-  if (metric != "mean" && metric != "dtw") return "distance metric must be mean or dtw";
+  if (ToString(metric).empty()) return "distance metric must be mean or dtw";
   return {};
 }
 
 void DistanceOptions::Describe(OptionRegistry& registry, std::string_view section) {
-  registry.AddChoice(section, "metric", &metric, {"mean", "dtw"},
-                     "trajectory distance: mean point-to-point (eq. 4.1, equal lengths) or DTW");
+  registry.AddEnum(section, "metric", &metric, kDistanceMetricNames,
+                   "trajectory distance: mean point-to-point (eq. 4.1, equal lengths) or DTW");
 }
 
 double MeanPointDistance(const Path3& a, const Path3& b) {
@@ -52,7 +52,7 @@ double DtwDistance(const Path3& a, const Path3& b) {
 }
 
 double PathDistance(const DistanceOptions& options, const Path3& a, const Path3& b) {
-  return options.metric == "dtw" ? DtwDistance(a, b) : MeanPointDistance(a, b);
+  return options.metric == DistanceMetric::kDtw ? DtwDistance(a, b) : MeanPointDistance(a, b);
 }
 
 namespace {
@@ -133,7 +133,8 @@ Eigen::MatrixXd DtwDistanceMatrix(const std::vector<Path3>& paths) {
 
 Eigen::MatrixXd DistanceMatrix(const DistanceOptions& options, const std::vector<Path3>& paths) {
   if (const std::string problem = options.Check(); !problem.empty()) Fail("{}", problem);
-  return options.metric == "mean" ? MeanDistanceMatrix(paths) : DtwDistanceMatrix(paths);
+  return options.metric == DistanceMetric::kMean ? MeanDistanceMatrix(paths)
+                                                 : DtwDistanceMatrix(paths);
 }
 
 }  // namespace pbdvr::traj

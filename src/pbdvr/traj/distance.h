@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/core/enum_names.h"
+
 namespace pbdvr {
 class OptionRegistry;
 }
@@ -23,8 +25,14 @@ namespace pbdvr::traj {
 
 using Path3 = std::vector<Eigen::Vector3d>;
 
+enum class DistanceMetric { kMean, kDtw };  // eq. 4.1 (equal lengths) or DTW (any lengths)
+inline constexpr EnumName<DistanceMetric> kDistanceMetricNames[] = {{DistanceMetric::kMean, "mean"},
+                                                                    {DistanceMetric::kDtw, "dtw"}};
+// The metric's option name ("mean", "dtw"); empty for a value outside the enum.
+inline std::string_view ToString(DistanceMetric m) { return NameOf(m, kDistanceMetricNames); }
+
 struct DistanceOptions {
-  std::string metric = "mean";  // mean (eq. 4.1, equal lengths) or dtw (any lengths)
+  DistanceMetric metric = DistanceMetric::kMean;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };

@@ -76,17 +76,17 @@ void AddLabels(const std::vector<session::Demonstration>& demos, ClusterStageRes
 }  // namespace
 
 std::string FitStageOptions::Check() const {
-  if (method != "lsq" && method != "bound") return "fit method must be lsq or bound";
-  if (order != "distance" && order != "arclength") return "fit order must be distance or arclength";
-  return method == "lsq" ? lsq.Check() : bound.Check();
+  if (ToString(method).empty()) return "fit method must be lsq or bound";
+  if (ToString(order).empty()) return "fit order must be distance or arclength";
+  return method == FitMethod::kLeastSquares ? lsq.Check() : bound.Check();
 }
 
 void FitStageOptions::Describe(OptionRegistry& registry, std::string_view section) {
-  registry.AddChoice(section, "method", &method, {"lsq", "bound"},
-                     "NURBS fit: least squares (eq. 4.9) or global approximation within a bound");
-  registry.AddChoice(section, "order", &order, {"distance", "arclength"},
-                     "order of the selected points: by distance to the start (thesis) or arc "
-                     "length");
+  registry.AddEnum(section, "method", &method, kFitMethodNames,
+                   "NURBS fit: least squares (eq. 4.9) or global approximation within a bound");
+  registry.AddEnum(section, "order", &order, nurbs::kPointOrderNames,
+                   "order of the selected points: by distance to the start (thesis) or arc "
+                   "length");
   lsq.Describe(registry, "lsq");
   bound.Describe(registry, "bound");
 }
@@ -169,7 +169,8 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
   r.equalized = std::move(eq.demos);
   r.equalized_length = eq.length;
   // DTW compares the filtered demonstrations as recorded; eq. 4.1 needs the equalized ones.
-  const auto& for_distance = options.distance.metric == "dtw" ? r.filtered : r.equalized;
+  const auto& for_distance =
+      options.distance.metric == DistanceMetric::kDtw ? r.filtered : r.equalized;
   std::vector<Path3> paths;
   for (const auto& m : for_distance) {
     Path3 p;
@@ -180,7 +181,8 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
   r.distances = DistanceMatrix(options.distance, paths);
   r.clustering = AverageLinkCluster(options.cluster, r.distances);
   r.summary = fmt::format("{} (equalized to {} samples by {}, {} distance)", r.clustering.summary,
-                          r.equalized_length, options.equalize.method, options.distance.metric);
+                          r.equalized_length, ToString(options.equalize.method),
+                          ToString(options.distance.metric));
   return r;
 }
 
@@ -202,7 +204,7 @@ ClusterTrajectory FitCluster(const LearnOptions& options, const ClusterStageResu
   }
   try {
     const nurbs::OrderedPoints ordered = nurbs::OrderDemonstrationPoints(demos, options.fit.order);
-    if (options.fit.method == "lsq") {
+    if (options.fit.method == FitMethod::kLeastSquares) {
       nurbs::LeastSquaresOptions lsq = options.fit.lsq;
       lsq.num_control_points =
           std::min(lsq.num_control_points, static_cast<int>(ordered.points.size()));
@@ -252,7 +254,7 @@ LearnResult RunLearn(const LearnOptions& options,
   }
   r.summary =
       fmt::format("{} demonstrations, {} clusters, {} selected ({} mode), {}", demos.size(),
-                  r.clusters.clustering.num_clusters, selected, options.select.mode,
+                  r.clusters.clustering.num_clusters, selected, ToString(options.select.mode),
                   options.fit_trajectories ? fmt::format("{} trajectories", r.trajectories.size())
                                            : std::string("no NURBS fit (fit.enabled = false)"));
   return r;

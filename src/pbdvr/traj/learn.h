@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "pbdvr/hmm/train.h"
+#include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/signal/distance_filter.h"
@@ -39,15 +40,23 @@ class OptionRegistry;
 
 namespace pbdvr::traj {
 
+// lsq (least squares, eq. 4.9) | bound (error-bounded): the names of `learn`'s --fit.method
+// (`pbdvr nurbs fit` calls the bound fit "errbound", nurbs::DemoFitMethod).
+enum class FitMethod { kLeastSquares, kBound };
+inline constexpr EnumName<FitMethod> kFitMethodNames[] = {{FitMethod::kLeastSquares, "lsq"},
+                                                          {FitMethod::kBound, "bound"}};
+// The method's option name ("lsq", "bound"); empty for a value outside the enum.
+inline std::string_view ToString(FitMethod m) { return NameOf(m, kFitMethodNames); }
+
 struct FitStageOptions {
-  // lsq (least squares, eq. 4.9; default) | bound (error-bounded). The bound fit interpolates
-  // the union of several selected demos and can overshoot between samples; least squares with
-  // a fixed number of control points averages them into one smooth path.
-  std::string method = "lsq";
+  // Least squares (default) or error-bounded. The bound fit interpolates the union of several
+  // selected demos and can overshoot between samples; least squares with a fixed number of
+  // control points averages them into one smooth path.
+  FitMethod method = FitMethod::kLeastSquares;
   // arclength (default: each point at its normalized arc length within its own demo) |
   // distance (the thesis: all points sorted by distance to Q0, which zig-zags between two
   // selected demos of one route and fails on paths that come back).
-  std::string order = "arclength";
+  nurbs::PointOrder order = nurbs::PointOrder::kArcLength;
   nurbs::LeastSquaresOptions lsq = [] {
     nurbs::LeastSquaresOptions o;
     o.num_control_points = 12;  // enough for a route around two obstacles, few enough to be smooth

@@ -69,7 +69,7 @@ void ScoreCluster(const SelectionOptions& options, const FeatureOptions& feature
                   const std::vector<Eigen::MatrixXd>& thesis_obs, const std::vector<int>& alphabet,
                   const std::vector<int>& idx, ClusterSelection& sel) {
   std::vector<double> scores(idx.size());
-  if (options.mode == "discrete") {
+  if (options.mode == SelectionMode::kDiscrete) {
     std::vector<Eigen::MatrixXi> seqs;
     for (int i : idx) seqs.push_back(symbols.symbols[i]);
     const hmm::DiscreteTrainResult fit = hmm::TrainDiscreteHmm(features.hmm, seqs, alphabet);
@@ -80,7 +80,8 @@ void ScoreCluster(const SelectionOptions& options, const FeatureOptions& feature
     sel.message = fit.summary;
   } else {
     std::vector<Eigen::MatrixXd> seqs;
-    for (int i : idx) seqs.push_back(options.mode == "thesis" ? thesis_obs[i] : symbols.spectra[i]);
+    for (int i : idx)
+      seqs.push_back(options.mode == SelectionMode::kThesis ? thesis_obs[i] : symbols.spectra[i]);
     const hmm::GmmTrainResult fit = hmm::TrainGmmHmm(features.hmm, seqs);
     for (size_t k = 0; k < idx.size(); ++k) scores[k] = hmm::LogLikelihood(fit.model, seqs[k]);
     sel.convergence = fit.loglik_history;
@@ -110,7 +111,7 @@ void ScoreCluster(const SelectionOptions& options, const FeatureOptions& feature
 }  // namespace
 
 std::string SelectionOptions::Check() const {
-  if (mode != "thesis" && mode != "discrete" && mode != "continuous") {
+  if (ToString(mode).empty()) {
     return "selection mode must be thesis, discrete or continuous";
   }
   if (num_selected < 1) return "number of selected demonstrations per cluster must be >= 1";
@@ -118,9 +119,9 @@ std::string SelectionOptions::Check() const {
 }
 
 void SelectionOptions::Describe(OptionRegistry& registry, std::string_view section) {
-  registry.AddChoice(section, "mode", &mode, {"thesis", "discrete", "continuous"},
-                     "HMM observations: code-word indices with Gaussians (thesis), symbols with "
-                     "categorical emissions (discrete), or the spectra (continuous)");
+  registry.AddEnum(section, "mode", &mode, kSelectionModeNames,
+                   "HMM observations: code-word indices with Gaussians (thesis), symbols with "
+                   "categorical emissions (discrete), or the spectra (continuous)");
   registry.Add(section, "num_selected", &num_selected,
                "n, the most consistent demonstrations kept per cluster");
 }
@@ -163,8 +164,9 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   result.codebook_capped = symbols.capped;
   std::vector<int> alphabet;
   for (const auto& c : symbols.codebooks) alphabet.push_back(c.size());
-  const std::vector<Eigen::MatrixXd> thesis_obs =
-      options.mode == "thesis" ? ThesisObservations(symbols) : std::vector<Eigen::MatrixXd>{};
+  const std::vector<Eigen::MatrixXd> thesis_obs = options.mode == SelectionMode::kThesis
+                                                      ? ThesisObservations(symbols)
+                                                      : std::vector<Eigen::MatrixXd>{};
 
   // One HMM per cluster, the clusters spread over the cores (each one's restarts take the
   // threads left idle); every cluster fills its own slot, so the result does not depend on
@@ -174,7 +176,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   std::atomic<size_t> done{0};
   if (on_cluster) on_cluster(0, members.size());
   // Discrete training draws its own progress line, which only the calling thread may do.
-  const int threads = options.mode == "discrete" ? 1 : 0;
+  const int threads = options.mode == SelectionMode::kDiscrete ? 1 : 0;
   ParallelFor(
       members.size(),
       [&](size_t c) {
@@ -201,7 +203,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   result.summary = fmt::format(
       "{} mode: {} frames per demo, codebooks of {} code words; {} cluster(s) trained, {} "
       "skipped (fewer than n = {})",
-      options.mode, min_frames, alphabet.empty() ? 0 : alphabet[0], trained, skipped,
+      ToString(options.mode), min_frames, alphabet.empty() ? 0 : alphabet[0], trained, skipped,
       options.num_selected);
   return result;
 }

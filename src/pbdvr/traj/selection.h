@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/core/enum_names.h"
+
 #include "pbdvr/hmm/train.h"
 #include "pbdvr/signal/stft.h"
 #include "pbdvr/signal/vq.h"
@@ -32,9 +34,17 @@ class OptionRegistry;
 
 namespace pbdvr::traj {
 
+enum class SelectionMode { kThesis, kDiscrete, kContinuous };  // see above
+inline constexpr EnumName<SelectionMode> kSelectionModeNames[] = {
+    {SelectionMode::kThesis, "thesis"},
+    {SelectionMode::kDiscrete, "discrete"},
+    {SelectionMode::kContinuous, "continuous"}};
+// The mode's option name ("thesis", ...); empty for a value outside the enum.
+inline std::string_view ToString(SelectionMode m) { return NameOf(m, kSelectionModeNames); }
+
 struct SelectionOptions {
-  std::string mode = "thesis";  // thesis | discrete | continuous (see above)
-  int num_selected = 2;         // n, demonstrations kept per cluster (thesis: 2)
+  SelectionMode mode = SelectionMode::kThesis;
+  int num_selected = 2;  // n, demonstrations kept per cluster (thesis: 2)
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };

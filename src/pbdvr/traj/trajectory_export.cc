@@ -62,7 +62,7 @@ Profile MakeProfile(const TrajectoryExportOptions& o, double length) {
   Profile p;
   p.length = length;
   p.accel = o.max_accel_m_s2;
-  if (o.profile == "minjerk") {
+  if (o.profile == SpeedProfile::kMinJerk) {
     p.minjerk = true;
     p.duration_s = std::max(kMinJerkPeakSpeed * length / o.speed_m_s,
                             std::sqrt(kMinJerkPeakAccel * length / o.max_accel_m_s2));
@@ -90,7 +90,7 @@ std::string TrajectoryExportOptions::Check() const {
   if (!(max_accel_m_s2 > 0.0) || !std::isfinite(max_accel_m_s2)) {
     return "trajectory acceleration limit must be positive";
   }
-  if (profile != "trapezoid" && profile != "minjerk") {
+  if (ToString(profile).empty()) {
     return "trajectory profile must be trapezoid or minjerk";
   }
   if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
@@ -103,8 +103,8 @@ std::string TrajectoryExportOptions::Check() const {
 void TrajectoryExportOptions::Describe(OptionRegistry& registry, std::string_view section) {
   registry.Add(section, "speed", &speed_m_s, "cruise speed along the path (m/s)");
   registry.Add(section, "max_accel", &max_accel_m_s2, "tangential acceleration limit (m/s^2)");
-  registry.AddChoice(section, "profile", &profile, {"trapezoid", "minjerk"},
-                     "speed profile along arc length");
+  registry.AddEnum(section, "profile", &profile, kSpeedProfileNames,
+                   "speed profile along arc length");
   registry.Add(section, "sample_period", &sample_period_s, "time between waypoints (s)");
   registry.Add(section, "frame", &frame, "name of the output frame");
 }
@@ -124,7 +124,7 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
   RobotTrajectory out;
   out.curve = frame_from_curve ? curve.Transformed(*frame_from_curve) : curve;
   out.frame = options.frame;
-  out.profile = options.profile;
+  out.profile = ToString(options.profile);
   out.speed_m_s = options.speed_m_s;
   out.max_accel_m_s2 = options.max_accel_m_s2;
   const nurbs::Curve& c = out.curve;

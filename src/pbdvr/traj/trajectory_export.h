@@ -20,6 +20,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/nurbs/curve.h"
 
@@ -29,12 +30,26 @@ class OptionRegistry;
 
 namespace pbdvr::traj {
 
+enum class SpeedProfile { kTrapezoid, kMinJerk };
+inline constexpr EnumName<SpeedProfile> kSpeedProfileNames[] = {
+    {SpeedProfile::kTrapezoid, "trapezoid"}, {SpeedProfile::kMinJerk, "minjerk"}};
+// The profile's option name ("trapezoid", "minjerk"), also RobotTrajectory::profile and the
+// JSON's "profile"; empty for a value outside the enum.
+inline std::string_view ToString(SpeedProfile p) { return NameOf(p, kSpeedProfileNames); }
+// JSON holds the name, as the trajectory JSON's "profile" (robot::TrajectoryTiming reads it back
+// into the options); a name that is no profile gives a value outside the enum, which Check()
+// refuses. Without these nlohmann would write and expect the enumerator's integer.
+inline void to_json(Json& j, SpeedProfile p) { j = std::string(ToString(p)); }
+inline void from_json(const Json& j, SpeedProfile& p) {
+  p = FromName(j.get<std::string>(), kSpeedProfileNames).value_or(static_cast<SpeedProfile>(-1));
+}
+
 struct TrajectoryExportOptions {
-  double speed_m_s = 0.1;             // cruise speed along the path
-  double max_accel_m_s2 = 0.5;        // limit on the tangential acceleration
-  std::string profile = "trapezoid";  // trapezoid | minjerk
-  double sample_period_s = 0.01;      // time between waypoints (the last one lands at the end)
-  std::string frame = "world";        // name of the frame the output is expressed in
+  double speed_m_s = 0.1;       // cruise speed along the path
+  double max_accel_m_s2 = 0.5;  // limit on the tangential acceleration
+  SpeedProfile profile = SpeedProfile::kTrapezoid;
+  double sample_period_s = 0.01;  // time between waypoints (the last one lands at the end)
+  std::string frame = "world";    // name of the frame the output is expressed in
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };
@@ -57,7 +72,7 @@ struct RobotTrajectory {
   nurbs::Curve curve;  // in `frame`
   std::string frame = "world";
   std::string units = "m";
-  std::string profile;
+  std::string profile;  // ToString(SpeedProfile) (text: read back from JSON as written)
   double speed_m_s = 0.0;
   double max_accel_m_s2 = 0.0;
   double length_m = 0.0;
