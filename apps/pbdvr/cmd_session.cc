@@ -153,7 +153,7 @@ void AddCommands_session(CLI::App& app, Context& ctx) {
       if (st->inputs.args.size() == 1 && session::IsArrayFile(st->inputs.args.front())) {
         // One set of units and one rate for every format: --units and --rate-hz.
         session::ArrayImportOptions arrays = st->options;
-        if (arrays.units == "m") arrays.units = in.units;
+        if (arrays.units == session::LengthUnit::kMetre) arrays.units = in.units;
         arrays.rate_hz = st->positions.csv.rate_hz;
         const std::string& file = st->inputs.args.front();
         const auto demos = session::ReadArrayDemonstrations(file, arrays);

@@ -101,7 +101,7 @@ TEST(ArrayImport, Npy3DWithTimeColumnAndNaNPadding) {
   const std::string path = Tmp("three.npy");
   WriteBytes(path, Npy("<f8", false, {2, 4, 4}, v.data(), v.size() * 8));
   ArrayImportOptions o;
-  o.units = "cm";
+  o.units = LengthUnit::kCentimetre;
   const auto demos = ReadArrayDemonstrations(path, o);
   ASSERT_EQ(demos.size(), 2u);
   EXPECT_EQ(demos[1].position_m.size(), 3u);
@@ -234,7 +234,7 @@ TEST(ArrayImport, MatV5CellOfDimsBySamplesMatrices) {
   const std::string path = Tmp("cell5.mat");
   WriteMatCell(path, MAT_FT_MAT5);
   ArrayImportOptions o;
-  o.units = "mm";
+  o.units = LengthUnit::kMillimetre;
   ExpectCellDemos(ReadArrayDemonstrations(path, o), 0.001);
 }
 
@@ -301,7 +301,7 @@ TEST(ArrayImport, ColumnsAndOrientationOptions) {
     EXPECT_NE(std::string(e.what()).find("--orientation"), std::string::npos) << e.what();
   }
   ArrayImportOptions o;
-  o.orientation = "dims-by-samples";
+  o.orientation = ArrayOrientation::kDimsBySamples;
   auto demos = ReadArrayDemonstrations(path, o);
   EXPECT_EQ(demos[0].position_m[1], Eigen::Vector3d(1, 4, 7));
   // 6 values per sample: z, skipped, x, skipped, y, t (a column order of another rig).
@@ -317,7 +317,7 @@ TEST(ArrayImport, ColumnsAndOrientationOptions) {
   o.columns = "x,y,q";
   EXPECT_FALSE(o.Check().empty());
   o.columns = "auto";
-  o.units = "furlong";
+  o.units = static_cast<LengthUnit>(9);  // no such unit
   EXPECT_FALSE(o.Check().empty());
 }
 

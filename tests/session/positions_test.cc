@@ -53,7 +53,8 @@ std::string ErrorOf(const std::string& path, const DemoCsvOptions& o) {
 
 DemoCsvOptions In(const std::string& units, const std::string& columns = "") {
   DemoCsvOptions o;
-  o.input.units = units;
+  // An unknown name becomes a value outside the enum, which Check() refuses.
+  o.input.units = FromName(units, kLengthUnitNames).value_or(static_cast<LengthUnit>(99));
   o.input.columns = columns;
   return o;
 }
@@ -199,7 +200,7 @@ TEST(Positions, TrackerCsvImportReadsUnitsAndIsChecked) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--units mm"), std::string::npos) << e.what();
   }
-  o.input.units = "mm";
+  o.input.units = LengthUnit::kMillimetre;
   ImportCsv({mm_path}, db, o);
   const auto samples = SessionReader(db).TrackerSamples();
   ASSERT_EQ(samples.size(), 60u);

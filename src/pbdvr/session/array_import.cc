@@ -49,14 +49,6 @@ std::string Extension(const std::string& path) {
   return Lower(path.substr(dot));
 }
 
-double UnitScale(const std::string& units) {
-  if (units == "m") return 1.0;
-  if (units == "cm") return 0.01;
-  if (units == "mm") return 0.001;
-  if (units == "in") return 0.0254;
-  return 0.0;
-}
-
 // ---- columns and orientation ----------------------------------------------------------------
 
 std::vector<char> ParseColumns(const std::string& spec) {
@@ -105,8 +97,8 @@ std::string ColumnsHint(const ArrayImportOptions& o) {
 enum class Side { kUnknown, kSamplesByDims, kDimsBySamples };
 
 Side GuessSide(const NumArray& a, const ArrayImportOptions& o) {
-  if (o.orientation == "samples-by-dims") return Side::kSamplesByDims;
-  if (o.orientation == "dims-by-samples") return Side::kDimsBySamples;
+  if (o.orientation == ArrayOrientation::kSamplesByDims) return Side::kSamplesByDims;
+  if (o.orientation == ArrayOrientation::kDimsBySamples) return Side::kDimsBySamples;
   const bool cols_fit = !RolesFor(o, a.dims[1]).empty();
   const bool rows_fit = !RolesFor(o, a.dims[0]).empty();
   if (cols_fit && !rows_fit) return Side::kSamplesByDims;
@@ -131,7 +123,7 @@ Demonstration MakeDemo(const std::string& where, int index, size_t samples, size
     --n_used;
   }
   if (n_used == 0) Fail("{}: demo {} has no samples", where, index);
-  const double scale = UnitScale(o.units);
+  const double scale = MetresPerUnit(o.units);
   Demonstration d;
   d.index = index;
   for (size_t n = 0; n < n_used; ++n) {
@@ -544,10 +536,11 @@ std::vector<Demonstration> ReadNpz(const std::string& path, const ArrayImportOpt
 }  // namespace
 
 std::string ArrayImportOptions::Check() const {
-  if (UnitScale(units) == 0.0) return "units must be m, cm, mm or in, not '" + units + "'";
+  if (MetresPerUnit(units) == 0.0) {
+    return "units must be m, cm, mm or in, not " + std::to_string(static_cast<int>(units));
+  }
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) return "rate must be a positive number of Hz";
-  if (orientation != "auto" && orientation != "samples-by-dims" &&
-      orientation != "dims-by-samples") {
+  if (ToString(orientation).empty()) {
     return "orientation must be auto, samples-by-dims or dims-by-samples";
   }
   if (columns != "auto") {
@@ -565,9 +558,9 @@ void ArrayImportOptions::Describe(OptionRegistry& r, std::string_view s) {
         ".mat variable or .npz array to read (empty: all / the only one)");
   r.Add(s, "field", &field, "struct arrays: the field holding each demo (empty: the only numeric)");
   r.Add(s, "columns", &columns, "values of a sample in order: auto, or e.g. t,x,y,z or x,y,z,-,-");
-  r.AddChoice(s, "orientation", &orientation, {"auto", "samples-by-dims", "dims-by-samples"},
-              "2-D matrices: N x D (samples-by-dims) or D x N; auto guesses from the shape");
-  r.AddChoice(s, "units", &units, {"m", "cm", "mm", "in"}, "units of x, y, z in the file");
+  r.AddEnum(s, "orientation", &orientation, kArrayOrientationNames,
+            "2-D matrices: N x D (samples-by-dims) or D x N; auto guesses from the shape");
+  r.AddEnum(s, "units", &units, kLengthUnitNames, "units of x, y, z in the file");
   // rate_hz is set from the import command's --rate-hz, shared with CSV input.
 }
 

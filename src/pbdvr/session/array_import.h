@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/session/demos.h"
 
 namespace pbdvr {
@@ -22,6 +23,15 @@ class OptionRegistry;
 }
 
 namespace pbdvr::session {
+
+// How a 2-D matrix holds its samples (ArrayImportOptions::orientation).
+enum class ArrayOrientation { kAuto, kSamplesByDims, kDimsBySamples };
+inline constexpr EnumName<ArrayOrientation> kArrayOrientationNames[] = {
+    {ArrayOrientation::kAuto, "auto"},
+    {ArrayOrientation::kSamplesByDims, "samples-by-dims"},
+    {ArrayOrientation::kDimsBySamples, "dims-by-samples"}};
+// The orientation's option name ("auto", ...); empty for a value outside the enum.
+inline std::string_view ToString(ArrayOrientation o) { return NameOf(o, kArrayOrientationNames); }
 
 struct ArrayImportOptions {
   // .mat variable or .npz array to read (empty: the file's only one; in .npz every 2-D array).
@@ -33,9 +43,9 @@ struct ArrayImportOptions {
   std::string columns = "auto";
   // 2-D matrices: "auto" (the side whose length equals the number of columns), "dims-by-samples"
   // (D x N, one sample per column as MATLAB users often store them) or "samples-by-dims".
-  std::string orientation = "auto";
-  std::string units = "m";  // of x, y, z: m, cm, mm or in (t is always seconds)
-  double rate_hz = 100.0;   // sample rate when there is no t column
+  ArrayOrientation orientation = ArrayOrientation::kAuto;
+  LengthUnit units = LengthUnit::kMetre;  // of x, y, z (t is always seconds)
+  double rate_hz = 100.0;                 // sample rate when there is no t column
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
 };

@@ -41,8 +41,8 @@ std::string LikelyUnit(const PlausibilityStats& s) {
 }  // namespace
 
 std::string PositionInputOptions::Check() const {
-  if (units != "m" && units != "cm" && units != "mm" && units != "in") {
-    return fmt::format("units must be m, cm, mm or in, not '{}'", units);
+  if (ToString(units).empty()) {
+    return fmt::format("units must be m, cm, mm or in, not {}", static_cast<int>(units));
   }
   if (!(max_span_m > 0) || !std::isfinite(max_span_m)) return "max_span_m must be positive";
   if (!(max_speed_m_s > 0) || !std::isfinite(max_speed_m_s)) {
@@ -57,8 +57,8 @@ std::string PositionInputOptions::Check() const {
 }
 
 void PositionInputOptions::Describe(OptionRegistry& r, std::string_view section) {
-  r.AddChoice(section, "units", &units, {"m", "cm", "mm", "in"},
-              "length unit of the positions in CSV input (sessions are always metres)");
+  r.AddEnum(section, "units", &units, kLengthUnitNames,
+            "length unit of the positions in CSV input (sessions are always metres)");
   r.Add(section, "columns", &columns,
         "the file's names for pbdvr's columns, e.g. demo=trial,t=time,x=px,y=py,z=pz");
   r.Add(section, "plausibility_check", &plausibility_check,
@@ -72,11 +72,20 @@ void PositionInputOptions::Describe(OptionRegistry& r, std::string_view section)
   r.Alias(s + ".columns", "columns");
 }
 
-double PositionInputOptions::MetresPerUnit() const {
-  if (units == "cm") return 0.01;
-  if (units == "mm") return 0.001;
-  if (units == "in") return 0.0254;
-  return 1.0;
+double PositionInputOptions::MetresPerUnit() const { return session::MetresPerUnit(units); }
+
+double MetresPerUnit(LengthUnit u) {
+  switch (u) {
+    case LengthUnit::kMetre:
+      return 1.0;
+    case LengthUnit::kCentimetre:
+      return 0.01;
+    case LengthUnit::kMillimetre:
+      return 0.001;
+    case LengthUnit::kInch:
+      return 0.0254;
+  }
+  return 0.0;
 }
 
 std::vector<std::pair<std::string, std::string>> ParseColumnMap(std::string_view columns) {

@@ -23,6 +23,8 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/core/enum_names.h"
+
 namespace pbdvr {
 class OptionRegistry;
 struct CsvTable;
@@ -30,8 +32,19 @@ struct CsvTable;
 
 namespace pbdvr::session {
 
+// Length units of positions in input files (sessions are always metres).
+enum class LengthUnit { kMetre, kCentimetre, kMillimetre, kInch };
+inline constexpr EnumName<LengthUnit> kLengthUnitNames[] = {{LengthUnit::kMetre, "m"},
+                                                            {LengthUnit::kCentimetre, "cm"},
+                                                            {LengthUnit::kMillimetre, "mm"},
+                                                            {LengthUnit::kInch, "in"}};
+// The unit's option name ("m", "cm", "mm", "in"); empty for a value outside the enum.
+inline std::string_view ToString(LengthUnit u) { return NameOf(u, kLengthUnitNames); }
+// Metres per unit (exact: 1, 0.01, 0.001, 0.0254); 0 for a value outside the enum.
+double MetresPerUnit(LengthUnit u);
+
 struct PositionInputOptions {
-  std::string units = "m";  // length unit of positions in CSV input: m | cm | mm | in
+  LengthUnit units = LengthUnit::kMetre;  // of positions in CSV input
   // Map of pbdvr column names to the file's: "demo=trial,t=time,x=px,y=py,z=pz" (any subset;
   // empty: the file uses demo,t,x,y,z). Keys: demo, t, x, y, z, device_id, station.
   std::string columns;
@@ -63,8 +76,8 @@ std::vector<std::string> ApplyColumnMap(CsvTable& table, const PositionInputOpti
 inline Eigen::Vector3d ToMetres(const Eigen::Vector3d& p, const PositionInputOptions& options) {
   // Dividing by the exact count per metre (100, 1000) keeps cm and mm inputs within an ulp of
   // the same numbers typed in metres.
-  if (options.units == "cm") return p / 100.0;
-  if (options.units == "mm") return p / 1000.0;
+  if (options.units == LengthUnit::kCentimetre) return p / 100.0;
+  if (options.units == LengthUnit::kMillimetre) return p / 1000.0;
   return p * options.MetresPerUnit();
 }
 
