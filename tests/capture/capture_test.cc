@@ -215,8 +215,8 @@ TEST_F(CaptureTest, StopsWhenAskedAndReportsStatus) {
   tracker.Start();
   CaptureOptions o = Options(&glove, &tracker, 0);
   o.tracker.stations = 2;
-  o.tracker.format = "binary";
-  o.tracker.angles = "euler";
+  o.tracker.format = devices::fastrak::Format::kBinary;
+  o.tracker.angles = devices::TrackerAngles::kEuler;
   o.glove.sensors = 18;
   int statuses = 0;
   std::string line;

@@ -301,8 +301,8 @@ TEST_P(TrackerTest, IdentifiesAndStreamsPoses) {
   emu.Start();
   FastrakOptions o;
   o.stations = 2;
-  o.format = format;
-  o.angles = angles;
+  o.format = FromName(format, fastrak::kFormatNames).value();
+  o.angles = FromName(angles, kTrackerAnglesNames).value();
   FastrakDriver driver(emu.port(), o);
   driver.Open();
   EXPECT_EQ(driver.identity().active, "1100");
@@ -338,7 +338,7 @@ TEST(TrackerDriver, PosesMatchTheSourceInMetres) {
                         [&](int, int64_t) { return fixed; });
     emu.Start();
     FastrakOptions o;
-    o.angles = angles;
+    o.angles = FromName(angles, kTrackerAnglesNames).value();
     FastrakDriver driver(emu.port(), o);
     driver.Open();
     const auto poses = ReadFor<FastrakDriver, TrackerPose>(driver, 0.2);
@@ -405,7 +405,7 @@ TEST(TrackerDriver, BurstsAndDamageCountedExactly) {
       FastrakEmulator emu(LinkPath(std::string("tburst") + format + (drop > 0 ? "1" : "0")), eo, f);
       emu.Start();
       FastrakOptions o;
-      o.format = format;
+      o.format = FromName(format, fastrak::kFormatNames).value();
       o.stations = 2;
       FastrakDriver driver(emu.port(), o);
       driver.Open();

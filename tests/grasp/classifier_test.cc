@@ -35,7 +35,7 @@ TEST(GraspClassifier, NoHeuristicsAllFeaturesEqualsBruteForceOneNN) {
   const PostureSet test = RandomSet(8, 6, 0.25, "b");
   GraspTrainOptions o;
   o.features = "all";
-  o.patterns = "all";
+  o.patterns = PatternKind::kAll;
   const GraspModel model = TrainGraspModel(o, train).model;
   ASSERT_EQ(model.joints.size(), 22u);
   GraspClassifyOptions c;

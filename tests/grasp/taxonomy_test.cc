@@ -71,7 +71,7 @@ int NearestLabel(const PostureSet& train, const Posture& q) {
 void ExpectOneNearestNeighbour(const PostureSet& train, const PostureSet& test) {
   GraspTrainOptions o;
   o.features = "all";
-  o.patterns = "all";
+  o.patterns = PatternKind::kAll;
   const GraspModel model = TrainGraspModel(o, train).model;
   GraspClassifyOptions c;
   c.use_heuristics = false;

@@ -129,7 +129,7 @@ TEST(HandModel, GloveDecoding22And18) {
   EXPECT_DOUBLE_EQ(k.flexion[1][1], 1.0);
   EXPECT_NEAR(k.flexion[1][2], 0.32 + 0.17, 1e-15);  // coupled DIP
   HandModelOptions lin;
-  lin.distal_coupling = "linear";
+  lin.distal_coupling = DistalCoupling::kLinear;
   EXPECT_NEAR(JointsFromGlove(a18, lin).flexion[1][2], 2.0 / 3.0, 1e-15);
 }
 

@@ -230,8 +230,8 @@ CaptureResult RunCapture(const CaptureOptions& options, const CaptureSetup& setu
     d.port = options.tracker_port;
     d.rate_hz = 120.0 / options.tracker.stations;
     nlohmann::json cfg = {{"stations", options.tracker.stations},
-                          {"format", options.tracker.format},
-                          {"angles", options.tracker.angles},
+                          {"format", std::string(ToString(options.tracker.format))},
+                          {"angles", std::string(ToString(options.tracker.angles))},
                           {"units", "cm"},
                           {"active", id.active},
                           {"firmware", id.status.firmware},

@@ -21,8 +21,8 @@ std::string CyberGloveOptions::Check() const {
   if (!stream && rate_hz == 0) return "glove polling needs a rate_hz > 0";
   if (!(reply_timeout_s > 0 && reply_timeout_s <= 30))
     return "glove reply_timeout_s must be in (0, 30]";
-  if (stop != "auto" && stop != "ctrl-c" && stop != "caret") {
-    return fmt::format("glove stop must be auto, ctrl-c or caret, not '{}'", stop);
+  if (ToString(stop).empty()) {
+    return fmt::format("glove stop must be auto, ctrl-c or caret, not {}", static_cast<int>(stop));
   }
   return serial.Check();
 }
@@ -35,8 +35,8 @@ void CyberGloveOptions::Describe(OptionRegistry& r, std::string_view section) {
   r.Add(section, "timestamp", &timestamp, "ask for the glove timestamp in each record (D)");
   r.Add(section, "status_byte", &status_byte, "ask for the status byte in each record (U)");
   r.Add(section, "reply_timeout_s", &reply_timeout_s, "wait for each identification reply, s");
-  r.AddChoice(section, "stop", &stop, {"auto", "ctrl-c", "caret"},
-              "stop-streaming form: Ctrl-C byte, the text ^c, or try both");
+  r.AddEnum(section, "stop", &stop, kGloveStopNames,
+            "stop-streaming form: Ctrl-C byte, the text ^c, or try both");
   serial.Describe(r, section);
 }
 
@@ -93,8 +93,8 @@ void CyberGloveDriver::Setting(std::string_view command, char letter, std::strin
   Fail(fmt::format("no acknowledgement of {} within {} s", what, options_.reply_timeout_s));
 }
 
-bool CyberGloveDriver::StopStreaming(std::string_view form) {
-  port_->Write(form == "caret" ? std::string_view("^c") : std::string_view("\x03", 1));
+bool CyberGloveDriver::StopStreaming(GloveStop form) {
+  port_->Write(form == GloveStop::kCaret ? std::string_view("^c") : std::string_view("\x03", 1));
   // Quiet line within 0.3 s: the glove is not streaming (any more).
   const size_t discarded = port_->Drain(60, 300);
   if (discarded == 0) return true;
@@ -111,19 +111,22 @@ void CyberGloveDriver::Identify() {
 
   // A glove left streaming by a previous run floods the line: stop it first.
   bool stopped = false;
-  if (options_.stop == "auto") {
-    for (const char* form : {"ctrl-c", "caret"}) {
+  if (options_.stop == GloveStop::kAuto) {
+    for (const GloveStop form : {GloveStop::kCtrlC, GloveStop::kCaret}) {
       if (StopStreaming(form)) {
-        identity_.stop_form = form;
+        identity_.stop_form = ToString(form);
         stopped = true;
         break;
       }
     }
   } else {
     stopped = StopStreaming(options_.stop);
-    identity_.stop_form = options_.stop;
+    identity_.stop_form = ToString(options_.stop);
   }
-  if (!stopped) Fail("keeps streaming after the stop command (tried " + options_.stop + ")");
+  if (!stopped) {
+    Fail("keeps streaming after the stop command (tried " + std::string(ToString(options_.stop)) +
+         ")");
+  }
 
   const std::string s = Transact("?S", "?S", 3);
   if (s.empty()) {

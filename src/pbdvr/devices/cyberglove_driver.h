@@ -9,11 +9,20 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/devices/cyberglove_protocol.h"
 #include "pbdvr/devices/serial_port.h"
 
 namespace pbdvr::devices {
+
+// How the driver stops a streaming glove: the Ctrl-C byte 0x03, the text ^c, or each in turn.
+enum class GloveStop { kAuto, kCtrlC, kCaret };
+inline constexpr EnumName<GloveStop> kGloveStopNames[] = {
+    {GloveStop::kAuto, "auto"}, {GloveStop::kCtrlC, "ctrl-c"}, {GloveStop::kCaret, "caret"}};
+// The option name ("auto", "ctrl-c", "caret"), also GloveIdentity::stop_form; empty for a value
+// outside the enum.
+inline std::string_view ToString(GloveStop s) { return NameOf(s, kGloveStopNames); }
 
 struct CyberGloveOptions {
   int sensors = 0;           // expected sensor count, 18 or 22 (0: accept what the glove reports)
@@ -21,8 +30,8 @@ struct CyberGloveOptions {
   bool stream = true;        // stream records with S (false: poll each one with G)
   bool timestamp = false;    // ask for the glove's own timestamp in each record (D switch)
   bool status_byte = false;  // ask for the status byte in each record (U switch)
-  double reply_timeout_s = 0.5;  // how long to wait for each reply during identification
-  std::string stop = "auto";     // stop-streaming form: ctrl-c (0x03), caret (text ^c), auto (both)
+  double reply_timeout_s = 0.5;       // how long to wait for each reply during identification
+  GloveStop stop = GloveStop::kAuto;  // stop-streaming form
   SerialOptions serial;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);
@@ -77,7 +86,7 @@ class CyberGloveDriver {
   // after `min_size` bytes from the start of `prefix`. Empty on timeout.
   std::string Transact(std::string_view command, std::string_view prefix, size_t min_size);
   void Setting(std::string_view command, char letter, std::string_view what);
-  bool StopStreaming(std::string_view form);
+  bool StopStreaming(GloveStop form);  // kCtrlC or kCaret
 
   std::string port_path_;
   CyberGloveOptions options_;

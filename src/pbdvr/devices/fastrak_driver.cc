@@ -8,11 +8,12 @@ namespace ft = fastrak;
 std::string FastrakOptions::Check() const {
   if (stations < 1 || stations > 4)
     return fmt::format("tracker stations must be 1..4, not {}", stations);
-  if (format != "ascii" && format != "binary") {
-    return fmt::format("tracker format must be ascii or binary, not '{}'", format);
+  if (ToString(format).empty()) {
+    return fmt::format("tracker format must be ascii or binary, not {}", static_cast<int>(format));
   }
-  if (angles != "quaternion" && angles != "euler") {
-    return fmt::format("tracker angles must be quaternion or euler, not '{}'", angles);
+  if (ToString(angles).empty()) {
+    return fmt::format("tracker angles must be quaternion or euler, not {}",
+                       static_cast<int>(angles));
   }
   if (!(reply_timeout_s > 0 && reply_timeout_s <= 30))
     return "tracker reply_timeout_s must be in (0, 30]";
@@ -21,20 +22,18 @@ std::string FastrakOptions::Check() const {
 
 void FastrakOptions::Describe(OptionRegistry& r, std::string_view section) {
   r.Add(section, "stations", &stations, "receivers to read (stations 1..N must be active)");
-  r.AddChoice(section, "format", &format, {"ascii", "binary"}, "FASTRAK record format (F or f)");
-  r.AddChoice(section, "angles", &angles, {"quaternion", "euler"},
-              "orientation output item: quaternion (11) or Euler angles (4)");
+  r.AddEnum(section, "format", &format, ft::kFormatNames, "FASTRAK record format (F or f)");
+  r.AddEnum(section, "angles", &angles, kTrackerAnglesNames,
+            "orientation output item: quaternion (11) or Euler angles (4)");
   r.Add(section, "reply_timeout_s", &reply_timeout_s, "wait for each identification reply, s");
   serial.Describe(r, section);
 }
 
 std::vector<int> FastrakOptions::OutputList() const {
-  return angles == "euler" ? std::vector<int>{2, 4, 1} : std::vector<int>{2, 11, 1};
+  return angles == TrackerAngles::kEuler ? std::vector<int>{2, 4, 1} : std::vector<int>{2, 11, 1};
 }
 
-ft::Format FastrakOptions::RecordFormat() const {
-  return format == "binary" ? ft::Format::kBinary : ft::Format::kAscii;
-}
+ft::Format FastrakOptions::RecordFormat() const { return format; }
 
 TrackerPose ToPose(const ft::Record& record, bool centimetres) {
   TrackerPose p;

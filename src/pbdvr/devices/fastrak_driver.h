@@ -14,11 +14,18 @@
 
 namespace pbdvr::devices {
 
+// The orientation items of each record: quaternion (item 11) or Euler angles (item 4).
+enum class TrackerAngles { kQuaternion, kEuler };
+inline constexpr EnumName<TrackerAngles> kTrackerAnglesNames[] = {
+    {TrackerAngles::kQuaternion, "quaternion"}, {TrackerAngles::kEuler, "euler"}};
+// The option name ("quaternion", "euler"); empty for a value outside the enum.
+inline std::string_view ToString(TrackerAngles a) { return NameOf(a, kTrackerAnglesNames); }
+
 struct FastrakOptions {
-  int stations = 1;                   // receivers to read: stations 1..N must be active (1..4)
-  std::string format = "ascii";       // record format: ascii or binary
-  std::string angles = "quaternion";  // orientation items: quaternion (11) or euler (4)
-  double reply_timeout_s = 1.0;       // how long to wait for each reply during identification
+  int stations = 1;  // receivers to read: stations 1..N must be active (1..4)
+  fastrak::Format format = fastrak::Format::kAscii;  // record format
+  TrackerAngles angles = TrackerAngles::kQuaternion;
+  double reply_timeout_s = 1.0;  // how long to wait for each reply during identification
   SerialOptions serial;
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section);

@@ -11,11 +11,16 @@
 
 #include <Eigen/Geometry>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/devices/discards.h"
 
 namespace pbdvr::devices::fastrak {
 
 enum class Format { kAscii, kBinary };
+inline constexpr EnumName<Format> kFormatNames[] = {{Format::kAscii, "ascii"},
+                                                    {Format::kBinary, "binary"}};
+// The format's option name ("ascii", "binary"); empty for a value outside the enum.
+inline std::string_view ToString(Format f) { return NameOf(f, kFormatNames); }
 
 inline constexpr char kCtrlK = 0x0B;  // save configuration: drivers never send it
 inline constexpr char kCtrlY = 0x19;  // reinitialise

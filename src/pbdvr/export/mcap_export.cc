@@ -48,7 +48,7 @@ class Bag {
     std::stable_sort(messages_.begin(), messages_.end(),
                      [](const Msg& a, const Msg& b) { return a.t_ns < b.t_ns; });
     McapWriterOptions wo;
-    wo.compression = McapCompressionFromString(options.compression);
+    wo.compression = options.compression;
     wo.chunk_bytes = static_cast<uint64_t>(options.chunk_kib) * 1024;
     wo.library = "pbdvr " + std::string(kVersion);
     AtomicFile file(output);
@@ -311,16 +311,16 @@ void AddSimulate(Bag& bag, const std::string& dir) {
 }  // namespace
 
 std::string McapExportOptions::Check() const {
-  if (compression != "zstd" && compression != "lz4" && compression != "none") {
-    return fmt::format("mcap.compression must be zstd, lz4 or none, not '{}'", compression);
+  if (ToString(compression).empty()) {
+    return fmt::format("mcap.compression must be zstd, lz4 or none, not {}",
+                       static_cast<int>(compression));
   }
   if (chunk_kib < 1 || chunk_kib > 1024 * 1024) return "mcap.chunk_kib must be in 1..1048576";
   return {};
 }
 
 void McapExportOptions::Describe(OptionRegistry& r, std::string_view section) {
-  r.AddChoice(section, "compression", &compression, {"zstd", "lz4", "none"},
-              "MCAP chunk compression");
+  r.AddEnum(section, "compression", &compression, kMcapCompressionNames, "MCAP chunk compression");
   r.Add(section, "chunk_kib", &chunk_kib,
         "uncompressed size at which an MCAP chunk is closed (KiB)");
 }
@@ -375,9 +375,9 @@ McapExportResult ExportMcap(const McapExportOptions& options, const std::string&
   }
   McapExportResult r = bag.Write(options, output);
   r.source = source;
-  r.summary =
-      fmt::format("{} messages on {} topics from the {} {} ({} compression)", r.messages,
-                  r.messages_per_topic.size(), ToString(source), input, options.compression);
+  r.summary = fmt::format("{} messages on {} topics from the {} {} ({} compression)", r.messages,
+                          r.messages_per_topic.size(), ToString(source), input,
+                          ToString(options.compression));
   return r;
 }
 

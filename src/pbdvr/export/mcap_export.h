@@ -18,8 +18,8 @@ class OptionRegistry;
 namespace pbdvr::exporter {
 
 struct McapExportOptions {
-  std::string compression = "zstd";  // chunk compression: zstd, lz4 or none
-  int64_t chunk_kib = 1024;          // uncompressed size at which a chunk is closed (KiB)
+  McapCompression compression = McapCompression::kZstd;  // chunk compression
+  int64_t chunk_kib = 1024;  // uncompressed size at which a chunk is closed (KiB)
 
   std::string Check() const;
   void Describe(OptionRegistry& registry, std::string_view section = "mcap");

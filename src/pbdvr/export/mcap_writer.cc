@@ -149,23 +149,11 @@ struct McapWriter::Impl {
 };
 
 McapCompression McapCompressionFromString(const std::string& name) {
-  if (name == "none") return McapCompression::kNone;
-  if (name == "zstd") return McapCompression::kZstd;
-  if (name == "lz4") return McapCompression::kLz4;
+  if (const auto c = FromName(name, kMcapCompressionNames)) return *c;
   Fail("unknown MCAP compression '{}' (none, zstd, lz4)", name);
 }
 
-std::string ToString(McapCompression c) {
-  switch (c) {
-    case McapCompression::kNone:
-      return "none";
-    case McapCompression::kZstd:
-      return "zstd";
-    case McapCompression::kLz4:
-      return "lz4";
-  }
-  return "?";
-}
+std::string ToString(McapCompression c) { return std::string(NameOf(c, kMcapCompressionNames)); }
 
 McapWriter::McapWriter(std::ostream& out, McapWriterOptions options)
     : impl_(std::make_unique<Impl>()) {

@@ -13,10 +13,19 @@
 #include <string>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
+
 namespace pbdvr::exporter {
 
 enum class McapCompression { kNone, kZstd, kLz4 };
+// In the order of --mcap.compression's choices.
+inline constexpr EnumName<McapCompression> kMcapCompressionNames[] = {
+    {McapCompression::kZstd, "zstd"},
+    {McapCompression::kLz4, "lz4"},
+    {McapCompression::kNone, "none"}};
 McapCompression McapCompressionFromString(const std::string& name);  // "none", "zstd", "lz4"
+// "zstd", "lz4", "none" (also the chunk records' compression field); empty for a value outside
+// the enum.
 std::string ToString(McapCompression c);
 
 struct McapWriterOptions {

@@ -44,7 +44,7 @@ JointAngles MeanJointVariance(const std::vector<Posture>& postures) {
 std::string GraspTrainOptions::Check() const {
   if (features.empty()) return "grasp.features must be auto, all or a comma list of joints";
   if (!(min_joint_sd_rad >= 0.0)) return "grasp.min_joint_sd_rad must be >= 0";
-  if (patterns != "mean" && patterns != "all") return "grasp.patterns must be mean or all";
+  if (ToString(patterns).empty()) return "grasp.patterns must be mean or all";
   return {};
 }
 
@@ -52,8 +52,8 @@ void GraspTrainOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.Add(s, "features", &features, "joints used: auto (variance analysis), all, or a comma list");
   r.Add(s, "min_joint_sd_rad", &min_joint_sd_rad,
         "auto features: drop joints whose across-trial SD is below this (rad)");
-  r.AddChoice(s, "patterns", &patterns, {"mean", "all"},
-              "one mean pattern per grasp, or every training posture");
+  r.AddEnum(s, "patterns", &patterns, kPatternKindNames,
+            "one mean pattern per grasp, or every training posture");
   r.Add(s, "train_subject", &subject, "train on this subject's postures only (empty: all)");
   r.Add(s, "taxonomy", &taxonomy_file,
         "grasp taxonomy JSON (datasets/taxonomies/; empty: the thesis's eleven grasps)");
@@ -135,12 +135,12 @@ GraspTrainResult TrainGraspModel(const GraspTrainOptions& options, const Posture
     }
   }
   m.joints = SelectJoints(options, m.joint_variance_rad2, m.available, training.source);
-  m.patterns_kind = options.patterns;
+  m.patterns_kind = ToString(options.patterns);
   m.training_postures = static_cast<int>(used.size());
   std::set<std::string> subjects;
   for (const auto& p : used) subjects.insert(p.subject);
   m.subjects.assign(subjects.begin(), subjects.end());
-  if (options.patterns == "all") {
+  if (options.patterns == PatternKind::kAll) {
     for (const auto& p : used) m.patterns.push_back({p.label, Project(m.joints, p)});
   } else {
     for (int c : m.classes) {

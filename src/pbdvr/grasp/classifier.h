@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/grasp/heuristics.h"
 #include "pbdvr/grasp/postures.h"
@@ -22,6 +23,14 @@ namespace pbdvr::grasp {
 // postures (all grasps pooled); then the mean over subjects. rad^2, by joint slot.
 JointAngles MeanJointVariance(const std::vector<Posture>& postures);
 
+// What a trained model keeps per grasp (GraspTrainOptions::patterns).
+enum class PatternKind { kMean, kAll };
+inline constexpr EnumName<PatternKind> kPatternKindNames[] = {{PatternKind::kMean, "mean"},
+                                                              {PatternKind::kAll, "all"}};
+// The kind's option name ("mean", "all"), also GraspModel::patterns_kind; empty for a value
+// outside the enum.
+inline std::string_view ToString(PatternKind k) { return NameOf(k, kPatternKindNames); }
+
 struct GraspTrainOptions {
   // Joints used: "auto" (variance analysis), "all", or a comma list of joint names.
   std::string features = "auto";
@@ -30,7 +39,7 @@ struct GraspTrainOptions {
   double min_joint_sd_rad = 0.1;
   // "mean": one pattern per grasp (the mean training posture, as the thesis's 11 patterns);
   // "all": every training posture is a pattern (the ranking uses each class's nearest one).
-  std::string patterns = "mean";
+  PatternKind patterns = PatternKind::kMean;
   std::string subject;  // train on this subject's postures only (empty: all)
   // Taxonomy JSON file of the labels (empty: the thesis's eleven grasps). Read by the CLI into
   // PostureSet::taxonomy; training uses the taxonomy of the set it is given.
@@ -51,8 +60,8 @@ struct GraspModel {
   std::vector<int> joints;               // selected joint slots, ascending
   JointAngles joint_variance_rad2{};     // figure 5.3 values of the training data
   std::vector<GraspPattern> patterns;
-  std::string patterns_kind = "mean";
-  std::vector<std::string> subjects;  // whose postures trained it
+  std::string patterns_kind = "mean";  // ToString(PatternKind) (text: read back from JSON)
+  std::vector<std::string> subjects;   // whose postures trained it
   int training_postures = 0;
 };
 

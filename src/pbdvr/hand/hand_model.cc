@@ -23,9 +23,9 @@ Isometry3d RotX(double a) { return Isometry3d(AngleAxisd(a, Vector3d::UnitX()));
 Isometry3d RotY(double a) { return Isometry3d(AngleAxisd(a, Vector3d::UnitY())); }
 Isometry3d RotZ(double a) { return Isometry3d(AngleAxisd(a, Vector3d::UnitZ())); }
 
-double CoupledDistal(double pip, const std::string& coupling) {
+double CoupledDistal(double pip, DistalCoupling coupling) {
   // PROTOCOLS.md: DIP = 0.32 PIP^2 + 0.17 PIP (rad); "linear" is the classic DIP = 2/3 PIP.
-  if (coupling == "linear") return 2.0 / 3.0 * pip;
+  if (coupling == DistalCoupling::kLinear) return 2.0 / 3.0 * pip;
   return 0.32 * pip * pip + 0.17 * pip;
 }
 
@@ -43,7 +43,7 @@ std::string PartName(Finger finger, int phalanx) {
 
 std::string HandModelOptions::Check() const {
   if (!(scale > 0.2 && scale < 5.0)) return "hand.scale must be in (0.2, 5)";
-  if (distal_coupling != "quadratic" && distal_coupling != "linear") {
+  if (ToString(distal_coupling).empty()) {
     return "hand.distal_coupling must be 'quadratic' or 'linear'";
   }
   if (!std::isfinite(receiver_x_m) || !std::isfinite(receiver_y_m) ||
@@ -55,8 +55,8 @@ std::string HandModelOptions::Check() const {
 
 void HandModelOptions::Describe(OptionRegistry& r, std::string_view section) {
   r.Add(section, "scale", &scale, "per-subject scale of every hand length (1 = reference hand)");
-  r.AddChoice(section, "distal_coupling", &distal_coupling, {"quadratic", "linear"},
-              "18-sensor gloves: distal joint from the PIP angle");
+  r.AddEnum(section, "distal_coupling", &distal_coupling, kDistalCouplingNames,
+            "18-sensor gloves: distal joint from the PIP angle");
   r.Add(section, "receiver_x_m", &receiver_x_m,
         "tracker receiver position in the palm frame, x (m)");
   r.Add(section, "receiver_y_m", &receiver_y_m,

@@ -19,6 +19,8 @@
 
 #include <Eigen/Geometry>
 
+#include "pbdvr/core/enum_names.h"
+
 namespace pbdvr {
 class OptionRegistry;
 }
@@ -50,10 +52,17 @@ struct HandJoints {
   double wrist_yaw = 0.0;
 };
 
+// 18-sensor gloves: the DIP angle from the PIP angle (PROTOCOLS.md): DIP = 0.32 PIP^2 + 0.17 PIP
+// (rad), or the classic DIP = 2/3 PIP.
+enum class DistalCoupling { kQuadratic, kLinear };
+inline constexpr EnumName<DistalCoupling> kDistalCouplingNames[] = {
+    {DistalCoupling::kQuadratic, "quadratic"}, {DistalCoupling::kLinear, "linear"}};
+// The coupling's option name ("quadratic", "linear"); empty for a value outside the enum.
+inline std::string_view ToString(DistalCoupling c) { return NameOf(c, kDistalCouplingNames); }
+
 struct HandModelOptions {
   double scale = 1.0;  // per-subject scale of every length (1 = reference hand)
-  std::string distal_coupling =
-      "quadratic";  // 18-sensor gloves: DIP from PIP ("quadratic", "linear")
+  DistalCoupling distal_coupling = DistalCoupling::kQuadratic;
   // Receiver mount: position of the tracker receiver in the palm frame (axes aligned with it).
   double receiver_x_m = 0.05;
   double receiver_y_m = 0.0;
