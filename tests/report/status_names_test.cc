@@ -1,5 +1,6 @@
 // Every status enum of the library has a name (issue 17): ToString gives each enumerator a
-// distinct, non-empty lower snake case name. Here because report_test links every module.
+// distinct, non-empty lower snake case name. So does every choice of an Options struct (its
+// enumerators' names are the option's values). Here because report_test links every module.
 
 #include <set>
 #include <string>
@@ -8,19 +9,30 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/capture/capture.h"
+#include "pbdvr/devices/cyberglove_driver.h"
+#include "pbdvr/devices/fastrak_driver.h"
+#include "pbdvr/export/mcap_writer.h"
 #include "pbdvr/grasp/classifier.h"
 #include "pbdvr/grasp/pregrasp.h"
 #include "pbdvr/guidance/analysis.h"
+#include "pbdvr/hand/hand_model.h"
 #include "pbdvr/hand/registration.h"
 #include "pbdvr/hmm/train.h"
+#include "pbdvr/nurbs/demo_fit.h"
+#include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/robot/repair.h"
 #include "pbdvr/scene/grasping.h"
+#include "pbdvr/session/array_import.h"
+#include "pbdvr/session/positions.h"
 #include "pbdvr/signal/equalize.h"
 #include "pbdvr/signal/vq.h"
 #include "pbdvr/stats/anova.h"
 #include "pbdvr/stats/regression.h"
 #include "pbdvr/task/recognition.h"
+#include "pbdvr/traj/distance.h"
+#include "pbdvr/traj/learn.h"
+#include "pbdvr/traj/selection.h"
 #include "pbdvr/traj/trajectory_export.h"
 
 namespace pbdvr {
@@ -65,6 +77,68 @@ TEST(StatusNames, EveryEnumeratorHasADistinctName) {
   EXPECT_EQ(NamesUpTo(capture::CaptureResult::Status::kStopped), (Names{"completed", "stopped"}));
   EXPECT_EQ(NamesUpTo(guidance::AnalysisResult::Status::kIncomplete).size(), 2u);
   EXPECT_EQ(NamesUpTo(hmm::TrainStatus::kMaxIterations), (Names{"converged", "max_iterations"}));
+}
+
+// A choice's enumerators 0..last: each has a distinct option name (lower case, digits and '-'
+// allowed: "samples-by-dims", "ctrl-c") that parses back to it; one past `last` has none.
+// Copies: McapCompression's ToString returns a std::string.
+using ChoiceNames = std::set<std::string>;
+template <class Choice, class Table>
+ChoiceNames ChoiceNamesUpTo(Choice last, const Table& table) {
+  ChoiceNames names;
+  const int n = static_cast<int>(last) + 1;
+  for (int i = 0; i < n; ++i) {
+    const auto value = static_cast<Choice>(i);
+    const std::string name(ToString(value));
+    EXPECT_FALSE(name.empty()) << "enumerator " << i;
+    EXPECT_EQ(name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-"), std::string::npos)
+        << name;
+    EXPECT_TRUE(names.insert(name).second) << "twice: " << name;
+    EXPECT_EQ(FromName(name, table), value) << name;
+  }
+  EXPECT_TRUE(std::string(ToString(static_cast<Choice>(n))).empty())
+      << "an enumerator after the last one listed";
+  EXPECT_EQ(std::size(table), names.size()) << "a table entry for no enumerator";
+  return names;
+}
+
+// The names are the options' values of before issue 17 (flags, TOML files, JSON outputs).
+TEST(ChoiceNames, EveryEnumeratorHasItsOptionName) {
+  EXPECT_EQ(ChoiceNamesUpTo(signal::EqualizeMethod::kNone, signal::kEqualizeMethodNames),
+            (ChoiceNames{"random", "arclength", "none"}));
+  EXPECT_EQ(ChoiceNamesUpTo(nurbs::Parameterization::kUniform, nurbs::kParameterizationNames),
+            (ChoiceNames{"chord", "centripetal", "uniform"}));
+  EXPECT_EQ(ChoiceNamesUpTo(nurbs::KnotPlacement::kPiegl, nurbs::kKnotPlacementNames),
+            (ChoiceNames{"centered", "piegl"}));
+  EXPECT_EQ(ChoiceNamesUpTo(nurbs::PointOrder::kArcLength, nurbs::kPointOrderNames),
+            (ChoiceNames{"distance", "arclength"}));
+  EXPECT_EQ(ChoiceNamesUpTo(nurbs::DemoFitMethod::kErrorBound, nurbs::kDemoFitMethodNames),
+            (ChoiceNames{"lsq", "errbound"}));
+  EXPECT_EQ(ChoiceNamesUpTo(traj::FitMethod::kBound, traj::kFitMethodNames),
+            (ChoiceNames{"lsq", "bound"}));
+  EXPECT_EQ(ChoiceNamesUpTo(traj::DistanceMetric::kDtw, traj::kDistanceMetricNames),
+            (ChoiceNames{"mean", "dtw"}));
+  EXPECT_EQ(ChoiceNamesUpTo(traj::SpeedProfile::kMinJerk, traj::kSpeedProfileNames),
+            (ChoiceNames{"trapezoid", "minjerk"}));
+  EXPECT_EQ(ChoiceNamesUpTo(traj::SelectionMode::kContinuous, traj::kSelectionModeNames),
+            (ChoiceNames{"thesis", "discrete", "continuous"}));
+  EXPECT_EQ(ChoiceNamesUpTo(session::LengthUnit::kInch, session::kLengthUnitNames),
+            (ChoiceNames{"m", "cm", "mm", "in"}));
+  EXPECT_EQ(
+      ChoiceNamesUpTo(session::ArrayOrientation::kDimsBySamples, session::kArrayOrientationNames),
+      (ChoiceNames{"auto", "samples-by-dims", "dims-by-samples"}));
+  EXPECT_EQ(ChoiceNamesUpTo(exporter::McapCompression::kLz4, exporter::kMcapCompressionNames),
+            (ChoiceNames{"none", "zstd", "lz4"}));
+  EXPECT_EQ(ChoiceNamesUpTo(hand::DistalCoupling::kLinear, hand::kDistalCouplingNames),
+            (ChoiceNames{"quadratic", "linear"}));
+  EXPECT_EQ(ChoiceNamesUpTo(grasp::PatternKind::kAll, grasp::kPatternKindNames),
+            (ChoiceNames{"mean", "all"}));
+  EXPECT_EQ(ChoiceNamesUpTo(devices::GloveStop::kCaret, devices::kGloveStopNames),
+            (ChoiceNames{"auto", "ctrl-c", "caret"}));
+  EXPECT_EQ(ChoiceNamesUpTo(devices::fastrak::Format::kBinary, devices::fastrak::kFormatNames),
+            (ChoiceNames{"ascii", "binary"}));
+  EXPECT_EQ(ChoiceNamesUpTo(devices::TrackerAngles::kEuler, devices::kTrackerAnglesNames),
+            (ChoiceNames{"quaternion", "euler"}));
 }
 
 }  // namespace
