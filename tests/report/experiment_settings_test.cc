@@ -16,20 +16,20 @@ namespace {
 TEST(ExperimentSettings, NurbsFitsAreTheStepsOfTheTomlFiles) {
   // ch4-exp1.toml [nurbs]: lsq, degree 3, 12 control points, order distance.
   const nurbs::DemoFitOptions e1 = ExperimentFit("ch4-exp1", "nurbs fit");
-  EXPECT_EQ(e1.method, "lsq");
+  EXPECT_EQ(ToString(e1.method), "lsq");
   EXPECT_EQ(e1.lsq.degree, 3);
   EXPECT_EQ(e1.lsq.num_control_points, 12);
-  EXPECT_EQ(e1.order, "distance");
+  EXPECT_EQ(ToString(e1.order), "distance");
   // ch4-exp2.toml: [nurbs] tolerance 0.05 for all three fits; the steps' flags set the rest.
   const nurbs::DemoFitOptions sparse = ExperimentFit("ch4-exp2", "-o {out}/lsq_sparse.json");
   const nurbs::DemoFitOptions dense = ExperimentFit("ch4-exp2", "-o {out}/lsq_dense.json");
   const nurbs::DemoFitOptions bound = ExperimentFit("ch4-exp2", "-o {out}/errbound_dense.json");
   EXPECT_EQ(sparse.lsq.num_control_points, 6);
   EXPECT_EQ(dense.lsq.num_control_points, 16);
-  EXPECT_EQ(sparse.method, "lsq");
-  EXPECT_EQ(bound.method, "errbound");
+  EXPECT_EQ(ToString(sparse.method), "lsq");
+  EXPECT_EQ(ToString(bound.method), "errbound");
   EXPECT_EQ(bound.tolerance_m, 0.05);
-  EXPECT_EQ(bound.order, "distance");
+  EXPECT_EQ(ToString(bound.order), "distance");
   // ch4-exp3.toml: 9 control points.
   EXPECT_EQ(ExperimentFit("ch4-exp3", "nurbs fit").lsq.num_control_points, 9);
 }
@@ -54,8 +54,8 @@ TEST(ExperimentSettings, LearningIsTheTomlFiles) {
         ExperimentLearn(name, "learn {out}/demos.csv --config {config} -o");
     SCOPED_TRACE(name);
     EXPECT_EQ(o.clustering.seed, 1u);
-    EXPECT_EQ(o.clustering.equalize.method, "random");
-    EXPECT_EQ(o.clustering.distance.metric, "mean");
+    EXPECT_EQ(ToString(o.clustering.equalize.method), "random");
+    EXPECT_EQ(ToString(o.clustering.distance.metric), "mean");
     EXPECT_EQ(o.clustering.cluster.threshold_m, 0.05);
     EXPECT_EQ(o.clustering.cluster.num_clusters, 0);
     EXPECT_EQ(o.features.stft.window_samples, 20);
@@ -64,11 +64,11 @@ TEST(ExperimentSettings, LearningIsTheTomlFiles) {
     EXPECT_EQ(o.features.vq.codebook_size, 64);
     EXPECT_EQ(o.features.hmm.num_states, 10);
     EXPECT_EQ(o.features.hmm.num_mixtures, 2);
-    EXPECT_EQ(o.select.mode, "thesis");
+    EXPECT_EQ(ToString(o.select.mode), "thesis");
     EXPECT_EQ(o.select.num_selected, 2);
     EXPECT_TRUE(o.fit_trajectories);
-    EXPECT_EQ(o.fit.method, "lsq");
-    EXPECT_EQ(o.fit.order, "arclength");
+    EXPECT_EQ(ToString(o.fit.method), "lsq");
+    EXPECT_EQ(ToString(o.fit.order), "arclength");
     EXPECT_EQ(o.fit.lsq.num_control_points, 12);
   }
   // The whole resolved configuration is the file's, key by key.
