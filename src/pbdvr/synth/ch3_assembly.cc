@@ -343,8 +343,8 @@ std::vector<Generator> Ch3AssemblyGenerators() {
   const char* what[] = {
       "thesis 3.1.6 exp. 1: eight pick-and-place actions with four boxes (glove + tracker only)",
       "thesis 3.1.6 exp. 2: cylinder into the container, yellow box moved, blue box stacked on it",
-      "thesis 3.1.6 exp. 3: stack of three boxes released nearly on top (snap fixture) and a "
-      "peg-in-hole"};
+      ("thesis 3.1.6 exp. 3: stack of three boxes released nearly on top (snap fixture) and a "
+       "peg-in-hole")};
   for (int e = 1; e <= 3; ++e) {
     g.push_back({fmt::format("ch3-exp{}", e), "session", what[e - 1],
                  [e](const GeneratorRequest& r) { return Generate(e, r); }});

@@ -11,6 +11,8 @@
 #include "pbdvr/core/random.h"
 #include "pbdvr/robot/arm/capsules.h"
 #include "pbdvr/robot/arm/kinematics.h"
+#include "pbdvr/robot/arm/model_info.h"
+#include "pbdvr/robot/gripper/gripper.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::robot {
@@ -128,6 +130,23 @@ TEST(Composition, ParallelJawTipsOnTheArmAreMaxOpeningApart) {
     }
   }
   EXPECT_EQ(jaws, 2);
+}
+
+TEST(Composition, DescribedFingertipsAreTheFlangeTimesTheGripperTips) {
+  // robot-model's JSON: the fingertips in the base frame, against forward kinematics here.
+  const RobotModel m = LoadRobotModel("puma560+parallel_jaw");
+  Eigen::VectorXd q = m.Home();
+  q[1] += 0.3;
+  q[4] -= 0.2;
+  const ModelInfo info = DescribeModel(m, q, 0.5, 0.0);
+  const Eigen::Isometry3d base_from_flange = LinkFrames(m, q)[6];
+  const auto tips = FingerTips(*m.gripper, 0.5, 0.0);
+  const Json& shown = info.json.at("gripper").at("fingertips");
+  ASSERT_EQ(shown.size(), tips.size());
+  for (size_t i = 0; i < tips.size(); ++i) {
+    const Eigen::Vector3d expected = base_from_flange * tips[i];
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(shown[i][k].get<double>(), expected[k], 1e-12);
+  }
 }
 
 TEST(Composition, BadCompositionsAreClearErrors) {

@@ -58,7 +58,8 @@ Json JointsInfo(const RobotModel& model) {
 std::string DescribeGripper(const RobotModel& model, const Eigen::VectorXd& q, double closure,
                             double spread_rad, Json* j) {
   const Gripper& gripper = *model.gripper;
-  const Eigen::Isometry3d& flange = LinkFrames(model, q)[static_cast<size_t>(model.dof())];
+  // A copy: a reference into LinkFrames' returned vector dangled once the statement ended.
+  const Eigen::Isometry3d flange = LinkFrames(model, q)[static_cast<size_t>(model.dof())];
   Json tips = Json::array();
   for (const auto& t : FingerTips(gripper, closure, spread_rad)) tips.push_back(Point(flange * t));
   (*j)["gripper"] = {{"name", gripper.name},
