@@ -163,19 +163,9 @@ void OptionRegistry::Add(std::string_view section, std::string_view name, std::s
 
 void OptionRegistry::AddChoice(std::string_view section, std::string_view name, std::string* field,
                                std::vector<std::string> choices, std::string help) {
-  Field& f = NewField(section, name, "choice", std::move(help));
-  f.choices = choices;
-  f.set = [field, choices, key = f.key](const std::string& s) {
-    for (const auto& c : choices) {
-      if (c == s) {
-        *field = s;
-        return;
-      }
-    }
-    NotAChoice(key, s, choices);
-  };
-  f.get = [field] { return Quote(*field); };
-  f.default_text = f.get();
+  AddChoiceField(
+      section, name, choices, [field, choices](size_t i) { *field = choices[i]; },
+      [field] { return *field; }, std::move(help));
 }
 
 void OptionRegistry::AddChoiceField(std::string_view section, std::string_view name,
