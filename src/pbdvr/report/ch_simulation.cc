@@ -217,12 +217,12 @@ std::vector<Eigen::Vector3d> Samples(const nurbs::Curve& c, int n = 300) {
   return out;
 }
 
-// The fit of `step` of experiment NAME (experiments/NAME.toml) to the points of `demos`.
-nurbs::FitResult FitAsExperiment(const std::string& name, const std::string& step,
-                                 const std::vector<session::Demonstration>& demos) {
+// The fit of `demos`' points with an experiment's settings (ExperimentFit).
+nurbs::FitResult FitDemos(const nurbs::DemoFitOptions& options,
+                          const std::vector<session::Demonstration>& demos) {
   std::vector<nurbs::Points> pts;
   for (const auto& d : demos) pts.push_back(d.position_m);
-  return nurbs::FitDemonstrations(ExperimentFit(name, step), pts);
+  return nurbs::FitDemonstrations(options, pts);
 }
 
 const std::string kPumaNote =
@@ -279,7 +279,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp1", seed, scratch.Path("exp1.db"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp1.db")});
-    const nurbs::FitResult fit = FitAsExperiment("ch4-exp1", "nurbs fit", demos);
+    const nurbs::FitResult fit = FitDemos(ExperimentFit("ch4-exp1", "nurbs fit"), demos);
     const scene::Scene s = RepositoryScene("ch4-exp1");
     const Followed f = Follow(
         fmt::format("experiment 1 (least squares, {} control points)", fit.num_control_points),
@@ -305,12 +305,12 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp2", seed, scratch.Path("exp2"));
     const auto dense = session::LoadDemonstrations({scratch.Path("exp2/dense.csv")});
-    const std::string step = "-o {out}/errbound_dense.json";
-    const nurbs::FitResult fit = FitAsExperiment("ch4-exp2", step, dense);
+    const nurbs::DemoFitOptions eb = ExperimentFit("ch4-exp2", "-o {out}/errbound_dense.json");
+    const nurbs::FitResult fit = FitDemos(eb, dense);
     const scene::Scene s = RepositoryScene("ch4-exp1");  // "similar to that of experiment 1"
-    const Followed f = Follow(fmt::format("experiment 2 (global approximation, E = {} m)",
-                                          ExperimentFit("ch4-exp2", step).tolerance_m),
-                              fit.curve, puma, side, s);
+    const Followed f =
+        Follow(fmt::format("experiment 2 (global approximation, E = {} m)", eb.tolerance_m),
+               fit.curve, puma, side, s);
     FigureData fig;
     fig.Scene(s);
     fig.Curve("learned", Samples(fit.curve));
@@ -335,7 +335,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   {
     GenerateSynthetic("ch4-exp3", seed, scratch.Path("exp3"));
     const auto demos = session::LoadDemonstrations({scratch.Path("exp3/demo.csv")});
-    const nurbs::FitResult fit = FitAsExperiment("ch4-exp3", "nurbs fit", demos);
+    const nurbs::FitResult fit = FitDemos(ExperimentFit("ch4-exp3", "nurbs fit"), demos);
     const scene::Scene s = RepositoryScene("ch4-exp3");
     robot::RepairOptions options;
     options.tool_radius_m = kToolRadiusM;
