@@ -83,7 +83,13 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
     let err = "";
     capture.stdout.on("data", (d) => (out += d));
     capture.stderr.on("data", (d) => (err += d));
-    const exited = new Promise((r) => capture.on("exit", (code) => r(code)));
+    let ended = false;
+    const exited = new Promise((r) =>
+      capture.on("exit", (code) => {
+        ended = true;
+        r(code);
+      }),
+    );
     for (let i = 0; i < 200 && !/token=[0-9a-f]+/.test(out); i++)
       await new Promise((r) => setTimeout(r, 50));
     const url = (out.match(/http:\/\/\S+token=[0-9a-f]+/) || [])[0];
@@ -91,12 +97,26 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
     if (!url) return;
     const state = await openViewer(page, url);
     R.check(!state.error, "live capture: page loads", state.error || "");
-    const rest = await nodePose(page, "hand/palm");
-    await page.waitForFunction(() => window.pbdvrViewer.live().frames > 30, null, {
-      timeout: 15000,
-    });
-    const moved = await nodePose(page, "hand/palm");
-    R.check(distance(rest, moved) > 0.01, "live capture: the virtual hand follows the tracker");
+    // The palm is sampled as frames arrive until it has moved or the capture has ended: how far
+    // into the 7 s replay the page connects depends on the machine's load, and the hand rests at
+    // times, so two fixed samples could both fall in a rest.
+    const first = await nodePose(page, "hand/palm");
+    let farthest = 0;
+    let seen = 0;
+    while (farthest <= 0.01 && !ended) {
+      await page.waitForTimeout(100);
+      const [pose, frames] = await Promise.all([
+        nodePose(page, "hand/palm"),
+        page.evaluate(() => window.pbdvrViewer.live().frames),
+      ]);
+      farthest = Math.max(farthest, distance(first, pose));
+      seen = frames;
+    }
+    R.check(
+      farthest > 0.01,
+      "live capture: the virtual hand follows the tracker",
+      `palm moved ${(farthest * 100).toFixed(1)} cm within ${seen} frames`,
+    );
     await page
       .waitForFunction(
         () => /glove \d/.test(document.getElementById("live-status").textContent),
@@ -124,8 +144,8 @@ export async function captureLiveChecks(context, inputs, tmp, R) {
     const m = out.match(/median ([0-9.]+) ms, max ([0-9.]+) ms over (\d+) frames(.*)/);
     R.check(!!m, "live capture: latency measured from the page's acks", out);
     if (m) {
-      console.log(
-        `     live capture latency, sample arrival to frame on screen: median ${m[1]} ms, max ${m[2]} ms over ${m[3]} frames (${live.frames} drawn)${m[4]}`,
+      R.note(
+        `live capture latency, sample arrival to frame on screen: median ${m[1]} ms, max ${m[2]} ms over ${m[3]} frames (${live.frames} drawn)${m[4]}`,
       );
     }
   } finally {

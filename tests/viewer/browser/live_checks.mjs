@@ -157,8 +157,8 @@ export async function liveChecks(context, bundle, R) {
       "live: drawn frames acknowledged",
       `${frames.length} acks for 60 frames (newest-only drawing drops the rest)`,
     );
-    console.log(
-      `     live latency, arrival to frame on screen: median ${median} ms, max ${latency[latency.length - 1]} ms (${frames.length} frames)`,
+    R.note(
+      `live latency, arrival to frame on screen: median ${median} ms, max ${latency[latency.length - 1]} ms (${frames.length} frames)`,
     );
   } finally {
     await page.close();

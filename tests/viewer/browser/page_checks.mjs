@@ -1,15 +1,30 @@
 // Checks on one open viewer page, shared by every section of viewer_test.mjs.
 
+// Every check's line is kept and printed by report(), failures first: ctest (and CI) show a
+// failing test's output from its beginning, and this test prints some 200 lines.
 export class Results {
   constructor() {
-    this.failed = 0;
-    this.passed = 0;
+    this.lines = [];
+    this.failures = [];
   }
   check(ok, what, detail = "") {
-    if (ok) this.passed++;
-    else this.failed++;
-    console.log(`${ok ? "ok  " : "FAIL"} ${what}${detail ? ` (${detail})` : ""}`);
+    const line = `${ok ? "ok  " : "FAIL"} ${what}${detail ? ` (${detail})` : ""}`;
+    this.lines.push(line);
+    if (!ok) this.failures.push(line);
     return ok;
+  }
+  // A measured figure worth reading in the log (latency, timings), kept in order with the checks.
+  note(text) {
+    this.lines.push(`     ${text}`);
+  }
+  get failed() {
+    return this.failures.length;
+  }
+  report() {
+    console.log(`${this.lines.length - this.failed} passed, ${this.failed} failed`);
+    for (const line of this.failures) console.log(line);
+    if (this.failed) console.log("every check, in order:");
+    for (const line of this.lines) console.log(line);
   }
 }
 

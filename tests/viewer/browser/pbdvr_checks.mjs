@@ -159,7 +159,7 @@ async function sessionChecks(context, inputs, R) {
         await slideTo(page, t1);
         await page.waitForTimeout(200);
         await page.screenshot({ path: inputs.screenshot });
-        console.log(`     screenshot: ${inputs.screenshot}`);
+        R.note(`screenshot: ${inputs.screenshot}`);
       }
     },
   );
@@ -280,6 +280,6 @@ export async function pbdvrChecks(context, inputs, tmp, R) {
   ]) {
     const t0 = Date.now();
     await step(context, inputs, R);
-    console.log(`     (${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
+    R.note(`(${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s)`);
   }
 }

@@ -26,6 +26,6 @@ try {
 } finally {
   await close();
 }
-console.log(`viewer browser test: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
-console.log(`${R.passed} passed, ${R.failed} failed`);
+R.note(`viewer browser test: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+R.report();
 process.exit(R.failed ? 1 : 0);
