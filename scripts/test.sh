@@ -2,7 +2,7 @@
 # Installs what is missing, builds, and runs every test:
 #   1. Release build of everything, all ctest suites (unit, cli, slow), the Python tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests (clang when
-#      present), run;
+#      present; compiled at the lowest priority while stage 1's tests run), run;
 #   3. libFuzzer targets (CSV importer, session reader; built in stage 2) for a bounded time, when
 #      clang is present;
 #   4. clang-format check of every C++ file.
@@ -18,6 +18,60 @@ stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
 # exists keeps its generator, so `cmake -S . -B build` as in the README still works on it.
 generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
+# The sanitizer build (stage 2), started in the background right after the Release build: the
+# Release tests, the Python tests and the workflow test leave a core idle about half the time
+# (they wait on emulators, the browser and Slurm), and at nice 19 the compilers take only that
+# idle time, so the tests keep their cores. Its output goes to build-asan.build.log, printed if
+# it fails.
+sanitizer_pid=""
+sanitizer_cxx="c++"
+fuzz_targets=()
+start_sanitizer_build() {
+  # clang when present (the fuzz stage needs it anyway): it builds the unit tests under
+  # ASan+UBSan in about a quarter less CPU than GCC 12 (1416 s against 1800-2000 s measured on
+  # the 2-core machine); the draws of every random generator are sequenced, so both compilers
+  # give the same data.
+  local sanitizer_compiler=()
+  if command -v clang++ > /dev/null 2>&1; then
+    sanitizer_compiler=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)
+    sanitizer_cxx="clang++"
+  fi
+  # With clang the libFuzzer targets are built here too (coverage only in the two libraries they
+  # fuzz), instead of in a third build that compiled core and session again.
+  if [ "$sanitizer_cxx" = "clang++" ]; then
+    sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
+    fuzz_targets=(fuzz_csv fuzz_session)
+  fi
+  stamp "sanitizer build started in the background (ASan + UBSan, unit tests, $sanitizer_cxx, nice 19)"
+  # The viewer's unit tests make their data with the Release build's pbdvr (PBDVR_TEST_BINARY):
+  # the command-line program is not compiled a second time for them.
+  # Its own process group (set -m; same session, so nice still ranks it below the tests), which
+  # the EXIT trap ends if a stage fails first.
+  set -m
+  (
+    cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" \
+      -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
+      -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_TEST_BINARY="$PWD/build/bin/pbdvr" \
+      && nice -n 19 cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests "${fuzz_targets[@]}"
+  ) > build-asan.build.log 2>&1 &
+  sanitizer_pid=$!
+  set +m
+}
+trap '[ -z "$sanitizer_pid" ] || kill -- -"$sanitizer_pid" 2> /dev/null || true' EXIT
+wait_for_sanitizer_build() {
+  stamp "sanitizer build: waiting for it to finish"
+  local status=0
+  wait "$sanitizer_pid" || status=$?
+  sanitizer_pid=""
+  if [ "$status" -ne 0 ]; then
+    tail -n 150 build-asan.build.log
+    echo "sanitizer build failed (whole log: build-asan.build.log)" >&2
+    exit 1
+  fi
+  stamp "sanitizer build done ($(grep -c '^\[' build-asan.build.log) steps)"
+  [ ${#fuzz_targets[@]} -eq 0 ] || fuzz_bin=build-asan/bin
+}
+
 stamp "dependencies"
 scripts/install-deps.sh
 
@@ -29,6 +83,8 @@ stamp "release build"
 cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
+
+[ "${SKIP_SANITIZERS:-0}" = "1" ] || start_sanitizer_build
 
 stamp "test readers (npm ci)"
 npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
@@ -46,33 +102,7 @@ stamp "batch workflow (Snakemake locally and through a local Slurm)"
 tests/workflow/run.sh
 
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
-  # clang when present (the fuzz stage needs it anyway): it builds the unit tests under
-  # ASan+UBSan in about a quarter less CPU than GCC 12 (1416 s against 1800-2000 s measured on
-  # the 2-core machine), most of this stage's time; the draws of every random generator are
-  # sequenced, so both compilers give the same data.
-  sanitizer_compiler=()
-  sanitizer_cxx="c++"
-  if command -v clang++ > /dev/null 2>&1; then
-    sanitizer_compiler=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)
-    sanitizer_cxx="clang++"
-  fi
-  # With clang the libFuzzer targets are built here too (coverage only in the two libraries they
-  # fuzz), instead of in a third build that compiled core and session again.
-  fuzz_targets=()
-  if [ "$sanitizer_cxx" = "clang++" ]; then
-    sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
-    fuzz_targets=(fuzz_csv fuzz_session)
-  fi
-  # The viewer's unit tests make their data with the Release build's pbdvr (PBDVR_TEST_BINARY):
-  # the command-line program is not compiled a second time for them.
-  stamp "sanitizer build (ASan + UBSan, unit tests, $sanitizer_cxx)"
-  cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" -DCMAKE_BUILD_TYPE=None \
-    -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON -DPBDVR_BUILD_BENCHMARKS=OFF \
-    -DPBDVR_TEST_BINARY="$PWD/build/bin/pbdvr" \
-    > build-asan.configure.log 2>&1 \
-    || { cat build-asan.configure.log; exit 1; }
-  cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests "${fuzz_targets[@]}"
-  [ ${#fuzz_targets[@]} -eq 0 ] || fuzz_bin=build-asan/bin
+  wait_for_sanitizer_build
   stamp "tests (sanitizers)"
   # The unit tests, less seven that repeat one algorithm over many seeds or scenes (3 to 50 s
   # each under the sanitizers, 180 s of the stage's 455 s): they run in the Release stage, and
@@ -104,10 +134,20 @@ if command -v clang++ > /dev/null 2>&1; then
   # binary (the fuzz build compiles only the two fuzz targets).
   build/bin/pbdvr import tests/fuzz/corpus/csv/demos.csv -o "$corpus/session/demos.db"
   build/bin/pbdvr import tests/fuzz/corpus/csv/tracker.csv -o "$corpus/session/tracker.db"
-  for target in csv session; do
-    "$fuzz_bin/fuzz_$target" -max_total_time="$FUZZ_SECONDS" -max_len=131072 \
-      -print_final_stats=0 "$corpus/$target" 2>&1 | tail -n 2
-  done
+  # Both targets at once, one per core (each fuzzer is single-threaded).
+  fuzz() {
+    "$fuzz_bin/fuzz_$1" -max_total_time="$FUZZ_SECONDS" -max_len=131072 -print_final_stats=0 \
+      "$corpus/$1" > "$corpus/$1.log" 2>&1 || { cat "$corpus/$1.log"; return 1; }
+    tail -n 2 "$corpus/$1.log"
+  }
+  fuzz csv &
+  csv_pid=$!
+  fuzz session &
+  session_pid=$!
+  fuzz_status=0
+  wait "$csv_pid" || fuzz_status=1
+  wait "$session_pid" || fuzz_status=1
+  [ "$fuzz_status" -eq 0 ] || { echo "fuzzing found a failure (above)" >&2; exit 1; }
   rm -rf "$corpus" /tmp/pbdvr-fuzz-*
 else
   stamp "fuzzing skipped: clang++ not found"
