@@ -16,7 +16,6 @@ set(_cli_tests
   synth_test.cc
   tasks_test.cc
   taxonomy_test.cc
-  threads_report_test.cc
   threads_test.cc
   view_test.cc
   workflow_test.cc)

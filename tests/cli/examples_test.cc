@@ -361,7 +361,8 @@ TEST(Examples, HelpExamplesRun) {
   std::vector<std::vector<Example>> groups;
   size_t count = 0;
   for (const auto& p : WalkHelp()) {
-    if (!p.not_run.empty() || p.path == "report thesis") continue;  // ReportHelpExampleRuns
+    // The report example runs in ReportHelpExampleRunsAndOneThreadGivesTheSameReport.
+    if (!p.not_run.empty() || p.path == "report thesis") continue;
     std::vector<Example> group;
     for (const auto& c : p.examples) group.push_back({PageName(p), c});
     count += group.size();
@@ -374,14 +375,28 @@ TEST(Examples, HelpExamplesRun) {
 }
 
 // `pbdvr report thesis --help`: its example is the quick report, about a minute of work, so it
-// runs here, as a test of its own, and not among the others.
-TEST(Examples, ReportHelpExampleRuns) {
+// runs here, as a test of its own, and not among the others. The same report is then made on
+// one thread and must have the same bytes, but for the untracked run-time files: the example
+// ran on the default threads (every core), so the suite makes the quick report twice, not once
+// for this test and twice more for a threads test.
+TEST(Examples, ReportHelpExampleRunsAndOneThreadGivesTheSameReport) {
   const RunResult r = RunPbdvr({"report", "thesis", "--help"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<Example> group;
   for (const auto& c : HelpExamples(r.out).commands)
     group.push_back({"pbdvr report thesis --help", c});
-  ASSERT_FALSE(group.empty());
+  ASSERT_EQ(group.size(), 1u);
+  const std::string& example = group[0].command;
+  const size_t o = example.find(" -o ");
+  ASSERT_TRUE(example.starts_with("pbdvr report thesis --quick") && o != std::string::npos &&
+              example.find(' ', o + 4) == std::string::npos)
+      << "the check below needs the example to be `pbdvr report thesis --quick ... -o DIR`: "
+      << example;
+  const std::string out = example.substr(o + 4);
+  group.push_back({"one thread", "pbdvr --threads 1 report thesis --quick -o one-thread"});
+  group.push_back(
+      {"same report on one thread",
+       "diff -rq -x '*_timing.csv' " + out + " one-thread && test -s " + out + "/README.md"});
   const auto failures = RunInOrder(group, std::chrono::seconds(600));
   EXPECT_TRUE(failures.empty()) << Joined(failures);
 }
