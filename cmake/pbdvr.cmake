@@ -42,7 +42,7 @@ function(pbdvr_add_test name)
     $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers>)
   # Test code itself at -O1 in the optimised builds: the libraries it checks keep their -O3,
   # and a test file's own code (set-ups, references, GoogleTest's macros) compiles in about 30%
-  # less time (cli_capture_test 40 s -> 28 s, robot_test 49 s -> 35 s of CPU, GCC 12). Without
+  # less time (the capture CLI tests 40 s -> 28 s, robot_test 49 s -> 35 s of CPU, GCC 12). Without
   # -ffast-math or FMA flags every optimisation level rounds the same, so tests compute the
   # same numbers.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)

@@ -13,15 +13,16 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 # One folder per target, with its sub-folders (src/pbdvr/robot/arm, ...): the module libraries,
-# their tests, the Python module. apps/pbdvr, tests/cli and tests/bench build one executable per
-# file or share nothing at file scope.
+# their tests, the CLI tests (one executable), the Python module. tests/bench builds one
+# executable per file.
 TARGET_DIRS = sorted(
     [p for p in (ROOT / "src/pbdvr").iterdir() if p.is_dir()]
-    + [p for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name not in ("cli", "bench", "fuzz")]
+    + [p for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name not in ("bench", "fuzz")]
     + [ROOT / "python/src", ROOT / "apps/pbdvr"])
+# A name qualified by its class (`Fixture::dir_ = ...`) is the class's, not the file's.
 DEF = re.compile(
     r"^(?:template\s*<[^>]*>\s*)?(?:(?:static|inline|constexpr|const|struct|class|enum)\s+)*"
-    r"[\w:<>,\s\*&]*?\b([A-Za-z_]\w*)\s*(?:\(|=|\{|;)")
+    r"[\w:<>,\s\*&]*?(?<!:)\b([A-Za-z_]\w*)\s*(?:\(|=|\{|;)")
 TYPE = re.compile(r"^(?:template\s*<[^>]*>\s*)?(?:struct|class|enum(?:\s+class)?|union)\s+([A-Za-z_]\w*)")
 SKIP = {"if", "for", "while", "switch", "return", "namespace", "TEST", "TEST_F", "TEST_P",
         "INSTANTIATE_TEST_SUITE_P", "main"}

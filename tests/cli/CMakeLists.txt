@@ -1,4 +1,4 @@
-# End-to-end tests of the pbdvr binary: one executable per <group>_test.cc, label "cli".
+# End-to-end tests of the pbdvr binary, a <group>_test.cc per command group, label "cli".
 set(_cli_tests
   array_import_test.cc
   capture_test.cc
@@ -19,19 +19,25 @@ set(_cli_tests
   threads_test.cc
   view_test.cc
   workflow_test.cc)
+# One executable for every group: the groups share GoogleTest's headers and cli_util, which
+# twenty executables each compiled and linked again. PBDVR_ONLY_COMMANDS keeps the groups of
+# the commands it names.
+set(_cli_sources cli_util.cc)
 foreach(f ${_cli_tests})
   get_filename_component(n ${f} NAME_WE)
   string(REGEX REPLACE "_test$" "" g ${n})
   if(PBDVR_ONLY_COMMANDS AND NOT g IN_LIST PBDVR_ONLY_COMMANDS)
     continue()
   endif()
-  pbdvr_add_test(cli_${n} SOURCES ${f} cli_util.cc DEPS pbdvr_core LABELS cli)
-  pbdvr_add_test_binary_dependency(cli_${n})
-  if(TARGET cli_${n})
-    target_include_directories(cli_${n} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  endif()
+  list(APPEND _cli_sources ${f})
 endforeach()
-if(TARGET cli_capture_test)
-  # The live view test talks to `capture --view`'s WebSocket with Beast's client.
-  target_link_libraries(cli_capture_test PRIVATE Boost::headers)
+list(LENGTH _cli_sources _cli_count)
+if(_cli_count GREATER 1)
+  pbdvr_add_test(cli_test SOURCES ${_cli_sources} DEPS pbdvr_core LABELS cli)
+  pbdvr_add_test_binary_dependency(cli_test)
+  if(TARGET cli_test)
+    target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # The live view test talks to `capture --view`'s WebSocket with Beast's client.
+    target_link_libraries(cli_test PRIVATE Boost::headers)
+  endif()
 endif()

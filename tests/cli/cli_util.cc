@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gtest/gtest.h>
+
 namespace pbdvr::testing {
 namespace fs = std::filesystem;
 
@@ -46,6 +48,17 @@ RunResult RunPbdvr(const std::vector<std::string>& args) {
   ::unlink(out_tpl);
   ::unlink(err_tpl);
   return r;
+}
+
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+void ExpectOneLineError(const RunResult& r, int code, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, code) << r.out << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("pbdvr: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in " << r.err;
 }
 
 }  // namespace pbdvr::testing

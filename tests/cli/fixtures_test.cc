@@ -10,10 +10,8 @@ namespace {
 const std::string kThesis = std::string(PBDVR_SOURCE_DIR) + "/datasets/thesis/";
 const char* kHeader = "experiment,subject,id,fixture,attempt,success,time_s\n";
 
-void ExpectOneLineError(const RunResult& r, int code, const std::string& needle) {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
+void ExpectOneLineErrorWithoutNan(const RunResult& r, int code, const std::string& needle) {
+  ExpectOneLineError(r, code, needle);
   // The message may quote a bad input value ('nan'); it must not print a computed NaN.
   EXPECT_EQ(r.err.find(" = nan"), std::string::npos);
 }
@@ -124,25 +122,27 @@ TEST(FixturesCli, BadInputOneLineNoOutput) {
   };
   for (const auto& c : cases) {
     WriteText(tmp.Path("in.csv"), kHeader + c.body);
-    ExpectOneLineError(RunPbdvr({"fixtures", "analyze", tmp.Path("in.csv"), "-o", tmp.Path("o")}),
-                       1, c.needle);
-    ExpectOneLineError(RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}),
-                       1, c.needle);
+    ExpectOneLineErrorWithoutNan(
+        RunPbdvr({"fixtures", "analyze", tmp.Path("in.csv"), "-o", tmp.Path("o")}), 1, c.needle);
+    ExpectOneLineErrorWithoutNan(
+        RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}), 1, c.needle);
   }
   WriteText(tmp.Path("in.csv"), "experiment,subject,id\n1,s,5\n");
-  ExpectOneLineError(RunPbdvr({"fixtures", "analyze", tmp.Path("in.csv"), "-o", tmp.Path("o")}), 1,
-                     "fixture");
-  ExpectOneLineError(RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}),
-                     1, "summary CSV");
+  ExpectOneLineErrorWithoutNan(
+      RunPbdvr({"fixtures", "analyze", tmp.Path("in.csv"), "-o", tmp.Path("o")}), 1, "fixture");
+  ExpectOneLineErrorWithoutNan(
+      RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}), 1,
+      "summary CSV");
   WriteText(tmp.Path("in.csv"), "experiment,fixture,id,mean_time,total_time\n1,none,5.81,-1,2\n");
-  ExpectOneLineError(RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}),
-                     1, "mean_time");
+  ExpectOneLineErrorWithoutNan(
+      RunPbdvr({"fixtures", "fitts", tmp.Path("in.csv"), "-o", tmp.Path("f.csv")}), 1, "mean_time");
   WriteText(tmp.Path("bad.db"), "this is not a session");
-  ExpectOneLineError(RunPbdvr({"fixtures", "trials", tmp.Path("bad.db"), "-o", tmp.Path("t.csv")}),
-                     1, "bad.db");
-  ExpectOneLineError(RunPbdvr({"fixtures", "fitts", kThesis + "ch6_table6_2_exp1_times.csv",
-                               "--max-id=-2", "-o", tmp.Path("f.csv")}),
-                     2, "max_id");
+  ExpectOneLineErrorWithoutNan(
+      RunPbdvr({"fixtures", "trials", tmp.Path("bad.db"), "-o", tmp.Path("t.csv")}), 1, "bad.db");
+  ExpectOneLineErrorWithoutNan(
+      RunPbdvr({"fixtures", "fitts", kThesis + "ch6_table6_2_exp1_times.csv", "--max-id=-2", "-o",
+                tmp.Path("f.csv")}),
+      2, "max_id");
   EXPECT_EQ(ListDir(tmp.dir()), (std::vector<std::string>{"bad.db", "in.csv"}));
 }
 

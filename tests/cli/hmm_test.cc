@@ -34,12 +34,6 @@ std::string MakeSequences(int count, int length, uint64_t seed, bool integer = f
   return text;
 }
 
-int CountLines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
-
 TEST(HmmCli, TrainScoreViterbi) {
   TempDir dir;
   WriteText(dir.Path("s.csv"), MakeSequences(6, 30, 1));
@@ -116,13 +110,11 @@ TEST(HmmCli, DiscreteModels) {
 }
 
 // A failing command prints one error line, exits 1 and leaves no output behind.
-void ExpectCleanFailure(const TempDir& dir, const std::vector<std::string>& args,
-                        const std::string& needle, int code = 1) {
+// `args` refused with one line, and nothing new in `dir`.
+void ExpectRefusedWritingNothing(const TempDir& dir, const std::vector<std::string>& args,
+                                 const std::string& needle, int code = 1) {
   const std::vector<std::string> before = ListDir(dir.dir());
-  const RunResult r = RunPbdvr(args);
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  ExpectOneLineError(RunPbdvr(args), code, needle);
   EXPECT_EQ(ListDir(dir.dir()), before);
 }
 
@@ -133,31 +125,31 @@ TEST(HmmCli, BadSequences) {
                                     "--states", "3",     "-o",          dir.Path("out.json")};
   };
   WriteText(dir.Path("short.csv"), "seq,o1\na,1\na,2\na,3\nb,1\nb,2\n");
-  ExpectCleanFailure(
+  ExpectRefusedWritingNothing(
       dir, train("short.csv"),
       "short.csv:5: field 'seq': sequence 'b' has 2 frames, fewer than the 3 states");
   WriteText(dir.Path("nan.csv"), "seq,o1\na,1\na,nan\na,3\n");
-  ExpectCleanFailure(dir, train("nan.csv"), "nan.csv:3");
+  ExpectRefusedWritingNothing(dir, train("nan.csv"), "nan.csv:3");
   WriteText(dir.Path("empty.csv"), "");
-  ExpectCleanFailure(dir, train("empty.csv"), "empty.csv");
+  ExpectRefusedWritingNothing(dir, train("empty.csv"), "empty.csv");
   WriteText(dir.Path("header.csv"), "seq,o1\n");
-  ExpectCleanFailure(dir, train("header.csv"), "no data rows");
+  ExpectRefusedWritingNothing(dir, train("header.csv"), "no data rows");
   WriteText(dir.Path("ragged.csv"), "seq,o1,o2\na,1,2\na,3\na,4,5\n");
-  ExpectCleanFailure(dir, train("ragged.csv"), "ragged.csv:3");
+  ExpectRefusedWritingNothing(dir, train("ragged.csv"), "ragged.csv:3");
   WriteText(dir.Path("split.csv"), "seq,o1\na,1\na,2\na,3\nb,1\nb,2\nb,3\na,4\n");
-  ExpectCleanFailure(dir, train("split.csv"), "not contiguous");
+  ExpectRefusedWritingNothing(dir, train("split.csv"), "not contiguous");
   WriteText(dir.Path("noseq.csv"), "id,o1\na,1\n");
-  ExpectCleanFailure(dir, train("noseq.csv"), "seq");
-  ExpectCleanFailure(dir, train("missing.csv"), "missing.csv");
+  ExpectRefusedWritingNothing(dir, train("noseq.csv"), "seq");
+  ExpectRefusedWritingNothing(dir, train("missing.csv"), "missing.csv");
   WriteText(dir.Path("ok.csv"), MakeSequences(2, 10, 3));
-  ExpectCleanFailure(dir,
-                     {"hmm", "train", "--sequences", dir.Path("ok.csv"), "--topology", "circle",
-                      "-o", dir.Path("out.json")},
-                     "usage error", 2);
-  ExpectCleanFailure(dir,
-                     {"hmm", "train", "--sequences", dir.Path("ok.csv"), "--states", "0", "-o",
-                      dir.Path("out.json")},
-                     "states", 2);
+  ExpectRefusedWritingNothing(dir,
+                              {"hmm", "train", "--sequences", dir.Path("ok.csv"), "--topology",
+                               "circle", "-o", dir.Path("out.json")},
+                              "usage error", 2);
+  ExpectRefusedWritingNothing(dir,
+                              {"hmm", "train", "--sequences", dir.Path("ok.csv"), "--states", "0",
+                               "-o", dir.Path("out.json")},
+                              "states", 2);
 }
 
 TEST(HmmCli, BadModels) {
@@ -178,21 +170,21 @@ TEST(HmmCli, BadModels) {
   }
   std::string bad = good;
   bad.replace(bad.find("[[0.5,0.5],[0,1]]"), 17, "[[0.5,0.6],[0,1]]");
-  ExpectCleanFailure(dir, score(bad), "'transmat[0]': sums to");
+  ExpectRefusedWritingNothing(dir, score(bad), "'transmat[0]': sums to");
   bad = good;
   bad.replace(bad.find(R"("variances":[[[1]],[[1]]])"), 25, R"("variances":[[[1]],[[0]]])");
-  ExpectCleanFailure(dir, score(bad), "'variances[1][0][0]': must be > 0");
+  ExpectRefusedWritingNothing(dir, score(bad), "'variances[1][0][0]': must be > 0");
   bad = good;
   bad.replace(bad.find(R"("means":[[[0]],[[1]]])"), 21, R"("means":[[[0]]])");
-  ExpectCleanFailure(dir, score(bad), "'means'");
-  ExpectCleanFailure(dir, score("{\"states\": 2,"), "not valid JSON");
+  ExpectRefusedWritingNothing(dir, score(bad), "'means'");
+  ExpectRefusedWritingNothing(dir, score("{\"states\": 2,"), "not valid JSON");
   // Model of dim 1, sequences with two columns.
   WriteText(dir.Path("m.json"), good);
   WriteText(dir.Path("s2.csv"), "seq,x,y\na,0,1\n");
-  ExpectCleanFailure(dir,
-                     {"hmm", "viterbi", "--model", dir.Path("m.json"), "--sequences",
-                      dir.Path("s2.csv"), "-o", dir.Path("p.csv")},
-                     "2 observation columns, but the model expects 1");
+  ExpectRefusedWritingNothing(dir,
+                              {"hmm", "viterbi", "--model", dir.Path("m.json"), "--sequences",
+                               dir.Path("s2.csv"), "-o", dir.Path("p.csv")},
+                              "2 observation columns, but the model expects 1");
 }
 
 }  // namespace

@@ -12,17 +12,6 @@
 namespace pbdvr::testing {
 namespace {
 
-int CountLines(const std::string& s) {
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
-}
-
-// One line on stderr naming the problem, exit code `code`.
-void ExpectOneLineError(const RunResult& r, int code, const std::string& needle) {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-}
-
 class LearnCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

@@ -14,12 +14,6 @@ namespace {
 const char* kApproach = "x,y\n1.0,3.0\n3.0,2.6\n4.4,2.0\n5.6,2.0\n7.0,2.2\n8.2,2.2\n";
 const char* kRelease = "x,y\n7.5,1.9\n6.0,2.0\n4.3,2.0\n2.8,1.6\n1.8,1.5\n";
 
-int Lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 struct Case {
   TempDir d;
   Case() {
@@ -40,7 +34,7 @@ TEST(MobileCli, WorkedExamplePasses) {
   const auto r = c.Plan(c.d.Path("a.csv"), "blue_cube",
                         {"--release-via", c.d.Path("r.csv"), "--release-table", "table_a1"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  EXPECT_EQ(Lines(r.out), 1);
+  EXPECT_EQ(CountLines(r.out), 1);
   EXPECT_NE(r.out.find("pass"), std::string::npos);
   const std::string plan = ReadText(c.d.Path("plan.json"));
   EXPECT_NE(plan.find("\"passed\": true"), std::string::npos);
@@ -60,7 +54,7 @@ TEST(MobileCli, WorkedExamplePasses) {
 // The command failed with one line on stderr containing `fragment` and wrote no plan.
 void ExpectError(Case& c, const RunResult& r, int code, const std::string& fragment) {
   EXPECT_EQ(r.exit_code, code) << r.err << r.out;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(c.d.Path("plan.json")));
   for (const auto& f : ListDir(c.d.dir())) EXPECT_EQ(f.find("plan"), std::string::npos) << f;

@@ -12,16 +12,10 @@
 namespace pbdvr::testing {
 namespace {
 
-int CountLines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 // One line on stderr, the exit code, and no output left behind.
-void ExpectCleanFailure(const RunResult& r, int code, const TempDir& dir,
+void ExpectModelRefused(const RunResult& r, int code, const TempDir& dir,
                         const std::string& needle) {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  ExpectOneLineError(r, code, needle);
   EXPECT_TRUE(ListDir(dir.dir()).empty() ||
               (ListDir(dir.dir()).size() == 1 && Exists(dir.Path("bad.urdf"))))
       << "output left behind";
@@ -78,28 +72,28 @@ TEST(ModelsCli, UrdfAndDhPumaAgree) {
 TEST(ModelsCli, BadInputIsOneLineAndNoOutput) {
   TempDir dir;
   const std::string out = dir.Path("m.json");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "r2d2", "-o", out}), 2, dir, "unknown robot");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560+claw", "-o", out}), 2, dir,
+  ExpectModelRefused(RunPbdvr({"robot-model", "r2d2", "-o", out}), 2, dir, "unknown robot");
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560+claw", "-o", out}), 2, dir,
                      "unknown gripper");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560", "--q", "1,2", "-o", out}), 2, dir,
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560", "--q", "1,2", "-o", out}), 2, dir,
                      "6 joints");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560", "--q", "0,0,0,0,0,nan", "-o", out}), 1,
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560", "--q", "0,0,0,0,0,nan", "-o", out}), 1,
                      dir, "not finite");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560", "--q", "0,0,0,0,0,300", "-o", out}), 1,
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560", "--q", "0,0,0,0,0,300", "-o", out}), 1,
                      dir, "outside its limits");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560+barrett", "--closure", "2", "-o", out}), 1,
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560+barrett", "--closure", "2", "-o", out}), 1,
                      dir, "closure");
-  ExpectCleanFailure(RunPbdvr({"robot-model", "puma560+barrett", "--spread-deg", "-10", "-o", out}),
+  ExpectModelRefused(RunPbdvr({"robot-model", "puma560+barrett", "--spread-deg", "-10", "-o", out}),
                      1, dir, "spread");
   WriteText(dir.Path("bad.urdf"), "<robot name='x'><link name='a'>");
-  ExpectCleanFailure(RunPbdvr({"robot-model", dir.Path("bad.urdf"), "-o", out}), 1, dir,
+  ExpectModelRefused(RunPbdvr({"robot-model", dir.Path("bad.urdf"), "-o", out}), 1, dir,
                      dir.Path("bad.urdf"));
   const std::string urdf = std::string(PBDVR_SOURCE_DIR) + "/datasets/robots/puma560.urdf";
-  ExpectCleanFailure(RunPbdvr({"robot-model", urdf, "--urdf.tip", "hand", "-o", out}), 1, dir,
+  ExpectModelRefused(RunPbdvr({"robot-model", urdf, "--urdf.tip", "hand", "-o", out}), 1, dir,
                      "unknown tip link 'hand'");
   // A URDF with a single link has no chain.
   WriteText(dir.Path("bad.urdf"), "<robot name='x'><link name='a'/></robot>");
-  ExpectCleanFailure(RunPbdvr({"robot-model", dir.Path("bad.urdf"), "-o", out}), 1, dir,
+  ExpectModelRefused(RunPbdvr({"robot-model", dir.Path("bad.urdf"), "-o", out}), 1, dir,
                      "no chain");
 }
 

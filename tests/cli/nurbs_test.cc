@@ -26,18 +26,10 @@ std::string DemoCsv(int demos, int per_demo, double spread = 0.01) {
   return s;
 }
 
-int CountLines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
 // One line on stderr, the exit code, and no output left behind.
-void ExpectCleanFailure(const RunResult& r, int code, const TempDir& dir,
-                        const std::vector<std::string>& before, const std::string& needle = "") {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1) << r.err;
-  if (!needle.empty()) {
-    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-  }
+void ExpectNothingWritten(const RunResult& r, int code, const TempDir& dir,
+                          const std::vector<std::string>& before, const std::string& needle = "") {
+  ExpectOneLineError(r, code, needle);
   EXPECT_EQ(ListDir(dir.dir()), before);
 }
 
@@ -143,12 +135,12 @@ TEST(NurbsCli, TrajectoryWithARobotCarriesItsJointTrajectory) {
   EXPECT_FALSE(far["robot"]["passed"].get<bool>());
 
   const auto before = ListDir(dir.dir());
-  ExpectCleanFailure(
+  ExpectNothingWritten(
       RunPbdvr({"trajectory", dir.Path("c.json"), "--robot", "r2d2", "-o", dir.Path("x.json")}), 2,
       dir, before, "unknown robot");
-  ExpectCleanFailure(RunPbdvr({"trajectory", dir.Path("c.json"), "--scene", dir.Path("s.json"),
-                               "-o", dir.Path("x.json")}),
-                     2, dir, before, "--robot");
+  ExpectNothingWritten(RunPbdvr({"trajectory", dir.Path("c.json"), "--scene", dir.Path("s.json"),
+                                 "-o", dir.Path("x.json")}),
+                       2, dir, before, "--robot");
 }
 
 TEST(NurbsCli, IdenticalDemonstrationsFitLikeOne) {
@@ -189,53 +181,53 @@ TEST(NurbsCli, BadInputFailsCleanly) {
     return RunPbdvr(a);
   };
   const std::vector<std::string> lsq = {"--method", "lsq", "--control-points", "5"};
-  ExpectCleanFailure(fit("missing.csv", lsq), 1, dir, before, "missing.csv");
-  ExpectCleanFailure(fit("empty.csv", lsq), 1, dir, before, "empty.csv");
-  ExpectCleanFailure(fit("nan.csv", lsq), 1, dir, before, "nan.csv");
-  ExpectCleanFailure(fit("truncated.csv", lsq), 1, dir, before, "truncated.csv");
-  ExpectCleanFailure(fit("nocol.csv", lsq), 1, dir, before, "z");
-  ExpectCleanFailure(fit("one.csv", lsq), 1, dir, before, "one.csv");
-  ExpectCleanFailure(fit("unsorted.csv", lsq), 1, dir, before, "unsorted.csv");
-  ExpectCleanFailure(fit("same.csv", lsq), 1, dir, before, "coincide");
-  ExpectCleanFailure(fit("ok.csv", {"--method", "lsq", "--control-points", "50"}), 1, dir, before,
-                     "fewer");
-  ExpectCleanFailure(fit("ok.csv", {"--method", "errbound", "--tolerance", "0"}), 2, dir, before);
-  ExpectCleanFailure(fit("ok.csv", {"--method", "errbound", "--tolerance", "-0.1"}), 2, dir,
-                     before);
-  ExpectCleanFailure(fit("ok.csv", {"--method", "lsq"}), 2, dir, before, "control-points");
-  ExpectCleanFailure(fit("ok.csv", {"--method", "spline"}), 2, dir, before);
+  ExpectNothingWritten(fit("missing.csv", lsq), 1, dir, before, "missing.csv");
+  ExpectNothingWritten(fit("empty.csv", lsq), 1, dir, before, "empty.csv");
+  ExpectNothingWritten(fit("nan.csv", lsq), 1, dir, before, "nan.csv");
+  ExpectNothingWritten(fit("truncated.csv", lsq), 1, dir, before, "truncated.csv");
+  ExpectNothingWritten(fit("nocol.csv", lsq), 1, dir, before, "z");
+  ExpectNothingWritten(fit("one.csv", lsq), 1, dir, before, "one.csv");
+  ExpectNothingWritten(fit("unsorted.csv", lsq), 1, dir, before, "unsorted.csv");
+  ExpectNothingWritten(fit("same.csv", lsq), 1, dir, before, "coincide");
+  ExpectNothingWritten(fit("ok.csv", {"--method", "lsq", "--control-points", "50"}), 1, dir, before,
+                       "fewer");
+  ExpectNothingWritten(fit("ok.csv", {"--method", "errbound", "--tolerance", "0"}), 2, dir, before);
+  ExpectNothingWritten(fit("ok.csv", {"--method", "errbound", "--tolerance", "-0.1"}), 2, dir,
+                       before);
+  ExpectNothingWritten(fit("ok.csv", {"--method", "lsq"}), 2, dir, before, "control-points");
+  ExpectNothingWritten(fit("ok.csv", {"--method", "spline"}), 2, dir, before);
 
-  ExpectCleanFailure(
+  ExpectNothingWritten(
       RunPbdvr({"nurbs", "eval", dir.Path("bad.json"), "--samples", "5", "-o", dir.Path("o.csv")}),
       1, dir, before, "bad.json");
-  ExpectCleanFailure(RunPbdvr({"nurbs", "eval", dir.Path("badknots.json"), "--samples", "5", "-o",
-                               dir.Path("o.csv")}),
-                     1, dir, before, "badknots.json");
-  ExpectCleanFailure(RunPbdvr({"nurbs", "info", dir.Path("missing.json")}), 1, dir, before);
+  ExpectNothingWritten(RunPbdvr({"nurbs", "eval", dir.Path("badknots.json"), "--samples", "5", "-o",
+                                 dir.Path("o.csv")}),
+                       1, dir, before, "badknots.json");
+  ExpectNothingWritten(RunPbdvr({"nurbs", "info", dir.Path("missing.json")}), 1, dir, before);
 
   // A valid curve for the remaining checks (removed again before comparing listings).
   ASSERT_EQ(fit("ok.csv", lsq).exit_code, 0);
   const auto with_curve = ListDir(dir.dir());
-  ExpectCleanFailure(
+  ExpectNothingWritten(
       RunPbdvr({"nurbs", "eval", dir.Path("out.json"), "--samples", "1", "-o", dir.Path("o.csv")}),
       2, dir, with_curve);
   WriteText(dir.Path("u.csv"), "u\n0.5\n1.5\n");
   const auto with_u = ListDir(dir.dir());
-  ExpectCleanFailure(RunPbdvr({"nurbs", "eval", dir.Path("out.json"), "--params", dir.Path("u.csv"),
-                               "-o", dir.Path("o.csv")}),
-                     1, dir, with_u, "u.csv:3");
-  ExpectCleanFailure(RunPbdvr({"nurbs", "edit", dir.Path("out.json"), "--move", "5", "0", "0", "0",
-                               "-o", dir.Path("e.json")}),
-                     1, dir, with_u, "control point 5");
-  ExpectCleanFailure(RunPbdvr({"nurbs", "edit", dir.Path("out.json"), "--move", "x", "0", "0", "0",
-                               "-o", dir.Path("e.json")}),
-                     2, dir, with_u);
-  ExpectCleanFailure(
+  ExpectNothingWritten(RunPbdvr({"nurbs", "eval", dir.Path("out.json"), "--params",
+                                 dir.Path("u.csv"), "-o", dir.Path("o.csv")}),
+                       1, dir, with_u, "u.csv:3");
+  ExpectNothingWritten(RunPbdvr({"nurbs", "edit", dir.Path("out.json"), "--move", "5", "0", "0",
+                                 "0", "-o", dir.Path("e.json")}),
+                       1, dir, with_u, "control point 5");
+  ExpectNothingWritten(RunPbdvr({"nurbs", "edit", dir.Path("out.json"), "--move", "x", "0", "0",
+                                 "0", "-o", dir.Path("e.json")}),
+                       2, dir, with_u);
+  ExpectNothingWritten(
       RunPbdvr({"trajectory", dir.Path("out.json"), "--speed", "0", "-o", dir.Path("t.json")}), 2,
       dir, with_u);
-  ExpectCleanFailure(RunPbdvr({"trajectory", dir.Path("out.json"), "--demos", dir.Path("nan.csv"),
-                               "-o", dir.Path("t.json")}),
-                     1, dir, with_u, "nan.csv");
+  ExpectNothingWritten(RunPbdvr({"trajectory", dir.Path("out.json"), "--demos", dir.Path("nan.csv"),
+                                 "-o", dir.Path("t.json")}),
+                       1, dir, with_u, "nan.csv");
 }
 
 }  // namespace

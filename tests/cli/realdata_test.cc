@@ -20,15 +20,6 @@ namespace pbdvr::testing {
 namespace {
 namespace fs = std::filesystem;
 
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-void ExpectOneLineError(const RunResult& r, const std::string& needle, int code = 1) {
-  EXPECT_EQ(r.exit_code, code) << r.out << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_EQ(r.err.rfind("pbdvr: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in " << r.err;
-}
-
 // Four demonstrations along two routes (two clusters), 120 samples at 50 Hz, positions times
 // `per_metre` with 17 significant digits: the same numbers in every unit.
 std::string Routes(double per_metre, const std::string& header = "demo,t,x,y,z") {
@@ -117,7 +108,7 @@ TEST(RealDataCli, MillimetresWithoutUnitsAreRefusedWithTheHint) {
   for (const auto& c : commands) {
     SCOPED_TRACE(c[0]);
     const auto r = RunPbdvr(c);
-    ExpectOneLineError(r, "mm.csv: positions span");
+    ExpectOneLineError(r, 1, "mm.csv: positions span");
     EXPECT_NE(r.err.find("are they millimetres? use --units mm"), std::string::npos) << r.err;
     EXPECT_EQ(ListDir(t.dir()), std::vector<std::string>{"mm.csv"});
   }
@@ -174,7 +165,7 @@ TEST_F(SessionsCli, AFolderLearnsWhatItsFilesListedLearn) {
     if (f == "config.toml") continue;  // holds the command line
     EXPECT_EQ(ReadText(t.Path("folder/" + f)), ReadText(t.Path("listed/" + f))) << f;
   }
-  EXPECT_EQ(Lines(ReadText(t.Path("folder/clusters.csv"))), 21);
+  EXPECT_EQ(CountLines(ReadText(t.Path("folder/clusters.csv"))), 21);
   // A quoted glob pattern is the same list again.
   r = RunPbdvr(
       {"cluster", dir_->Path("sessions/s*.db"), "--num-clusters", "2", "-o", t.Path("glob.csv")});
@@ -209,11 +200,11 @@ TEST_F(SessionsCli, ManifestColumnsReachTheOutputTables) {
   EXPECT_EQ(demos.rfind("demo,t,x,y,z,source,subject,condition\n", 0), 0u);
   r = RunPbdvr({"cluster", t.Path("d.csv"), "--num-clusters", "2", "-o", t.Path("again.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Lines(ReadText(t.Path("again.csv"))), 21);
+  EXPECT_EQ(CountLines(ReadText(t.Path("again.csv"))), 21);
   // info and validate: one line per file, with its labels, and a total.
   r = RunPbdvr({"info", t.Path("manifest.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Lines(r.out), 21);
+  EXPECT_EQ(CountLines(r.out), 21);
   EXPECT_NE(r.out.find("s03.db [subject=p0, condition=real]: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("total: 20 sessions, "), std::string::npos) << r.out;
 }
@@ -222,7 +213,7 @@ TEST_F(SessionsCli, InfoAndValidateTakeManyFilesAndValidateFailsIfAnyFails) {
   TempDir t;
   auto r = RunPbdvr({"validate", dir_->Path("sessions")});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_EQ(Lines(r.out), 21) << r.out;
+  EXPECT_EQ(CountLines(r.out), 21) << r.out;
   EXPECT_NE(r.out.find("total: 20 sessions, 20 ok, 0 with problems"), std::string::npos);
   fs::create_directories(t.Path("mixed/sub"));
   fs::copy_file(files_[0], t.Path("mixed/a.db"));
@@ -230,13 +221,13 @@ TEST_F(SessionsCli, InfoAndValidateTakeManyFilesAndValidateFailsIfAnyFails) {
   WriteText(t.Path("mixed/broken.db"), "not a session");
   r = RunPbdvr({"validate", t.Path("mixed"), "--recursive"});
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_EQ(Lines(r.out), 4) << r.out;
+  EXPECT_EQ(CountLines(r.out), 4) << r.out;
   EXPECT_NE(r.out.find("broken.db: 1 problem line(s), first: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("sub/b.db: ok"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("total: 3 sessions, 2 ok, 1 with problems"), std::string::npos);
   r = RunPbdvr({"info", files_[0], files_[1]});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Lines(r.out), 3) << r.out;
+  EXPECT_EQ(CountLines(r.out), 3) << r.out;
   EXPECT_NE(r.out.find("total: 2 sessions, "), std::string::npos) << r.out;
   // One file keeps the one-screen summary.
   r = RunPbdvr({"info", files_[0]});
@@ -276,7 +267,7 @@ TEST(RealDataCli, FifoDeviceAndFolderAreRefusedAtOnce) {
   };
   for (const auto& [args, needle] : cases) {
     SCOPED_TRACE(fmt::format("{}", fmt::join(args, " ")));
-    ExpectOneLineError(RunPbdvr(args), needle);
+    ExpectOneLineError(RunPbdvr(args), 1, needle);
     EXPECT_TRUE(ListDir(t.Path("out")).empty());
   }
   // validate reports the FIFO as its one problem and exits 1.
@@ -284,7 +275,7 @@ TEST(RealDataCli, FifoDeviceAndFolderAreRefusedAtOnce) {
   EXPECT_EQ(v.exit_code, 1);
   EXPECT_NE(v.out.find("pipe.db is a named pipe"), std::string::npos) << v.out;
   // A folder where an output file goes.
-  ExpectOneLineError(RunPbdvr({"demos", t.Path("d.csv"), "-o", t.Path("out")}),
+  ExpectOneLineError(RunPbdvr({"demos", t.Path("d.csv"), "-o", t.Path("out")}), 1,
                      "out is a folder: expected a file to write");
 }
 
@@ -358,7 +349,7 @@ TEST(RealDataCli, FixtureTrialsFromAFolderAndAManifest) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string listed = ReadText(t.Path("listed.csv"));
   const std::string labelled = ReadText(t.Path("labelled.csv"));
-  EXPECT_EQ(Lines(labelled), Lines(listed));
+  EXPECT_EQ(CountLines(labelled), CountLines(listed));
   const std::string header = labelled.substr(0, labelled.find('\n'));
   EXPECT_EQ(header, listed.substr(0, listed.find('\n')) + ",condition,block");
   const std::string row = labelled.substr(

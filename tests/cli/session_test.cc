@@ -13,14 +13,6 @@ const char* kDemos =
     "demo,t,x,y,z\n0,0,0,0,0\n0,0.1,0.1,0,0\n0,0.2,0.2,0.1,0\n"
     "1,0,0,0,0\n1,0.1,0.1,0.05,0\n1,0.2,0.2,0.1,0.01\n";
 
-// One line on stderr, starting with "pbdvr: ", mentioning `word`.
-void ExpectOneLineError(const RunResult& r, const std::string& word, int code = 1) {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_EQ(r.err.find("pbdvr: "), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(word), std::string::npos) << "expected '" << word << "' in: " << r.err;
-}
-
 TEST(SessionCli, ImportInfoValidateExportRoundTrip) {
   TempDir d;
   WriteText(d.Path("demos.csv"), kDemos);
@@ -75,7 +67,7 @@ TEST(SessionCli, BadCsvInputsFailCleanly) {
     WriteText(d.Path("in.csv"), text);
     const auto r = RunPbdvr({"import", d.Path("in.csv"), "-o", d.Path("out.db")});
     SCOPED_TRACE(text);
-    ExpectOneLineError(r, word);
+    ExpectOneLineError(r, 1, word);
     EXPECT_NE(r.err.find("in.csv"), std::string::npos) << r.err;
     EXPECT_EQ(ListDir(d.dir()), std::vector<std::string>{"in.csv"}) << "output left behind";
   }
@@ -92,11 +84,11 @@ TEST(SessionCli, BadSessionFilesFailCleanly) {
   WriteText(d.Path("cut.db"), good.substr(0, good.size() / 2));
   for (const char* name : {"text.db", "empty.db", "missing.db", "cut.db"}) {
     SCOPED_TRACE(name);
-    ExpectOneLineError(RunPbdvr({"info", d.Path(name)}), name);
+    ExpectOneLineError(RunPbdvr({"info", d.Path(name)}), 1, name);
     const auto v = RunPbdvr({"validate", d.Path(name)});
     EXPECT_EQ(v.exit_code, 1) << v.out;
     const auto e = RunPbdvr({"export", d.Path(name), "--what", "demos", "-o", d.Path("x.csv")});
-    ExpectOneLineError(e, name);
+    ExpectOneLineError(e, 1, name);
     EXPECT_FALSE(Exists(d.Path("x.csv")));
   }
 }
@@ -105,17 +97,17 @@ TEST(SessionCli, UsageErrorsExitTwo) {
   TempDir d;
   WriteText(d.Path("demos.csv"), kDemos);
   ASSERT_EQ(RunPbdvr({"import", d.Path("demos.csv"), "-o", d.Path("a.db")}).exit_code, 0);
-  ExpectOneLineError(RunPbdvr({"export", d.Path("a.db"), "--what", "nope", "-o", d.Path("x")}),
-                     "--what", 2);
+  ExpectOneLineError(RunPbdvr({"export", d.Path("a.db"), "--what", "nope", "-o", d.Path("x")}), 2,
+                     "--what");
   EXPECT_EQ(RunPbdvr({}).exit_code, 2);
   EXPECT_EQ(RunPbdvr({"no-such-command"}).exit_code, 2);
   EXPECT_EQ(RunPbdvr({"--help"}).exit_code, 0);
   EXPECT_EQ(RunPbdvr({"import", "--help"}).exit_code, 0);
-  ExpectOneLineError(RunPbdvr({"validate", d.Path("a.db"), "--validate.max_gap_s", "abc"}),
-                     "max_gap_s", 2);
+  ExpectOneLineError(RunPbdvr({"validate", d.Path("a.db"), "--validate.max_gap_s", "abc"}), 2,
+                     "max_gap_s");
   // Existing output is refused without --overwrite, and kept intact.
   const auto r = RunPbdvr({"import", d.Path("demos.csv"), "-o", d.Path("a.db")});
-  ExpectOneLineError(r, "already exists");
+  ExpectOneLineError(r, 1, "already exists");
   EXPECT_EQ(RunPbdvr({"info", d.Path("a.db")}).exit_code, 0);
   EXPECT_EQ(
       RunPbdvr({"import", d.Path("demos.csv"), "-o", d.Path("a.db"), "--overwrite"}).exit_code, 0);
@@ -141,7 +133,7 @@ TEST(SessionCli, RunExecutesStepsIntoOneFolder) {
   EXPECT_FALSE(Exists(d.Path("out2")));
   // Unknown keys in a known section are errors (typos do not pass silently).
   WriteText(d.Path("typo.toml"), "[validate]\nmax_gap = 0.5\n");
-  ExpectOneLineError(RunPbdvr({"validate", d.Path("out/a.db"), "--config", d.Path("typo.toml")}),
+  ExpectOneLineError(RunPbdvr({"validate", d.Path("out/a.db"), "--config", d.Path("typo.toml")}), 1,
                      "max_gap");
 }
 

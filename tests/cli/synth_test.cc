@@ -7,12 +7,6 @@
 namespace pbdvr::testing {
 namespace {
 
-int Lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 TEST(SynthCli, ListShowsEveryGenerator) {
   for (const std::string word : {"list", "LIST"}) {
     const auto r = RunPbdvr({"synth", word});
@@ -29,7 +23,7 @@ TEST(SynthCli, WritesASessionAndIsDeterministic) {
   TempDir tmp;
   const auto a = RunPbdvr({"synth", "ch4-exp1", "--seed", "3", "-o", tmp.Path("a.db")});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  EXPECT_EQ(Lines(a.out), 1);
+  EXPECT_EQ(CountLines(a.out), 1);
   EXPECT_NE(a.out.find("a.db"), std::string::npos);
   const auto b = RunPbdvr({"synth", "ch4-exp1", "--seed", "3", "-o", tmp.Path("b.db")});
   ASSERT_EQ(b.exit_code, 0) << b.err;
@@ -44,7 +38,7 @@ TEST(SynthCli, UnknownGeneratorIsAUsageError) {
   TempDir tmp;
   const auto r = RunPbdvr({"synth", "ch9-nothing", "-o", tmp.Path("x.db")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("ch9-nothing"), std::string::npos);
   EXPECT_NE(r.err.find("reach"), std::string::npos);  // lists the names
   EXPECT_NE(r.err.find("ch4-exp1"), std::string::npos);
@@ -57,7 +51,7 @@ TEST(SynthCli, ExistingOutputNeedsOverwrite) {
   WriteText(out, "keep me");
   const auto r = RunPbdvr({"synth", "reach", "--seed", "1", "-o", out});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("exists.db"), std::string::npos);
   EXPECT_NE(r.err.find("--overwrite"), std::string::npos);
   EXPECT_EQ(ReadText(out), "keep me");
@@ -73,7 +67,7 @@ TEST(SynthCli, BadSeedIsAUsageError) {
   for (const std::string seed : {"abc", "-1", "1.5", "", "18446744073709551616", "12x", "nan"}) {
     const auto r = RunPbdvr({"synth", "ch4-exp1", "--seed", seed, "-o", tmp.Path("s.db")});
     EXPECT_EQ(r.exit_code, 2) << "seed '" << seed << "': " << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_TRUE(ListDir(tmp.dir()).empty()) << seed;
   }
   const auto big =
@@ -87,12 +81,12 @@ TEST(SynthCli, MissingArguments) {
   EXPECT_EQ(no_name.exit_code, 2);
   const auto no_out = RunPbdvr({"synth", "reach"});
   EXPECT_EQ(no_out.exit_code, 2);
-  EXPECT_EQ(Lines(no_out.err), 1) << no_out.err;
+  EXPECT_EQ(CountLines(no_out.err), 1) << no_out.err;
   // An output folder that cannot be created: one line, exit 1, nothing left.
   WriteText(tmp.Path("file"), "x");
   const auto bad_dir = RunPbdvr({"synth", "reach", "-o", tmp.Path("file") + "/sub/r.db"});
   EXPECT_EQ(bad_dir.exit_code, 1) << bad_dir.err;
-  EXPECT_EQ(Lines(bad_dir.err), 1) << bad_dir.err;
+  EXPECT_EQ(CountLines(bad_dir.err), 1) << bad_dir.err;
   EXPECT_EQ(ListDir(tmp.dir()), std::vector<std::string>{"file"});
 }
 

@@ -26,12 +26,6 @@ class TasksCli : public ::testing::Test {
 };
 TempDir* TasksCli::dir_ = nullptr;
 
-void ExpectCleanFailure(const RunResult& r, int code, const std::string& needle) {
-  EXPECT_EQ(r.exit_code, code) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-}
-
 TEST_F(TasksCli, TasksFromDeviceDataAlone) {
   TempDir out;
   const auto r = RunPbdvr({"tasks", dir_->Path("demo.db"), "-o", out.Path("program.json")});
@@ -62,7 +56,7 @@ TEST_F(TasksCli, GraspingThenTasksUsesTheStoredEvents) {
   EXPECT_EQ(json::parse(ReadText(out.Path("p.json")))["tasks"].size(), 3u);
   // A second run does not replace the output unless asked to.
   r = RunPbdvr({"grasping", dir_->Path("demo.db"), "-o", out.Path("g.db")});
-  ExpectCleanFailure(r, 1, "--overwrite");
+  ExpectOneLineError(r, 1, "--overwrite");
   // Kept unless --recompute.
   r = RunPbdvr({"grasping", out.Path("g.db"), "-o", out.Path("g2.db")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -70,7 +64,7 @@ TEST_F(TasksCli, GraspingThenTasksUsesTheStoredEvents) {
   // The stored events name an object the given scene lacks.
   r = RunPbdvr({"tasks", out.Path("g.db"), "--scene", kScenes + "ch3-exp1.json", "-o",
                 out.Path("bad.json")});
-  ExpectCleanFailure(r, 1, "unknown object 'cylinder'");
+  ExpectOneLineError(r, 1, "unknown object 'cylinder'");
   EXPECT_FALSE(Exists(out.Path("bad.json")));
   EXPECT_FALSE(Exists(out.Path("bad.txt")));
 }
@@ -82,7 +76,7 @@ TEST_F(TasksCli, SceneWithoutTableAndCorruptFiles) {
             R"( "size": {"x": 0.05, "y": 0.05, "z": 0.05}}]})");
   auto r = RunPbdvr({"tasks", dir_->Path("demo.db"), "--scene", out.Path("notable.json"), "-o",
                      out.Path("p.json")});
-  ExpectCleanFailure(r, 1, "no table");
+  ExpectOneLineError(r, 1, "no table");
   WriteText(out.Path("broken.json"), R"({"objects": [)");
   r = RunPbdvr({"grasping", dir_->Path("demo.db"), "--scene", out.Path("broken.json"), "-o",
                 out.Path("g.db")});
@@ -116,10 +110,10 @@ TEST(TasksCliInput, SessionWithoutTrackerData) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = RunPbdvr({"tasks", out.Path("g.db"), "--scene", kScenes + "ch3-exp1.json", "--registration",
                 out.Path("reg.json"), "-o", out.Path("p.json")});
-  ExpectCleanFailure(r, 1, "no tracker data");
+  ExpectOneLineError(r, 1, "no tracker data");
   r = RunPbdvr(
       {"tasks", out.Path("g.db"), "--scene", kScenes + "ch3-exp1.json", "-o", out.Path("p.json")});
-  ExpectCleanFailure(r, 1, "world_from_transmitter");
+  ExpectOneLineError(r, 1, "world_from_transmitter");
   EXPECT_FALSE(Exists(out.Path("p.json")));
 }
 
@@ -144,16 +138,16 @@ TEST(CalibrateRegistrationCli, ResidualsAndBadInput) {
   EXPECT_TRUE(Exists(out.Path("poor.json")));
   WriteText(out.Path("cols.csv"), "tracker_x,tracker_y,world_x,world_y,world_z\n0,0,1,2,3\n");
   r = RunPbdvr({"calibrate", "registration", out.Path("cols.csv"), "-o", out.Path("c.json")});
-  ExpectCleanFailure(r, 1, "tracker_z");
+  ExpectOneLineError(r, 1, "tracker_z");
   WriteText(out.Path("two.csv"),
             "tracker_x,tracker_y,tracker_z,world_x,world_y,world_z\n0,0,0,1,2,3\n1,0,0,1,3,3\n");
   r = RunPbdvr({"calibrate", "registration", out.Path("two.csv"), "-o", out.Path("t.json")});
-  ExpectCleanFailure(r, 1, "at least 3");
+  ExpectOneLineError(r, 1, "at least 3");
   WriteText(out.Path("nan.csv"),
             "tracker_x,tracker_y,tracker_z,world_x,world_y,world_z\n0,0,0,1,2,3\n1,0,0,nan,3,3\n"
             "0,1,0,0,2,3\n");
   r = RunPbdvr({"calibrate", "registration", out.Path("nan.csv"), "-o", out.Path("n.json")});
-  ExpectCleanFailure(r, 1, "world_x");
+  ExpectOneLineError(r, 1, "world_x");
   EXPECT_FALSE(Exists(out.Path("c.json")) || Exists(out.Path("t.json")) ||
                Exists(out.Path("n.json")));
 }

@@ -25,8 +25,6 @@
 namespace pbdvr::testing {
 namespace {
 
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 class ViewCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -48,7 +46,7 @@ class ViewCli : public ::testing::Test {
     full.insert(full.end(), {"--export", out_});
     const RunResult r = RunPbdvr(full);
     EXPECT_EQ(r.exit_code, code) << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
     EXPECT_FALSE(Exists(out_));
   }
@@ -96,7 +94,7 @@ TEST_F(ViewCli, MissingBundleSaysHowToBuildIt) {
 TEST_F(ViewCli, ExportOntoAFolderIsRefused) {
   const RunResult r = RunPbdvr({"view", Session(), "--export", dir_.dir()});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("is a folder"), std::string::npos) << r.err;
 }
 
@@ -177,7 +175,7 @@ TEST_F(ViewCli, ServedModePrintsItsPortAndStopsOnSigterm) {
   // The first two lines: "... serving on port N" and the URL with the token.
   std::string text;
   char c;
-  while (Lines(text) < 2 && ::read(out_pipe[0], &c, 1) == 1) text.push_back(c);
+  while (CountLines(text) < 2 && ::read(out_pipe[0], &c, 1) == 1) text.push_back(c);
   const size_t at = text.find("token=");
   ASSERT_NE(at, std::string::npos) << text;
   const std::string token = text.substr(at + 6, 32);

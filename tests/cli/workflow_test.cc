@@ -16,12 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int Lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 void Ok(const RunResult& r) { ASSERT_EQ(r.exit_code, 0) << r.out << r.err; }
 
 std::string Cohort(const TempDir& tmp, int subjects, int sessions) {
@@ -43,7 +37,7 @@ TEST(WorkflowCli, CohortIsDeterministicAndSizesAreForStudiesOnly) {
   }
   const auto r = RunPbdvr({"synth", "ch4-exp1", "--subjects", "3", "-o", tmp.Path("x.db")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_FALSE(Exists(tmp.Path("x.db")));
 }
 
@@ -73,7 +67,7 @@ TEST(WorkflowCli, InspectAgreesWithExportAndRefusesBadSessions) {
   for (const std::string bad : {"junk.db", "gap.db"}) {
     const auto r = RunPbdvr({"workflow", "inspect", tmp.Path(bad), "-o", tmp.Path("bad.json")});
     EXPECT_EQ(r.exit_code, 1) << bad;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
     EXPECT_FALSE(Exists(tmp.Path("bad.json")));
   }
@@ -98,7 +92,7 @@ TEST(WorkflowCli, InitFromACohortAndFromAPlainFolder) {
   EXPECT_NE(ReadText(study + "/Snakefile").find("workflow/Snakefile"), std::string::npos);
   const auto again = RunPbdvr({"workflow", "init", study, "--sessions", cohort});
   EXPECT_EQ(again.exit_code, 1);
-  EXPECT_EQ(Lines(again.err), 1) << again.err;
+  EXPECT_EQ(CountLines(again.err), 1) << again.err;
 
   // A folder without a manifest: kinds from the sessions' contents, subjects from their meta.
   fs::create_directories(tmp.Path("plain"));
