@@ -39,5 +39,8 @@ if(_cli_count GREATER 1)
     target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     # The live view test talks to `capture --view`'s WebSocket with Beast's client.
     target_link_libraries(cli_test PRIVATE Boost::headers)
+    # Two even unity batches rather than 16 + 4 files: neither is left alone on one core at the
+    # end of the build.
+    set_target_properties(cli_test PROPERTIES UNITY_BUILD_BATCH_SIZE 10)
   endif()
 endif()
