@@ -209,14 +209,20 @@ TEST_F(CaptureCli, KilledWithSigkillLeavesAValidFile) {
   StartEmulators();
   Child capture(CaptureArgs(dir_.Path("s.db")), dir_.dir(), "capture");
   ASSERT_TRUE(WaitForPath(dir_.Path("s.db"), 15)) << capture.err();
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  // Read the file while the capture writes it (as any reader may) until it holds over a
+  // second, then kill: everything committed before the kill must be there after it. Counted in
+  // the file, not slept for: a loaded machine records less in the same wall-clock time.
+  double committed_s = -1;
+  for (int i = 0; i < 300 && committed_s <= 1.0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    committed_s = InfoDuration(dir_.Path("s.db"));
+  }
+  ASSERT_GT(committed_s, 1.0) << capture.err();
   capture.Signal(SIGKILL);
   EXPECT_EQ(capture.Wait(), 128 + SIGKILL);
   const RunResult v = RunPbdvr({"validate", dir_.Path("s.db")});
   EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
-  // Samples up to the last commit (at most 100 ms before the kill) are there: of the 2 s
-  // recorded, well over one second survives even on a slow machine.
-  EXPECT_GT(InfoDuration(dir_.Path("s.db")), 1.0);
+  EXPECT_GE(InfoDuration(dir_.Path("s.db")), committed_s);
 }
 
 TEST_F(CaptureCli, StopsOnSigtermAndRecordsAnUnpluggedDevice) {
@@ -228,7 +234,12 @@ TEST_F(CaptureCli, StopsOnSigtermAndRecordsAnUnpluggedDevice) {
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   capture.Signal(SIGTERM);
   EXPECT_EQ(capture.Wait(), 0) << capture.err();
-  EXPECT_NE(capture.out().find("1 gaps"), std::string::npos) << capture.out();
+  // The unplugged tracker's gap at least; on a loaded machine the emulators may also stall past
+  // the gap threshold, and such an outage is a gap too (the file must list what validate flags).
+  std::smatch gaps;
+  const std::string out = capture.out();
+  ASSERT_TRUE(std::regex_search(out, gaps, std::regex("; ([0-9]+) gaps"))) << out;
+  EXPECT_GE(std::stoi(gaps[1]), 1) << out;
   const RunResult info = RunPbdvr({"info", dir_.Path("s.db")});
   EXPECT_NE(info.out.find("disconnect"), std::string::npos) << info.out;
   EXPECT_EQ(RunPbdvr({"validate", dir_.Path("s.db")}).exit_code, 0);

@@ -249,7 +249,11 @@ void CyberGloveEmulator::SendRecord(char header, int64_t now_ns) {
   r.raw = source_(now_ns - start_ns());
   for (auto& b : r.raw) b = std::max<uint8_t>(b, 1);
   r.raw.resize(static_cast<size_t>(format_.values), 1);
-  r.device_time = static_cast<uint32_t>((now_ns - start_ns()) / 1000);  // microseconds
+  // The glove clock in microseconds, strictly increasing: a glove takes each sample at its own
+  // instant, even when two polls reach the emulator in one read (a driver's retry on a loaded
+  // machine) and are answered at the same now_ns.
+  last_device_time_us_ = std::max((now_ns - start_ns()) / 1000, last_device_time_us_ + 1);
+  r.device_time = static_cast<uint32_t>(last_device_time_us_);
   r.status = 0x81;
   SentRecord log;
   log.raw = r.raw;

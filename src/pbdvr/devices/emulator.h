@@ -149,6 +149,7 @@ class CyberGloveEmulator : public Emulator {
   bool streaming_ = false;
   int64_t next_record_ns_ = 0;
   int64_t reboot_done_ns_ = 0;
+  int64_t last_device_time_us_ = -1;  // the glove clock of the last record sent
   std::vector<uint8_t> actuators_ = std::vector<uint8_t>(6, 0);
 };
 
