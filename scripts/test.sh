@@ -42,7 +42,7 @@ start_sanitizer_build() {
     sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
     fuzz_targets=(fuzz_csv fuzz_session)
   fi
-  stamp "sanitizer build started in the background (ASan + UBSan, unit tests, $sanitizer_cxx, nice 19)"
+  stamp "sanitizer build started in the background (ASan + UBSan, $sanitizer_cxx, nice 19)"
   # The viewer's unit tests make their data with the Release build's pbdvr (PBDVR_TEST_BINARY):
   # the command-line program is not compiled a second time for them.
   # Its own process group (set -m; same session, so nice still ranks it below the tests), which
@@ -52,7 +52,8 @@ start_sanitizer_build() {
     cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" \
       -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
       -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_TEST_BINARY="$PWD/build/bin/pbdvr" \
-      && nice -n 19 cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests "${fuzz_targets[@]}"
+      && nice -n 19 cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests \
+        "${fuzz_targets[@]}"
   ) > build-asan.build.log 2>&1 &
   sanitizer_pid=$!
   set +m
@@ -104,10 +105,11 @@ tests/workflow/run.sh
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   wait_for_sanitizer_build
   stamp "tests (sanitizers)"
-  # The unit tests, less seven that repeat one algorithm over many seeds or scenes (3 to 50 s
-  # each under the sanitizers, 180 s of the stage's 455 s): they run in the Release stage, and
+  # The unit tests, less eight that repeat one algorithm over many seeds or scenes (3 to 50 s
+  # each under the sanitizers, 190 s of the stage's 465 s): they run in the Release stage, and
   # their code runs here in the smaller tests of the same modules.
-  heavy='^(BaumWelch\.HeldOutLikelihoodNearTheGeneratingModel|Ch3Seeds\.EveryExperimentRecognisedOnSeeds1To5'
+  heavy='^(BaumWelch\.HeldOutLikelihoodNearTheGeneratingModel|BaumWelch\.SplitAndMergeHelpOnAnErgodicModel'
+  heavy+='|Ch3Seeds\.EveryExperimentRecognisedOnSeeds1To5'
   heavy+='|Repair\.CollidingSectionIsReplannedAndTheRestKept|ProgramSim\.ThesisSceneWithPegInHoleRunsAtTheDocumentedPlacement'
   heavy+='|ProgramSim\.UnreachablePlaceIsNamed|LiveState\.OnlineGraspingGivesTheOfflineEvents'
   heavy+='|Selection\.WigglyDemoIsRejectedOnVariedRoutes)$'
