@@ -8,6 +8,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/parallel.h"
+#include "pbdvr/core/random.h"
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/hmm/init.h"
 #include "pbdvr/hmm/sample.h"
@@ -156,6 +157,51 @@ TEST(BaumWelch, VarianceFloorHoldsOnConstantData) {
   for (const auto& v : r.model.variances) EXPECT_GE(v.minCoeff(), opt.variance_floor);
   EXPECT_TRUE(std::isfinite(r.loglik_history.back()));
   EXPECT_TRUE(r.model.Validate().empty());
+}
+
+TEST(BaumWelch, AOneFrameComponentKeepsItsVarianceUnderTheOccupancyGuard) {
+  // One state, two components: 49 frames near 0 and one frame at 20 that component 1 alone
+  // explains. Plain ML shrinks component 1 onto its one frame (down to the variance floor);
+  // with min_variance_occupancy = 2 it keeps its variance and only its mean moves, while
+  // component 0 gets the ML variance of its frames (checked by brute force).
+  Rng rng(7);
+  std::vector<Eigen::MatrixXd> seqs(5, Eigen::MatrixXd(10, 1));
+  std::vector<double> inliers;
+  for (auto& s : seqs) {
+    for (int t = 0; t < 10; ++t) {
+      s(t, 0) = rng.Normal(0.0, 1.0);
+      inliers.push_back(s(t, 0));
+    }
+  }
+  seqs[4](5, 0) = 20.0;
+  inliers.erase(inliers.begin() + 45);
+  GaussianMixtureHmm m;
+  m.num_states = 1;
+  m.num_mixtures = 2;
+  m.dim = 1;
+  m.prior = Eigen::VectorXd::Ones(1);
+  m.transmat = Eigen::MatrixXd::Ones(1, 1);
+  m.weights = Eigen::RowVector2d(0.98, 0.02);
+  m.means = {Eigen::Vector2d(0.0, 19.0)};
+  m.variances = {Eigen::Vector2d(1.0, 4.0)};
+  HmmTrainOptions opt;
+  opt.num_states = 1;
+  opt.num_mixtures = 2;
+  const GmmTrainResult plain = RefineGmmHmm(opt, m, seqs);
+  opt.min_variance_occupancy = 2.0;
+  const GmmTrainResult guarded = RefineGmmHmm(opt, m, seqs);
+  ExpectNonDecreasing(plain.loglik_history);
+  ExpectNonDecreasing(guarded.loglik_history);
+  EXPECT_LT(plain.model.variances[0](1, 0), 0.1);
+  EXPECT_DOUBLE_EQ(guarded.model.variances[0](1, 0), 4.0);
+  EXPECT_NEAR(guarded.model.means[0](1, 0), 20.0, 1e-6);
+  const double mean = std::accumulate(inliers.begin(), inliers.end(), 0.0) / inliers.size();
+  double var = 0.0;
+  for (double x : inliers) var += (x - mean) * (x - mean) / inliers.size();
+  EXPECT_NEAR(guarded.model.means[0](0, 0), mean, 1e-6);
+  EXPECT_NEAR(guarded.model.variances[0](0, 0), var, 1e-6 * var);
+  opt.min_variance_occupancy = -1.0;
+  EXPECT_FALSE(opt.Check().empty());
 }
 
 TEST(BaumWelch, BadInput) {

@@ -167,13 +167,14 @@ TEST(Selection, BadInputsAreErrors) {
 }
 
 TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
-  // Issue 14 part 3 in miniature (the report runs 12 routes x 25 seeds): routes A, B, C and 7
-  // random routes x data seeds 1..8, all three modes. Demo 5 draws its wiggles from a Poisson
-  // process (1.5/s, 25 mm peak, 3 Hz) conditioned on >= 3 (synth::kCh4Exp5MinWiggles); the
-  // plain process (min_wiggles 0, the generator before) left it with no wiggle in 10% of the
-  // runs and one in 11%, and the demo then was not the inconsistent one. Measured here: thesis
-  // 71, discrete 78, continuous 74 of 80 (plain process: 69, 71, 71). The thesis mode stays
-  // below the thesis's 94% (report: 91.0% of 300; 90.7% of 1200 over 30 routes x 40 seeds).
+  // Issue 14 part 3 in miniature (the report runs 12 routes x 25 seeds and 12 x 50 more): routes
+  // A, B, C and 7 random routes x data seeds 1..8, all three modes. Demo 5 draws its wiggles
+  // from a Poisson process (1.5/s, 25 mm peak, 3 Hz) conditioned on >= 3
+  // (synth::kCh4Exp5MinWiggles); the plain process (min_wiggles 0, the generator before) left it
+  // with no wiggle in 10% of the runs and one in 11%, and the demo then was not the inconsistent
+  // one. Measured here: thesis 75, discrete 78, continuous 79 of 80 (plain process: 69, 71, 72).
+  // Before Baum-Welch kept the variance of components holding under two frames
+  // (FeatureOptions::hmm, min_variance_occupancy): thesis 71, continuous 74.
   const SelectionMode modes[] = {SelectionMode::kThesis, SelectionMode::kDiscrete,
                                  SelectionMode::kContinuous};
   int runs = 0, rejected[3] = {0, 0, 0};
@@ -201,11 +202,12 @@ TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
     }
   }
   ASSERT_EQ(runs, 80);
-  // Bounds the conditioned generator meets and the plain one fails (211 of 240 in all).
-  EXPECT_GE(rejected[0] + rejected[1] + rejected[2], 0.9 * 3 * runs);
-  EXPECT_GE(rejected[0], 0.85 * runs) << "thesis: " << rejected[0] << " of " << runs;
+  // Bounds the conditioned generator meets and the plain one fails (212 of 240 in all);
+  // the thesis and continuous bounds fail without the variance guard.
+  EXPECT_GE(rejected[0] + rejected[1] + rejected[2], 0.94 * 3 * runs);
+  EXPECT_GE(rejected[0], 0.92 * runs) << "thesis: " << rejected[0] << " of " << runs;
   EXPECT_GE(rejected[1], 0.95 * runs) << "discrete: " << rejected[1] << " of " << runs;
-  EXPECT_GE(rejected[2], 0.9 * runs) << "continuous: " << rejected[2] << " of " << runs;
+  EXPECT_GE(rejected[2], 0.95 * runs) << "continuous: " << rejected[2] << " of " << runs;
 }
 
 }  // namespace

@@ -151,7 +151,7 @@ void NormaliseRowsKeepingEmpty(const Eigen::MatrixXd& counts, Eigen::MatrixXd* t
 }
 
 void GmmMStep(const GmmStats& st, size_t num_sequences, const Eigen::RowVectorXd& floor,
-              GaussianMixtureHmm* model) {
+              double min_variance_occupancy, GaussianMixtureHmm* model) {
   model->prior = st.prior / static_cast<double>(num_sequences);
   model->prior /= model->prior.sum();
   NormaliseRowsKeepingEmpty(st.trans, &model->transmat);
@@ -167,6 +167,9 @@ void GmmMStep(const GmmStats& st, size_t num_sequences, const Eigen::RowVectorXd
       const Eigen::RowVectorXd v =
           st.sum_xx[static_cast<size_t>(j)].row(c) / n - shift.cwiseProduct(shift);
       mu.row(c) += shift;
+      // Too few frames' worth to estimate a spread (train.h): the mean moves, the variance
+      // stays (a component on one frame would otherwise shrink onto it, down to the floor).
+      if (n < min_variance_occupancy) continue;
       var.row(c) = v.cwiseMax(floor);
     }
   }
@@ -255,6 +258,9 @@ std::string HmmTrainOptions::Check() const {
   if (!std::isfinite(relative_variance_floor) || relative_variance_floor < 0.0) {
     return "relative_variance_floor must be >= 0";
   }
+  if (!std::isfinite(min_variance_occupancy) || min_variance_occupancy < 0.0) {
+    return "min_variance_occupancy must be >= 0";
+  }
   if (!std::isfinite(probability_floor) || probability_floor < 0.0 || probability_floor >= 1.0) {
     return "probability_floor must be in [0, 1)";
   }
@@ -278,6 +284,9 @@ void HmmTrainOptions::Describe(OptionRegistry& registry, std::string_view sectio
                "absolute lower bound on every variance (observation units squared)");
   registry.Add(section, "relative_variance_floor", &relative_variance_floor,
                "lower bound on variances as a fraction of the pooled data variance");
+  registry.Add(section, "min_variance_occupancy", &min_variance_occupancy,
+               "Gaussian mixtures: a component's variance is re-estimated only from at least "
+               "this many expected frames (0 = always)");
   registry.Add(section, "probability_floor", &probability_floor,
                "discrete models: lower bound on emission probabilities (0 = plain ML)");
   registry.Add(section, "kmeans_attempts", &kmeans_attempts,
@@ -402,7 +411,9 @@ GmmTrainResult RefineGmmHmm(const HmmTrainOptions& options, GaussianMixtureHmm m
   auto result = IterateBaumWelch<GmmTrainResult>(
       options, std::move(model),
       [&](const GaussianMixtureHmm& m) { return GmmEStep(m, sequences); },
-      [&](const GmmStats& st, GaussianMixtureHmm* m) { GmmMStep(st, sequences.size(), floor, m); });
+      [&](const GmmStats& st, GaussianMixtureHmm* m) {
+        GmmMStep(st, sequences.size(), floor, options.min_variance_occupancy, m);
+      });
   result.summary =
       Summary("Gaussian-mixture", result.model.num_states, options.topology, sequences.size(),
               result.iterations, result.status, result.loglik_history.back());
@@ -424,7 +435,7 @@ GmmTrainResult TrainGmmHmm(const HmmTrainOptions& options,
     return IterateBaumWelch<GmmTrainResult>(
         o, model, [&](const GaussianMixtureHmm& m) { return GmmEStep(m, sequences); },
         [&](const GmmStats& st, GaussianMixtureHmm* m) {
-          GmmMStep(st, sequences.size(), floor, m);
+          GmmMStep(st, sequences.size(), floor, options.min_variance_occupancy, m);
         },
         /*show_progress=*/false);
   };

@@ -32,6 +32,13 @@
 // the pooled variance taken over all training frames. Clamping to the floor is the exact
 // maximiser of the constrained M-step, so the likelihood still never decreases.
 // Components whose occupancy is (numerically) zero keep their previous mean and variance.
+// A component whose occupancy is below min_variance_occupancy (expected frames) moves its mean
+// but keeps its variance: a spread estimated from about one frame is the distance of that frame
+// to itself, so maximum likelihood shrinks such a component onto its frame, down to the floor
+// (the singularity of Gaussian mixtures), and that frame then scores higher than any frame the
+// states share; the mixture initialisation (init.h) already gives a one-frame k-means group the
+// state's variance for this reason. The update is then a generalised EM step (the variance is
+// held, the rest maximised), so the likelihood still never decreases. 0: plain ML.
 // Discrete emissions are floored at probability_floor and renormalised (0 = plain ML, the
 // setting under which the likelihood provably never decreases).
 //
@@ -60,6 +67,8 @@ struct HmmTrainOptions {
   double tolerance = 1e-4;                // relative change of the total log-likelihood
   double variance_floor = 1e-6;           // absolute floor on every variance (units^2)
   double relative_variance_floor = 1e-3;  // floor as a fraction of the pooled variance
+  double min_variance_occupancy = 0.0;    // re-estimate a variance from >= this many frames
+                                          // (expected count; 0 = always, see above)
   double probability_floor = 1e-5;        // discrete models: floor on emission probabilities
   int kmeans_attempts = 3;                // k-means restarts of the mixture initialisation
   int restarts = 2;          // Gaussian mixtures: Baum-Welch runs from different starts

@@ -58,10 +58,21 @@ struct FeatureOptions {
   // the wiggly demonstration is rejected 7+ times with 1 start, 6 with 2, 2 with 8 (its demo 5
   // drew one wiggle then; with the >= 3 it draws since issue 14: 10, 9 and 8 of 10).
   // No split-and-merge moves either (they raise the training likelihood the same way).
+  // A variance is re-estimated only from two frames' worth or more (hmm/train.h), a defect fix,
+  // not a parameter of the thesis (which names Q, M and Baum-Welch, not the estimator's guard):
+  // with ~95 frames over Q = 10 states x M = 2 components, a component often holds one frame,
+  // and plain ML then shrinks it onto that frame down to the variance floor. The frame so
+  // captured is the one unlike the others, usually a frame of the wiggly demonstration, which
+  // then scores best of all (issue 14: ch4-exp5's route-study failures; seed 3 on route A: demo
+  // 5's first frame from log density -7.2 to -3.6 in one iteration, enough to outrank demo 3).
+  // Measured over 12 routes, thesis mode: seeds 1-25 273 -> 285 of 300, seeds 26-75 528 -> 549
+  // of 600; continuous 287 -> 294, 592 -> 597; discrete (no variances) unchanged. Any threshold
+  // in 1.1-3 frames gave the same 285 on seeds 1-25.
   hmm::HmmTrainOptions hmm = [] {
     hmm::HmmTrainOptions o;
     o.restarts = 1;
     o.split_merge = 0;
+    o.min_variance_occupancy = 2.0;
     return o;
   }();
 };
