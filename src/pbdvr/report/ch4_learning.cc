@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <mutex>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -220,6 +221,7 @@ int WigglyIndex(const traj::ClusterStageResult& clusters) {
 struct Rejection {
   std::string mode;
   std::string generator;  // route study: how demo 5's wiggles were drawn
+  std::string seeds;      // route study: the data seeds ("1..25")
   int repetitions = 0, rejected = 0;
   int strong_runs = 0, strong_rejected = 0;  // route study: runs whose demo 5 drew >= 3 wiggles
   double seconds = 0.0;                      // wall time, for the untracked timing file only
@@ -250,26 +252,27 @@ Rejection RepeatSelection(const traj::LearnOptions& settings, const std::string&
 }
 
 // The same question over route shapes the generator was not designed on (ch4-exp5 is route B):
-// routes A, B, C and random routes, each with several data seeds; one selection per (route,
-// seed), all five demos in one cluster (as in the thesis's run), seeds of k-means and
-// Baum-Welch = the data seed. Demo 5's wiggles: at least `min_wiggles` (0: the plain Poisson
-// process, the generator before issue 14; synth::kCh4Exp5MinWiggles: ch4-exp5's).
+// routes A, B, C and random routes, each with the data seeds first_seed .. first_seed + seeds -
+// 1; one selection per (route, seed), all five demos in one cluster (as in the thesis's run),
+// seeds of k-means and Baum-Welch = the data seed. Demo 5's wiggles: at least `min_wiggles` (0: the
+// plain Poisson process, the generator before issue 14; synth::kCh4Exp5MinWiggles: ch4-exp5's).
 struct RouteStudy {
-  int shapes = 0, seeds = 0, min_wiggles = 0;
-  std::vector<std::vector<traj::ClusterStageResult>> data;  // [shape][seed - 1]
-  std::vector<std::vector<int>> wiggles;                    // of demo 5, [shape][seed - 1]
+  int shapes = 0, seeds = 0, min_wiggles = 0, first_seed = 1;
+  std::vector<std::vector<traj::ClusterStageResult>> data;  // [shape][seed - first_seed]
+  std::vector<std::vector<int>> wiggles;                    // of demo 5, [shape][same]
 };
 
 RouteStudy MakeRouteStudy(const traj::LearnOptions& settings, int shapes, int seeds,
-                          int min_wiggles) {
+                          int min_wiggles, int first_seed = 1) {
   RouteStudy study;
   study.shapes = shapes;
   study.seeds = seeds;
   study.min_wiggles = min_wiggles;
+  study.first_seed = first_seed;
   study.data.resize(static_cast<size_t>(shapes));
   study.wiggles.resize(static_cast<size_t>(shapes));
   for (int shape = 0; shape < shapes; ++shape) {
-    for (int seed = 1; seed <= seeds; ++seed) {
+    for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
       study.wiggles[static_cast<size_t>(shape)].push_back(synth::Ch4Exp5Wiggles(
           static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape), min_wiggles));
       traj::ClusterStageOptions co = settings.clustering;
@@ -289,6 +292,7 @@ Rejection RouteRejection(const traj::LearnOptions& settings, const std::string& 
   out.mode = mode;
   out.generator = study.min_wiggles > 0 ? fmt::format("Poisson, at least {}", study.min_wiggles)
                                         : std::string("Poisson (before)");
+  out.seeds = fmt::format("{}..{}", study.first_seed, study.first_seed + study.seeds - 1);
   out.repetitions = study.shapes * study.seeds;
   const auto t0 = std::chrono::steady_clock::now();
   traj::SelectionOptions select = settings.select;
@@ -297,7 +301,7 @@ Rejection RouteRejection(const traj::LearnOptions& settings, const std::string& 
   ParallelFor(rejected.size(), [&](size_t i) {
     const auto& clusters =
         study.data[i / static_cast<size_t>(study.seeds)][i % static_cast<size_t>(study.seeds)];
-    const uint64_t seed = i % static_cast<size_t>(study.seeds) + 1;
+    const uint64_t seed = i % static_cast<size_t>(study.seeds) + study.first_seed;
     traj::FeatureOptions f = settings.features;
     f.vq.random_seed = seed;
     f.hmm.random_seed = seed;
@@ -327,7 +331,7 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
   const bool strong = !rows.empty() && rows[0].strong_runs > 0;
   const bool by_generator = !rows.empty() && !rows[0].generator.empty();
   t.columns = {"HMM mode", "runs", "rejected", "rejection rate"};
-  if (by_generator) t.columns.insert(t.columns.begin() + 1, "demo 5's wiggles");
+  if (by_generator) t.columns.insert(t.columns.begin() + 1, {"demo 5's wiggles", "data seeds"});
   if (strong) {
     t.columns.insert(t.columns.end(), {"runs, demo 5 with >= 3 wiggles", "rejected", "rate"});
   }
@@ -336,7 +340,7 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
     const double rate = static_cast<double>(rej.rejected) / rej.repetitions;
     std::vector<std::string> cells = {rej.mode, std::to_string(rej.repetitions),
                                       std::to_string(rej.rejected), Percent(rate)};
-    if (by_generator) cells.insert(cells.begin() + 1, rej.generator);
+    if (by_generator) cells.insert(cells.begin() + 1, {rej.generator, rej.seeds});
     if (strong) {
       cells.insert(cells.end(),
                    {std::to_string(rej.strong_runs), std::to_string(rej.strong_rejected),
@@ -348,6 +352,7 @@ std::string RejectionTable(ThesisReport& report, const std::string& stem,
     // The page's summary names the rates of the current generator only (the last rows).
     if (by_generator && rej.generator != rows.back().generator) continue;
     *rates += fmt::format("{}{} {}", rates->empty() ? "" : ", ", rej.mode, Percent(rate));
+    if (by_generator) *rates += fmt::format(" (seeds {})", rej.seeds);
     if (strong && !by_generator) {
       *rates += fmt::format(" ({} with >= 3 wiggles)",
                             Percent(static_cast<double>(rej.strong_rejected) / rej.strong_runs));
@@ -388,11 +393,16 @@ void Experiment5(ThesisReport& report, std::string& page) {
   for (const std::string mode : kModes) {
     same_data.push_back(RepeatSelection(options, mode, r.clusters, seed, reps));
   }
-  for (const int min_wiggles : {0, synth::kCh4Exp5MinWiggles}) {
-    const RouteStudy study = MakeRouteStudy(options, quick ? 3 : 12, quick ? 2 : 25, min_wiggles);
+  const int route_shapes = quick ? 3 : 12, route_seeds = quick ? 2 : 25;
+  // The plain process of before; the current generator on the seeds studied while fixing the
+  // selection (issue 14) and on twice as many further seeds it was not tuned on.
+  const int held_out_seeds = 2 * route_seeds;
+  for (const auto& [min_wiggles, first, count] :
+       {std::tuple{0, 1, route_seeds}, std::tuple{synth::kCh4Exp5MinWiggles, 1, route_seeds},
+        std::tuple{synth::kCh4Exp5MinWiggles, route_seeds + 1, held_out_seeds}}) {
+    const RouteStudy study = MakeRouteStudy(options, route_shapes, count, min_wiggles, first);
     for (const std::string mode : kModes) routes.push_back(RouteRejection(options, mode, study));
   }
-  const int route_shapes = quick ? 3 : 12, route_seeds = quick ? 2 : 25;
 
   std::string rates, route_rates;
   const std::string md = RejectionTable(
@@ -411,19 +421,25 @@ void Experiment5(ThesisReport& report, std::string& page) {
       "Experiment 5 on varied routes: how often the wiggly demonstration is rejected", routes,
       fmt::format(
           "Ours: pbdvr's ch4-exp5 generator on {} route shapes (A, B, C and {} random routes, "
-          "synth::Ch4RouteShape) x data seeds 1..{}; one selection per route and seed with all "
-          "five demos in one cluster, k-means and Baum-Welch seeded with the data seed; thesis "
-          "parameters (window 20, hop 10, L = 64, Q = 10, M = 2, n = 2). Demo 5's wiggles (25 "
-          "mm peak, 3 Hz, transverse) are a Poisson process of 1.5 per second: before issue "
-          "14 plain, so that some runs drew none (nothing to reject) or one; now conditioned on "
-          "at least {} (the process redrawn until it has them; the runs that had enough keep "
-          "their data). The selection code is the same in both; the thesis mode stays below "
-          "the thesis's 94%. Removing each STFT frame's mean (the DC term and its leakage "
-          "through the Hamming window) was tried and lowers the rates (thesis mode 87.0% -> "
-          "77.0%, continuous 92.3% -> 50.3% with the plain process): a wiggle shows mostly as "
-          "a displacement of the window's mean position.{}",
-          route_shapes, route_shapes - 3, route_seeds, synth::kCh4Exp5MinWiggles,
-          quick ? " Quick mode: reduced counts." : ""),
+          "synth::Ch4RouteShape) x the data seeds listed; one selection per route and seed "
+          "with all five demos in one cluster, k-means and Baum-Welch seeded with the data "
+          "seed; thesis parameters (window 20, hop 10, L = 64, Q = 10, M = 2, n = 2). Demo 5's "
+          "wiggles (25 mm peak, 3 Hz, transverse) are a Poisson process of 1.5 per second: "
+          "before issue 14 plain, so that some runs drew none (nothing to reject) or one; now "
+          "conditioned on at least {} (the process redrawn until it has them; the runs that "
+          "had enough keep their data). Seeds 1..{} are those the selection was studied on, "
+          "seeds {}..{} a further set it was not. The selection code is the same in all rows. "
+          "Baum-Welch re-estimates a mixture component's variance only from two frames' worth "
+          "or more (hmm min_variance_occupancy = 2, issue 14): with plain ML a component "
+          "holding one frame shrank onto it down to the variance floor, and that frame, "
+          "usually one of the wiggly demo's, then scored best of all (before the fix, at least "
+          "3 wiggles: thesis mode 91.0% on seeds 1..25 and 88.0% on 26..75, continuous 95.7% "
+          "and 98.7%; discrete unchanged). Removing each STFT frame's mean (the DC term and its "
+          "leakage through the Hamming window) was tried before that fix and lowers the rates "
+          "(thesis mode 87.0% -> 77.0%, continuous 92.3% -> 50.3% with the plain process): a "
+          "wiggle shows mostly as a displacement of the window's mean position.{}",
+          route_shapes, route_shapes - 3, synth::kCh4Exp5MinWiggles, route_seeds, route_seeds + 1,
+          route_seeds + held_out_seeds, quick ? " Quick mode: reduced counts." : ""),
       &route_rates);
   // Run times vary from run to run: they go to an untracked file, not into the tables.
   std::string timing = "mode,table,runs,seconds\n";
@@ -431,8 +447,8 @@ void Experiment5(ThesisReport& report, std::string& page) {
     timing += fmt::format("{},exp5_rejection,{},{:.2f}\n", rej.mode, rej.repetitions, rej.seconds);
   }
   for (const auto& rej : routes) {
-    timing += fmt::format("{},exp5_routes {},{},{:.2f}\n", rej.mode, rej.generator, rej.repetitions,
-                          rej.seconds);
+    timing += fmt::format("{},exp5_routes {} seeds {},{},{:.2f}\n", rej.mode, rej.generator,
+                          rej.seeds, rej.repetitions, rej.seconds);
   }
   WriteFileAtomic(report.Path(dir + "exp5_timing.csv"), timing);
 
@@ -447,10 +463,10 @@ void Experiment5(ThesisReport& report, std::string& page) {
       "figure_4_15_curves.csv)\n"
       "- [Rejection statistics per HMM mode](exp5_rejection.md): {} over {} repetitions each "
       "(thesis: 94% of 1000).\n"
-      "- [The same on varied routes](exp5_routes.md): {} over {} routes x {} seeds "
-      "(demo 5 with at least 3 wiggles; the plain Poisson process of before beside it).\n",
+      "- [The same on varied routes](exp5_routes.md): {} over {} routes (demo 5 with at "
+      "least 3 wiggles; the plain Poisson process of before beside it).\n",
       SyntheticSource("ch4-exp5", seed), r.clusters.clustering.num_clusters, selected, rates, reps,
-      route_rates, route_shapes, route_seeds);
+      route_rates, route_shapes);
 }
 
 }  // namespace
