@@ -1,11 +1,14 @@
 #include "pbdvr/core/csv.h"
+#include "pbdvr/core/csv_view.h"
 
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
 
 namespace pbdvr {
 namespace {
@@ -47,6 +50,163 @@ TEST(Csv, PlainAndQuotedLinesSplitAlike) {
   EXPECT_EQ(t.rows[3], (std::vector<std::string>{"x\"y", "b", "c"}));
   EXPECT_EQ(t.rows[4], (std::vector<std::string>{"4", "5", "6"}));
   EXPECT_EQ(t.lines, (std::vector<long>{2, 3, 4, 5, 6}));
+}
+
+// The reference: the rules of csv.h as one character loop over the whole text (no fast path,
+// no views). Returns false where the reader must throw.
+struct RefTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> lines;
+};
+
+std::string RefTrim(const std::string& s) {
+  size_t b = 0, e = s.size();
+  auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (b < e && ws(s[b])) ++b;
+  while (e > b && ws(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+bool RefParse(const std::string& text, RefTable* out) {
+  size_t pos = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  long line = 1;
+  bool have_header = false;
+  while (pos < text.size()) {
+    const size_t eol = std::min(text.find('\n', pos), text.size());
+    const std::string trimmed = RefTrim(text.substr(pos, eol - pos));
+    if (trimmed.empty() || trimmed[0] == '#') {
+      pos = eol + 1;
+      ++line;
+      continue;
+    }
+    const long first_line = line;
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false, was_quoted = false, done = false;
+    while (pos < text.size() && !done) {
+      const char c = text[pos++];
+      if (quoted && c == '"' && pos < text.size() && text[pos] == '"') {
+        field += c;
+        ++pos;
+      } else if (quoted && c == '"') {
+        quoted = false;
+      } else if (quoted) {
+        line += c == '\n';
+        field += c;
+      } else if (c == '"' && RefTrim(field).empty()) {
+        quoted = was_quoted = true;
+        field.clear();
+      } else if (c == ',' || c == '\n') {
+        fields.push_back(was_quoted ? field : RefTrim(field));
+        field.clear();
+        was_quoted = false;
+        done = c == '\n';
+        line += c == '\n';
+      } else if (c == '\0') {
+        return false;
+      } else {
+        field += c;
+      }
+    }
+    if (quoted) return false;
+    if (!done) fields.push_back(was_quoted ? field : RefTrim(field));
+    if (!have_header) {
+      for (const auto& f : fields) {
+        if (f.empty()) return false;
+      }
+      out->header = fields;
+      have_header = true;
+    } else if (fields.size() != out->header.size()) {
+      return false;
+    } else {
+      out->rows.push_back(fields);
+      out->lines.push_back(first_line);
+    }
+  }
+  return have_header;
+}
+
+// Random texts over the characters that matter (separators, quotes, blanks, comments, NUL,
+// CR): ParseCsv and ParseCsvView give the reference's fields and lines, or both throw.
+TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
+  const std::string alphabet = std::string("0123456789.-e,,,,\"\"  \t\r\n\n\n#x") + '\0';
+  Rng rng(7);
+  int accepted = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::string text = rng.Bernoulli(0.1) ? "\xEF\xBB\xBF" : "";
+    // Mostly well-formed numeric tables, some pure noise.
+    const bool noise = rng.Bernoulli(0.3);
+    const int cols = static_cast<int>(rng.UniformInt(1, 4));
+    if (!noise) {
+      for (int c = 0; c < cols; ++c) text += (c ? "," : "") + std::string(1, 'a' + c);
+      text += '\n';
+    }
+    const int len = static_cast<int>(rng.UniformInt(0, 60));
+    for (int i = 0; i < len; ++i) {
+      text += alphabet[static_cast<size_t>(
+          rng.UniformInt(0, static_cast<int64_t>(alphabet.size()) - 1))];
+    }
+    RefTable ref;
+    const bool ok = RefParse(text, &ref);
+    bool table_ok = true, view_ok = true;
+    CsvTable t;
+    try {
+      t = ParseCsv(text, "r.csv");
+    } catch (const Error&) {
+      table_ok = false;
+    }
+    std::optional<CsvView> v;
+    try {
+      v.emplace(ParseCsvView(text, "r.csv"));
+    } catch (const Error&) {
+      view_ok = false;
+    }
+    ASSERT_EQ(table_ok, ok) << trial;
+    ASSERT_EQ(view_ok, ok) << trial;
+    if (!ok) continue;
+    ++accepted;
+    EXPECT_EQ(t.header, ref.header);
+    EXPECT_EQ(v->head.header, ref.header);
+    EXPECT_EQ(t.rows, ref.rows);
+    EXPECT_EQ(t.lines, ref.lines);
+    EXPECT_EQ(v->head.lines, ref.lines);
+    ASSERT_EQ(v->num_rows(), ref.rows.size());
+    for (size_t r = 0; r < ref.rows.size(); ++r) {
+      for (size_t c = 0; c < ref.header.size(); ++c) {
+        EXPECT_EQ(v->Text(r, static_cast<int>(c)), ref.rows[r][c]) << trial;
+      }
+    }
+  }
+  EXPECT_GT(accepted, 200);  // the rest must throw, and did
+}
+
+// The view's numbers and their errors are the table's, and its views survive a move (a short
+// file's text is held in the string's own buffer).
+TEST(Csv, ViewNumbersAndErrorsAreTheTables) {
+  const std::string text = "a,b\n1,\"2.5\"\n-3,x\n4,\n5,nan\n6,1e999\n";
+  const CsvTable t = ParseCsv(text, "v.csv");
+  CsvView moved = ParseCsvView(text, "v.csv");
+  const CsvView v = std::move(moved);
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (size_t r = 0; r < t.num_rows(); ++r) {
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_EQ(message([&] { (void)v.Number(r, c); }), message([&] { (void)t.Number(r, c); }));
+      EXPECT_EQ(message([&] { (void)v.Integer(r, c); }), message([&] { (void)t.Integer(r, c); }));
+    }
+  }
+  EXPECT_EQ(v.Number(0, 1), 2.5);
+  EXPECT_EQ(v.Integer(1, 0), -3);
+  EXPECT_EQ(message([&] { (void)v.Number(3, 1); }),
+            "v.csv:5: field 'b': 'nan' is not a finite number");
+  EXPECT_THROW((void)v.Text(6, 0), Error);
 }
 
 TEST(Csv, NumbersRoundTripExactly) {

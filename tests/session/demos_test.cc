@@ -1,13 +1,18 @@
 #include "pbdvr/session/demos.h"
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 
+#include <fmt/format.h>
+
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
 #include "pbdvr/session/plain_text.h"
 
 namespace pbdvr::session {
@@ -102,6 +107,64 @@ TEST(Demos, BadCsvInputsNameTheProblem) {
           << "input: " << c.text << "\nmessage: " << e.what();
       EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
     }
+  }
+}
+
+// Random files in the layouts a demonstrations CSV takes (blanks around fields, quoted numbers,
+// CRLF, comments and blank lines, exponents, interleaved demo ids, extra columns, mapped
+// column names): the reader gives back exactly the numbers written, demos in order of first
+// appearance, and names a mapped column by its pbdvr name in an error.
+TEST(Demos, CsvReaderGivesBackTheWrittenNumbers) {
+  Rng rng(3);
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool mapped = rng.Bernoulli(0.3);
+    std::string text = mapped ? "id, time ,px,y,z,extra\n" : "demo, t ,x,y,z,extra\n";
+    std::vector<int> order;  // demo ids by first appearance
+    std::map<int, std::vector<std::array<double, 4>>> want;
+    const int rows = static_cast<int>(rng.UniformInt(1, 300));
+    for (int r = 0; r < rows; ++r) {
+      const int id = static_cast<int>(rng.UniformInt(0, 4)) * 7;
+      if (!want.count(id)) order.push_back(id);
+      auto& samples = want[id];
+      const double t =
+          samples.empty() ? rng.Uniform(-1, 1) : samples.back()[0] + rng.Uniform(0.001, 0.02);
+      std::array<double, 4> v = {t, rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)};
+      if (rng.Bernoulli(0.1)) v[1] = 0.0;
+      samples.push_back(v);
+      std::string line = fmt::format("{}", id);
+      for (double x : v) {
+        const std::string num =
+            rng.Bernoulli(0.2) ? fmt::format("{:.17e}", x) : fmt::format("{:.17g}", x);
+        const int style = static_cast<int>(rng.UniformInt(0, 3));
+        line += style == 0 ? "," + num : style == 1 ? ", " + num + "\t" : ",\"" + num + "\"";
+      }
+      line += rng.Bernoulli(0.5) ? ",\"a, b\"" : ",";
+      text += line + (rng.Bernoulli(0.2) ? "\r\n" : "\n");
+      if (rng.Bernoulli(0.05)) text += rng.Bernoulli(0.5) ? "# note\n" : "  \n";
+    }
+    DemoCsvOptions o;
+    o.input.plausibility_check = false;
+    if (mapped) o.input.columns = "demo=id,t=time,x=px";
+    const auto demos = ReadDemonstrationsCsv(Write("random.csv", text), o);
+    ASSERT_EQ(demos.size(), order.size()) << trial;
+    for (size_t k = 0; k < order.size(); ++k) {
+      EXPECT_EQ(demos[k].index, order[k]);
+      const auto& w = want[order[k]];
+      ASSERT_EQ(demos[k].t_s.size(), w.size());
+      for (size_t i = 0; i < w.size(); ++i) {
+        EXPECT_EQ(demos[k].t_s[i], w[i][0]);
+        EXPECT_EQ(demos[k].position_m[i], Eigen::Vector3d(w[i][1], w[i][2], w[i][3]));
+      }
+    }
+  }
+  DemoCsvOptions o;
+  o.input.columns = "x=px";
+  try {
+    ReadDemonstrationsCsv(Write("mapped_bad.csv", "demo,t,px,y,z\n0,0,1,0,0\n0,1,q,0,0\n"), o);
+    ADD_FAILURE() << "accepted a non-number";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 (DemosTempPath("mapped_bad.csv") + ":3: field 'x': 'q' is not a number").c_str());
   }
 }
 

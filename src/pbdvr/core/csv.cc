@@ -1,8 +1,10 @@
 #include "pbdvr/core/csv.h"
+#include "pbdvr/core/csv_view.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <deque>
 #include <fstream>
 #include <sstream>
 
@@ -21,29 +23,35 @@ std::string_view Trim(std::string_view s) {
   return s.substr(b, e - b);
 }
 
-// Splits one logical record starting at `pos`; advances pos past its newline. Quoted fields may
-// span lines; `line` counts the newlines consumed.
-std::vector<std::string> SplitRecord(std::string_view text, size_t& pos, long& line,
-                                     const std::string& source, size_t expected_fields) {
-  std::vector<std::string> fields;
-  fields.reserve(expected_fields);
-  // Fast path for the common line without quotes or NUL bytes: split on commas directly (the
-  // character loop below gives the same fields for it, one append at a time).
-  const size_t eol = std::min(text.find('\n', pos), text.size());
-  const std::string_view raw = text.substr(pos, eol - pos);
-  if (raw.find('"') == std::string_view::npos &&
-      std::char_traits<char>::find(raw.data(), raw.size(), '\0') == nullptr) {
-    for (size_t b = 0;;) {
-      const size_t comma = raw.find(',', b);
-      fields.emplace_back(
-          Trim(raw.substr(b, comma == std::string_view::npos ? raw.size() - b : comma - b)));
-      if (comma == std::string_view::npos) break;
-      b = comma + 1;
+// Splits one logical record starting at `pos` into `fields`; advances pos past its newline.
+// Quoted fields may span lines; `line` counts the newlines consumed. Plain fields are views
+// into `text`; the fields of a record with a quote are unescaped into `store` (whose elements
+// never move) and viewed there.
+void SplitRecord(std::string_view text, size_t& pos, long& line, const std::string& source,
+                 std::vector<std::string_view>& fields, std::deque<std::string>& store) {
+  fields.clear();
+  // Fast path for the common line without quotes or NUL bytes: one pass splitting on commas
+  // (the character loop below gives the same fields for it, one append at a time).
+  const char* const data = text.data();
+  const size_t n = text.size();
+  size_t b = pos, i = pos;
+  for (;; ++i) {
+    if (i == n || data[i] == '\n') {
+      fields.push_back(Trim(text.substr(b, i - b)));
+      pos = i < n ? i + 1 : n;
+      if (i < n) ++line;
+      return;
     }
-    pos = eol < text.size() ? eol + 1 : eol;
-    if (eol < text.size()) ++line;
-    return fields;
+    const char c = data[i];
+    if (c == ',') {
+      fields.push_back(Trim(text.substr(b, i - b)));
+      b = i + 1;
+    } else if (c == '"' || c == '\0') {
+      break;
+    }
   }
+  fields.clear();
+  std::vector<std::string> owned;
   std::string field;
   bool quoted = false, was_quoted = false;
   const long start_line = line;
@@ -65,7 +73,7 @@ std::vector<std::string> SplitRecord(std::string_view text, size_t& pos, long& l
       quoted = was_quoted = true;
       field.clear();
     } else if (c == ',') {
-      fields.push_back(was_quoted ? field : std::string(Trim(field)));
+      owned.push_back(was_quoted ? field : std::string(Trim(field)));
       field.clear();
       was_quoted = false;
     } else if (c == '\n') {
@@ -78,8 +86,74 @@ std::vector<std::string> SplitRecord(std::string_view text, size_t& pos, long& l
     }
   }
   if (quoted) FailAt(source, start_line, "", "unterminated quoted field");
-  fields.push_back(was_quoted ? field : std::string(Trim(field)));
-  return fields;
+  owned.push_back(was_quoted ? field : std::string(Trim(field)));
+  for (auto& f : owned) fields.push_back(store.emplace_back(std::move(f)));
+}
+
+// The one pass of ParseCsv and ParseCsvView: fills head's source, header and lines, and calls
+// on_row(fields) for every data row (fields of quoted records live in `store`).
+template <class OnRow>
+void ScanCsv(std::string_view text, CsvTable& head, std::deque<std::string>& store,
+             OnRow&& on_row) {
+  size_t pos = 0;
+  long line = 1;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte-order mark
+  bool have_header = false;
+  std::vector<std::string_view> fields;
+  while (pos < text.size()) {
+    const long this_line = line;
+    // Skip blank and comment lines without splitting them.
+    size_t lead = pos;
+    while (lead < text.size() && (text[lead] == ' ' || text[lead] == '\t' || text[lead] == '\r'))
+      ++lead;
+    if (lead == text.size() || text[lead] == '\n' || text[lead] == '#') {
+      const size_t eol = text.find('\n', lead);
+      pos = eol == std::string_view::npos ? text.size() : eol + 1;
+      ++line;
+      continue;
+    }
+    SplitRecord(text, pos, line, head.source, fields, store);
+    if (!have_header) {
+      for (auto f : fields) {
+        if (f.empty()) pbdvr::FailAt(head.source, this_line, "", "empty column name in header");
+      }
+      head.header.assign(fields.begin(), fields.end());
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != head.header.size()) {
+      pbdvr::FailAt(
+          head.source, this_line, "",
+          fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
+                      fields.size(), head.header.size()));
+    }
+    on_row(fields);
+    head.lines.push_back(this_line);
+  }
+  if (!have_header) Fail("{}: empty file (expected a CSV header line)", head.source);
+}
+
+// CsvTable::Number and Integer of one field's text.
+double FieldNumber(const CsvTable& t, std::string_view s, size_t row, int col) {
+  if (s.empty()) t.FailAt(row, col, "empty value, expected a number");
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec == std::errc::result_out_of_range)
+    t.FailAt(row, col, fmt::format("'{}' is out of range", s));
+  if (ec != std::errc() || ptr != s.data() + s.size()) {
+    t.FailAt(row, col, fmt::format("'{}' is not a number", s));
+  }
+  if (!std::isfinite(v)) t.FailAt(row, col, fmt::format("'{}' is not a finite number", s));
+  return v;
+}
+
+int64_t FieldInteger(const CsvTable& t, std::string_view s, size_t row, int col) {
+  int64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {
+    t.FailAt(row, col, fmt::format("'{}' is not an integer", s));
+  }
+  return v;
 }
 
 }  // namespace
@@ -114,73 +188,65 @@ void CsvTable::FailAt(size_t row, int col, std::string_view message) const {
 }
 
 double CsvTable::Number(size_t row, int col) const {
-  const std::string& s = Text(row, col);
-  if (s.empty()) FailAt(row, col, "empty value, expected a number");
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range)
-    FailAt(row, col, fmt::format("'{}' is out of range", s));
-  if (ec != std::errc() || ptr != s.data() + s.size()) {
-    FailAt(row, col, fmt::format("'{}' is not a number", s));
-  }
-  if (!std::isfinite(v)) FailAt(row, col, fmt::format("'{}' is not a finite number", s));
-  return v;
+  return FieldNumber(*this, Text(row, col), row, col);
 }
 
 int64_t CsvTable::Integer(size_t row, int col) const {
-  const std::string& s = Text(row, col);
-  int64_t v = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {
-    FailAt(row, col, fmt::format("'{}' is not an integer", s));
-  }
-  return v;
+  return FieldInteger(*this, Text(row, col), row, col);
 }
 
 CsvTable ParseCsv(std::string_view text, std::string source) {
   CsvTable t;
   t.source = std::move(source);
-  size_t pos = 0;
-  long line = 1;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte-order mark
-  bool have_header = false;
-  while (pos < text.size()) {
-    const long this_line = line;
-    const size_t start = pos;
-    // Skip blank and comment lines without splitting them.
-    size_t eol = text.find('\n', pos);
-    std::string_view raw =
-        text.substr(pos, eol == std::string_view::npos ? text.size() - pos : eol - pos);
-    if (Trim(raw).empty() || Trim(raw).front() == '#') {
-      pos = eol == std::string_view::npos ? text.size() : eol + 1;
-      ++line;
-      continue;
-    }
-    pos = start;
-    auto fields = SplitRecord(text, pos, line, t.source, have_header ? t.header.size() : 0);
-    if (!have_header) {
-      for (auto& f : fields) {
-        if (f.empty()) pbdvr::FailAt(t.source, this_line, "", "empty column name in header");
-      }
-      t.header = std::move(fields);
-      have_header = true;
-      continue;
-    }
-    if (fields.size() != t.header.size()) {
-      pbdvr::FailAt(
-          t.source, this_line, "",
-          fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
-                      fields.size(), t.header.size()));
-    }
-    t.rows.push_back(std::move(fields));
-    t.lines.push_back(this_line);
-  }
-  if (!have_header) Fail("{}: empty file (expected a CSV header line)", t.source);
+  std::deque<std::string> store;
+  ScanCsv(text, t, store, [&](const std::vector<std::string_view>& fields) {
+    t.rows.emplace_back(fields.begin(), fields.end());
+    store.clear();
+  });
   return t;
 }
 
 CsvTable ReadCsv(const std::string& path) {
   return ParseCsv(ReadRegularFile(path, "a CSV file"), path);
+}
+
+CsvView ParseCsvView(std::string text, std::string source) {
+  CsvView v;
+  v.head.source = std::move(source);
+  v.text_ = std::make_unique<const std::string>(std::move(text));
+  v.unquoted_ = std::make_unique<std::deque<std::string>>();
+  // Room for a row a line, reserved at the first row: growing 24 MB of views by doubling
+  // cost more than splitting the text.
+  const size_t lines = static_cast<size_t>(std::count(v.text_->begin(), v.text_->end(), '\n')) + 1;
+  ScanCsv(*v.text_, v.head, *v.unquoted_, [&](const std::vector<std::string_view>& fields) {
+    if (v.fields_.empty()) {
+      v.fields_.reserve(lines * fields.size());
+      v.head.lines.reserve(lines);
+    }
+    v.fields_.insert(v.fields_.end(), fields.begin(), fields.end());
+  });
+  return v;
+}
+
+CsvView ReadCsvView(const std::string& path) {
+  return ParseCsvView(ReadRegularFile(path, "a CSV file"), path);
+}
+
+std::string_view CsvView::Text(size_t row, int col) const {
+  const size_t cols = head.header.size();
+  if (row >= num_rows() || col < 0 || static_cast<size_t>(col) >= cols) {
+    Fail("{}: no field ({}, {}) in a table of {} rows and {} columns", head.source, row, col,
+         num_rows(), cols);
+  }
+  return fields_[row * cols + static_cast<size_t>(col)];
+}
+
+double CsvView::Number(size_t row, int col) const {
+  return FieldNumber(head, Text(row, col), row, col);
+}
+
+int64_t CsvView::Integer(size_t row, int col) const {
+  return FieldInteger(head, Text(row, col), row, col);
 }
 
 std::string FormatNumber(double value) {

@@ -12,6 +12,7 @@
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/csv.h"
+#include "pbdvr/core/csv_view.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/progress.h"
 
@@ -116,7 +117,9 @@ std::string DemoCsvOptions::Check() const {
 std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
                                                  const DemoCsvOptions& options) {
   if (std::string why = options.Check(); !why.empty()) throw Error(why);
-  CsvTable t = ReadCsv(path);
+  // Fields as views into the text: a string per field cost ten times the parse itself.
+  CsvView v = ReadCsvView(path);
+  CsvTable& t = v.head;  // header and lines (the column map renames its header); no rows
   ApplyColumnMap(t, options.input);
   const int c_demo = t.RequireColumn("demo");
   const int c_x = t.RequireColumn("x");
@@ -130,13 +133,13 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
          fmt::join(t.header, ","));
   }
   const int c_t = t.Column("t");
-  if (t.num_rows() == 0) Fail("{}: no samples (header only)", path);
+  if (v.num_rows() == 0) Fail("{}: no samples (header only)", path);
   std::map<int64_t, size_t> slot;
   std::vector<Demonstration> demos;
   int64_t last_id = -1;  // rows come grouped by demo: the map is searched once per group
   size_t last_slot = 0;
-  for (size_t r = 0; r < t.num_rows(); ++r) {
-    const int64_t id = t.Integer(r, c_demo);
+  for (size_t r = 0; r < v.num_rows(); ++r) {
+    const int64_t id = v.Integer(r, c_demo);
     if (id < 0 || id > 1'000'000'000) t.FailAt(r, c_demo, "demo id must be 0..1e9");
     if (id != last_id) {
       auto it = slot.find(id);
@@ -152,7 +155,7 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
     }
     Demonstration& d = demos[last_slot];
     const double time =
-        c_t >= 0 ? t.Number(r, c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
+        c_t >= 0 ? v.Number(r, c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
     if (!d.t_s.empty() && time <= d.t_s.back()) {
       t.FailAt(r, c_t,
                fmt::format("time {} does not increase (previous sample of demo {} at {}): "
@@ -161,7 +164,7 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
     }
     d.t_s.push_back(time);
     d.position_m.push_back(ToMetres(
-        Eigen::Vector3d(t.Number(r, c_x), t.Number(r, c_y), c_z >= 0 ? t.Number(r, c_z) : 0.0),
+        Eigen::Vector3d(v.Number(r, c_x), v.Number(r, c_y), c_z >= 0 ? v.Number(r, c_z) : 0.0),
         options.input));
   }
   CheckPlausibleDemonstrations(demos, path, options.input, c_t < 0, false);
