@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hmm/test_models.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/hmm/inference.h"
 #include "pbdvr/hmm/sample.h"
@@ -37,17 +38,28 @@ void BM_Stft(benchmark::State& state) {
 }
 BENCHMARK(BM_Stft)->Arg(159)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-// Spectral symbols of `demos` demos of 159 samples: STFT + three codebooks of L = 64.
+// Spectral symbols of `demos` demos of `samples` samples: STFT + three codebooks of L = 64.
+// Third argument: threads (1 = one core, 0 = every core; the 15 k-means attempts of the
+// three axes share them). Issue 14's size is 1,000 x 500.
 void BM_SpectralVq(benchmark::State& state) {
   std::vector<Eigen::MatrixXd> demos;
   for (int d = 0; d < state.range(0); ++d)
     demos.push_back(Demo(static_cast<int>(state.range(1)), d));
+  SetDefaultThreads(static_cast<int>(state.range(2)));
+  state.SetLabel(state.range(2) == 1 ? "1 thread" : "all threads");
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         signal::SpectralSymbols(signal::StftOptions{}, signal::VqOptions{}, demos));
   }
+  SetDefaultThreads(0);
 }
-BENCHMARK(BM_SpectralVq)->Args({12, 159})->Args({1000, 500})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpectralVq)
+    ->Args({12, 159, 0})
+    ->Args({1000, 500, 1})
+    ->Args({1000, 500, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()  // CPU of every thread, beside the wall time
+    ->UseRealTime();
 
 hmm::GaussianMixtureHmm ThesisModel(int dim, std::vector<Eigen::MatrixXd>* seqs, int count,
                                     int length) {

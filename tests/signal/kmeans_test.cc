@@ -3,7 +3,9 @@
 
 #include "pbdvr/signal/kmeans.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -130,6 +132,29 @@ TEST(KMeans, DistanceKernelsAgreeBitForBit) {
       EXPECT_EQ(d[j], SquaredDistance(xr.row(i).data(), cr.row(j).data(), 13));
       EXPECT_NEAR(d[j], (x.row(i) - c.row(j)).squaredNorm(), 1e-12 * d[j]);
     }
+  }
+}
+
+// The one-pass smallest and second smallest against a sort, on short and long arrays with
+// many exact ties (a value repeated at the minimum makes the second equal the first).
+TEST(KMeans, ArgMinGivesTheFirstSmallestAndTheSecondSmallest) {
+  Rng rng(12);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int k = static_cast<int>(rng.UniformInt(1, 70));
+    std::vector<double> v(static_cast<size_t>(k));
+    // Some trials hold infinities (an overflowed distance), up to all of them.
+    const double inf_share = trial % 4 == 0 ? rng.Uniform() : 0.0;
+    for (double& x : v) {
+      x = static_cast<double>(rng.UniformInt(0, 9)) * 0.25;
+      if (rng.Uniform() < inf_share) x = std::numeric_limits<double>::infinity();
+    }
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const int want = static_cast<int>(std::find(v.begin(), v.end(), sorted[0]) - v.begin());
+    double second = -1.0;
+    EXPECT_EQ(ArgMin(v.data(), k, &second), want);
+    EXPECT_EQ(ArgMin(v.data(), k), want);
+    EXPECT_EQ(second, k > 1 ? sorted[1] : std::numeric_limits<double>::infinity()) << k;
   }
 }
 

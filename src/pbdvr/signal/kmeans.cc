@@ -14,6 +14,7 @@ namespace {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 typedef double V8d __attribute__((vector_size(64)));
+typedef long long V8l __attribute__((vector_size(64)));
 
 // No a * b + c fused into one rounding in the distance kernels (an FMA clone would otherwise
 // give other sums than the default clone): GCC's optimize attribute, which clang ignores with
@@ -87,21 +88,6 @@ RowMatrix Means(const RowMatrix& x, const std::vector<int>& labels, const RowMat
   return sums;
 }
 
-// Half the distance from each centre to its nearest other centre: a point closer than that
-// to its own centre cannot be nearer to any other.
-std::vector<double> HalfSeparations(const RowMatrix& c) {
-  const int k = static_cast<int>(c.rows()), dim = static_cast<int>(c.cols());
-  std::vector<double> s(static_cast<size_t>(k), kInf);
-  for (int a = 0; a < k; ++a) {
-    for (int b = a + 1; b < k; ++b) {
-      const double d = 0.5 * std::sqrt(SquaredDistance(c.row(a).data(), c.row(b).data(), dim));
-      s[static_cast<size_t>(a)] = std::min(s[static_cast<size_t>(a)], d);
-      s[static_cast<size_t>(b)] = std::min(s[static_cast<size_t>(b)], d);
-    }
-  }
-  return s;
-}
-
 }  // namespace
 
 double SquaredDistance(const double* a, const double* b, int dim) {
@@ -143,29 +129,73 @@ DistancesToCenters(const double* x, const double* ct, int k, int dim, double* ou
 
 __attribute__((target_clones("default", "avx2", "avx512f"))) int ArgMin(const double* values, int k,
                                                                         double* second) {
-  // The smallest value by eight running minima (min is exact in any order), its first index,
-  // then the smallest of the others the same way.
-  V8d lanes = kInf - V8d{};
+  // The two smallest values and the first index of the smallest in one pass (min is exact in
+  // any order): each of eight lanes keeps its two smallest (a repeated value counts twice)
+  // and where its smallest first came; the two smallest of all are among the lanes' ones.
+  // The second smallest of the multiset is the smallest value at any other index, which is
+  // what the bounds need.
+  V8d lo = kInf - V8d{}, hi = lo;
+  V8l at = V8l{} - 1, index = {0, 1, 2, 3, 4, 5, 6, 7};
   int j = 0;
-  for (; j + 8 <= k; j += 8) {
+  for (; j + 8 <= k; j += 8, index += 8) {
     V8d v;
     std::memcpy(&v, values + j, sizeof v);
-    lanes = v < lanes ? v : lanes;
+    const V8l less = v < lo;
+    const V8d out = less ? lo : v;  // the larger of v and lo
+    lo = less ? v : lo;
+    at = less ? index : at;
+    hi = out < hi ? out : hi;
   }
-  double best_v = kInf;
-  for (; j < k; ++j) best_v = std::min(best_v, values[j]);
-  for (int l = 0; l < 8; ++l) best_v = std::min(best_v, lanes[l]);
-  int best = 0;
-  while (best + 1 < k && !(values[best] <= best_v)) ++best;
-  if (second) {
-    double second_v = kInf;
-    for (int i = 0; i < k; ++i) {
-      if (i != best) second_v = std::min(second_v, values[i]);
+  // Across the lanes without branches: the smallest, the first index where it occurs, and
+  // the smallest of the rest (the lanes' second ones, and the other lanes' smallest).
+  double best_v = kInf, second_v = kInf;
+  for (int l = 0; l < 8; ++l) best_v = std::min(best_v, lo[l]);
+  int best = std::numeric_limits<int>::max(), ties = 0;
+  for (int l = 0; l < 8; ++l) {
+    const bool is_best = lo[l] == best_v;
+    best = is_best ? std::min(best, static_cast<int>(at[l])) : best;
+    ties += is_best;
+    second_v = std::min(second_v, std::min(hi[l], is_best ? kInf : lo[l]));
+  }
+  if (ties > 1) second_v = best_v;
+  // No finite value in the lanes: index 0 if there were lanes (the first of equal values),
+  // else the tail decides.
+  if (best_v == kInf) best = j > 0 ? 0 : -1;
+  auto insert = [&](double v, int i) {
+    if (v < best_v || (v == best_v && best < 0)) {
+      second_v = best < 0 && v == best_v ? second_v : best_v;
+      best_v = v;
+      best = i;
+    } else if (v < second_v || v == best_v) {
+      second_v = std::min(second_v, v);
     }
-    *second = second_v;
-  }
-  return best;
+  };
+  for (; j < k; ++j) insert(values[j], j);
+  if (second) *second = second_v;
+  return std::max(best, 0);  // every value infinite: the first, as the plain scan
 }
+
+namespace {
+
+// Half the distance from each centre to its nearest other centre: a point closer than that
+// to its own centre cannot be nearer to any other. One centre against all (`ct`: the centres
+// column by column) through the vectorised kernel, which gives SquaredDistance's bits; the
+// smallest squared distance gives the smallest half distance (sqrt is monotone).
+std::vector<double> HalfSeparations(const RowMatrix& c, const std::vector<double>& ct) {
+  const int k = static_cast<int>(c.rows()), dim = static_cast<int>(c.cols());
+  std::vector<double> s(static_cast<size_t>(k), kInf), d(static_cast<size_t>(k));
+  if (k < 2) return s;
+  for (int a = 0; a < k; ++a) {
+    DistancesToCenters(c.row(a).data(), ct.data(), k, dim, d.data());
+    d[static_cast<size_t>(a)] = kInf;
+    double nearest = kInf;
+    for (double v : d) nearest = std::min(nearest, v);
+    s[static_cast<size_t>(a)] = 0.5 * std::sqrt(nearest);
+  }
+  return s;
+}
+
+}  // namespace
 
 Eigen::MatrixXd KMeansPlusPlus(const Eigen::Ref<const Eigen::MatrixXd>& points, int k,
                                uint64_t seed) {
@@ -207,7 +237,9 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
   RowMatrix centers = initial;
   std::vector<double> ct, dist(static_cast<size_t>(k));
   std::vector<int> labels(static_cast<size_t>(n));
-  std::vector<double> upper(static_cast<size_t>(n)), lower(static_cast<size_t>(n));
+  std::vector<double> upper(static_cast<size_t>(n)), lower(static_cast<size_t>(n)),
+      bound(static_cast<size_t>(n));
+  std::vector<Eigen::Index> pending;  // points whose bounds do not settle them
   // Full comparison of point i with every centre; returns its new label.
   auto scan = [&](Eigen::Index i) {
     DistancesToCenters(x.row(i).data(), ct.data(), k, dim, dist.data());
@@ -241,19 +273,30 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
     }
     centers = next;
     Transpose(centers, &ct);
-    const std::vector<double> half = HalfSeparations(centers);
-    int changed = 0;
+    const std::vector<double> half = HalfSeparations(centers, ct);
+    // Three passes over the points, each point's steps in the same order as one loop (every
+    // point's bounds and label are its own): the bounds alone; the exact distance to the own
+    // centre of the points they do not settle (a loop without branches, whose independent
+    // sums overlap); the full scan of the points still unsettled.
+    pending.clear();
     for (Eigen::Index i = 0; i < n; ++i) {
       const size_t si = static_cast<size_t>(i);
       const int a = labels[si];
       upper[si] += move[static_cast<size_t>(a)];
       lower[si] -= a == far ? second_move : max_move;
-      const double bound = std::max(half[static_cast<size_t>(a)], lower[si]);
-      if (ProvablyNearest(upper[si], bound)) continue;
-      upper[si] = std::sqrt(SquaredDistance(x.row(i).data(), centers.row(a).data(), dim));
-      if (ProvablyNearest(upper[si], bound)) continue;
+      bound[si] = std::max(half[static_cast<size_t>(a)], lower[si]);
+      if (!ProvablyNearest(upper[si], bound[si])) pending.push_back(i);
+    }
+    for (const Eigen::Index i : pending) {
+      upper[static_cast<size_t>(i)] = std::sqrt(SquaredDistance(
+          x.row(i).data(), centers.row(labels[static_cast<size_t>(i)]).data(), dim));
+    }
+    int changed = 0;
+    for (const Eigen::Index i : pending) {
+      const size_t si = static_cast<size_t>(i);
+      if (ProvablyNearest(upper[si], bound[si])) continue;
       const int b = scan(i);
-      if (b != a) {
+      if (b != labels[si]) {
         labels[si] = b;
         ++changed;
       }
