@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -150,6 +151,10 @@ std::vector<std::string> ApplyColumnMap(CsvTable& table, const PositionInputOpti
 PlausibilityStats MeasurePositions(const std::vector<PositionTrack>& tracks) {
   PlausibilityStats s;
   std::vector<double> steps, speeds;
+  size_t samples = 0;  // reserved: 300,000 steps grown by doubling were a tenth of reading
+  for (const auto& track : tracks) samples += track.position_m->size();
+  steps.reserve(samples);
+  speeds.reserve(samples);
   for (const auto& track : tracks) {
     const auto& p = *track.position_m;
     if (p.empty()) continue;
@@ -171,8 +176,8 @@ PlausibilityStats MeasurePositions(const std::vector<PositionTrack>& tracks) {
     }
   }
   s.steps = steps.size();
-  s.median_step_m = Quantile(steps, 0.5);
-  s.p95_speed_m_s = Quantile(speeds, 0.95);
+  s.median_step_m = Quantile(std::move(steps), 0.5);
+  s.p95_speed_m_s = Quantile(std::move(speeds), 0.95);
   return s;
 }
 
