@@ -148,6 +148,11 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
         Demonstration d;
         d.source = path;
         d.index = static_cast<int>(id);
+        // Demos of one file tend to have similar lengths: room for the previous one's samples
+        // spares most of the regrowth (1,500 demos x 200 samples grew by doubling).
+        const size_t expect = demos.empty() ? 0 : demos[last_slot].t_s.size();
+        d.t_s.reserve(expect);
+        d.position_m.reserve(expect);
         demos.push_back(std::move(d));
       }
       last_id = id;
