@@ -2,7 +2,6 @@
 #include "pbdvr/core/csv_view.h"
 
 #include <limits>
-#include <optional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -128,7 +127,7 @@ bool RefParse(const std::string& text, RefTable* out) {
 }
 
 // Random texts over the characters that matter (separators, quotes, blanks, comments, NUL,
-// CR): ParseCsv and ParseCsvView give the reference's fields and lines, or both throw.
+// CR): ParseCsv and CheckCsv + ForEachCsvRow give the reference's fields and lines, or both throw.
 TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
   const std::string alphabet = std::string("0123456789.-e,,,,\"\"  \t\r\n\n\n#x") + '\0';
   Rng rng(7);
@@ -156,9 +155,14 @@ TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
     } catch (const Error&) {
       table_ok = false;
     }
-    std::optional<CsvView> v;
+    CsvTable checked;
+    std::vector<std::vector<std::string>> streamed;
     try {
-      v.emplace(ParseCsvView(text, "r.csv"));
+      checked = CheckCsv(text, "r.csv");
+      ForEachCsvRow(text, "r.csv", [&](size_t row, const std::vector<std::string_view>& fields) {
+        EXPECT_EQ(row, streamed.size());
+        streamed.emplace_back(fields.begin(), fields.end());
+      });
     } catch (const Error&) {
       view_ok = false;
     }
@@ -167,27 +171,21 @@ TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
     if (!ok) continue;
     ++accepted;
     EXPECT_EQ(t.header, ref.header);
-    EXPECT_EQ(v->head.header, ref.header);
+    EXPECT_EQ(checked.header, ref.header);
     EXPECT_EQ(t.rows, ref.rows);
+    EXPECT_EQ(streamed, ref.rows) << trial;
+    EXPECT_TRUE(checked.rows.empty());
     EXPECT_EQ(t.lines, ref.lines);
-    EXPECT_EQ(v->head.lines, ref.lines);
-    ASSERT_EQ(v->num_rows(), ref.rows.size());
-    for (size_t r = 0; r < ref.rows.size(); ++r) {
-      for (size_t c = 0; c < ref.header.size(); ++c) {
-        EXPECT_EQ(v->Text(r, static_cast<int>(c)), ref.rows[r][c]) << trial;
-      }
-    }
+    EXPECT_EQ(checked.lines, ref.lines);
   }
   EXPECT_GT(accepted, 200);  // the rest must throw, and did
 }
 
-// The view's numbers and their errors are the table's, and its views survive a move (a short
-// file's text is held in the string's own buffer).
-TEST(Csv, ViewNumbersAndErrorsAreTheTables) {
+// CsvNumber and CsvInteger give the table's numbers and its errors, word for word.
+TEST(Csv, FieldNumbersAndErrorsAreTheTables) {
   const std::string text = "a,b\n1,\"2.5\"\n-3,x\n4,\n5,nan\n6,1e999\n";
   const CsvTable t = ParseCsv(text, "v.csv");
-  CsvView moved = ParseCsvView(text, "v.csv");
-  const CsvView v = std::move(moved);
+  const CsvTable checked = CheckCsv(text, "v.csv");
   auto message = [](auto&& f) {
     try {
       f();
@@ -196,17 +194,21 @@ TEST(Csv, ViewNumbersAndErrorsAreTheTables) {
     }
     return std::string("no error");
   };
-  for (size_t r = 0; r < t.num_rows(); ++r) {
+  size_t rows = 0;
+  ForEachCsvRow(text, "v.csv", [&](size_t r, const std::vector<std::string_view>& f) {
+    ++rows;
     for (int c = 0; c < 2; ++c) {
-      EXPECT_EQ(message([&] { (void)v.Number(r, c); }), message([&] { (void)t.Number(r, c); }));
-      EXPECT_EQ(message([&] { (void)v.Integer(r, c); }), message([&] { (void)t.Integer(r, c); }));
+      const std::string_view s = f[static_cast<size_t>(c)];
+      EXPECT_EQ(message([&] { (void)CsvNumber(checked, s, r, c); }),
+                message([&] { (void)t.Number(r, c); }));
+      EXPECT_EQ(message([&] { (void)CsvInteger(checked, s, r, c); }),
+                message([&] { (void)t.Integer(r, c); }));
     }
-  }
-  EXPECT_EQ(v.Number(0, 1), 2.5);
-  EXPECT_EQ(v.Integer(1, 0), -3);
-  EXPECT_EQ(message([&] { (void)v.Number(3, 1); }),
+  });
+  EXPECT_EQ(rows, t.num_rows());
+  EXPECT_EQ(CsvNumber(checked, "2.5", 0, 1), 2.5);
+  EXPECT_EQ(message([&] { (void)CsvNumber(checked, "nan", 3, 1); }),
             "v.csv:5: field 'b': 'nan' is not a finite number");
-  EXPECT_THROW((void)v.Text(6, 0), Error);
 }
 
 TEST(Csv, NumbersRoundTripExactly) {

@@ -90,8 +90,8 @@ void SplitRecord(std::string_view text, size_t& pos, long& line, const std::stri
   for (auto& f : owned) fields.push_back(store.emplace_back(std::move(f)));
 }
 
-// The one pass of ParseCsv and ParseCsvView: fills head's source, header and lines, and calls
-// on_row(fields) for every data row (fields of quoted records live in `store`).
+// The one pass of ParseCsv, CheckCsv and ForEachCsvRow: fills head's source, header and lines, and
+// calls on_row(fields) for every data row (fields of quoted records live in `store`).
 template <class OnRow>
 void ScanCsv(std::string_view text, CsvTable& head, std::deque<std::string>& store,
              OnRow&& on_row) {
@@ -210,43 +210,33 @@ CsvTable ReadCsv(const std::string& path) {
   return ParseCsv(ReadRegularFile(path, "a CSV file"), path);
 }
 
-CsvView ParseCsvView(std::string text, std::string source) {
-  CsvView v;
-  v.head.source = std::move(source);
-  v.text_ = std::make_unique<const std::string>(std::move(text));
-  v.unquoted_ = std::make_unique<std::deque<std::string>>();
-  // Room for a row a line, reserved at the first row: growing 24 MB of views by doubling
-  // cost more than splitting the text.
-  const size_t lines = static_cast<size_t>(std::count(v.text_->begin(), v.text_->end(), '\n')) + 1;
-  ScanCsv(*v.text_, v.head, *v.unquoted_, [&](const std::vector<std::string_view>& fields) {
-    if (v.fields_.empty()) {
-      v.fields_.reserve(lines * fields.size());
-      v.head.lines.reserve(lines);
-    }
-    v.fields_.insert(v.fields_.end(), fields.begin(), fields.end());
+CsvTable CheckCsv(std::string_view text, std::string source) {
+  CsvTable t;
+  t.source = std::move(source);
+  std::deque<std::string> store;
+  ScanCsv(text, t, store, [&](const std::vector<std::string_view>&) { store.clear(); });
+  return t;
+}
+
+void ForEachCsvRow(
+    std::string_view text, const std::string& source,
+    const std::function<void(size_t row, const std::vector<std::string_view>& fields)>& on_row) {
+  CsvTable scratch;  // the second pass of a checked text: its header and lines again
+  scratch.source = source;
+  std::deque<std::string> store;
+  size_t row = 0;
+  ScanCsv(text, scratch, store, [&](const std::vector<std::string_view>& fields) {
+    on_row(row++, fields);
+    store.clear();
   });
-  return v;
 }
 
-CsvView ReadCsvView(const std::string& path) {
-  return ParseCsvView(ReadRegularFile(path, "a CSV file"), path);
+double CsvNumber(const CsvTable& table, std::string_view field, size_t row, int col) {
+  return FieldNumber(table, field, row, col);
 }
 
-std::string_view CsvView::Text(size_t row, int col) const {
-  const size_t cols = head.header.size();
-  if (row >= num_rows() || col < 0 || static_cast<size_t>(col) >= cols) {
-    Fail("{}: no field ({}, {}) in a table of {} rows and {} columns", head.source, row, col,
-         num_rows(), cols);
-  }
-  return fields_[row * cols + static_cast<size_t>(col)];
-}
-
-double CsvView::Number(size_t row, int col) const {
-  return FieldNumber(head, Text(row, col), row, col);
-}
-
-int64_t CsvView::Integer(size_t row, int col) const {
-  return FieldInteger(head, Text(row, col), row, col);
+int64_t CsvInteger(const CsvTable& table, std::string_view field, size_t row, int col) {
+  return FieldInteger(table, field, row, col);
 }
 
 std::string FormatNumber(double value) {

@@ -1,10 +1,10 @@
 #pragma once
 // ReadCsv's table without a string per field, for large numeric files (a demonstrations CSV of
-// 300,000 rows, where a std::string per field cost ten times the parse itself).
+// 300,000 rows, where a std::string per field cost ten times the parse itself): the text is
+// checked whole first, then its rows are handed out one at a time as views into the text.
 
 #include <cstdint>
-#include <deque>
-#include <memory>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,32 +13,18 @@
 
 namespace pbdvr {
 
-// Each field is a view into the file's text (or, for a quoted field, into an unquoted copy the
-// view keeps). The same rules and the same errors, in the same order, as ReadCsv / ParseCsv
-// (one splitter serves both). Moving it keeps the views valid.
-class CsvView {
- public:
-  // Source, header and the line of each row; head.rows stays empty (use the view's Text and
-  // Number). Column, RequireColumn and FailAt of head apply to the view's rows.
-  CsvTable head;
-
-  size_t num_rows() const { return head.lines.size(); }
-  std::string_view Text(size_t row, int col) const;
-  // CsvTable::Number and Integer of this field (same checks, same messages).
-  double Number(size_t row, int col) const;
-  int64_t Integer(size_t row, int col) const;
-  [[noreturn]] void FailAt(size_t row, int col, std::string_view message) const {
-    head.FailAt(row, col, message);
-  }
-
- private:
-  friend CsvView ParseCsvView(std::string text, std::string source);
-  std::unique_ptr<const std::string> text_;            // what the views point into
-  std::unique_ptr<std::deque<std::string>> unquoted_;  // quoted fields, unescaped
-  std::vector<std::string_view> fields_;               // row-major, header.size() a row
-};
-
-CsvView ReadCsvView(const std::string& path);
-CsvView ParseCsvView(std::string text, std::string source);
+// ReadCsv's checks of the whole text (header, quotes, NUL bytes, field counts: the same errors
+// in the same order); returns the source, header and the line of each row, with no rows (use
+// ForEachCsvRow). Its Column, RequireColumn and FailAt apply to the rows.
+CsvTable CheckCsv(std::string_view text, std::string source);
+// Calls on_row(row, fields) for every data row of a text that CheckCsv accepted, in order; the
+// fields are views valid during the call (a quoted field's are an unquoted copy).
+void ForEachCsvRow(
+    std::string_view text, const std::string& source,
+    const std::function<void(size_t row, const std::vector<std::string_view>& fields)>& on_row);
+// CsvTable::Number and Integer of a field's text (same checks, messages naming table's line
+// of `row` and column `col`).
+double CsvNumber(const CsvTable& table, std::string_view field, size_t row, int col);
+int64_t CsvInteger(const CsvTable& table, std::string_view field, size_t row, int col);
 
 }  // namespace pbdvr

@@ -117,9 +117,10 @@ std::string DemoCsvOptions::Check() const {
 std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
                                                  const DemoCsvOptions& options) {
   if (std::string why = options.Check(); !why.empty()) throw Error(why);
-  // Fields as views into the text: a string per field cost ten times the parse itself.
-  CsvView v = ReadCsvView(path);
-  CsvTable& t = v.head;  // header and lines (the column map renames its header); no rows
+  // Fields as views into the text, one row at a time: a string per field cost ten times the
+  // parse itself. The whole text is checked first, so errors come in ReadCsv's order.
+  const std::string text = ReadRegularFile(path, "a CSV file");
+  CsvTable t = CheckCsv(text, path);  // header and lines (the column map renames the header)
   ApplyColumnMap(t, options.input);
   const int c_demo = t.RequireColumn("demo");
   const int c_x = t.RequireColumn("x");
@@ -133,13 +134,14 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
          fmt::join(t.header, ","));
   }
   const int c_t = t.Column("t");
-  if (v.num_rows() == 0) Fail("{}: no samples (header only)", path);
+  if (t.lines.empty()) Fail("{}: no samples (header only)", path);
   std::map<int64_t, size_t> slot;
   std::vector<Demonstration> demos;
   int64_t last_id = -1;  // rows come grouped by demo: the map is searched once per group
   size_t last_slot = 0;
-  for (size_t r = 0; r < v.num_rows(); ++r) {
-    const int64_t id = v.Integer(r, c_demo);
+  ForEachCsvRow(text, path, [&](size_t r, const std::vector<std::string_view>& f) {
+    auto number = [&](int c) { return CsvNumber(t, f[static_cast<size_t>(c)], r, c); };
+    const int64_t id = CsvInteger(t, f[static_cast<size_t>(c_demo)], r, c_demo);
     if (id < 0 || id > 1'000'000'000) t.FailAt(r, c_demo, "demo id must be 0..1e9");
     if (id != last_id) {
       auto it = slot.find(id);
@@ -160,7 +162,7 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
     }
     Demonstration& d = demos[last_slot];
     const double time =
-        c_t >= 0 ? v.Number(r, c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
+        c_t >= 0 ? number(c_t) : static_cast<double>(d.t_s.size()) / options.rate_hz;
     if (!d.t_s.empty() && time <= d.t_s.back()) {
       t.FailAt(r, c_t,
                fmt::format("time {} does not increase (previous sample of demo {} at {}): "
@@ -169,9 +171,8 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
     }
     d.t_s.push_back(time);
     d.position_m.push_back(ToMetres(
-        Eigen::Vector3d(v.Number(r, c_x), v.Number(r, c_y), c_z >= 0 ? v.Number(r, c_z) : 0.0),
-        options.input));
-  }
+        Eigen::Vector3d(number(c_x), number(c_y), c_z >= 0 ? number(c_z) : 0.0), options.input));
+  });
   CheckPlausibleDemonstrations(demos, path, options.input, c_t < 0, false);
   return demos;
 }
