@@ -1,4 +1,5 @@
 #include "pbdvr/core/csv.h"
+#include "pbdvr/core/csv_view.h"
 
 #include <limits>
 #include <sstream>
@@ -6,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
 
 namespace pbdvr {
 namespace {
@@ -47,6 +49,166 @@ TEST(Csv, PlainAndQuotedLinesSplitAlike) {
   EXPECT_EQ(t.rows[3], (std::vector<std::string>{"x\"y", "b", "c"}));
   EXPECT_EQ(t.rows[4], (std::vector<std::string>{"4", "5", "6"}));
   EXPECT_EQ(t.lines, (std::vector<long>{2, 3, 4, 5, 6}));
+}
+
+// The reference: the rules of csv.h as one character loop over the whole text (no fast path,
+// no views). Returns false where the reader must throw.
+struct RefTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> lines;
+};
+
+std::string RefTrim(const std::string& s) {
+  size_t b = 0, e = s.size();
+  auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (b < e && ws(s[b])) ++b;
+  while (e > b && ws(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+bool RefParse(const std::string& text, RefTable* out) {
+  size_t pos = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  long line = 1;
+  bool have_header = false;
+  while (pos < text.size()) {
+    const size_t eol = std::min(text.find('\n', pos), text.size());
+    const std::string trimmed = RefTrim(text.substr(pos, eol - pos));
+    if (trimmed.empty() || trimmed[0] == '#') {
+      pos = eol + 1;
+      ++line;
+      continue;
+    }
+    const long first_line = line;
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false, was_quoted = false, done = false;
+    while (pos < text.size() && !done) {
+      const char c = text[pos++];
+      if (quoted && c == '"' && pos < text.size() && text[pos] == '"') {
+        field += c;
+        ++pos;
+      } else if (quoted && c == '"') {
+        quoted = false;
+      } else if (quoted) {
+        line += c == '\n';
+        field += c;
+      } else if (c == '"' && RefTrim(field).empty()) {
+        quoted = was_quoted = true;
+        field.clear();
+      } else if (c == ',' || c == '\n') {
+        fields.push_back(was_quoted ? field : RefTrim(field));
+        field.clear();
+        was_quoted = false;
+        done = c == '\n';
+        line += c == '\n';
+      } else if (c == '\0') {
+        return false;
+      } else {
+        field += c;
+      }
+    }
+    if (quoted) return false;
+    if (!done) fields.push_back(was_quoted ? field : RefTrim(field));
+    if (!have_header) {
+      for (const auto& f : fields) {
+        if (f.empty()) return false;
+      }
+      out->header = fields;
+      have_header = true;
+    } else if (fields.size() != out->header.size()) {
+      return false;
+    } else {
+      out->rows.push_back(fields);
+      out->lines.push_back(first_line);
+    }
+  }
+  return have_header;
+}
+
+// Random texts over the characters that matter (separators, quotes, blanks, comments, NUL,
+// CR): ParseCsv and CheckCsv + ForEachCsvRow give the reference's fields and lines, or both throw.
+TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
+  const std::string alphabet = std::string("0123456789.-e,,,,\"\"  \t\r\n\n\n#x") + '\0';
+  Rng rng(7);
+  int accepted = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::string text = rng.Bernoulli(0.1) ? "\xEF\xBB\xBF" : "";
+    // Mostly well-formed numeric tables, some pure noise.
+    const bool noise = rng.Bernoulli(0.3);
+    const int cols = static_cast<int>(rng.UniformInt(1, 4));
+    if (!noise) {
+      for (int c = 0; c < cols; ++c) text += (c ? "," : "") + std::string(1, 'a' + c);
+      text += '\n';
+    }
+    const int len = static_cast<int>(rng.UniformInt(0, 60));
+    for (int i = 0; i < len; ++i) {
+      text += alphabet[static_cast<size_t>(
+          rng.UniformInt(0, static_cast<int64_t>(alphabet.size()) - 1))];
+    }
+    RefTable ref;
+    const bool ok = RefParse(text, &ref);
+    bool table_ok = true, view_ok = true;
+    CsvTable t;
+    try {
+      t = ParseCsv(text, "r.csv");
+    } catch (const Error&) {
+      table_ok = false;
+    }
+    CsvTable checked;
+    std::vector<std::vector<std::string>> streamed;
+    try {
+      checked = CheckCsv(text, "r.csv");
+      ForEachCsvRow(text, "r.csv", [&](size_t row, const std::vector<std::string_view>& fields) {
+        EXPECT_EQ(row, streamed.size());
+        streamed.emplace_back(fields.begin(), fields.end());
+      });
+    } catch (const Error&) {
+      view_ok = false;
+    }
+    ASSERT_EQ(table_ok, ok) << trial;
+    ASSERT_EQ(view_ok, ok) << trial;
+    if (!ok) continue;
+    ++accepted;
+    EXPECT_EQ(t.header, ref.header);
+    EXPECT_EQ(checked.header, ref.header);
+    EXPECT_EQ(t.rows, ref.rows);
+    EXPECT_EQ(streamed, ref.rows) << trial;
+    EXPECT_TRUE(checked.rows.empty());
+    EXPECT_EQ(t.lines, ref.lines);
+    EXPECT_EQ(checked.lines, ref.lines);
+  }
+  EXPECT_GT(accepted, 200);  // the rest must throw, and did
+}
+
+// CsvNumber and CsvInteger give the table's numbers and its errors, word for word.
+TEST(Csv, FieldNumbersAndErrorsAreTheTables) {
+  const std::string text = "a,b\n1,\"2.5\"\n-3,x\n4,\n5,nan\n6,1e999\n";
+  const CsvTable t = ParseCsv(text, "v.csv");
+  const CsvTable checked = CheckCsv(text, "v.csv");
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  size_t rows = 0;
+  ForEachCsvRow(text, "v.csv", [&](size_t r, const std::vector<std::string_view>& f) {
+    ++rows;
+    for (int c = 0; c < 2; ++c) {
+      const std::string_view s = f[static_cast<size_t>(c)];
+      EXPECT_EQ(message([&] { (void)CsvNumber(checked, s, r, c); }),
+                message([&] { (void)t.Number(r, c); }));
+      EXPECT_EQ(message([&] { (void)CsvInteger(checked, s, r, c); }),
+                message([&] { (void)t.Integer(r, c); }));
+    }
+  });
+  EXPECT_EQ(rows, t.num_rows());
+  EXPECT_EQ(CsvNumber(checked, "2.5", 0, 1), 2.5);
+  EXPECT_EQ(message([&] { (void)CsvNumber(checked, "nan", 3, 1); }),
+            "v.csv:5: field 'b': 'nan' is not a finite number");
 }
 
 TEST(Csv, NumbersRoundTripExactly) {
