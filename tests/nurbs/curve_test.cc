@@ -43,7 +43,8 @@ double CoxDeBoor(int i, int p, double u, const std::vector<double>& U) {
 }
 
 TEST(Basis, NonNegativeSumToOneAndMatchRecursion) {
-  for (int p = 1; p <= 5; ++p) {
+  // Degrees 2-5 take the unrolled path, the others the loop.
+  for (int p = 1; p <= 7; ++p) {
     const Curve c = RandomCurve(p, p + 6, 10 + p);
     const auto& U = c.knots();
     const int n = c.num_control_points();
@@ -52,8 +53,11 @@ TEST(Basis, NonNegativeSumToOneAndMatchRecursion) {
       const int span = FindSpan(p, U, n, u);
       ASSERT_LE(U[span], u);
       const auto N = BasisFunctions(span, u, p, U);
+      // A2.3's first row does the same operations in the same order: the same bits.
+      const Eigen::MatrixXd d0 = BasisDerivatives(span, u, p, 0, U);
       double sum = 0.0;
       for (int j = 0; j <= p; ++j) {
+        EXPECT_EQ(N[j], d0(0, j)) << "degree " << p << " u " << u;
         EXPECT_GE(N[j], -1e-15);
         sum += N[j];
         EXPECT_NEAR(N[j], CoxDeBoor(span - p + j, p, u, U), 1e-12);

@@ -30,8 +30,43 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
   return low;
 }
 
+namespace {
+
+// A2.2 for a degree known at compile time: the same operations in the same order as the loop
+// below (so the same bits), unrolled; the fits evaluate it millions of times at degree 3.
+template <int P>
+void BasisFunctionsOfDegree(int span, double u, const double* knots, double* basis) {
+  double left[P + 1], right[P + 1];
+  basis[0] = 1.0;
+  for (int j = 1; j <= P; ++j) {
+    left[j] = u - knots[span + 1 - j];
+    right[j] = knots[span + j] - u;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      const double temp = basis[r] / (right[r + 1] + left[j - r]);
+      basis[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    basis[j] = saved;
+  }
+}
+
+}  // namespace
+
 void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
                         double* scratch) {
+  switch (degree) {
+    case 2:
+      return BasisFunctionsOfDegree<2>(span, u, knots, basis);
+    case 3:
+      return BasisFunctionsOfDegree<3>(span, u, knots, basis);
+    case 4:
+      return BasisFunctionsOfDegree<4>(span, u, knots, basis);
+    case 5:
+      return BasisFunctionsOfDegree<5>(span, u, knots, basis);
+    default:
+      break;
+  }
   double* left = scratch;
   double* right = scratch + degree + 1;
   basis[0] = 1.0;
