@@ -7,7 +7,8 @@ void ChooseProgramPlacement(const robot::TaskProgram& program,
                             robot::ProgramSimOptions* options) {
   const bool base_unset = simulate.base_x_m == 0 && simulate.base_y_m == 0 &&
                           simulate.base_z_m == 0 && simulate.base_yaw_deg == 0;
-  if (base_unset && program.workspace.starts_with("ch3-")) options->placement = "thesis";
+  if (base_unset && program.workspace.starts_with("ch3-"))
+    options->placement = robot::BasePlacement::kThesis;
 }
 
 }  // namespace pbdvr::cli

@@ -78,7 +78,7 @@ TEST(BaumWelch, RecoversAKnownLeftRightModel) {
 }
 
 TEST(BaumWelch, NeverLowersTheLikelihood) {
-  for (const char* topology : {"leftright", "ergodic"}) {
+  for (Topology topology : {Topology::kLeftRight, Topology::kErgodic}) {
     const GaussianMixtureHmm truth = testing::RandomGmm(4, 2, 3, 31);
     Rng rng(32);
     std::vector<Eigen::MatrixXd> seqs;
@@ -168,7 +168,7 @@ TEST(BaumWelch, BadInput) {
   EXPECT_THROW(TrainGmmHmm(opt, {Eigen::MatrixXd::Random(20, 3), Eigen::MatrixXd::Random(20, 2)}),
                Error);
   EXPECT_THROW(TrainDiscreteHmm(opt, {Eigen::MatrixXi::Constant(20, 1, -1)}), Error);
-  opt.topology = "circular";
+  opt.topology = static_cast<Topology>(7);  // outside the enum
   EXPECT_FALSE(opt.Check().empty());
   EXPECT_THROW(TrainGmmHmm(opt, {Eigen::MatrixXd::Random(20, 3)}), Error);
   try {
@@ -192,8 +192,8 @@ TEST(Topology, InitialMatrices) {
   const Eigen::MatrixXd e = InitialTransmat(Topology::kErgodic, 3, 1, 2.0);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(e.row(i).sum(), 1.0, 1e-12);
   EXPECT_GT(e.minCoeff(), 0.0);
-  EXPECT_EQ(ParseTopology("ergodic"), Topology::kErgodic);
-  EXPECT_THROW(ParseTopology("x"), Error);
+  EXPECT_EQ(FromName("ergodic", kTopologyNames), Topology::kErgodic);
+  EXPECT_EQ(FromName("x", kTopologyNames), std::nullopt);
 }
 
 // Issue 14 data: 12 sequences of 40 to 400 frames drawn from a known Q = 10, M = 2, D = 3
@@ -274,7 +274,7 @@ TEST(BaumWelch, SplitAndMergeHelpOnAnErgodicModel) {
     }
     HmmTrainOptions opt;
     opt.num_states = 5;
-    opt.topology = "ergodic";
+    opt.topology = Topology::kErgodic;
     opt.random_seed = seed;
     const GmmTrainResult r = TrainGmmHmm(opt, train);
     ExpectNonDecreasing(r.loglik_history);

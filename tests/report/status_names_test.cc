@@ -21,7 +21,9 @@
 #include "pbdvr/nurbs/demo_fit.h"
 #include "pbdvr/nurbs/demo_points.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/robot/mobile/mobile_plan.h"
 #include "pbdvr/robot/repair/repair.h"
+#include "pbdvr/robot/sim/program_sim.h"
 #include "pbdvr/scene/grasping.h"
 #include "pbdvr/session/array_import.h"
 #include "pbdvr/session/positions.h"
@@ -139,6 +141,14 @@ TEST(ChoiceNames, EveryEnumeratorHasItsOptionName) {
             (ChoiceNames{"ascii", "binary"}));
   EXPECT_EQ(ChoiceNamesUpTo(devices::TrackerAngles::kEuler, devices::kTrackerAnglesNames),
             (ChoiceNames{"quaternion", "euler"}));
+  EXPECT_EQ(ChoiceNamesUpTo(hmm::Topology::kErgodic, hmm::kTopologyNames),
+            (ChoiceNames{"leftright", "ergodic"}));
+  EXPECT_EQ(ChoiceNamesUpTo(robot::ReplanStateSpace::kReedsShepp, robot::kReplanStateSpaceNames),
+            (ChoiceNames{"reedsshepp"}));
+  EXPECT_EQ(ChoiceNamesUpTo(robot::ReplanPlanner::kRrtConnect, robot::kReplanPlannerNames),
+            (ChoiceNames{"rrtconnect"}));
+  EXPECT_EQ(ChoiceNamesUpTo(robot::BasePlacement::kThesis, robot::kBasePlacementNames),
+            (ChoiceNames{"options", "thesis"}));
 }
 
 }  // namespace

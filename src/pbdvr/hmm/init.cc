@@ -80,7 +80,7 @@ void FitToSegments(const HmmTrainOptions& options, const std::vector<Eigen::Matr
                    const Segmentation& seg, const Eigen::RowVectorXd& floor, uint64_t seed,
                    GaussianMixtureHmm* model) {
   const int q = model->num_states;
-  const Topology topology = ParseTopology(options.topology);
+  const Topology topology = options.topology;
   model->prior = SegmentPrior(topology, q, seg);
   model->transmat = SegmentTransmat(topology, q, options.max_jump, seg);
   const std::vector<Eigen::MatrixXd> frames = FramesPerState(sequences, seg, q);

@@ -42,16 +42,6 @@ std::string CheckCommon(int q, const Eigen::VectorXd& prior, const Eigen::Matrix
 
 }  // namespace
 
-Topology ParseTopology(const std::string& text) {
-  if (text == "leftright") return Topology::kLeftRight;
-  if (text == "ergodic") return Topology::kErgodic;
-  Fail("unknown HMM topology '{}' (leftright or ergodic)", text);
-}
-
-std::string TopologyName(Topology topology) {
-  return topology == Topology::kLeftRight ? "leftright" : "ergodic";
-}
-
 std::string GaussianMixtureHmm::Validate() const {
   if (std::string why = CheckCommon(num_states, prior, transmat); !why.empty()) return why;
   if (num_mixtures < 1) return "mixtures must be >= 1";

@@ -8,9 +8,12 @@
 // Eigen::MatrixXi T x streams (symbols 0..L_s-1) for discrete models.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "pbdvr/core/enum_names.h"
 
 namespace pbdvr::hmm {
 
@@ -18,8 +21,10 @@ enum class Topology {
   kLeftRight,  // Bakis: start in state 0, a_ij = 0 unless i <= j <= i + max_jump
   kErgodic,    // every transition allowed
 };
-Topology ParseTopology(const std::string& text);  // "leftright" | "ergodic"; throws
-std::string TopologyName(Topology topology);
+inline constexpr EnumName<Topology> kTopologyNames[] = {{Topology::kLeftRight, "leftright"},
+                                                        {Topology::kErgodic, "ergodic"}};
+// The option name ("leftright", "ergodic"); empty for a value outside the enum.
+inline std::string_view ToString(Topology t) { return NameOf(t, kTopologyNames); }
 
 struct GaussianMixtureHmm {
   int num_states = 0;                      // Q

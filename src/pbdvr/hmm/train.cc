@@ -172,12 +172,12 @@ void GmmMStep(const GmmStats& st, size_t num_sequences, const Eigen::RowVectorXd
   }
 }
 
-std::string Summary(const char* kind, int q, const std::string& topology, size_t sequences,
-                    int iterations, TrainStatus status, double loglik) {
+std::string Summary(const char* kind, int q, Topology topology, size_t sequences, int iterations,
+                    TrainStatus status, double loglik) {
   return fmt::format(
       "trained a {}-state {} {} HMM on {} sequences: {} after {} iterations, "
       "total log-likelihood {:.6g}",
-      q, topology, kind, sequences,
+      q, ToString(topology), kind, sequences,
       status == TrainStatus::kConverged ? "converged" : "stopped at the cap", iterations, loglik);
 }
 
@@ -243,9 +243,7 @@ void DiscreteMStep(const DiscreteStats& st, size_t num_sequences, double floor,
 std::string HmmTrainOptions::Check() const {
   if (num_states < 1) return "states must be >= 1";
   if (num_mixtures < 1) return "mixtures must be >= 1";
-  if (topology != "leftright" && topology != "ergodic") {
-    return "topology must be leftright or ergodic (got '" + topology + "')";
-  }
+  if (ToString(topology).empty()) return "topology must be leftright or ergodic";
   if (max_jump < 1) return "max_jump must be >= 1";
   if (max_iterations < 0) return "max_iterations must be >= 0";
   if (!std::isfinite(tolerance) || tolerance < 0.0) return "tolerance must be >= 0";
@@ -267,8 +265,8 @@ std::string HmmTrainOptions::Check() const {
 void HmmTrainOptions::Describe(OptionRegistry& registry, std::string_view section) {
   registry.Add(section, "states", &num_states, "number of hidden states Q (thesis: 10)");
   registry.Add(section, "mixtures", &num_mixtures, "Gaussian components M per state (thesis: 2)");
-  registry.AddChoice(section, "topology", &topology, {"leftright", "ergodic"},
-                     "left-right (Bakis) or fully connected transitions");
+  registry.AddEnum(section, "topology", &topology, kTopologyNames,
+                   "left-right (Bakis) or fully connected transitions");
   registry.Add(section, "max_jump", &max_jump,
                "left-right: largest forward jump i -> i+max_jump (1 = next state only)");
   registry.Add(section, "max_iterations", &max_iterations, "cap on Baum-Welch iterations");
@@ -340,7 +338,7 @@ template <typename BaumWelch>
 void SplitAndMerge(const HmmTrainOptions& options, const std::vector<Eigen::MatrixXd>& sequences,
                    const Eigen::RowVectorXd& floor, const Eigen::RowVectorXd& noise,
                    size_t first_stream, const BaumWelch& baum_welch, GmmTrainResult* result) {
-  const Topology topology = ParseTopology(options.topology);
+  const Topology topology = options.topology;
   int rank = 0;
   for (int tried = 0; tried < options.split_merge;) {
     internal::Segmentation seg;
@@ -509,7 +507,7 @@ DiscreteTrainResult TrainDiscreteHmm(const HmmTrainOptions& options,
     }
   }
   const int q = options.num_states;
-  const Topology topology = ParseTopology(options.topology);
+  const Topology topology = options.topology;
   DiscreteHmm model;
   model.num_states = q;
   model.num_symbols = num_symbols;

@@ -52,16 +52,16 @@
 namespace pbdvr::hmm {
 
 struct HmmTrainOptions {
-  int num_states = 10;                    // Q, hidden states (thesis: 10)
-  int num_mixtures = 2;                   // M, Gaussian components per state (thesis: 2)
-  std::string topology = "leftright";     // leftright (Bakis) | ergodic
-  int max_jump = 1;                       // left-right: largest forward jump i -> i + max_jump
-  int max_iterations = 50;                // cap on Baum-Welch re-estimations
-  double tolerance = 1e-4;                // relative change of the total log-likelihood
-  double variance_floor = 1e-6;           // absolute floor on every variance (units^2)
-  double relative_variance_floor = 1e-3;  // floor as a fraction of the pooled variance
-  double probability_floor = 1e-5;        // discrete models: floor on emission probabilities
-  int kmeans_attempts = 3;                // k-means restarts of the mixture initialisation
+  int num_states = 10;                       // Q, hidden states (thesis: 10)
+  int num_mixtures = 2;                      // M, Gaussian components per state (thesis: 2)
+  Topology topology = Topology::kLeftRight;  // leftright (Bakis) | ergodic
+  int max_jump = 1;                          // left-right: largest forward jump i -> i + max_jump
+  int max_iterations = 50;                   // cap on Baum-Welch re-estimations
+  double tolerance = 1e-4;                   // relative change of the total log-likelihood
+  double variance_floor = 1e-6;              // absolute floor on every variance (units^2)
+  double relative_variance_floor = 1e-3;     // floor as a fraction of the pooled variance
+  double probability_floor = 1e-5;           // discrete models: floor on emission probabilities
+  int kmeans_attempts = 3;                   // k-means restarts of the mixture initialisation
   int restarts = 2;          // Gaussian mixtures: Baum-Welch runs from different starts
   int split_merge = 6;       // Gaussian mixtures: split-and-merge moves tried on the best run
   uint64_t random_seed = 1;  // segmentations and k-means of the starts

@@ -177,7 +177,7 @@ TEST(ProgramSim, ThesisSceneWithPegInHoleRunsAtTheDocumentedPlacement) {
   const TaskProgram p = Program(s, {peg, stack});
   ASSERT_EQ(p.workspace, "ch3-exp2");
   ProgramSimOptions at_thesis_base;
-  at_thesis_base.placement = "thesis";
+  at_thesis_base.placement = BasePlacement::kThesis;
   const auto r = RunSim(s, p, at_thesis_base);
   EXPECT_TRUE(r.passed) << r.failing_step;
   EXPECT_TRUE(r.world_from_base.isApprox(ThesisBasePlacement()));

@@ -139,8 +139,8 @@ std::string MobilePlanOptions::Check() const {
   if (!(max_standoff_m >= 0)) return "mobile.max_standoff_m must not be negative";
   if (!(standoff_step_m > 0)) return "mobile.standoff_step_m must be positive";
   if (!(release_inset_m >= 0)) return "mobile.release_inset_m must not be negative";
-  if (state_space != "reedsshepp") return "mobile.state_space must be reedsshepp";
-  if (planner != "rrtconnect") return "mobile.planner must be rrtconnect";
+  if (ToString(state_space).empty()) return "mobile.state_space must be reedsshepp";
+  if (ToString(planner).empty()) return "mobile.planner must be rrtconnect";
   if (!(turning_radius_m >= 0)) return "mobile.turning_radius_m must not be negative";
   if (!(backoff_m > 0)) return "mobile.backoff_m must be positive";
   if (max_planner_iterations < 1) return "mobile.max_planner_iterations must be >= 1";
@@ -161,9 +161,9 @@ void MobilePlanOptions::Describe(OptionRegistry& r, std::string_view s) {
         "final pose searched up to this far beyond the closest to the table, m");
   r.Add(s, "standoff_step_m", &standoff_step_m, "step of the final pose search, m");
   r.Add(s, "release_inset_m", &release_inset_m, "release point inside the table edge, m");
-  r.AddChoice(s, "state_space", &state_space, {"reedsshepp"},
-              "OMPL state space for replanning colliding sections");
-  r.AddChoice(s, "planner", &planner, {"rrtconnect"}, "OMPL planner for replanning");
+  r.AddEnum(s, "state_space", &state_space, kReplanStateSpaceNames,
+            "OMPL state space for replanning colliding sections");
+  r.AddEnum(s, "planner", &planner, kReplanPlannerNames, "OMPL planner for replanning");
   r.Add(s, "turning_radius_m", &turning_radius_m,
         "replanning turning radius, m (0: 1.1 x speed / turn rate)");
   r.Add(s, "backoff_m", &backoff_m, "replanned sections start this far before a collision, m");

@@ -20,6 +20,7 @@
 #include "pbdvr/robot/arm/kinematics.h"
 #include "pbdvr/robot/mobile/floor_map.h"
 #include "pbdvr/robot/mobile/mobile_base.h"
+#include "pbdvr/robot/mobile/mobile_replan.h"
 
 namespace pbdvr {
 class OptionRegistry;
@@ -39,10 +40,10 @@ struct MobilePlanOptions {
   // spot). Not Dubins: Debian's OMPL 1.5 asserts (aborts) inside its Dubins distance on rare
   // state pairs, and RRT-Connect on the asymmetric Dubins space can loop in its connect step
   // without checking the time limit (seen on the test map with seed 2).
-  std::string state_space = "reedsshepp";
+  ReplanStateSpace state_space = ReplanStateSpace::kReedsShepp;
   // Replanning planner. RRT-Connect only: it stops at its first solution, so with a locally
   // seeded sampler the result does not depend on time; RRT* needs a time or iteration budget.
-  std::string planner = "rrtconnect";
+  ReplanPlanner planner = ReplanPlanner::kRrtConnect;
   double turning_radius_m = 0.0;  // replanning turning radius; 0: 1.1 speed / turn rate
   double backoff_m = 0.6;  // a replanned section starts and ends this far from a collision (m)
   int max_planner_iterations = 20000;  // per RRT-Connect run (3 runs per attempt; no timer)

@@ -67,10 +67,10 @@ BasePose ToPose(const ob::State* state) {
 ob::SpaceInformationPtr MakeSe2Space(const ReplanRequest& request,
                                      const std::shared_ptr<uint64_t>& seed) {
   ob::StateSpacePtr space;
-  if (request.state_space == "reedsshepp") {
+  if (request.state_space == ReplanStateSpace::kReedsShepp) {
     space = std::make_shared<ob::ReedsSheppStateSpace>(request.turning_radius_m);
   } else {
-    Fail("unknown state space '{}' (reedsshepp)", request.state_space);
+    Fail("unknown state space {} (reedsshepp)", static_cast<int>(request.state_space));
   }
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, request.bounds[0]);
@@ -202,8 +202,8 @@ ReplanResult ReplanSection(const ReplanRequest& request) {
     result.message = "start or goal of the section is not collision-free";
     return result;
   }
-  if (request.planner != "rrtconnect") {
-    Fail("unknown planner '{}' (rrtconnect)", request.planner);
+  if (request.planner != ReplanPlanner::kRrtConnect) {
+    Fail("unknown planner {} (rrtconnect)", static_cast<int>(request.planner));
   }
   if (request.tries < 1) Fail("replanning needs at least one try");
   std::vector<std::shared_ptr<ob::ProblemDefinition>> keep_alive;

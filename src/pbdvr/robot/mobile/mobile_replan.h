@@ -17,16 +17,29 @@
 
 #include <Eigen/Core>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/robot/mobile/mobile_base.h"
 
 namespace pbdvr::robot {
 
+// One enumerator each for now: the choices name what is planned with (MobilePlanOptions says
+// why not Dubins or RRT*).
+enum class ReplanStateSpace { kReedsShepp };
+inline constexpr EnumName<ReplanStateSpace> kReplanStateSpaceNames[] = {
+    {ReplanStateSpace::kReedsShepp, "reedsshepp"}};
+inline std::string_view ToString(ReplanStateSpace s) { return NameOf(s, kReplanStateSpaceNames); }
+
+enum class ReplanPlanner { kRrtConnect };
+inline constexpr EnumName<ReplanPlanner> kReplanPlannerNames[] = {
+    {ReplanPlanner::kRrtConnect, "rrtconnect"}};
+inline std::string_view ToString(ReplanPlanner p) { return NameOf(p, kReplanPlannerNames); }
+
 struct ReplanRequest {
   BasePose start, goal;
   double turning_radius_m = 0.3;
-  std::string state_space = "reedsshepp";  // reedsshepp
-  std::string planner = "rrtconnect";      // rrtconnect
-  int max_planner_iterations = 20000;      // per try; RRT-Connect normally ends much sooner
+  ReplanStateSpace state_space = ReplanStateSpace::kReedsShepp;
+  ReplanPlanner planner = ReplanPlanner::kRrtConnect;
+  int max_planner_iterations = 20000;  // per try; RRT-Connect normally ends much sooner
   int tries = 3;  // RRT-Connect runs (own seeds); the shortest shortcut path wins
   uint64_t random_seed = 1;
   Eigen::Vector4d bounds = Eigen::Vector4d(0, 0, 1, 1);  // min x, min y, max x, max y

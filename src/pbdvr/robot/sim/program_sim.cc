@@ -230,8 +230,7 @@ std::string ProgramSimOptions::Check() const {
   for (double v : {attach_tolerance_m, contact_tolerance_m, bare_arm_gripper_length_m}) {
     if (!(v >= 0) || !std::isfinite(v)) return "program tolerances and gripper length must be >= 0";
   }
-  if (placement != "options" && placement != "thesis")
-    return "program.placement must be options or thesis";
+  if (ToString(placement).empty()) return "program.placement must be options or thesis";
   return {};
 }
 
@@ -249,10 +248,10 @@ void ProgramSimOptions::Describe(OptionRegistry& r, std::string_view s) {
         "gripper length added along the flange z when the robot has no gripper (m)");
   r.Add(s, "yaw_before_release", &yaw_before_release,
         "turn to the place yaw during the Move_xy to the place (else literally after DetachObj)");
-  r.AddChoice(s, "placement", &placement, {"options", "thesis"},
-              "robot base: options (simulate.base_*) or thesis (the documented placement for the "
-              "assembly workspaces; pbdvr simulate picks it for ch3-* workspaces unless "
-              "simulate.base_* are set)");
+  r.AddEnum(s, "placement", &placement, kBasePlacementNames,
+            "robot base: options (simulate.base_*) or thesis (the documented placement for the "
+            "assembly workspaces; pbdvr simulate picks it for ch3-* workspaces unless "
+            "simulate.base_* are set)");
 }
 
 Eigen::Isometry3d ThesisBasePlacement() {
@@ -271,7 +270,7 @@ namespace {
 // `simulate` with the base where options.placement puts it.
 SimulateOptions PlacedBase(const ProgramSimOptions& options, const SimulateOptions& simulate) {
   SimulateOptions sim = simulate;
-  if (options.placement == "thesis") {
+  if (options.placement == BasePlacement::kThesis) {
     const Eigen::Isometry3d b = ThesisBasePlacement();
     sim.base_x_m = b.translation().x();
     sim.base_y_m = b.translation().y();

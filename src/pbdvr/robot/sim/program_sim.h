@@ -32,6 +32,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pbdvr/core/enum_names.h"
 #include "pbdvr/core/json.h"
 #include "pbdvr/robot/arm/model.h"
 #include "pbdvr/robot/sim/simulate.h"
@@ -80,6 +81,12 @@ bool IsTaskProgram(const Json& j);
 // Throws pbdvr::Error naming the source and the field ("p.json: tasks[1].basic_tasks[4]: ...").
 TaskProgram ReadTaskProgram(const Json& j, const std::string& source);
 
+// Where the robot base stands: at simulate.base_* or at ThesisBasePlacement().
+enum class BasePlacement { kOptions, kThesis };
+inline constexpr EnumName<BasePlacement> kBasePlacementNames[] = {
+    {BasePlacement::kOptions, "options"}, {BasePlacement::kThesis, "thesis"}};
+inline std::string_view ToString(BasePlacement p) { return NameOf(p, kBasePlacementNames); }
+
 struct ProgramSimOptions {
   double speed_m_s = 0.1;              // cruise speed of Move_xy / Move_z
   double accel_m_s2 = 0.5;             // acceleration limit of Move_xy / Move_z
@@ -93,7 +100,7 @@ struct ProgramSimOptions {
   bool yaw_before_release = true;  // turn to θ_f during the Move_xy to the place
   // options: the robot base at simulate.base_*; thesis: at ThesisBasePlacement(). Which
   // workspaces are the thesis's is the caller's knowledge (the CLI: ch3-*), not the library's.
-  std::string placement = "options";
+  BasePlacement placement = BasePlacement::kOptions;
   std::string Check() const;
   void Describe(OptionRegistry& r, std::string_view section);
 };
