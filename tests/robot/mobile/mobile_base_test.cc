@@ -40,7 +40,7 @@ TEST(MobileBase, LoadsNomad200) {
   EXPECT_DOUBLE_EQ(base.radius_m, 0.25);  // 0.50 m diameter
   EXPECT_DOUBLE_EQ(base.height_m, 0.80);
   EXPECT_DOUBLE_EQ(base.footprint_radius_m, 0.25);
-  EXPECT_NEAR(base.max_turn_rate_radps, 45 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(base.max_turn_rate_rad_s, 45 * M_PI / 180, 1e-12);
   EXPECT_EQ(base.arm_model, "manus");
   EXPECT_EQ(base.folded_q.size(), 6);
   EXPECT_NEAR(base.base_from_arm.translation().z(), 0.80, 1e-12);  // on the turret top

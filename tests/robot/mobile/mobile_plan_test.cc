@@ -100,13 +100,13 @@ std::vector<double> ExpectConstantSpeed(const NavigationPlan& nav, const MobileP
     const double dt = b.t_s - a.t_s;
     EXPECT_GT(dt, 0.0) << k;
     if (d < 1e-12) {  // a turn on the spot
-      EXPECT_NEAR(std::abs(b.pose.yaw_rad - a.pose.yaw_rad) / dt, o.turn_rate_radps, 1e-6) << k;
+      EXPECT_NEAR(std::abs(b.pose.yaw_rad - a.pose.yaw_rad) / dt, o.turn_rate_rad_s, 1e-6) << k;
       continue;
     }
     steps.push_back(d);
     EXPECT_LE(d, o.sample_spacing_m + 1e-9) << k;
     EXPECT_NEAR(d / dt, o.speed_m_s, 1e-6) << k;
-    EXPECT_LE(std::abs(b.pose.yaw_rad - a.pose.yaw_rad) / dt, o.turn_rate_radps * (1 + 1e-6)) << k;
+    EXPECT_LE(std::abs(b.pose.yaw_rad - a.pose.yaw_rad) / dt, o.turn_rate_rad_s * (1 + 1e-6)) << k;
   }
   EXPECT_GT(steps.size(), 10u);
   return steps;

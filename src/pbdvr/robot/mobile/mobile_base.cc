@@ -62,7 +62,7 @@ MobileBaseModel LoadMobileBase(const std::string& name_or_path) {
       j.contains("footprint_radius_m") ? Positive(j, "footprint_radius_m", path) : m.radius_m;
   if (j.contains("max_speed_mps")) Fail("{}: 'max_speed_mps' was renamed 'max_speed_m_s'", path);
   m.max_speed_m_s = Positive(j, "max_speed_m_s", path);
-  m.max_turn_rate_radps = Positive(j, "max_turn_rate_deg_s", path) * M_PI / 180.0;
+  m.max_turn_rate_rad_s = Positive(j, "max_turn_rate_deg_s", path) * M_PI / 180.0;
   if (!j.contains("base_from_arm")) Fail("{}: missing 'base_from_arm'", path);
   m.base_from_arm = PoseFromJson(j["base_from_arm"], path);
   if (!j.contains("carried_arm") || !j["carried_arm"].is_object())
@@ -96,15 +96,15 @@ Eigen::Isometry3d WorldFromTool(const MobileBaseModel& base, const RobotModel& a
   return WorldFromArmBase(base, pose) * ForwardKinematics(arm, q);
 }
 
-BasePose UnicycleStep(const BasePose& pose, double v_m_s, double omega_radps, double dt_s) {
+BasePose UnicycleStep(const BasePose& pose, double v_m_s, double omega_rad_s, double dt_s) {
   BasePose next = pose;
-  const double dtheta = omega_radps * dt_s;
+  const double dtheta = omega_rad_s * dt_s;
   if (std::abs(dtheta) < 1e-9) {
     // Straight (the arc formula's limit): avoids dividing by a vanishing turn.
     next.x_m += v_m_s * dt_s * std::cos(pose.yaw_rad + 0.5 * dtheta);
     next.y_m += v_m_s * dt_s * std::sin(pose.yaw_rad + 0.5 * dtheta);
   } else {
-    const double r = v_m_s / omega_radps;
+    const double r = v_m_s / omega_rad_s;
     next.x_m += r * (std::sin(pose.yaw_rad + dtheta) - std::sin(pose.yaw_rad));
     next.y_m -= r * (std::cos(pose.yaw_rad + dtheta) - std::cos(pose.yaw_rad));
   }

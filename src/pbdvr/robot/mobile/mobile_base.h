@@ -25,7 +25,7 @@ struct MobileBaseModel {
   double height_m = 0.80;            // turret top above the floor
   double footprint_radius_m = 0.25;  // collision disk in the floor plane
   double max_speed_m_s = 0.5;
-  double max_turn_rate_radps = 0.785;
+  double max_turn_rate_rad_s = 0.785;
   Eigen::Isometry3d base_from_arm = Eigen::Isometry3d::Identity();  // arm mount on the turret
   std::string arm_model;              // robot model name of the carried arm
   Eigen::VectorXd folded_q, ready_q;  // arm postures (rad): folded for travel, ready to work
@@ -48,7 +48,7 @@ Eigen::Isometry3d WorldFromTool(const MobileBaseModel& base, const RobotModel& a
 
 // Unicycle motion: the pose after moving `dt_s` at forward speed v and turn rate omega (exact
 // integration along the arc). A synchronous drive can turn on the spot (v = 0).
-BasePose UnicycleStep(const BasePose& pose, double v_m_s, double omega_radps, double dt_s);
+BasePose UnicycleStep(const BasePose& pose, double v_m_s, double omega_rad_s, double dt_s);
 
 // Largest horizontal distance (m) of the arm's link capsules (link frames joined by segments,
 // padded by each link's radius) from the base centre at posture q: the folded posture must stay

@@ -61,12 +61,12 @@ std::vector<double> TangentHeadings(const std::vector<Eigen::Vector2d>& p) {
 
 // Turn on the spot from yaw0 to yaw1 (shortest way) at the constant rate; appends the poses
 // after the first. Returns the end yaw (unwrapped).
-double TurnOnSpot(const Eigen::Vector2d& at, double yaw0, double yaw1, double rate_radps,
+double TurnOnSpot(const Eigen::Vector2d& at, double yaw0, double yaw1, double rate_rad_s,
                   double max_step_rad, double* t_s, std::vector<TimedBasePose>* poses) {
   const double delta = WrapAngle(yaw1 - yaw0);
   const int n = static_cast<int>(std::ceil(std::abs(delta) / max_step_rad - 1e-9));
   for (int k = 1; k <= n; ++k) {
-    *t_s += std::abs(delta) / n / rate_radps;
+    *t_s += std::abs(delta) / n / rate_rad_s;
     poses->push_back({*t_s, {at.x(), at.y(), yaw0 + delta * k / n}});
   }
   return yaw0 + delta;
@@ -133,7 +133,7 @@ WorkPose FindWorkPose(const MobilePlanOptions& o, const FloorMap& map, const Mob
 
 std::string MobilePlanOptions::Check() const {
   if (!(speed_m_s > 0)) return "mobile.speed_m_s must be positive";
-  if (!(turn_rate_radps > 0)) return "mobile.turn_rate_radps must be positive";
+  if (!(turn_rate_rad_s > 0)) return "mobile.turn_rate_rad_s must be positive";
   if (!(sample_spacing_m > 0)) return "mobile.sample_spacing_m must be positive";
   if (!(clearance_margin_m >= 0)) return "mobile.clearance_margin_m must not be negative";
   if (!(max_standoff_m >= 0)) return "mobile.max_standoff_m must not be negative";
@@ -153,7 +153,7 @@ std::string MobilePlanOptions::Check() const {
 
 void MobilePlanOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.Add(s, "speed_m_s", &speed_m_s, "constant base speed along the path, m/s");
-  r.Add(s, "turn_rate_radps", &turn_rate_radps, "constant turn rate for turns on the spot, rad/s");
+  r.Add(s, "turn_rate_rad_s", &turn_rate_rad_s, "constant turn rate for turns on the spot, rad/s");
   r.Add(s, "sample_spacing_m", &sample_spacing_m, "arc length between base poses, m");
   r.Add(s, "clearance_margin_m", &clearance_margin_m,
         "footprint disk grown by this must clear walls and tables, m");
@@ -286,7 +286,7 @@ ReplanResult ReplanFineSection(const MobilePlanOptions& o, const FloorMap& map,
   // Arcs the base drives without stopping: speed over the turn rate, with 10% to spare for
   // the finite-difference headings of the sampled path.
   rq.turning_radius_m =
-      o.turning_radius_m > 0 ? o.turning_radius_m : 1.1 * o.speed_m_s / o.turn_rate_radps;
+      o.turning_radius_m > 0 ? o.turning_radius_m : 1.1 * o.speed_m_s / o.turn_rate_rad_s;
   rq.state_space = o.state_space;
   rq.planner = o.planner;
   rq.max_planner_iterations = o.max_planner_iterations;
@@ -389,9 +389,9 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
   double current_yaw = start_yaw_rad ? *start_yaw_rad : yaw.front();
   nav->poses.push_back({t, {samples[0].x(), samples[0].y(), current_yaw}});
   const double dt = o.sample_spacing_m / o.speed_m_s;  // nominal step
-  const double turn_step = o.turn_rate_radps * dt;
+  const double turn_step = o.turn_rate_rad_s * dt;
   current_yaw =
-      TurnOnSpot(samples[0], current_yaw, yaw[0], o.turn_rate_radps, turn_step, &t, &nav->poses);
+      TurnOnSpot(samples[0], current_yaw, yaw[0], o.turn_rate_rad_s, turn_step, &t, &nav->poses);
   const double offset = current_yaw - yaw[0];  // keeps the unwrapped headings continuous
   nav->min_clearance_m = std::numeric_limits<double>::infinity();
   double offset_k = offset;
@@ -401,9 +401,9 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
       // via point): the synchronous drive stops and turns on the spot.
       const double prev = nav->poses.back().pose.yaw_rad;
       const double dt_k = (samples[k] - samples[k - 1]).norm() / o.speed_m_s;
-      if (std::abs(yaw[k] + offset_k - prev) > o.turn_rate_radps * dt_k * (1 + 1e-9)) {
+      if (std::abs(yaw[k] + offset_k - prev) > o.turn_rate_rad_s * dt_k * (1 + 1e-9)) {
         const double reached = TurnOnSpot(samples[k - 1], prev, yaw[k] + offset_k,
-                                          o.turn_rate_radps, turn_step, &t, &nav->poses);
+                                          o.turn_rate_rad_s, turn_step, &t, &nav->poses);
         offset_k = reached - yaw[k];
         ++nav->stops;
       }
@@ -411,7 +411,7 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
       nav->poses.push_back({t, {samples[k].x(), samples[k].y(), yaw[k] + offset_k}});
       const double dyaw =
           nav->poses.back().pose.yaw_rad - nav->poses[nav->poses.size() - 2].pose.yaw_rad;
-      nav->max_turn_rate_radps = std::max(nav->max_turn_rate_radps, std::abs(dyaw) / dt_k);
+      nav->max_turn_rate_rad_s = std::max(nav->max_turn_rate_rad_s, std::abs(dyaw) / dt_k);
       const Eigen::Vector2d mid = 0.5 * (samples[k] + samples[k - 1]);
       nav->min_clearance_m = std::min(nav->min_clearance_m, Clearance(map, mid));
     }
@@ -420,7 +420,7 @@ void DriveSamples(const MobilePlanOptions& o, const FloorMap& map,
   nav->path_length_m = 0.0;
   for (size_t k = 1; k < samples.size(); ++k)
     nav->path_length_m += (samples[k] - samples[k - 1]).norm();
-  TurnOnSpot(samples.back(), nav->poses.back().pose.yaw_rad, final_yaw_rad, o.turn_rate_radps,
+  TurnOnSpot(samples.back(), nav->poses.back().pose.yaw_rad, final_yaw_rad, o.turn_rate_rad_s,
              turn_step, &t, &nav->poses);
   nav->duration_s = t - t0_s;
 }
@@ -483,9 +483,9 @@ std::string CheckSpeedsForBase(const MobilePlanOptions& o, const MobileBaseModel
     return fmt::format("mobile.speed_m_s {} exceeds the {} maximum of {} m/s", o.speed_m_s,
                        base.name, base.max_speed_m_s);
   }
-  if (o.turn_rate_radps > base.max_turn_rate_radps) {
-    return fmt::format("mobile.turn_rate_radps {} exceeds the {} maximum of {} rad/s",
-                       o.turn_rate_radps, base.name, base.max_turn_rate_radps);
+  if (o.turn_rate_rad_s > base.max_turn_rate_rad_s) {
+    return fmt::format("mobile.turn_rate_rad_s {} exceeds the {} maximum of {} rad/s",
+                       o.turn_rate_rad_s, base.name, base.max_turn_rate_rad_s);
   }
   return {};
 }

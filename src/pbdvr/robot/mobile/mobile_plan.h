@@ -30,7 +30,7 @@ namespace pbdvr::robot {
 
 struct MobilePlanOptions {
   double speed_m_s = 0.25;           // constant base speed along the path (<= base maximum)
-  double turn_rate_radps = 0.75;     // largest turn rate; turns on the spot run at it (<= maximum)
+  double turn_rate_rad_s = 0.75;     // largest turn rate; turns on the spot run at it (<= maximum)
   double sample_spacing_m = 0.05;    // arc length between consecutive base poses
   double clearance_margin_m = 0.05;  // the footprint disk grown by this must clear the map
   double max_standoff_m = 0.6;       // search the final pose up to this far beyond the closest
@@ -89,7 +89,7 @@ struct NavigationPlan {
   double path_length_m = 0.0;
   double duration_s = 0.0;
   double min_clearance_m = 0.0;      // of the footprint centre (min over poses and midpoints)
-  double max_turn_rate_radps = 0.0;  // largest heading rate while driving (finite differences)
+  double max_turn_rate_rad_s = 0.0;  // largest heading rate while driving (finite differences)
   int stops = 0;  // turns on the spot inside the path (bends sharper than the turn rate)
   bool collision_free = false;
   std::string message;
