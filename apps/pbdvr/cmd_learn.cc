@@ -156,7 +156,7 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
       traj::WriteLearnOutputs(dir, r);
       WriteFileAtomic(dir.Path("inputs.txt"), InputsList(inputs, st->out));
       WriteFileAtomic(dir.Path("config.toml"),
-                      ResolvedConfig(st->registry, ctx, st->options.clustering.seed));
+                      ResolvedConfig(st->registry, ctx, st->options.clustering.random_seed));
       dir.Commit();
       fmt::print("wrote {}: {}\n", st->out, r.summary);
     });

@@ -89,7 +89,7 @@ void AddCommands_synth(CLI::App& app, Context& ctx) {
     RequireValid(synth::CheckGeneratorName(st->name));
     const synth::Generator& generator = synth::FindGenerator(st->name);
     synth::GeneratorRequest request;
-    request.seed = ParseSeed(st->seed);
+    request.random_seed = ParseSeed(st->seed);
     if (st->out.empty()) throw UsageError("synth " + st->name + ": -o OUT is required");
     request.out = st->out;
     request.overwrite = st->overwrite;

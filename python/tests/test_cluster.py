@@ -26,7 +26,7 @@ def test_cluster_equals_cli(cli, work, ch4_exp4, demos):
 
 
 def test_options_by_full_key_and_alias_agree(demos):
-    a = pbdvr.cluster(demos, {"cluster.num_clusters": 2, "learn.seed": 3})
+    a = pbdvr.cluster(demos, {"cluster.num_clusters": 2, "learn.random_seed": 3})
     b = pbdvr.cluster(demos, {"num-clusters": 2, "seed": 3})
     np.testing.assert_array_equal(a["labels"], b["labels"])
     assert a["num_clusters"] == 2

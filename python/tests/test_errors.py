@@ -57,7 +57,7 @@ def test_options_errors():
     with pytest.raises(pbdvr.UsageError):
         pbdvr.options("no-such-stage")
     keys = {o["key"] for o in pbdvr.options("learn")}
-    assert {"hmm.states", "cluster.threshold", "select.num_selected", "learn.seed"} <= keys
+    assert {"hmm.states", "cluster.threshold", "select.num_selected", "learn.random_seed"} <= keys
 
 
 def test_library_errors_become_exceptions():

@@ -72,7 +72,7 @@ void BM_Generator(benchmark::State& state, const char* name) {
   request.out = out;
   request.overwrite = true;
   for (auto _ : state) {
-    ++request.seed;
+    ++request.random_seed;
     benchmark::DoNotOptimize(FindGenerator(name).run(request));
   }
   std::filesystem::remove(out);

@@ -53,7 +53,7 @@ TEST(ExperimentSettings, LearningIsTheTomlFiles) {
     const traj::LearnOptions o =
         ExperimentLearn(name, "learn {out}/demos.csv --config {config} -o");
     SCOPED_TRACE(name);
-    EXPECT_EQ(o.clustering.seed, 1u);
+    EXPECT_EQ(o.clustering.random_seed, 1u);
     EXPECT_EQ(ToString(o.clustering.equalize.method), "random");
     EXPECT_EQ(ToString(o.clustering.distance.metric), "mean");
     EXPECT_EQ(o.clustering.cluster.threshold_m, 0.05);

@@ -29,7 +29,7 @@ inline std::string Ch3Mismatch(const std::string& experiment, uint64_t seed) {
       "ch3-seeds", "seeds_" + experiment + "_" + std::to_string(seed) + ".db");
   std::filesystem::remove(path);
   GeneratorRequest req;
-  req.seed = seed;
+  req.random_seed = seed;
   req.out = path;
   FindGenerator(experiment).run(req);
   const Json truth = Json::parse(session::SessionReader(path).Meta().at("ground_truth_tasks"));

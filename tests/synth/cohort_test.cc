@@ -216,7 +216,7 @@ TEST(Cohort, FixtureTrialsAreTheSimulatedOutcomes) {
 TEST(Cohort, RegisteredWithItsSizes) {
   TempDir t;
   GeneratorRequest r;
-  r.seed = 3;
+  r.random_seed = 3;
   r.out = t.Path("c");
   r.subjects = 2;
   r.sessions_per_subject = 1;

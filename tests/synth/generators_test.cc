@@ -29,7 +29,7 @@ using pbdvr::testing::TempDir;
 
 std::string RunGenerator(const std::string& name, uint64_t seed, const std::string& out) {
   GeneratorRequest request;
-  request.seed = seed;
+  request.random_seed = seed;
   request.out = out;
   return FindGenerator(name).run(request);
 }
@@ -199,7 +199,7 @@ TEST(Generators, ExistingOutputIsAnError) {
   EXPECT_THROW(RunGenerator("ch4-exp1", 1, path), Error);
   EXPECT_EQ(ReadText(path), "keep");
   GeneratorRequest request;
-  request.seed = 1;
+  request.random_seed = 1;
   request.out = path;
   request.overwrite = true;
   FindGenerator("ch4-exp1").run(request);

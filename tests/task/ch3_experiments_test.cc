@@ -23,7 +23,7 @@ std::string Generate(int e, uint64_t seed) {
       "ch3", "ch3_exp" + std::to_string(e) + "_" + std::to_string(seed) + ".db");
   std::filesystem::remove(path);
   synth::GeneratorRequest req;
-  req.seed = seed;
+  req.random_seed = seed;
   req.out = path;
   synth::FindGenerator("ch3-exp" + std::to_string(e)).run(req);
   return path;

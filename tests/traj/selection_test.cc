@@ -182,7 +182,7 @@ TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
     for (int seed = 1; seed <= 8; ++seed) {
       ASSERT_GE(synth::Ch4Exp5Wiggles(seed, via), synth::kCh4Exp5MinWiggles);
       ClusterStageOptions co;
-      co.seed = seed;
+      co.random_seed = seed;
       co.ApplySeed();
       const auto demos = RunClusterStage(co, synth::Ch4Exp5DemosOnRoute(seed, via)).equalized;
       ++runs;

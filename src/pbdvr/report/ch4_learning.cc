@@ -103,7 +103,7 @@ std::string ViewerFigure413(ThesisReport& report, const std::vector<session::Dem
 void Experiment4(ThesisReport& report, std::string& page) {
   const uint64_t seed = report.options().random_seed;
   traj::LearnOptions options = ExperimentLearn("ch4-exp4", "learn ");
-  options.clustering.seed = seed;
+  options.clustering.random_seed = seed;
   options.ApplySeed();
   const auto demos = synth::Ch4Exp4Demos(seed);
   const traj::LearnResult r = traj::RunLearn(options, demos);
@@ -273,7 +273,7 @@ RouteStudy MakeRouteStudy(const traj::LearnOptions& settings, int shapes, int se
       study.wiggles[static_cast<size_t>(shape)].push_back(synth::Ch4Exp5Wiggles(
           static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape), min_wiggles));
       traj::ClusterStageOptions co = settings.clustering;
-      co.seed = static_cast<uint64_t>(seed);
+      co.random_seed = static_cast<uint64_t>(seed);
       co.ApplySeed();
       study.data[static_cast<size_t>(shape)].push_back(traj::RunClusterStage(
           co, synth::Ch4Exp5DemosOnRoute(static_cast<uint64_t>(seed), synth::Ch4RouteShape(shape),
@@ -362,7 +362,7 @@ void Experiment5(ThesisReport& report, std::string& page) {
   const std::string dir = "ch4_learning/";
   // The thesis mode's step; the repetitions below vary the mode and the seeds only.
   traj::LearnOptions options = ExperimentLearn("ch4-exp5", "{out}/thesis");
-  options.clustering.seed = seed;
+  options.clustering.random_seed = seed;
   options.ApplySeed();
   const auto demos = synth::Ch4Exp5Demos(seed);
   const traj::LearnResult r = traj::RunLearn(options, demos);

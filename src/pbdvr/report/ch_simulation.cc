@@ -237,7 +237,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   // Experiment 4 (figure 4.14): the three learned trajectories, learned as ch4_learning.cc does.
   {
     traj::LearnOptions options = ExperimentLearn("ch4-exp4", "learn ");
-    options.clustering.seed = seed;
+    options.clustering.random_seed = seed;
     options.ApplySeed();
     const traj::LearnResult learned = traj::RunLearn(options, synth::Ch4Exp4Demos(seed));
     const scene::Scene s = Ch4Exp4Scene();

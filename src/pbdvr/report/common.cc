@@ -25,7 +25,7 @@ ScratchDir::~ScratchDir() {
 
 std::string GenerateSynthetic(const std::string& name, uint64_t seed, const std::string& out) {
   synth::GeneratorRequest request;
-  request.seed = seed;
+  request.random_seed = seed;
   request.out = out;
   request.overwrite = true;
   return synth::FindGenerator(name).run(request);

@@ -225,20 +225,20 @@ std::vector<Step> Steps(int experiment, const scene::Scene& scene, Rng& rng) {
 
 std::string Generate(int experiment, const GeneratorRequest& req) {
   const scene::Scene scene = Ch3Scene(experiment);
-  Rng rng = Rng::Derive(req.seed, 300 + experiment);
+  Rng rng = Rng::Derive(req.random_seed, 300 + experiment);
   const std::vector<Step> steps = Steps(experiment, scene, rng);
   // Experiment 3 releases "nearly on top": the true motion must follow the snapped poses.
   const std::vector<Key> keys = Plan(scene, steps, rng);
   const Isometry3d world_from_transmitter = At(0.0, 0.45, kTableZ - 0.05, M_PI);
   FastrakModel tracker_model;
   CyberGloveModel glove_model;
-  Rng noise = Rng::Derive(req.seed, 400 + experiment);
+  Rng noise = Rng::Derive(req.random_seed, 400 + experiment);
 
   session::WriterOptions wo;
   wo.overwrite = req.overwrite;
   auto writer = session::SessionWriter::Create(req.out, wo);
   writer->SetMeta("generator", fmt::format("ch3-exp{}", experiment));
-  writer->SetMeta("seed", std::to_string(req.seed));
+  writer->SetMeta("seed", std::to_string(req.random_seed));
   writer->SetMeta("subject", "synthetic");
   writer->SetMeta("hand", "right");
   writer->SetMeta("scene", scene.name);

@@ -72,7 +72,7 @@ std::string RunCh3Mobile(const GeneratorRequest& request) {
   if (std::filesystem::exists(request.out) && !request.overwrite) {
     Fail("{} exists (use --overwrite to replace it)", request.out);
   }
-  Rng clicks = Rng::Derive(request.seed, 1);
+  Rng clicks = Rng::Derive(request.random_seed, 1);
   const auto approach = Clicks(kApproach, true, clicks);
   const auto release = Clicks(kRelease, false, clicks);
 
@@ -97,7 +97,7 @@ std::string RunCh3Mobile(const GeneratorRequest& request) {
   spec.object = "blue_cube";
   spec.object_via = {pick, {0.35, -0.15, 0.10}, {0.35, 0.0, 0.16}, {0.35, 0.20, 0.10}, place};
   spec.transport_motion.tremor_rms_m = 0.001;
-  Rng demo_rng = Rng::Derive(request.seed, 2);
+  Rng demo_rng = Rng::Derive(request.random_seed, 2);
   const Demonstration demo = MakePickAndPlace(spec, setup, demo_rng);
 
   AtomicDir dir(request.out);
@@ -108,12 +108,12 @@ std::string RunCh3Mobile(const GeneratorRequest& request) {
                      {"object_table", "table_b1"},
                      {"release_table", "table_a1"},
                      {"release_region", "release_zone"},
-                     {"seed", request.seed},
+                     {"seed", request.random_seed},
                      {"click_noise_sd_m", kClickNoiseM},
                      {"synthetic", true}};
   WriteFileAtomic(dir.Path("task.json"), task.dump(2) + "\n");
   const SceneSessionResult s =
-      WriteSceneSession(dir.Path("demo.session"), false, setup, {demo}, {}, request.seed);
+      WriteSceneSession(dir.Path("demo.session"), false, setup, {demo}, {}, request.random_seed);
   dir.Commit();
   return fmt::format(
       "{} approach and {} release via points (click noise {} m), task.json (blue_cube: "

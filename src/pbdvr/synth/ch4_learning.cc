@@ -142,11 +142,11 @@ std::vector<Generator> Ch4LearningGenerators() {
       {"ch4-exp4", "csv",
        "thesis exp. 4: 12 demonstrations (159 samples) on three routes around a box and a "
        "cylinder (demo,t,x,y,z)",
-       [](const GeneratorRequest& r) { return Write(r, Ch4Exp4Demos(r.seed), "ch4-exp4"); }},
+       [](const GeneratorRequest& r) { return Write(r, Ch4Exp4Demos(r.random_seed), "ch4-exp4"); }},
       {"ch4-exp5", "csv",
        "thesis exp. 5: 5 similar demonstrations (200 samples), the fifth with strong wiggles "
        "(demo,t,x,y,z)",
-       [](const GeneratorRequest& r) { return Write(r, Ch4Exp5Demos(r.seed), "ch4-exp5"); }},
+       [](const GeneratorRequest& r) { return Write(r, Ch4Exp5Demos(r.random_seed), "ch4-exp5"); }},
   };
 }
 

@@ -75,7 +75,7 @@ std::string RunCh4Exp2(const GeneratorRequest& request) {
       {kPick, {0.36, -0.19, 0.12}, {0.35, 0.0, 0.15}, {0.32, 0.19, 0.11}, kPlace},
   };
   std::vector<session::Demonstration> sparse, dense;
-  Rng counts(Rng::Derive(request.seed, 100).NextU64());
+  Rng counts(Rng::Derive(request.random_seed, 100).NextU64());
   for (int d = 0; d < 4; ++d) {
     MotionOptions m;
     m.tremor_rms_m = 0.0015;
@@ -87,7 +87,7 @@ std::string RunCh4Exp2(const GeneratorRequest& request) {
     const int n_sparse = static_cast<int>(counts.UniformInt(6, 8));
     const int n_dense = static_cast<int>(counts.UniformInt(24, 28));
     // The same stream for both samplings: one true motion, sampled sparsely and densely.
-    Rng a = Rng::Derive(request.seed, d), b = Rng::Derive(request.seed, d);
+    Rng a = Rng::Derive(request.random_seed, d), b = Rng::Derive(request.random_seed, d);
     sparse.push_back(ToDemo(HumanMotionSamples(routes[d], n_sparse, m, a), d + 1));
     dense.push_back(ToDemo(HumanMotionSamples(routes[d], n_dense, m, b), d + 1));
   }
@@ -113,7 +113,7 @@ std::string RunCh4Exp3(const GeneratorRequest& request) {
       kPick, {0.40, -0.15, 0.11}, {0.45, 0.0, 0.12}, {0.40, 0.15, 0.11}, kPlace};
   MotionOptions m;
   m.tremor_rms_m = 0.001;
-  Rng rng = Rng::Derive(request.seed, 7);
+  Rng rng = Rng::Derive(request.random_seed, 7);
   const session::Demonstration demo = ToDemo(HumanMotionSamples(via, 40, m, rng), 1);
   AtomicDir dir(request.out);
   session::WriteDemonstrationsCsv(dir.Path("demo.csv"), {demo});

@@ -215,7 +215,7 @@ std::string RunCh5Grasp(const GeneratorRequest& request) {
     Fail("{}: exists (use --overwrite to replace it)", request.out);
   }
   const Ch5GraspModel model;
-  const Ch5GraspData data = MakeCh5GraspData(model, request.seed);
+  const Ch5GraspData data = MakeCh5GraspData(model, request.random_seed);
   AtomicDir dir(request.out);
   WriteFileAtomic(dir.Path("training.csv"), grasp::PosturesToCsv(data.training.postures));
   WriteFileAtomic(dir.Path("postures.csv"), grasp::PosturesToCsv(data.test.postures));
@@ -229,10 +229,10 @@ std::string RunCh5Grasp(const GeneratorRequest& request) {
   }
   WriteJsonFile(dir.Path("model.json"),
                 Json{{"generator", "ch5-grasp"},
-                     {"seed", request.seed},
+                     {"seed", request.random_seed},
                      {"documentation", "datasets/README.md, Synthetic grasp model"},
                      {"prototypes_rad", prototypes}});
-  WriteCh5GraspDemoSession(dir.Path("demo.db"), request.seed);
+  WriteCh5GraspDemoSession(dir.Path("demo.db"), request.random_seed);
   dir.Commit();
   return fmt::format(
       "wrote {}: {} subjects, {} test trials (postures.csv), {} training postures "

@@ -126,13 +126,13 @@ std::string WriteCh6Devices(const GeneratorRequest& r) {
   guidance::SimulationOptions sim_options;
   sim_options.experiment = 1;
   sim_options.subjects = 1;
-  sim_options.random_seed = r.seed;
+  sim_options.random_seed = r.random_seed;
   const auto sim = guidance::SimulateExperiment(sim_options);
   const auto& first = sim.trials.front();
   const scene::Scene scene = Ch6PegInHoleScene();
   const auto& box = scene.Require("container", "ch6-devices");
   const guidance::PegInHoleGeometry g{kCh6PegRadius, box.hole_radius_m, 1.0};
-  Rng rng = Rng::Derive(r.seed, 606);
+  Rng rng = Rng::Derive(r.random_seed, 606);
   std::vector<Vector3d> releases;
   std::vector<double> times;
   std::vector<bool> outcomes;
@@ -162,7 +162,7 @@ std::string WriteCh6Devices(const GeneratorRequest& r) {
     auto w = session::SessionWriter::Create(out.temp_path(), wo);
     w->SetMeta("created_utc", "1970-01-01T00:00:00Z");  // the same seed gives the same bytes
     w->SetMeta("generator", "ch6-devices");
-    w->SetMeta("seed", std::to_string(r.seed));
+    w->SetMeta("seed", std::to_string(r.random_seed));
     w->SetMeta("subject", subject);
     w->SetMeta("experiment", "1");
     w->SetMeta("hand", "right");
@@ -181,7 +181,7 @@ std::string WriteCh6Devices(const GeneratorRequest& r) {
     for (const auto& c : calib) w->AddCalibration(c);
     w->AddFrame({"transmitter", "world", Isometry3d::Identity()});
     for (const auto& o : scene::ToSessionObjects(scene)) w->AddObject(o);
-    Rng noise = Rng::Derive(r.seed, 607);
+    Rng noise = Rng::Derive(r.random_seed, 607);
     const double duration = keys.back().t_s;
     for (int64_t k = 0;; ++k) {
       const double t = k / tracker_model.rate_hz;

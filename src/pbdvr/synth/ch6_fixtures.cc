@@ -36,7 +36,7 @@ std::string WriteTrials(const GeneratorRequest& r, int experiment) {
   CheckOut(r, name);
   guidance::SimulationOptions options;
   options.experiment = experiment;
-  options.random_seed = r.seed;
+  options.random_seed = r.random_seed;
   const auto result = guidance::SimulateExperiment(options);
   AtomicFile out(r.out);
   guidance::WriteTrialsCsv(out.stream(), result.trials);
@@ -58,7 +58,7 @@ std::string WriteSession(const GeneratorRequest& r) {
   guidance::SimulationOptions options;
   options.experiment = 1;
   options.subjects = 1;
-  options.random_seed = r.seed;
+  options.random_seed = r.random_seed;
   const auto sim = guidance::SimulateExperiment(options);
   const double peg_r = options.peg_radius_m;
   const Eigen::Vector3d start(0.0, 0.0, 0.05), hole_centre(guidance::kStartDistanceM, 0.0, 0.0);
@@ -76,7 +76,7 @@ std::string WriteSession(const GeneratorRequest& r) {
                 fmt::format("{{\"radius\":{},\"height\":0.08}}",
                             guidance::HoleRadiusForIndex(5.81, peg_r, 1.0)),
                 PoseAt(hole_centre)});
-  Rng rng = Rng::Derive(r.seed, 77);
+  Rng rng = Rng::Derive(r.random_seed, 77);
   int64_t t = 1'000'000'000;
   int attempts = 0;
   std::tuple<double, std::string> task{-1.0, ""};

@@ -258,7 +258,7 @@ CohortOptions CohortOptionsOf(const GeneratorRequest& request) {
   CohortOptions options;
   if (request.subjects > 0) options.subjects = request.subjects;
   if (request.sessions_per_subject > 0) options.sessions_per_subject = request.sessions_per_subject;
-  options.random_seed = request.seed;
+  options.random_seed = request.random_seed;
   return options;
 }
 

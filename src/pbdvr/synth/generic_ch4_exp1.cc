@@ -15,7 +15,7 @@ constexpr double kTrackerRateHz = 50.0;  // 20 ms sampling, thesis 4.3
 constexpr double kBoxSideM = 0.05;       // the small cubic box
 
 std::string RunCh4Exp1(const GeneratorRequest& request) {
-  Rng rng(request.seed);
+  Rng rng(request.random_seed);
   SceneSetup setup;
   // The transmitter sits below the table edge, turned by 90 degrees about the vertical.
   setup.world_from_transmitter = Eigen::Isometry3d::Identity();
@@ -49,7 +49,8 @@ std::string RunCh4Exp1(const GeneratorRequest& request) {
 
   SceneSessionOptions options;
   options.tracker.rate_hz = kTrackerRateHz;
-  return WriteSceneSession(request.out, request.overwrite, setup, demos, options, request.seed)
+  return WriteSceneSession(request.out, request.overwrite, setup, demos, options,
+                           request.random_seed)
       .summary;
 }
 

@@ -23,7 +23,7 @@ Eigen::Vector3d RandomPoint(Rng& rng) {
 }
 
 std::string RunReach(const GeneratorRequest& request) {
-  Rng rng(request.seed);
+  Rng rng(request.random_seed);
   SceneSetup setup;
   setup.world_from_transmitter = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.02));
   setup.meta["generator"] = "reach";
@@ -85,7 +85,8 @@ std::string RunReach(const GeneratorRequest& request) {
   options.tracker.drop_probability = 0.005;
   options.glove.drop_probability = 0.005;
   options.pause_between_demos_s = 1.5;
-  return WriteSceneSession(request.out, request.overwrite, setup, demos, options, request.seed)
+  return WriteSceneSession(request.out, request.overwrite, setup, demos, options,
+                           request.random_seed)
       .summary;
 }
 

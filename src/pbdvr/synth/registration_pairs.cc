@@ -58,7 +58,7 @@ std::string RegistrationPairs(const GeneratorRequest& request) {
     Fail("{}: the session has no world_from_transmitter frame to measure", request.from);
   }
   const Eigen::Isometry3d transmitter_from_world = world_from_transmitter->inverse();
-  Rng rng(request.seed);
+  Rng rng(request.random_seed);
   std::string csv = "tracker_x,tracker_y,tracker_z,world_x,world_y,world_z\n";
   const auto points = MarkedPoints(reader.Objects());
   for (const auto& world : points) {

@@ -10,9 +10,9 @@
 namespace pbdvr::synth {
 
 struct GeneratorRequest {
-  uint64_t seed = 1;
-  std::string out;         // a session file, a folder, or a CSV, as the generator says
-  bool overwrite = false;  // replace an existing output
+  uint64_t random_seed = 1;  // --seed
+  std::string out;           // a session file, a folder, or a CSV, as the generator says
+  bool overwrite = false;    // replace an existing output
   // Study generators only (Generator::sized): 0 = the generator's default.
   int subjects = 0;              // --subjects N
   int sessions_per_subject = 0;  // --sessions-per-subject K

@@ -100,14 +100,14 @@ void ClusterStageOptions::Describe(OptionRegistry& registry) {
   equalize.Describe(registry, "equalize");
   distance.Describe(registry, "distance");
   cluster.Describe(registry, "cluster");
-  registry.Add("learn", "seed", &seed,
+  registry.Add("learn", "random_seed", &random_seed,
                "seed copied into every stage's random_seed (0: use the per-stage seeds)");
   AliasOnce(registry, "equalize.method", "equalize");
-  AliasOnce(registry, "learn.seed", "seed");
+  AliasOnce(registry, "learn.random_seed", "seed");
 }
 
 void ClusterStageOptions::ApplySeed() {
-  if (seed != 0) equalize.random_seed = seed;
+  if (random_seed != 0) equalize.random_seed = random_seed;
 }
 
 std::string LearnOptions::Check() const {
@@ -131,9 +131,9 @@ void LearnOptions::Describe(OptionRegistry& registry) {
 
 void LearnOptions::ApplySeed() {
   clustering.ApplySeed();
-  if (clustering.seed != 0) {
-    features.vq.random_seed = clustering.seed;
-    features.hmm.random_seed = clustering.seed;
+  if (clustering.random_seed != 0) {
+    features.vq.random_seed = clustering.random_seed;
+    features.hmm.random_seed = clustering.random_seed;
   }
 }
 

@@ -4,9 +4,9 @@
 // k-means symbols -> one HMM per cluster, scoring and selection of the n best -> one NURBS per
 // cluster fitted to the selected demonstrations -> one robot-ready trajectory per cluster.
 //
-// Seeds: `seed` (the `--seed` flag) is copied into every stage's random_seed (equalization,
-// k-means, HMM initialisation) so one number reproduces a run; each stage derives its own
-// streams from it. Set it to 0 to use the per-stage seeds as given.
+// Seeds: `learn.random_seed` (the `--seed` flag) is copied into every stage's random_seed
+// (equalization, k-means, HMM initialisation) so one number reproduces a run; each stage derives
+// its own streams from it. Set it to 0 to use the per-stage seeds as given.
 //
 // Degenerate inputs (documented results, never a crash or a NaN): one demonstration gives one
 // cluster whose selection is skipped (fewer than n) and whose NURBS fits that demonstration;
@@ -73,9 +73,9 @@ struct ClusterStageOptions {
   signal::EqualizeOptions equalize;
   DistanceOptions distance;
   ClusterOptions cluster;
-  uint64_t seed = 1;  // copied into equalize.random_seed unless 0
+  uint64_t random_seed = 1;  // copied into equalize.random_seed unless 0
   std::string Check() const;
-  // Sections filter, equalize, distance, cluster, learn (seed); aliases --threshold,
+  // Sections filter, equalize, distance, cluster, learn (random_seed); aliases --threshold,
   // --num-clusters, --equalize, --seed.
   void Describe(OptionRegistry& registry);
   void ApplySeed();
@@ -90,7 +90,7 @@ struct LearnOptions {
   bool fit_trajectories = true;        // false: stop after selection (fit.enabled)
   std::string Check() const;
   void Describe(OptionRegistry& registry);
-  void ApplySeed();  // copies clustering.seed into every stage seed (unless 0)
+  void ApplySeed();  // copies clustering.random_seed into every stage seed (unless 0)
 };
 
 struct ClusterStageResult {
