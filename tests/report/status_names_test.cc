@@ -116,8 +116,8 @@ TEST(ChoiceNames, EveryEnumeratorHasItsOptionName) {
             (ChoiceNames{"distance", "arclength"}));
   EXPECT_EQ(ChoiceNamesUpTo(nurbs::DemoFitMethod::kErrorBound, nurbs::kDemoFitMethodNames),
             (ChoiceNames{"lsq", "errbound"}));
-  EXPECT_EQ(ChoiceNamesUpTo(traj::FitMethod::kBound, traj::kFitMethodNames),
-            (ChoiceNames{"lsq", "bound"}));
+  EXPECT_EQ(ChoiceNamesUpTo(traj::FitMethod::kErrorBound, traj::kFitMethodNames),
+            (ChoiceNames{"lsq", "errbound"}));
   EXPECT_EQ(ChoiceNamesUpTo(traj::DistanceMetric::kDtw, traj::kDistanceMetricNames),
             (ChoiceNames{"mean", "dtw"}));
   EXPECT_EQ(ChoiceNamesUpTo(traj::SpeedProfile::kMinJerk, traj::kSpeedProfileNames),

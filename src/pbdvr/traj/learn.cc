@@ -76,7 +76,7 @@ void AddLabels(const std::vector<session::Demonstration>& demos, ClusterStageRes
 }  // namespace
 
 std::string FitStageOptions::Check() const {
-  if (ToString(method).empty()) return "fit method must be lsq or bound";
+  if (ToString(method).empty()) return "fit method must be lsq or errbound";
   if (ToString(order).empty()) return "fit order must be distance or arclength";
   return method == FitMethod::kLeastSquares ? lsq.Check() : bound.Check();
 }

@@ -40,12 +40,14 @@ class OptionRegistry;
 
 namespace pbdvr::traj {
 
-// lsq (least squares, eq. 4.9) | bound (error-bounded): the names of `learn`'s --fit.method
-// (`pbdvr nurbs fit` calls the bound fit "errbound", nurbs::DemoFitMethod).
-enum class FitMethod { kLeastSquares, kBound };
+// lsq (least squares, eq. 4.9) | errbound (error-bounded): the names of `learn`'s --fit.method,
+// the same as `pbdvr nurbs fit --method` (nurbs::DemoFitMethod). The bound fit's own options
+// keep their section [bound] (an unknown section of a config file is not an error, so renaming
+// it would silently drop a user's [bound] tolerance).
+enum class FitMethod { kLeastSquares, kErrorBound };
 inline constexpr EnumName<FitMethod> kFitMethodNames[] = {{FitMethod::kLeastSquares, "lsq"},
-                                                          {FitMethod::kBound, "bound"}};
-// The method's option name ("lsq", "bound"); empty for a value outside the enum.
+                                                          {FitMethod::kErrorBound, "errbound"}};
+// The method's option name ("lsq", "errbound"); empty for a value outside the enum.
 inline std::string_view ToString(FitMethod m) { return NameOf(m, kFitMethodNames); }
 
 struct FitStageOptions {
