@@ -442,7 +442,7 @@ void Chapter3(ThesisReport& report, const ScratchDir& scratch, std::string& page
     const robot::TaskProgram tp =
         robot::ReadTaskProgram(task::ProgramToJson(program), name + " program");
     robot::ProgramSimOptions at_thesis_base;
-    at_thesis_base.placement = "thesis";
+    at_thesis_base.placement = robot::BasePlacement::kThesis;
     const robot::ProgramSimulationResult r =
         robot::SimulateProgram(at_thesis_base, {}, puma, tp, workspace);
     const std::string stem = kDir + fmt::format("ch3_exp{}", e);
