@@ -8,6 +8,15 @@
 namespace pbdvr::cli {
 
 OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry_(registry) {
+  // Old names of keys (hidden): a usage error that names the new one.
+  for (const auto& r : registry->renamed()) {
+    cmd->add_option_function<std::string>(
+           "--" + r.old_key,
+           [r](const std::string&) {
+             throw UsageError(fmt::format("--{} was renamed --{}", r.old_key, r.new_key));
+           })
+        ->group("");
+  }
   cmd->add_option("--config", config_files_,
                   "experiment TOML file(s); keys [section] name = value, same as the flags")
       ->check(CLI::ExistingFile);

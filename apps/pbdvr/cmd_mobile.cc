@@ -47,14 +47,6 @@ void AddCommands_mobile(CLI::App& app, Context& ctx) {
     bool write_failed = false;
   };
   auto st = std::make_shared<State>();
-  // The flag's old name (hidden): a usage error that names the new one. Added first: CLI11 ends
-  // every option group but the last with a blank line, and the hidden group counts.
-  cmd->add_option_function<std::string>(
-         "--mobile.speed_mps",
-         [](const std::string&) {
-           throw UsageError("--mobile.speed_mps was renamed --mobile.speed_m_s");
-         })
-      ->group("");
   cmd->add_option("--map", st->map, "floor-plan map JSON, or a bundled map name (two_rooms)")
       ->required();
   cmd->add_option("--via", st->via, "approach via points CSV (x,y)")->required();

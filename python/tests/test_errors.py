@@ -58,6 +58,13 @@ def test_options_errors():
         pbdvr.options("no-such-stage")
     keys = {o["key"] for o in pbdvr.options("learn")}
     assert {"hmm.states", "cluster.threshold", "select.num_selected", "learn.random_seed"} <= keys
+    assert "learn.seed" not in keys
+
+
+def test_renamed_options_name_the_new_ones():
+    demos = [np.zeros((5, 3)), np.ones((5, 3))]
+    with pytest.raises(pbdvr.Error, match="option 'learn.seed' was renamed 'learn.random_seed'"):
+        pbdvr.cluster(demos, {"learn.seed": 3})
 
 
 def test_library_errors_become_exceptions():

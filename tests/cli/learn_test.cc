@@ -123,6 +123,34 @@ TEST_F(LearnCli, UsageErrors) {
   EXPECT_TRUE(ListDir(t.dir()).empty());
 }
 
+// Old names (issue 17: random_seed, errbound) are one-line errors naming the new ones; --seed
+// stays the short flag of learn.random_seed.
+TEST_F(LearnCli, RenamedOptionsNameTheNewOnes) {
+  TempDir t;
+  ExpectOneLineError(RunPbdvr({"learn", Exp4(), "--learn.seed", "3", "-o", t.Path("l")}), 2,
+                     "--learn.seed was renamed --learn.random_seed");
+  ExpectOneLineError(RunPbdvr({"cluster", Exp4(), "--learn.seed", "3", "-o", t.Path("c.csv")}), 2,
+                     "--learn.seed was renamed --learn.random_seed");
+  ExpectOneLineError(RunPbdvr({"learn", Exp4(), "--fit.method", "bound", "-o", t.Path("l")}), 2,
+                     "option 'fit.method': 'bound' was renamed 'errbound'");
+  WriteText(t.Path("old.toml"), "[learn]\nseed = 3\n");
+  ExpectOneLineError(
+      RunPbdvr({"cluster", Exp4(), "--config", t.Path("old.toml"), "-o", t.Path("c.csv")}), 1,
+      "old.toml: [learn] 'seed' was renamed 'random_seed'");
+  WriteText(t.Path("old_fit.toml"), "[fit]\nmethod = \"bound\"\n");
+  ExpectOneLineError(
+      RunPbdvr({"learn", Exp4(), "--config", t.Path("old_fit.toml"), "-o", t.Path("l")}), 1,
+      "option 'fit.method': 'bound' was renamed 'errbound'");
+  EXPECT_FALSE(Exists(t.Path("l")));
+  EXPECT_FALSE(Exists(t.Path("c.csv")));
+  const auto by_key =
+      RunPbdvr({"cluster", Exp4(), "--learn.random_seed", "3", "-o", t.Path("key.csv")});
+  ASSERT_EQ(by_key.exit_code, 0) << by_key.err;
+  const auto by_alias = RunPbdvr({"cluster", Exp4(), "--seed", "3", "-o", t.Path("alias.csv")});
+  ASSERT_EQ(by_alias.exit_code, 0) << by_alias.err;
+  EXPECT_EQ(ReadText(t.Path("key.csv")), ReadText(t.Path("alias.csv")));
+}
+
 TEST_F(LearnCli, BadInputLeavesNothingBehind) {
   TempDir t;
   struct Case {

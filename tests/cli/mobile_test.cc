@@ -98,7 +98,12 @@ TEST(MobileCli, BadInputs) {
               "--mobile.speed_mps was renamed --mobile.speed_m_s");
   WriteText(c.d.Path("old.toml"), "[mobile]\nspeed_mps = 0.2\n");
   ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--config", c.d.Path("old.toml")}), 1,
-              "[mobile] has no key 'speed_mps' (did you mean 'speed_m_s'?)");
+              "[mobile] 'speed_mps' was renamed 'speed_m_s'");
+  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--mobile.turn_rate_radps", "0.5"}), 2,
+              "--mobile.turn_rate_radps was renamed --mobile.turn_rate_rad_s");
+  WriteText(c.d.Path("old_turn.toml"), "[mobile]\nturn_rate_radps = 0.5\n");
+  ExpectError(c, c.Plan(c.d.Path("a.csv"), "blue_cube", {"--config", c.d.Path("old_turn.toml")}), 1,
+              "[mobile] 'turn_rate_radps' was renamed 'turn_rate_rad_s'");
 }
 
 TEST(MobileCli, UnreachableObjectNamesStep6) {

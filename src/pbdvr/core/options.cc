@@ -161,13 +161,6 @@ void OptionRegistry::Add(std::string_view section, std::string_view name, std::s
   f.default_text = f.get();
 }
 
-void OptionRegistry::AddChoice(std::string_view section, std::string_view name, std::string* field,
-                               std::vector<std::string> choices, std::string help) {
-  AddChoiceField(
-      section, name, choices, [field, choices](size_t i) { *field = choices[i]; },
-      [field] { return *field; }, std::move(help));
-}
-
 void OptionRegistry::AddChoiceField(std::string_view section, std::string_view name,
                                     std::vector<std::string> choices,
                                     std::function<void(size_t)> set,
@@ -197,6 +190,37 @@ void OptionRegistry::Alias(std::string_view key, std::string_view alias) {
   throw std::logic_error("alias for unknown option " + std::string(key));
 }
 
+void OptionRegistry::Renamed(std::string_view section, std::string_view old_name,
+                             std::string_view new_name) {
+  const std::string prefix = std::string(section) + ".";
+  Rename r{prefix + std::string(old_name), prefix + std::string(new_name)};
+  if (!Find(r.new_key)) throw std::logic_error("renamed to unknown option " + r.new_key);
+  if (Find(r.old_key)) throw std::logic_error("renamed option still registered: " + r.old_key);
+  renamed_.push_back(std::move(r));
+}
+
+void OptionRegistry::RenamedValue(std::string_view key, std::string_view old_value,
+                                  std::string_view new_value) {
+  for (auto& f : fields_) {
+    if (f.key != key) continue;
+    if (f.type != "choice") break;
+    f.set = [set = std::move(f.set), key = f.key, old_value = std::string(old_value),
+             new_value = std::string(new_value)](const std::string& s) {
+      if (s == old_value) Fail("option '{}': '{}' was renamed '{}'", key, old_value, new_value);
+      set(s);
+    };
+    return;
+  }
+  throw std::logic_error("renamed value of an unknown choice " + std::string(key));
+}
+
+const std::string* OptionRegistry::RenamedTo(std::string_view old_key) const {
+  for (const auto& r : renamed_) {
+    if (r.old_key == old_key) return &r.new_key;
+  }
+  return nullptr;
+}
+
 const OptionRegistry::Field* OptionRegistry::Find(std::string_view key) const {
   for (const auto& f : fields_) {
     if (f.key == key) return &f;
@@ -206,6 +230,9 @@ const OptionRegistry::Field* OptionRegistry::Find(std::string_view key) const {
 
 void OptionRegistry::Set(std::string_view key, const std::string& value, std::string_view source) {
   const Field* f = Find(key);
+  if (const std::string* renamed = f ? nullptr : RenamedTo(key)) {
+    Fail("{}: option '{}' was renamed '{}'", source, key, *renamed);
+  }
   if (!f) Fail("{}: unknown option '{}'", source, key);
   try {
     f->set(value);
@@ -231,6 +258,10 @@ void OptionRegistry::ApplyTomlText(std::string_view text, std::string_view sourc
     for (const auto& [name_key, value] : *table) {
       const std::string key = section + "." + std::string(name_key.str());
       const Field* f = Find(key);
+      if (const std::string* renamed = f ? nullptr : RenamedTo(key)) {
+        Fail("{}: [{}] '{}' was renamed '{}'", source, section, name_key.str(),
+             renamed->substr(section.size() + 1));
+      }
       if (!f) {
         Fail("{}: [{}] has no key '{}'{}", source, section, name_key.str(),
              DidYouMean(fields_, section, name_key.str()));

@@ -44,10 +44,8 @@ class OptionRegistry {
   void Add(std::string_view section, std::string_view name, double* field, std::string help);
   void Add(std::string_view section, std::string_view name, bool* field, std::string help);
   void Add(std::string_view section, std::string_view name, std::string* field, std::string help);
-  void AddChoice(std::string_view section, std::string_view name, std::string* field,
-                 std::vector<std::string> choices, std::string help);
-  // A choice held as an enum: `names` (in --help's order) are the accepted values, exactly as
-  // AddChoice's strings (same type "choice", same error "option 'key': 'x' is not one of a|b").
+  // A choice held as an enum: `names` (in --help's order) are the accepted values (type
+  // "choice"; another value is the error "option 'key': 'x' is not one of a|b").
   // `names` must outlive the registry (a constexpr table); it may leave out enumerators that
   // only the C++ API offers. The value is shown as ToString(*field) (found next to the enum),
   // so such an enumerator still shows its name in the resolved config.
@@ -64,6 +62,16 @@ class OptionRegistry {
   }
   // A short flag name for an existing key: `--threshold` for `cluster.threshold`.
   void Alias(std::string_view key, std::string_view alias);
+  // The old name of a key of `section` (`seed`, now `random_seed`): a TOML key, a Set() (the
+  // Python options) or a command-line flag (cli::OptionBinding) of that name is a one-line
+  // error naming the new key, not an unknown key. It is in no --help and no resolved config.
+  void Renamed(std::string_view section, std::string_view old_name, std::string_view new_name);
+  // The old value of the choice `key` (`bound`, now `errbound`): the same one-line error.
+  void RenamedValue(std::string_view key, std::string_view old_value, std::string_view new_value);
+  struct Rename {
+    std::string old_key, new_key;  // "section.name"
+  };
+  const std::vector<Rename>& renamed() const { return renamed_; }
 
   const std::vector<Field>& fields() const { return fields_; }
   const Field* Find(std::string_view key) const;
@@ -84,7 +92,9 @@ class OptionRegistry {
   void AddChoiceField(std::string_view section, std::string_view name,
                       std::vector<std::string> choices, std::function<void(size_t)> set,
                       std::function<std::string()> current, std::string help);
+  const std::string* RenamedTo(std::string_view old_key) const;  // the new key, or null
   std::vector<Field> fields_;
+  std::vector<Rename> renamed_;
 };
 
 }  // namespace pbdvr

@@ -89,6 +89,7 @@ void FitStageOptions::Describe(OptionRegistry& registry, std::string_view sectio
                    "length");
   lsq.Describe(registry, "lsq");
   bound.Describe(registry, "bound");
+  registry.RenamedValue(std::string(section) + ".method", "bound", "errbound");
 }
 
 std::string ClusterStageOptions::Check() const {
@@ -104,6 +105,7 @@ void ClusterStageOptions::Describe(OptionRegistry& registry) {
                "seed copied into every stage's random_seed (0: use the per-stage seeds)");
   AliasOnce(registry, "equalize.method", "equalize");
   AliasOnce(registry, "learn.random_seed", "seed");
+  registry.Renamed("learn", "seed", "random_seed");
 }
 
 void ClusterStageOptions::ApplySeed() {

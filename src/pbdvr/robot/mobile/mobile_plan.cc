@@ -154,6 +154,8 @@ std::string MobilePlanOptions::Check() const {
 void MobilePlanOptions::Describe(OptionRegistry& r, std::string_view s) {
   r.Add(s, "speed_m_s", &speed_m_s, "constant base speed along the path, m/s");
   r.Add(s, "turn_rate_rad_s", &turn_rate_rad_s, "constant turn rate for turns on the spot, rad/s");
+  r.Renamed(s, "speed_mps", "speed_m_s");
+  r.Renamed(s, "turn_rate_radps", "turn_rate_rad_s");
   r.Add(s, "sample_spacing_m", &sample_spacing_m, "arc length between base poses, m");
   r.Add(s, "clearance_margin_m", &clearance_margin_m,
         "footprint disk grown by this must clear walls and tables, m");
