@@ -237,7 +237,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
   // Experiment 4 (figure 4.14): the three learned trajectories, learned as ch4_learning.cc does.
   {
     traj::LearnOptions options = ExperimentLearn("ch4-exp4", "learn ");
-    options.clustering.seed = seed;
+    options.clustering.random_seed = seed;
     options.ApplySeed();
     const traj::LearnResult learned = traj::RunLearn(options, synth::Ch4Exp4Demos(seed));
     const scene::Scene s = Ch4Exp4Scene();
@@ -442,7 +442,7 @@ void Chapter3(ThesisReport& report, const ScratchDir& scratch, std::string& page
     const robot::TaskProgram tp =
         robot::ReadTaskProgram(task::ProgramToJson(program), name + " program");
     robot::ProgramSimOptions at_thesis_base;
-    at_thesis_base.placement = "thesis";
+    at_thesis_base.placement = robot::BasePlacement::kThesis;
     const robot::ProgramSimulationResult r =
         robot::SimulateProgram(at_thesis_base, {}, puma, tp, workspace);
     const std::string stem = kDir + fmt::format("ch3_exp{}", e);

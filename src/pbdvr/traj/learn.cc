@@ -76,7 +76,7 @@ void AddLabels(const std::vector<session::Demonstration>& demos, ClusterStageRes
 }  // namespace
 
 std::string FitStageOptions::Check() const {
-  if (ToString(method).empty()) return "fit method must be lsq or bound";
+  if (ToString(method).empty()) return "fit method must be lsq or errbound";
   if (ToString(order).empty()) return "fit order must be distance or arclength";
   return method == FitMethod::kLeastSquares ? lsq.Check() : bound.Check();
 }
@@ -89,6 +89,7 @@ void FitStageOptions::Describe(OptionRegistry& registry, std::string_view sectio
                    "length");
   lsq.Describe(registry, "lsq");
   bound.Describe(registry, "bound");
+  registry.RenamedValue(std::string(section) + ".method", "bound", "errbound");
 }
 
 std::string ClusterStageOptions::Check() const {
@@ -100,14 +101,15 @@ void ClusterStageOptions::Describe(OptionRegistry& registry) {
   equalize.Describe(registry, "equalize");
   distance.Describe(registry, "distance");
   cluster.Describe(registry, "cluster");
-  registry.Add("learn", "seed", &seed,
+  registry.Add("learn", "random_seed", &random_seed,
                "seed copied into every stage's random_seed (0: use the per-stage seeds)");
   AliasOnce(registry, "equalize.method", "equalize");
-  AliasOnce(registry, "learn.seed", "seed");
+  AliasOnce(registry, "learn.random_seed", "seed");
+  registry.Renamed("learn", "seed", "random_seed");
 }
 
 void ClusterStageOptions::ApplySeed() {
-  if (seed != 0) equalize.random_seed = seed;
+  if (random_seed != 0) equalize.random_seed = random_seed;
 }
 
 std::string LearnOptions::Check() const {
@@ -131,9 +133,9 @@ void LearnOptions::Describe(OptionRegistry& registry) {
 
 void LearnOptions::ApplySeed() {
   clustering.ApplySeed();
-  if (clustering.seed != 0) {
-    features.vq.random_seed = clustering.seed;
-    features.hmm.random_seed = clustering.seed;
+  if (clustering.random_seed != 0) {
+    features.vq.random_seed = clustering.random_seed;
+    features.hmm.random_seed = clustering.random_seed;
   }
 }
 

@@ -20,6 +20,7 @@
 #include "pbdvr/robot/arm/kinematics.h"
 #include "pbdvr/robot/mobile/floor_map.h"
 #include "pbdvr/robot/mobile/mobile_base.h"
+#include "pbdvr/robot/mobile/mobile_replan.h"
 
 namespace pbdvr {
 class OptionRegistry;
@@ -29,7 +30,7 @@ namespace pbdvr::robot {
 
 struct MobilePlanOptions {
   double speed_m_s = 0.25;           // constant base speed along the path (<= base maximum)
-  double turn_rate_radps = 0.75;     // largest turn rate; turns on the spot run at it (<= maximum)
+  double turn_rate_rad_s = 0.75;     // largest turn rate; turns on the spot run at it (<= maximum)
   double sample_spacing_m = 0.05;    // arc length between consecutive base poses
   double clearance_margin_m = 0.05;  // the footprint disk grown by this must clear the map
   double max_standoff_m = 0.6;       // search the final pose up to this far beyond the closest
@@ -39,10 +40,10 @@ struct MobilePlanOptions {
   // spot). Not Dubins: Debian's OMPL 1.5 asserts (aborts) inside its Dubins distance on rare
   // state pairs, and RRT-Connect on the asymmetric Dubins space can loop in its connect step
   // without checking the time limit (seen on the test map with seed 2).
-  std::string state_space = "reedsshepp";
+  ReplanStateSpace state_space = ReplanStateSpace::kReedsShepp;
   // Replanning planner. RRT-Connect only: it stops at its first solution, so with a locally
   // seeded sampler the result does not depend on time; RRT* needs a time or iteration budget.
-  std::string planner = "rrtconnect";
+  ReplanPlanner planner = ReplanPlanner::kRrtConnect;
   double turning_radius_m = 0.0;  // replanning turning radius; 0: 1.1 speed / turn rate
   double backoff_m = 0.6;  // a replanned section starts and ends this far from a collision (m)
   int max_planner_iterations = 20000;  // per RRT-Connect run (3 runs per attempt; no timer)
@@ -88,7 +89,7 @@ struct NavigationPlan {
   double path_length_m = 0.0;
   double duration_s = 0.0;
   double min_clearance_m = 0.0;      // of the footprint centre (min over poses and midpoints)
-  double max_turn_rate_radps = 0.0;  // largest heading rate while driving (finite differences)
+  double max_turn_rate_rad_s = 0.0;  // largest heading rate while driving (finite differences)
   int stops = 0;  // turns on the spot inside the path (bends sharper than the turn rate)
   bool collision_free = false;
   std::string message;
