@@ -36,7 +36,7 @@ void AddRobotServer(CLI::App& app) {
   SetExamples(
       cmd,
       {"pbdvr robot-server --simulated --robot puma560 --server.port 0 --server.port_file port.txt "
-       "& until [ -s port.txt ]; do sleep 0.1; done; kill -INT %1"},
+       "& sleep 1; kill -INT %1"},
       "",
       "Listens on 127.0.0.1 unless --server.host says otherwise. Protocol: docs/bridge.md.\nIn the "
       "background, on any free port (written to port.txt); Ctrl-C or kill -INT stops it.");
@@ -67,17 +67,15 @@ void AddExecute(CLI::App& app, Context& ctx) {
       "execute",
       "Stream a task program to a robot server: simulated first (the same check as `pbdvr "
       "simulate`), and sent only when every basic task passes");
-  SetExamples(
-      cmd,
-      {"pbdvr synth ch3-exp1 --seed 1 -o c1.db",
-       "pbdvr tasks c1.db --workspace datasets/scenes/ch3-exp1.json -o c1.json",
-       "pbdvr robot-server --simulated --robot puma560 --server.port 0 --server.port_file "
-       "port.txt --server.time_scale 100 & until [ -s port.txt ]; do sleep 0.1; done; pbdvr "
-       "execute c1.json --robot "
-       "puma560 --robot-server 127.0.0.1:$(cat port.txt) && kill -INT %1"},
-      "(--server.time_scale 100 runs the robot 100 times faster than real time.)",
-      "Ctrl-C halts the robot. Exit 0 when the program ran to its end, 1 when it failed "
-      "in\nsimulation (nothing is sent) or was halted.");
+  SetExamples(cmd,
+              {"pbdvr synth ch3-exp1 --seed 1 -o c1.db",
+               "pbdvr tasks c1.db --workspace datasets/scenes/ch3-exp1.json -o c1.json",
+               "pbdvr robot-server --simulated --robot puma560 --server.port 0 --server.port_file "
+               "port.txt --server.time_scale 100 & sleep 1 && pbdvr execute c1.json --robot "
+               "puma560 --robot-server 127.0.0.1:$(cat port.txt) && kill -INT %1"},
+              "(--server.time_scale 100 runs the robot 100 times faster than real time.)",
+              "Ctrl-C halts the robot. Exit 0 when the program ran to its end, 1 when it failed "
+              "in\nsimulation (nothing is sent) or was halted.");
   struct State : StageFlags<bridge::ExecuteOptions> {
     std::string input, robot = "puma560", scene_path, server;
     robot::SimulateOptions simulate;

@@ -109,13 +109,11 @@ void AddCommands_capture(CLI::App& app, Context& ctx) {
   SetExamples(
       cmd,
       {"pbdvr emulate cyberglove --link glove --duration 4 & pbdvr emulate fastrak --link "
-       "tracker --duration 4 & until [ -e glove ] && [ -e tracker ]; do sleep 0.1; done; pbdvr "
-       "capture --glove glove --tracker tracker "
+       "tracker --duration 4 & sleep 1; pbdvr capture --glove glove --tracker tracker "
        "--duration 1 -o take.db",
        "pbdvr validate take.db", "pbdvr synth ch6-devices --seed 2 --subject s01 -o ch6.db",
        "pbdvr emulate cyberglove --link glove6 --replay ch6.db --duration 17 & pbdvr emulate "
-       "fastrak --link tracker6 --replay ch6.db --duration 17 & until [ -e glove6 ] && [ -e "
-       "tracker6 ]; do sleep 0.1; done; pbdvr capture --glove "
+       "fastrak --link tracker6 --replay ch6.db --duration 17 & sleep 1; pbdvr capture --glove "
        "glove6 --tracker tracker6 --scene datasets/scenes/ch6-peg-in-hole.json --subject s01 "
        "--fixtures sound --duration 13.9 -o s01.db",
        "pbdvr fixtures trials s01.db -o trials.csv"},

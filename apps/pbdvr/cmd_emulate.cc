@@ -109,14 +109,12 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
   CLI::App* group = GetOrAddGroup(
       app, "emulate",
       "Emulate a CyberGlove or FASTRAK on a pseudo-terminal (real protocol, rates and faults)");
-  SetExamples(
-      group,
-      {"pbdvr emulate cyberglove --link glove --duration 4 --garbage-rate 0.01 & pbdvr "
-       "emulate fastrak --link tracker --duration 4 --drop-rate 0.01 & until [ -e glove ] && "
-       "[ -e tracker ]; do sleep 0.1; done; pbdvr "
-       "capture --glove glove --tracker tracker --duration 1 -o faulty.db",
-       "pbdvr info faulty.db"},
-      "Without --duration an emulator runs until Ctrl-C.");
+  SetExamples(group,
+              {"pbdvr emulate cyberglove --link glove --duration 4 --garbage-rate 0.01 & pbdvr "
+               "emulate fastrak --link tracker --duration 4 --drop-rate 0.01 & sleep 1; pbdvr "
+               "capture --glove glove --tracker tracker --duration 1 -o faulty.db",
+               "pbdvr info faulty.db"},
+              "Without --duration an emulator runs until Ctrl-C.");
   {
     auto a = std::make_shared<EmulateArgs>();
     auto* cmd = group->add_subcommand("cyberglove", "Emulate a CyberGlove / CyberTouch");
@@ -193,12 +191,10 @@ void AddCommands_emulate(CLI::App& app, Context& ctx) {
     AddCommonOptions(cmd, *a);
     cmd->add_option("--stations", a->stations, "receivers plugged in (1..4)");
     cmd->add_option("--variant", a->variants, "protocol variants (none for the FASTRAK)");
-    SetExamples(
-        cmd,
-        {"pbdvr emulate fastrak --link tracker --stations 2 --duration 3 & until [ -e tracker ]; "
-         "do sleep 0.1; done; pbdvr "
-         "capture --tracker tracker --stations 2 --duration 1 -o tracker.db"},
-        "Without --duration it runs until Ctrl-C.");
+    SetExamples(cmd,
+                {"pbdvr emulate fastrak --link tracker --stations 2 --duration 3 & sleep 1; pbdvr "
+                 "capture --tracker tracker --stations 2 --duration 1 -o tracker.db"},
+                "Without --duration it runs until Ctrl-C.");
     cmd->callback([a] {
       if (!a->variants.empty()) throw UsageError("the FASTRAK emulator has no protocol variants");
       devices::FastrakEmulatorOptions o;
