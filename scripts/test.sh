@@ -2,7 +2,7 @@
 # Installs what is missing, builds, and runs every test:
 #   1. Release build of everything, all ctest suites (unit, cli, slow), the Python tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests (clang when
-#      present; compiled at the lowest priority while stage 1's tests run), run;
+#      present; compiled at the lowest priority while the Python and workflow tests run), run;
 #   3. libFuzzer targets (CSV importer, session reader; built in stage 2) for a bounded time, when
 #      clang is present;
 #   4. clang-format check of every C++ file.
@@ -18,11 +18,11 @@ stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
 # exists keeps its generator, so `cmake -S . -B build` as in the README still works on it.
 generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
-# The sanitizer build (stage 2), started in the background right after the Release build: the
-# Release tests, the Python tests and the workflow test leave a core idle about half the time
-# (they wait on emulators, the browser and Slurm), and at nice 19 the compilers take only that
-# idle time, so the tests keep their cores. Its output goes to build-asan.build.log, printed if
-# it fails.
+# The sanitizer build (stage 2), started in the background after the Release tests, while the
+# Python and workflow tests run: those mostly wait (on Slurm above all), and at nice 19 the
+# compilers take the idle cores. Not beside the Release tests: started there, the capture,
+# emulator and browser tests, which run in real time, missed their samples and frames (six
+# failures in one run at load 4). Its output goes to build-asan.build.log, printed if it fails.
 sanitizer_pid=""
 sanitizer_cxx="c++"
 fuzz_targets=()
@@ -85,8 +85,6 @@ cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.config
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
 
-[ "${SKIP_SANITIZERS:-0}" = "1" ] || start_sanitizer_build
-
 stamp "test readers (npm ci)"
 npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
 # The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test) were
@@ -94,6 +92,8 @@ npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
 
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
+
+[ "${SKIP_SANITIZERS:-0}" = "1" ] || start_sanitizer_build
 
 # Python bindings against the CLI of the same build (python/README.md). Debian's interpreter;
 # pytest exits 5 when it collects nothing, which fails this stage like any other failure.
