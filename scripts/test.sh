@@ -2,7 +2,7 @@
 # Installs what is missing, builds, and runs every test:
 #   1. Release build of everything, all ctest suites (unit, cli, slow), the Python tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build of the unit tests (clang when
-#      present; compiled at the lowest priority while the Python and workflow tests run), run;
+#      present), run;
 #   3. libFuzzer targets (CSV importer, session reader; built in stage 2) for a bounded time, when
 #      clang is present;
 #   4. clang-format check of every C++ file.
@@ -18,11 +18,12 @@ stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
 # exists keeps its generator, so `cmake -S . -B build` as in the README still works on it.
 generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
-# The sanitizer build (stage 2), started in the background after the Release tests, while the
-# Python and workflow tests run: those mostly wait (on Slurm above all), and at nice 19 the
-# compilers take the idle cores. Not beside the Release tests: started there, the capture,
-# emulator and browser tests, which run in real time, missed their samples and frames (six
-# failures in one run at load 4). Its output goes to build-asan.build.log, printed if it fails.
+# The sanitizer build (stage 2), after every Release-build test. Tried and measured beside them
+# (in the background, at nice 19): beside the Release tests, the capture, emulator and browser
+# tests, which run in real time, missed samples and frames (six failures in one clean run);
+# beside the workflow test, that test took 222 s instead of 101 s (Slurm's daemons are other
+# sessions, which nice does not rank) and the build 690 s instead of 551 s. Its output goes to
+# build-asan.build.log, printed if it fails; its process group ends with the script.
 sanitizer_pid=""
 sanitizer_cxx="c++"
 fuzz_targets=()
@@ -42,17 +43,16 @@ start_sanitizer_build() {
     sanitizer_compiler+=(-DPBDVR_BUILD_FUZZERS=ON)
     fuzz_targets=(fuzz_csv fuzz_session)
   fi
-  stamp "sanitizer build started in the background (ASan + UBSan, $sanitizer_cxx, nice 19)"
+  stamp "sanitizer build (ASan + UBSan, $sanitizer_cxx)"
   # The viewer's unit tests make their data with the Release build's pbdvr (PBDVR_TEST_BINARY):
   # the command-line program is not compiled a second time for them.
-  # Its own process group (set -m; same session, so nice still ranks it below the tests), which
-  # the EXIT trap ends if a stage fails first.
+  # Its own process group (set -m), which the EXIT trap ends if the script stops first.
   set -m
   (
     cmake $(generator build-asan) -S . -B build-asan "${sanitizer_compiler[@]}" \
       -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DPBDVR_SANITIZE=ON \
       -DPBDVR_BUILD_BENCHMARKS=OFF -DPBDVR_TEST_BINARY="$PWD/build/bin/pbdvr" \
-      && nice -n 19 cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests \
+      && cmake --build build-asan -j"$JOBS" --target pbdvr_unit_tests \
         "${fuzz_targets[@]}"
   ) > build-asan.build.log 2>&1 &
   sanitizer_pid=$!
@@ -60,7 +60,6 @@ start_sanitizer_build() {
 }
 trap '[ -z "$sanitizer_pid" ] || kill -- -"$sanitizer_pid" 2> /dev/null || true' EXIT
 wait_for_sanitizer_build() {
-  stamp "sanitizer build: waiting for it to finish"
   local status=0
   wait "$sanitizer_pid" || status=$?
   sanitizer_pid=""
@@ -93,8 +92,6 @@ npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
 stamp "tests (release)"
 ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
-[ "${SKIP_SANITIZERS:-0}" = "1" ] || start_sanitizer_build
-
 # Python bindings against the CLI of the same build (python/README.md). Debian's interpreter;
 # pytest exits 5 when it collects nothing, which fails this stage like any other failure.
 stamp "tests (python)"
@@ -103,6 +100,7 @@ stamp "batch workflow (Snakemake locally and through a local Slurm)"
 tests/workflow/run.sh
 
 if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
+  start_sanitizer_build
   wait_for_sanitizer_build
   stamp "tests (sanitizers)"
   # The unit tests, less eight that repeat one algorithm over many seeds or scenes (3 to 50 s
