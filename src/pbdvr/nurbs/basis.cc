@@ -32,13 +32,15 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
 
 namespace {
 
-// A2.2 for a degree known at compile time: the same operations in the same order as the loop
-// below (so the same bits), unrolled; the fits evaluate it millions of times at degree 3.
+// A2.2, one loop for every degree. P > 0 fixes the degree at compile time, so the compiler
+// unrolls it (the fits evaluate it millions of times at degree 3); P = 0 takes `degree` at run
+// time. Either way the same operations in the same order, so the same bits.
 template <int P>
-void BasisFunctionsOfDegree(int span, double u, const double* knots, double* basis) {
-  double left[P + 1], right[P + 1];
+void BasisFunctionsLoop(int span, double u, int degree, const double* knots, double* basis,
+                        double* left, double* right) {
+  const int p = P > 0 ? P : degree;
   basis[0] = 1.0;
-  for (int j = 1; j <= P; ++j) {
+  for (int j = 1; j <= p; ++j) {
     left[j] = u - knots[span + 1 - j];
     right[j] = knots[span + j] - u;
     double saved = 0.0;
@@ -55,31 +57,19 @@ void BasisFunctionsOfDegree(int span, double u, const double* knots, double* bas
 
 void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
                         double* scratch) {
-  switch (degree) {
-    case 2:
-      return BasisFunctionsOfDegree<2>(span, u, knots, basis);
-    case 3:
-      return BasisFunctionsOfDegree<3>(span, u, knots, basis);
-    case 4:
-      return BasisFunctionsOfDegree<4>(span, u, knots, basis);
-    case 5:
-      return BasisFunctionsOfDegree<5>(span, u, knots, basis);
-    default:
-      break;
-  }
   double* left = scratch;
   double* right = scratch + degree + 1;
-  basis[0] = 1.0;
-  for (int j = 1; j <= degree; ++j) {
-    left[j] = u - knots[span + 1 - j];
-    right[j] = knots[span + j] - u;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      const double temp = basis[r] / (right[r + 1] + left[j - r]);
-      basis[r] = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    basis[j] = saved;
+  switch (degree) {
+    case 2:
+      return BasisFunctionsLoop<2>(span, u, degree, knots, basis, left, right);
+    case 3:
+      return BasisFunctionsLoop<3>(span, u, degree, knots, basis, left, right);
+    case 4:
+      return BasisFunctionsLoop<4>(span, u, degree, knots, basis, left, right);
+    case 5:
+      return BasisFunctionsLoop<5>(span, u, degree, knots, basis, left, right);
+    default:
+      return BasisFunctionsLoop<0>(span, u, degree, knots, basis, left, right);
   }
 }
 
