@@ -8,6 +8,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/report/experiments.h"
+#include "pbdvr/synth/ch4_learning.h"
 #include "pbdvr/synth/ch4_nurbs.h"
 
 namespace pbdvr::report {
@@ -88,6 +89,20 @@ TEST(ExperimentSettings, ScenesAreTheShippedFiles) {
     EXPECT_EQ(scene::SceneToJson(s)["objects"],
               scene::SceneToJson(synth::Ch4NurbsScene(e))["objects"]);
   }
+  // Experiment 4: synth::Ch4Scene's box and cylinder on a table the report's robot stands beside.
+  const synth::Ch4Scene c;
+  const scene::Scene s = RepositoryScene("ch4-exp4");
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].role, scene::Role::kTable);
+  const scene::SceneObject& box = s.Require("box", "ch4-exp4");
+  EXPECT_EQ(box.shape, scene::Shape::kBox);
+  EXPECT_EQ(box.size_m, c.box_size_m);
+  EXPECT_EQ(box.world_from_object.translation(), c.box_center_m);
+  const scene::SceneObject& cylinder = s.Require("cylinder", "ch4-exp4");
+  EXPECT_EQ(cylinder.shape, scene::Shape::kCylinder);
+  EXPECT_EQ(cylinder.size_m,
+            Eigen::Vector3d(c.cylinder_radius_m, c.cylinder_radius_m, c.cylinder_height_m));
+  EXPECT_EQ(cylinder.world_from_object.translation(), c.cylinder_center_m);
 }
 
 TEST(ExperimentSettings, MissingOrAmbiguousIsAOneLineError) {
@@ -117,6 +132,31 @@ TEST(ExperimentSettings, ShortFlagsInAStepAreRefused) {
   EXPECT_THROW(ApplyStepFlags(r, "nurbs fit a.csv --control-points 6 -o c.json", "test"), Error);
   EXPECT_THROW(ApplyStepFlags(r, "nurbs fit a.csv --method errbound -o c.json", "test"), Error);
   EXPECT_EQ(o.lsq.num_control_points, 7);
+}
+
+std::string StepError(OptionRegistry& r, const std::string& step) {
+  try {
+    ApplyStepFlags(r, step, "ch4-exp4.toml step");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// An old or misspelt key of one of the command's sections fails as the command itself would;
+// a flag of a section the options do not have is the command's business.
+TEST(ExperimentSettings, OldAndMisspeltKeysInAStepAreErrors) {
+  OptionRegistry r;
+  traj::LearnOptions o;
+  o.Describe(r);
+  EXPECT_EQ(StepError(r, "learn d.csv --learn.random_seed 3 -o out"), "no error");
+  EXPECT_EQ(o.clustering.random_seed, 3u);
+  EXPECT_EQ(StepError(r, "learn d.csv --learn.seed 4 -o out"),
+            "ch4-exp4.toml step: option 'learn.seed' was renamed 'learn.random_seed'");
+  EXPECT_EQ(StepError(r, "learn d.csv --hmm.num_states 4 -o out"),
+            "ch4-exp4.toml step: unknown option 'hmm.num_states'");
+  EXPECT_EQ(StepError(r, "learn d.csv --progress.every 4 -o out"), "no error");
+  EXPECT_EQ(o.clustering.random_seed, 3u);
 }
 
 }  // namespace

@@ -27,6 +27,17 @@ std::string FindStep(const toml::table& root, const std::string& path, const std
   return found;
 }
 
+// Whether `flag` (`section.key`) names a key in one of the sections `registry` has.
+bool InSectionOf(const OptionRegistry& registry, const std::string& flag) {
+  const size_t dot = flag.find('.');
+  if (dot == std::string::npos) return false;
+  const std::string_view section(flag.data(), dot + 1);
+  for (const auto& f : registry.fields()) {
+    if (f.key.starts_with(section)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void ApplyStepFlags(OptionRegistry& registry, const std::string& step, const std::string& source) {
@@ -36,7 +47,9 @@ void ApplyStepFlags(OptionRegistry& registry, const std::string& step, const std
   for (size_t i = 0; i < words.size(); ++i) {
     if (words[i].rfind("--", 0) != 0) continue;
     const std::string flag = words[i].substr(2);
-    if (registry.Find(flag)) {
+    // A key of one of the registry's sections, known or not: Set names an old or misspelt key,
+    // as the step's command would, instead of the report silently running without it.
+    if (registry.Find(flag) || InSectionOf(registry, flag)) {
       if (i + 1 == words.size()) Fail("{}: {} has no value", source, words[i]);
       registry.Set(flag, words[++i], source);
       continue;
