@@ -53,6 +53,9 @@ try {
       const box = page.locator(`input[data-layer="${layer}"]`);
       if (await box.count()) await box.uncheck();
     }
+    // A figure shows the scene, not how long this run took to load it: the same page gives the
+    // same picture every time the report is regenerated.
+    await page.addStyleTag({ content: ".load-time { visibility: hidden; }" });
     if (opt.time != null) await page.evaluate((t) => window.pbdvrViewer.setTime(t), opt.time);
     // Two animation frames: the new time's poses are drawn before the picture is taken.
     await page.evaluate(

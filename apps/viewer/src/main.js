@@ -73,7 +73,13 @@ function build(api, ui, loaded) {
   new Picker(view, model, (pick) => panel.showPick(pick));
   const editor = doc.edit ? new Editor(ui.side, doc, model, view) : null;
   const live = doc.live ? new Live(ui.side, doc, { model, view, timeline }) : null;
-  ui.status.textContent = `${doc.summary || ""}  ·  ${loaded.mode} page, loaded in ${(api.loadMs + api.buildMs).toFixed(0)} ms`;
+  // The load time in its own span: figures hide it (scripts/viewer-screenshots.mjs), so that the
+  // same scene gives the same picture on every regeneration.
+  const loadMs = (api.loadMs + api.buildMs).toFixed(0);
+  ui.status.replaceChildren(
+    `${doc.summary || ""}  ·  ${loaded.mode} page`,
+    el("span", { class: "load-time" }, `, loaded in ${loadMs} ms`),
+  );
   model.update(timeline.t);
 
   window.addEventListener("keydown", (e) => {
