@@ -9,6 +9,7 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/report/common.h"
+#include "pbdvr/report/experiments.h"
 #include "pbdvr/report/thesis_report.h"
 #include "pbdvr/synth/ch3_assembly.h"
 #include "pbdvr/synth/registry.h"
@@ -61,9 +62,8 @@ void BuildCh3Assembly(ThesisReport& report) {
     load.grasp.snap_fixture = e == 3;  // the visual fixture of experiment 3
     const auto loaded = task::LoadDemonstration(db, load);
     const auto rec = task::RecogniseTasks({}, loaded.demo);
-    // synth::Ch3Scene, of which datasets/scenes/ch3-*.json are the copies (tests/task), not
-    // the files: their JSON round trip changes a yaw in its last bit.
-    const scene::Scene workspace = synth::Ch3Scene(e, e == 3);
+    // The shipped scene (the simulation layout for experiment 3), as a user would load it.
+    const scene::Scene workspace = RepositoryScene(e == 3 ? "ch3-exp3-sim" : name);
     task::Program program = task::GenerateProgram({}, rec.tasks, rec.issues, workspace);
     program.session = name;
     const auto truth = synth::Ch3GroundTruth(e);

@@ -5,11 +5,11 @@
 // Every number is computed from synthetic demonstrations (pbdvr synth, seeds as stated).
 //
 // Robot and placement. The Puma 560 (Corke's DH table) with a 15 cm on-off gripper (a capsule
-// along the flange z; the bare-arm gripper of robot/sim/program_sim.h). Chapter-4 workspaces have
-// the table plane at z = 0 (datasets/scenes/ch4-exp1.json, ch4-exp3.json; experiment 4: the
-// scene of synth::Ch4Scene): the base stands 0.2 m below it, beside the table (experiments 1-3:
-// at (-0.3, 0) facing +x; experiment 4: at (0.3, -0.45) facing +y), where the tool reaches every
-// route with the tool pointing down. Chapter-3 workspaces use ThesisBasePlacement().
+// along the flange z; the bare-arm gripper of robot/sim/program_sim.h). Chapter-4 workspaces
+// (datasets/scenes/ch4-exp1.json, ch4-exp3.json, ch4-exp4.json) have the table plane at z = 0:
+// the base stands 0.2 m below it, beside the table (experiments 1-3: at (-0.3, 0) facing +x;
+// experiment 4: at (0.3, -0.45) facing +y), where the tool reaches every route with the tool
+// pointing down. Chapter-3 workspaces (datasets/scenes/ch3-*.json) use ThesisBasePlacement().
 
 #include <filesystem>
 #include <sstream>
@@ -33,7 +33,6 @@
 #include "pbdvr/scene/scene.h"
 #include "pbdvr/session/demos.h"
 #include "pbdvr/session/session.h"
-#include "pbdvr/synth/ch3_assembly.h"
 #include "pbdvr/synth/ch4_learning.h"
 #include "pbdvr/synth/registry.h"
 #include "pbdvr/task/demonstration.h"
@@ -63,25 +62,6 @@ robot::SimulateOptions Placement(double x, double y, double z, double yaw_deg) {
   o.base_z_m = z;
   o.base_yaw_deg = yaw_deg;
   return o;
-}
-
-scene::SceneObject TableObject(const Eigen::Vector3d& centre, double x, double y) {
-  return scene::MakeObject("table", scene::Role::kTable, scene::Shape::kPlane, {x, y, 0}, centre,
-                           "grey");
-}
-
-scene::Scene Ch4Exp4Scene() {
-  const synth::Ch4Scene c;
-  scene::Scene s;
-  s.name = "ch4-exp4";
-  s.objects.push_back(TableObject({0.3, 0.1, 0}, 1.0, 0.8));
-  s.objects.push_back(scene::MakeObject("box", scene::Role::kObstacle, scene::Shape::kBox,
-                                        c.box_size_m, c.box_center_m, "red"));
-  s.objects.push_back(
-      scene::MakeObject("cylinder", scene::Role::kObstacle, scene::Shape::kCylinder,
-                        {c.cylinder_radius_m, c.cylinder_radius_m, c.cylinder_height_m},
-                        c.cylinder_center_m, "blue"));
-  return s;
 }
 
 // CSVs for scripts/fig_simulation.py.
@@ -134,7 +114,10 @@ std::vector<robot::TimedPose> Poses(const traj::RobotTrajectory& t) {
   return w;
 }
 
-traj::TrajectoryExportOptions Timing() {
+// The preview's timing: the cruise speed and acceleration of the chapter-4 experiments' own
+// [trajectory] sections (experiments/ch4-exp*.toml), one profile for all, and a waypoint every
+// 50 ms (5 mm at cruise speed), where every waypoint costs an IK solve and a collision check.
+traj::TrajectoryExportOptions PreviewTiming() {
   traj::TrajectoryExportOptions t;
   t.speed_m_s = 0.1;
   t.max_accel_m_s2 = 0.5;
@@ -154,7 +137,7 @@ Followed Follow(const std::string& label, const nurbs::Curve& curve, const robot
                 const robot::SimulateOptions& placement, const scene::Scene& s) {
   Followed f;
   f.label = label;
-  f.trajectory = traj::ExportTrajectory(Timing(), curve);
+  f.trajectory = traj::ExportTrajectory(PreviewTiming(), curve);
   f.sim = robot::SimulateTrajectory(placement, m, Poses(f.trajectory), &s);
   f.tool_clearance_m = 1e9;
   for (const auto& w : f.trajectory.waypoints) {
@@ -240,7 +223,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
     options.clustering.random_seed = seed;
     options.ApplySeed();
     const traj::LearnResult learned = traj::RunLearn(options, synth::Ch4Exp4Demos(seed));
-    const scene::Scene s = Ch4Exp4Scene();
+    const scene::Scene s = RepositoryScene("ch4-exp4");
     const robot::SimulateOptions placement = Placement(0.3, -0.45, -0.2, 90);
     FigureData fig;
     fig.Scene(s);
@@ -341,7 +324,7 @@ void Chapter4(ThesisReport& report, const ScratchDir& scratch, std::string& page
     options.tool_radius_m = kToolRadiusM;
     options.random_seed = seed;
     const robot::RepairResult repaired =
-        robot::RepairTrajectory(options, side, puma, fit.curve, Timing(), s);
+        robot::RepairTrajectory(options, side, puma, fit.curve, PreviewTiming(), s);
     const Followed before = Follow(
         fmt::format("demonstrated (least squares, {} control points)", fit.num_control_points),
         fit.curve, puma, side, s);
@@ -434,9 +417,8 @@ void Chapter3(ThesisReport& report, const ScratchDir& scratch, std::string& page
     load.grasp.snap_fixture = e == 3;  // as ch3_assembly.cc
     const auto loaded = task::LoadDemonstration(db, load);
     const auto rec = task::RecogniseTasks({}, loaded.demo);
-    // synth::Ch3Scene, of which datasets/scenes/ch3-*.json are the copies (tests/task), not
-    // the files: their JSON round trip changes a yaw in its last bit.
-    const scene::Scene workspace = synth::Ch3Scene(e, e == 3);
+    // The shipped scene (the simulation layout for experiment 3), as a user would load it.
+    const scene::Scene workspace = RepositoryScene(e == 3 ? "ch3-exp3-sim" : name);
     task::Program program = task::GenerateProgram({}, rec.tasks, rec.issues, workspace);
     program.session = name;
     const robot::TaskProgram tp =
