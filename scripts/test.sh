@@ -80,6 +80,8 @@ stamp "release build"
 /usr/bin/python3 scripts/check_unity_names.py
 # Sources are listed in CMake, never globbed: a file no CMakeLists.txt names would not be built.
 /usr/bin/python3 scripts/check_sources_listed.py
+# No arrow back up: a module includes only those before it (CONTRIBUTING.md's module order).
+/usr/bin/python3 scripts/check_module_order.py
 cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
   || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
