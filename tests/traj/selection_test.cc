@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -76,13 +77,29 @@ TEST(Selection, ScoresAreTheForwardLogLikelihoodOfAnIndependentlyTrainedModel) {
   FeatureOptions f;
   const SelectionResult r = SelectConsistent(o, f, demos, labels);
   const auto sym = signal::SpectralSymbols(f.stft, f.vq, demos);
-  // Thesis mode: each axis's code words renumbered by the energy of their non-DC bins.
+  // Thesis mode: each axis's code words renumbered by the energy of their bins outside the main
+  // lobe of the window's spectrum around DC. Reference: the DFT of the window itself (MATLAB's
+  // hamming(20), zero-padded to 30): bins 1-2 hold 72% and 23% of the DC's amplitude, from bin 3
+  // on at most 1.7% (the lobe's null lies at 30 * 2 / 19 = 3.16 bins, the side lobes at 0.3-0.9%).
+  const int n = f.stft.window_samples, nfft = f.stft.fft_length;
+  auto leak = [&](int k) {
+    std::complex<double> sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double w = 0.54 - 0.46 * std::cos(2.0 * M_PI * j / (n - 1));
+      sum += w * std::polar(1.0, -2.0 * M_PI * k * j / nfft);
+    }
+    return std::abs(sum);
+  };
+  int first_bin = 1;
+  while (leak(first_bin) >= 0.02 * leak(0)) ++first_bin;
+  ASSERT_EQ(first_bin, 3);
+  for (int k = first_bin; k <= nfft / 2; ++k) EXPECT_LT(leak(k), 0.02 * leak(0)) << k;
   std::vector<std::vector<int>> index(3);
   for (int a = 0; a < 3; ++a) {
     const Eigen::MatrixXd& w = sym.codebooks[a].codewords;
     std::vector<std::pair<double, int>> by_energy;
     for (int l = 0; l < w.rows(); ++l) {
-      by_energy.push_back({w.row(l).tail(w.cols() - 1).squaredNorm(), l});
+      by_energy.push_back({w.row(l).tail(w.cols() - first_bin).squaredNorm(), l});
     }
     std::sort(by_energy.begin(), by_energy.end());  // ties: lower canonical index first
     index[a].resize(by_energy.size());
@@ -172,9 +189,12 @@ TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
   // from a Poisson process (1.5/s, 25 mm peak, 3 Hz) conditioned on >= 3
   // (synth::kCh4Exp5MinWiggles); the plain process (min_wiggles 0, the generator before) left it
   // with no wiggle in 10% of the runs and one in 11%, and the demo then was not the inconsistent
-  // one. Measured here: thesis 75, discrete 78, continuous 79 of 80 (plain process: 69, 71, 72).
-  // Before Baum-Welch kept the variance of components holding under two frames
-  // (FeatureOptions::hmm, min_variance_occupancy): thesis 71, continuous 74.
+  // one. Measured here: thesis 78, discrete 78, continuous 79 of 80 (plain process: 69, 71, 72
+  // with the thesis mode's code words numbered as before, below). Before Baum-Welch kept the
+  // variance of components holding under two frames (FeatureOptions::hmm,
+  // min_variance_occupancy): thesis 71, continuous 74. Before the thesis mode numbered its code
+  // words by the energy outside the window's main lobe (bins >= 3, selection.cc) instead of
+  // bins >= 1: thesis 75.
   const SelectionMode modes[] = {SelectionMode::kThesis, SelectionMode::kDiscrete,
                                  SelectionMode::kContinuous};
   int runs = 0, rejected[3] = {0, 0, 0};
@@ -203,9 +223,10 @@ TEST(Selection, WigglyDemoIsRejectedOnVariedRoutes) {
   }
   ASSERT_EQ(runs, 80);
   // Bounds the conditioned generator meets and the plain one fails (212 of 240 in all);
-  // the thesis and continuous bounds fail without the variance guard.
+  // the thesis and continuous bounds fail without the variance guard, the thesis bound also with
+  // the code words numbered by the energy of bins >= 1 (75 of 80).
   EXPECT_GE(rejected[0] + rejected[1] + rejected[2], 0.94 * 3 * runs);
-  EXPECT_GE(rejected[0], 0.92 * runs) << "thesis: " << rejected[0] << " of " << runs;
+  EXPECT_GE(rejected[0], 0.96 * runs) << "thesis: " << rejected[0] << " of " << runs;
   EXPECT_GE(rejected[1], 0.95 * runs) << "discrete: " << rejected[1] << " of " << runs;
   EXPECT_GE(rejected[2], 0.95 * runs) << "continuous: " << rejected[2] << " of " << runs;
 }

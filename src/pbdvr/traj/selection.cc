@@ -19,25 +19,40 @@ namespace pbdvr::traj {
 namespace {
 
 // The thesis mode's Gaussians measure distances between code-word indices, so the index order
-// must mean something about the spectra (the thesis leaves it to MATLAB's k-means labels). The
-// codebook's canonical order (increasing norm) is dominated by the DC bin, i.e. by the mean
-// position in the window: the index then tracks where the hand is (which the timing of each
-// demonstration shifts), and on an axis the route hardly moves along it spreads near-identical
-// spectra over the whole index range. Ordered by the energy of the non-DC bins instead (ties:
-// the canonical order), the index measures how much the axis moves and shakes within the
-// window, which is what sets a wiggly demonstration apart (the DC bin still leaks into bins 1-2
-// through the Hamming window, so position is not ignored altogether). Position is what these
-// spectra mostly hold (route study, 12 routes x 5 seeds: 64% of the frame energy in the DC bin,
-// 36% in bins 1-2; the index correlates 0.98 with the window's mean x, 0.97 with its mean z),
-// and it is what shows a wiggle: removing each frame's Hamming-weighted mean before the DFT
-// (the DC term and its leakage, offset-free spectra) lowered the rejection of the wiggly demo
-// over 12 routes x 25 seeds from 87.0% to 77.0% here and from 92.3% to 50.3% in the
-// continuous mode (discrete: 91.3% both), so the spectra keep it, as the thesis's did.
-std::vector<int> AcEnergyRank(const signal::Codebook& codebook) {
+// must mean something about the spectra (the thesis leaves it to MATLAB's k-means labels, i.e.
+// an arbitrary order; a random order here: 80.0% on seeds 1-25 and 79.8% on 26-75 of the route
+// study below). The spectra hold mostly the window's mean position (the DC bin and its leakage),
+// and k-means spends the 64 code words on it: the index of the codebook's canonical order
+// (increasing norm) tracks where the hand is, and so did an order by the energy of bins 1..15,
+// as bins 1-2 lie inside the main lobe of the Hamming window around DC. Where the hand is, the
+// smooth demos' own via-point jitter (12 mm per axis) moves as much as the wiggles do (issue 14:
+// on seed 46, failing on 9 of 12 routes, demo 5 deviates from the mean of the other four by
+// 11-13 mm RMS, smooth demos 2-4 by 13-17 mm; its high-passed motion is twice theirs). The
+// code words are therefore numbered by the energy of their bins outside that lobe (ties: the
+// canonical order): how much the axis shakes within the window. The lobe's half-width is 2 bins
+// of a window-length DFT (4 pi / N), 2 * fft_length / window bins of the zero-padded one,
+// rounded up: for the thesis's 20-point window padded to 30, bins 1-2 carry 72% and 23% of the
+// DC's amplitude, bins >= 3 at most 1.7% (bin 3 is on the lobe's skirt, its null at 3.16 bins),
+// while a 3 Hz wiggle (~60 samples/s) keeps 23% of its amplitude in bin 3. Route study (issue
+// 14 part 3, 12 routes, thesis mode): bins >= 1 (the order before) 285/300 on seeds 1-25,
+// 549/600 on 26-75, 523/600 on 76-125; bins >= 3 295, 587, 587 (76-125 looked at only after the
+// choice); bins >= 2 296, 578; bins >= 4 283, 555 (beyond bin 3 the FASTRAK noise outweighs the
+// wiggle); ch4-exp5 itself (seed 1, 1000 seeds of k-means/Baum-Welch, the thesis's 94%): 89.9% ->
+// 97.5%. The codebook and the symbols are unchanged: the discrete and continuous modes do not
+// see this order. Removing each frame's mean before the DFT instead (the codebook then trained
+// on offset-free spectra) lowered the rate from 87.0% to 77.0% here and from 92.3% to 50.3% in
+// the continuous mode (plain Poisson wiggles, seeds 1-25): the position has to stay in the code
+// words, only their numbering should not be the position.
+int FirstBinOutsideMainLobe(const signal::StftOptions& stft, int bins) {
+  const int k = (2 * stft.fft_length + stft.window_samples - 1) / stft.window_samples;
+  return std::clamp(k, 1, std::max(1, bins - 1));
+}
+
+std::vector<int> OffLobeEnergyRank(const signal::Codebook& codebook, int first_bin) {
   const int l = codebook.size();
   const Eigen::MatrixXd& w = codebook.codewords;
   Eigen::VectorXd energy = Eigen::VectorXd::Zero(l);
-  if (w.cols() > 1) energy = w.rightCols(w.cols() - 1).rowwise().squaredNorm();
+  if (w.cols() > first_bin) energy = w.rightCols(w.cols() - first_bin).rowwise().squaredNorm();
   std::vector<int> order(static_cast<size_t>(l));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return energy(a) < energy(b); });
@@ -46,10 +61,13 @@ std::vector<int> AcEnergyRank(const signal::Codebook& codebook) {
   return rank;
 }
 
-// Symbols of every demo as real-valued observations, relabelled by AcEnergyRank per axis.
-std::vector<Eigen::MatrixXd> ThesisObservations(const signal::SpectralSymbolsResult& symbols) {
+// Symbols of every demo as real-valued observations, relabelled by OffLobeEnergyRank per axis.
+std::vector<Eigen::MatrixXd> ThesisObservations(const signal::StftOptions& stft,
+                                                const signal::SpectralSymbolsResult& symbols) {
   std::vector<std::vector<int>> rank;
-  for (const auto& c : symbols.codebooks) rank.push_back(AcEnergyRank(c));
+  for (const auto& c : symbols.codebooks) {
+    rank.push_back(OffLobeEnergyRank(c, FirstBinOutsideMainLobe(stft, c.codewords.cols())));
+  }
   std::vector<Eigen::MatrixXd> out;
   for (const auto& s : symbols.symbols) {
     Eigen::MatrixXd o(s.rows(), s.cols());
@@ -165,7 +183,7 @@ SelectionResult SelectConsistent(const SelectionOptions& options, const FeatureO
   std::vector<int> alphabet;
   for (const auto& c : symbols.codebooks) alphabet.push_back(c.size());
   const std::vector<Eigen::MatrixXd> thesis_obs = options.mode == SelectionMode::kThesis
-                                                      ? ThesisObservations(symbols)
+                                                      ? ThesisObservations(features.stft, symbols)
                                                       : std::vector<Eigen::MatrixXd>{};
 
   // One HMM per cluster, the clusters spread over the cores (each one's restarts take the

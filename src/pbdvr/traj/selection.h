@@ -9,9 +9,10 @@
 // Modes (what the HMM observes at each STFT frame):
 //   thesis      the 3-vector of code-word indices (one per axis) as real numbers, Gaussian
 //               mixture emissions (thesis eq. 4.5-4.6). The indices are those of the code
-//               words ranked by the energy of their non-DC bins (selection.cc says why), so
-//               nearby indices mean windows of similar motion energy; the discrete mode keeps
-//               the codebook's own symbols (the order does not matter to it).
+//               words ranked by the energy of their bins outside the Hamming window's main
+//               lobe around DC (bins >= 2 * fft_length / window; selection.cc says why), so
+//               nearby indices mean windows of similar shaking; the discrete mode keeps the
+//               codebook's own symbols (the order does not matter to it).
 //   discrete    the same symbols, one categorical emission per axis, product over the axes.
 //   continuous  the magnitude spectra themselves (3 x bins values), Gaussian mixtures.
 
