@@ -395,11 +395,13 @@ void Experiment5(ThesisReport& report, std::string& page) {
   }
   const int route_shapes = quick ? 3 : 12, route_seeds = quick ? 2 : 25;
   // The plain process of before; the current generator on the seeds studied while fixing the
-  // selection (issue 14) and on twice as many further seeds it was not tuned on.
+  // selection (issue 14), on twice as many further seeds (looked at in issue 14 part 3 while
+  // choosing the thesis mode's code-word numbering) and on a third set looked at only after.
   const int held_out_seeds = 2 * route_seeds;
   for (const auto& [min_wiggles, first, count] :
        {std::tuple{0, 1, route_seeds}, std::tuple{synth::kCh4Exp5MinWiggles, 1, route_seeds},
-        std::tuple{synth::kCh4Exp5MinWiggles, route_seeds + 1, held_out_seeds}}) {
+        std::tuple{synth::kCh4Exp5MinWiggles, route_seeds + 1, held_out_seeds},
+        std::tuple{synth::kCh4Exp5MinWiggles, route_seeds + held_out_seeds + 1, held_out_seeds}}) {
     const RouteStudy study = MakeRouteStudy(options, route_shapes, count, min_wiggles, first);
     for (const std::string mode : kModes) routes.push_back(RouteRejection(options, mode, study));
   }
@@ -412,7 +414,9 @@ void Experiment5(ThesisReport& report, std::string& page) {
           "Ours: {}; {} clusters; each repetition re-runs STFT, k-means (L = 64 per axis) and "
           "Baum-Welch (Q = 10, M = 2) with a different seed on the same demonstrations and "
           "keeps the n = 2 best. Thesis: 94% over 1000 repetitions with the setting of "
-          "experiment 4 (its mode is our 'thesis' mode).{}",
+          "experiment 4 (its mode is our 'thesis' mode). Before the thesis mode numbered its code "
+          "words by the energy outside the window's main lobe (exp5_routes.md says why), it "
+          "rejected demo 5 in 89.9% of the repetitions of seed 1.{}",
           SyntheticSource("ch4-exp5", seed), r.clusters.clustering.num_clusters,
           quick ? " Quick mode: reduced repetitions." : ""),
       &rates);
@@ -427,8 +431,17 @@ void Experiment5(ThesisReport& report, std::string& page) {
           "wiggles (25 mm peak, 3 Hz, transverse) are a Poisson process of 1.5 per second: "
           "before issue 14 plain, so that some runs drew none (nothing to reject) or one; now "
           "conditioned on at least {} (the process redrawn until it has them; the runs that "
-          "had enough keep their data). Seeds 1..{} are those the selection was studied on, "
-          "seeds {}..{} a further set it was not. The selection code is the same in all rows. "
+          "had enough keep their data). Seeds 1..{} are those the selection was studied on; seeds "
+          "{}..{} a second set, looked at when the thesis mode's code-word numbering was chosen "
+          "(issue 14 part 3); seeds {}..{} a third set, looked at only after that choice. The "
+          "selection code is the same in all rows. The thesis mode numbers each axis's code "
+          "words by the energy of their bins outside the main lobe of the Hamming window around "
+          "DC (bins >= 3 of 16; bins 1-2 carry 72% and 23% of the DC's amplitude, i.e. the "
+          "window's mean position, which the smooth demos' via-point jitter moves as much as "
+          "the wiggles do): numbered by the energy of bins >= 1 as before, it rejected demo 5 in "
+          "95.0%, 91.5% and 87.2% of the runs of the three sets (12 routes; the discrete and "
+          "continuous "
+          "modes do not see the numbering). "
           "Baum-Welch re-estimates a mixture component's variance only from two frames' worth "
           "or more (hmm min_variance_occupancy = 2, issue 14): with plain ML a component "
           "holding one frame shrank onto it down to the variance floor, and that frame, "
@@ -439,7 +452,8 @@ void Experiment5(ThesisReport& report, std::string& page) {
           "(thesis mode 87.0% -> 77.0%, continuous 92.3% -> 50.3% with the plain process): a "
           "wiggle shows mostly as a displacement of the window's mean position.{}",
           route_shapes, route_shapes - 3, synth::kCh4Exp5MinWiggles, route_seeds, route_seeds + 1,
-          route_seeds + held_out_seeds, quick ? " Quick mode: reduced counts." : ""),
+          route_seeds + held_out_seeds, route_seeds + held_out_seeds + 1,
+          route_seeds + 2 * held_out_seeds, quick ? " Quick mode: reduced counts." : ""),
       &route_rates);
   // Run times vary from run to run: they go to an untracked file, not into the tables.
   std::string timing = "mode,table,runs,seconds\n";
