@@ -10,6 +10,7 @@
 
 #include "cli_options.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/memory.h"
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/version.h"
 
@@ -21,6 +22,8 @@ namespace pbdvr::cli {
 
 int main(int argc, char** argv) {
   using namespace pbdvr;
+  // Every command is a batch job or a server of bounded size: freed memory is kept for reuse.
+  KeepFreedMemory();
   CLI::App app{
       "pbdvr: robot programming by demonstration (J. Aleotti, 2006).\n"
       "Captures CyberGlove + FASTRAK sessions, learns trajectories, analyses grasps and\n"

@@ -181,6 +181,61 @@ TEST(Csv, ReadersMatchAReferenceOnRandomTexts) {
   EXPECT_GT(accepted, 200);  // the rest must throw, and did
 }
 
+// The parallel fast path on the same kind of random texts, cut into 1-4 parts: where the
+// reference accepts a text without quotes or NUL bytes, the parts' rows in order are its rows;
+// everywhere else it gives up (false), leaving the error to the serial reader.
+TEST(Csv, RowsInPartsAreTheReferenceRowsOrGiveUp) {
+  const std::string alphabet = std::string("0123456789.-e,,,,\"  \t\r\n\n\n\n#x") + '\0';
+  Rng rng(8);
+  int accepted = 0, refused = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text;
+    const int cols = static_cast<int>(rng.UniformInt(1, 4));
+    for (int c = 0; c < cols; ++c) text += (c ? "," : "") + std::string(1, 'a' + c);
+    text += '\n';
+    const int len = static_cast<int>(rng.UniformInt(0, 24));
+    for (int i = 0; i < len; ++i) {
+      // Mostly whole rows of the header's width, some single characters of noise.
+      if (rng.Bernoulli(0.8)) {
+        for (int c = 0; c < cols; ++c) text += (c ? "," : "") + std::to_string(i * cols + c);
+        text += '\n';
+        continue;
+      }
+      text += alphabet[static_cast<size_t>(
+          rng.UniformInt(0, static_cast<int64_t>(alphabet.size()) - 1))];
+    }
+    RefTable ref;
+    const bool ok = RefParse(text, &ref);
+    const bool plain = text.find('"') == std::string::npos && text.find('\0') == std::string::npos;
+    CsvTable head;
+    try {
+      head = CsvHeader(text, "p.csv");
+    } catch (const Error&) {
+      ASSERT_FALSE(ok) << trial;
+      continue;
+    }
+    if (ok) {
+      EXPECT_EQ(head.header, ref.header);
+    }
+    for (size_t parts = 1; parts <= 4; ++parts) {
+      std::vector<std::vector<std::vector<std::string>>> got(parts);
+      const bool fast = ForEachCsvRowInParts(
+          text, head, parts, [&](size_t part, const std::vector<std::string_view>& fields) {
+            got[part].emplace_back(fields.begin(), fields.end());
+            return true;
+          });
+      ASSERT_EQ(fast, ok && plain) << trial << " parts " << parts;
+      if (!fast) continue;
+      std::vector<std::vector<std::string>> rows;
+      for (auto& g : got) rows.insert(rows.end(), g.begin(), g.end());
+      EXPECT_EQ(rows, ref.rows) << trial << " parts " << parts;
+    }
+    (ok && plain ? accepted : refused) += 1;
+  }
+  EXPECT_GT(accepted, 300);
+  EXPECT_GT(refused, 300);
+}
+
 // CsvNumber and CsvInteger give the table's numbers and its errors, word for word.
 TEST(Csv, FieldNumbersAndErrorsAreTheTables) {
   const std::string text = "a,b\n1,\"2.5\"\n-3,x\n4,\n5,nan\n6,1e999\n";

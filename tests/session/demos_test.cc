@@ -1,5 +1,6 @@
 #include "pbdvr/session/demos.h"
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 #include "pbdvr/session/plain_text.h"
 
@@ -166,6 +168,110 @@ TEST(Demos, CsvReaderGivesBackTheWrittenNumbers) {
     EXPECT_STREQ(e.what(),
                  (DemosTempPath("mapped_bad.csv") + ":3: field 'x': 'q' is not a number").c_str());
   }
+}
+
+// The reader parses large files on every core and falls back to the serial reader at any
+// problem. Reference: the same file with a quote in a last comment line, which the parallel
+// path refuses, so the serial reader reads it. Random files (demo ids interleaved and split
+// across the parts, with or without a t column, mapped and scaled columns, CRLF, comments) with
+// up to two errors anywhere give the same demonstrations bit for bit, or the same message.
+TEST(Demos, ParallelReadIsTheSerialReadOnRandomFilesWithErrors) {
+  Rng rng(11);
+  const std::string p = DemosTempPath("parts.csv"), serial = DemosTempPath("parts_serial.csv");
+  int failed = 0, read = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const bool timed = rng.Bernoulli(0.7), mapped = rng.Bernoulli(0.2);
+    std::string text = std::string(mapped ? "id," : "demo,") + (timed ? "t," : "") + "x,y,z\n";
+    const int rows = static_cast<int>(rng.UniformInt(1, 400));
+    std::map<int, double> last_t;
+    std::vector<int> bad;  // rows given an error
+    for (int e = static_cast<int>(rng.UniformInt(0, 2)); e > 0; --e) {
+      bad.push_back(static_cast<int>(rng.UniformInt(0, rows - 1)));
+    }
+    int id = 0;
+    for (int r = 0; r < rows; ++r) {
+      const bool is_bad = std::count(bad.begin(), bad.end(), r) > 0;
+      // A bad row often starts a run of an earlier demo with a time that goes back: the join
+      // of two runs, which may lie in different parts.
+      const bool back_at_join = is_bad && timed && rng.Bernoulli(0.5);
+      if (back_at_join || rng.Bernoulli(0.05)) id = static_cast<int>(rng.UniformInt(0, 9));
+      if (rng.Bernoulli(0.02)) ++id;
+      double& t = last_t.try_emplace(id, rng.Uniform(-1, 1)).first->second;
+      t += rng.Uniform(0.001, 0.02);
+      std::vector<std::string> f = {std::to_string(id)};
+      if (timed) f.push_back(fmt::format("{:.17g}", t));
+      for (int c = 0; c < 3; ++c) f.push_back(fmt::format("{:.17g}", rng.Uniform(-1, 1)));
+      if (back_at_join) {
+        f[1] = fmt::format("{:.17g}", t - rng.Uniform(0.02, 0.05));
+      } else if (is_bad) {
+        const size_t at =
+            static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(f.size()) - 1));
+        switch (rng.UniformInt(0, 5)) {
+          case 0:
+            f[at] = "abc";
+            break;
+          case 1:
+            f[at] = "nan";
+            break;
+          case 2:
+            f[at] = "";
+            break;
+          case 3:
+            f.pop_back();
+            break;  // a ragged row
+          case 4:
+            f[0] = rng.Bernoulli(0.5) ? "-1" : "2000000000";
+            break;
+          default:
+            if (timed) f[1] = "-5";
+            break;  // time goes back
+        }
+      }
+      std::string line;
+      for (size_t c = 0; c < f.size(); ++c) line += (c ? "," : "") + f[c];
+      text += line + (rng.Bernoulli(0.1) ? "\r\n" : "\n");
+      if (rng.Bernoulli(0.02)) text += rng.Bernoulli(0.5) ? "# note\n" : " \n";
+    }
+    DemoCsvOptions o;
+    o.input.plausibility_check = rng.Bernoulli(0.3);
+    if (rng.Bernoulli(0.2)) o.input.units = LengthUnit::kCentimetre;
+    if (mapped) o.input.columns = "demo=id";
+    // Written once each (file writes are the slow part here); the messages name the plain
+    // file's path.
+    std::ofstream(p, std::ios::binary) << text;
+    std::ofstream(serial, std::ios::binary) << text << "# \"quoted\": read serially\n";
+    auto read_file = [&](const std::string& path, std::string& error) {
+      try {
+        return ReadDemonstrationsCsv(path, o);
+      } catch (const Error& e) {
+        error = e.what();
+        if (const size_t at = error.find(serial); at != std::string::npos) {
+          error.replace(at, serial.size(), p);
+        }
+        return std::vector<Demonstration>{};
+      }
+    };
+    std::string want_error;
+    auto want = read_file(serial, want_error);
+    for (auto& d : want) d.source = p;
+    for (const int threads : {2, 3}) {
+      SetDefaultThreads(threads);
+      std::string error;
+      const auto got = read_file(p, error);
+      SetDefaultThreads(0);
+      ASSERT_EQ(error, want_error) << trial;
+      ASSERT_EQ(got.size(), want.size()) << trial;
+      for (size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(got[k].index, want[k].index);
+        EXPECT_EQ(got[k].source, want[k].source);
+        EXPECT_EQ(got[k].t_s, want[k].t_s) << trial << " demo " << k;
+        EXPECT_EQ(got[k].position_m, want[k].position_m) << trial << " demo " << k;
+      }
+    }
+    (want_error.empty() ? read : failed) += 1;
+  }
+  EXPECT_GT(read, 15);
+  EXPECT_GT(failed, 15);
 }
 
 TEST(Demos, FromTrackerWithReceiverFromObjectFixedAtGrasp) {

@@ -1,4 +1,4 @@
 pbdvr_add_library(core
-  SOURCES atomic_file.cc csv.cc error.cc json.cc options.cc parallel.cc progress.cc random.cc
+  SOURCES atomic_file.cc csv.cc error.cc json.cc memory.cc options.cc parallel.cc progress.cc random.cc
   DEPS Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)
 target_include_directories(pbdvr_core PUBLIC ${PROJECT_BINARY_DIR}/generated)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/memory.h"
 
 namespace pbdvr {
 namespace fs = std::filesystem;
@@ -199,6 +200,7 @@ std::string ReadRegularFile(const std::string& path, std::string_view expected) 
   }
   std::string data;
   data.reserve(static_cast<size_t>(st.st_size));
+  AdviseHugePages(data.data(), data.capacity());
   char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);

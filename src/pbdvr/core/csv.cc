@@ -12,6 +12,7 @@
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 
 namespace pbdvr {
 namespace {
@@ -90,6 +91,59 @@ void SplitRecord(std::string_view text, size_t& pos, long& line, const std::stri
   for (auto& f : owned) fields.push_back(store.emplace_back(std::move(f)));
 }
 
+// Skips blank and comment lines from `pos` without splitting them; true when a record starts there.
+bool SkipToRecord(std::string_view text, size_t& pos, long& line) {
+  while (pos < text.size()) {
+    size_t lead = pos;
+    while (lead < text.size() && (text[lead] == ' ' || text[lead] == '\t' || text[lead] == '\r'))
+      ++lead;
+    if (lead != text.size() && text[lead] != '\n' && text[lead] != '#') return true;
+    const size_t eol = text.find('\n', lead);
+    pos = eol == std::string_view::npos ? text.size() : eol + 1;
+    ++line;
+  }
+  return false;
+}
+
+// The header of ParseCsv, CheckCsv and ForEachCsvRow: fills head.header from the first record and
+// leaves pos and line after it.
+void ScanHeader(std::string_view text, CsvTable& head, std::deque<std::string>& store, size_t& pos,
+                long& line) {
+  pos = 0;
+  line = 1;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte-order mark
+  if (!SkipToRecord(text, pos, line)) {
+    Fail("{}: empty file (expected a CSV header line)", head.source);
+  }
+  std::vector<std::string_view> fields;
+  const long this_line = line;
+  SplitRecord(text, pos, line, head.source, fields, store);
+  for (auto f : fields) {
+    if (f.empty()) pbdvr::FailAt(head.source, this_line, "", "empty column name in header");
+  }
+  head.header.assign(fields.begin(), fields.end());
+}
+
+// The data rows from `pos` to the end of `text`: checks each one's field count against the
+// header and calls on_row(line, fields) (fields of quoted records live in `store`).
+template <class OnRow>
+void ScanRows(std::string_view text, const CsvTable& head, std::deque<std::string>& store,
+              size_t pos, long line, OnRow&& on_row) {
+  std::vector<std::string_view> fields;
+  fields.reserve(head.header.size());
+  while (SkipToRecord(text, pos, line)) {
+    const long this_line = line;
+    SplitRecord(text, pos, line, head.source, fields, store);
+    if (fields.size() != head.header.size()) {
+      pbdvr::FailAt(
+          head.source, this_line, "",
+          fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
+                      fields.size(), head.header.size()));
+    }
+    on_row(this_line, fields);
+  }
+}
+
 // The one pass of ParseCsv, CheckCsv and ForEachCsvRow: fills head's source, header and lines, and
 // calls on_row(fields) for every data row (fields of quoted records live in `store`).
 template <class OnRow>
@@ -97,40 +151,12 @@ void ScanCsv(std::string_view text, CsvTable& head, std::deque<std::string>& sto
              OnRow&& on_row) {
   size_t pos = 0;
   long line = 1;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte-order mark
-  bool have_header = false;
-  std::vector<std::string_view> fields;
-  while (pos < text.size()) {
-    const long this_line = line;
-    // Skip blank and comment lines without splitting them.
-    size_t lead = pos;
-    while (lead < text.size() && (text[lead] == ' ' || text[lead] == '\t' || text[lead] == '\r'))
-      ++lead;
-    if (lead == text.size() || text[lead] == '\n' || text[lead] == '#') {
-      const size_t eol = text.find('\n', lead);
-      pos = eol == std::string_view::npos ? text.size() : eol + 1;
-      ++line;
-      continue;
-    }
-    SplitRecord(text, pos, line, head.source, fields, store);
-    if (!have_header) {
-      for (auto f : fields) {
-        if (f.empty()) pbdvr::FailAt(head.source, this_line, "", "empty column name in header");
-      }
-      head.header.assign(fields.begin(), fields.end());
-      have_header = true;
-      continue;
-    }
-    if (fields.size() != head.header.size()) {
-      pbdvr::FailAt(
-          head.source, this_line, "",
-          fmt::format("{} fields, but the header has {} columns (truncated or ragged row)",
-                      fields.size(), head.header.size()));
-    }
-    on_row(fields);
-    head.lines.push_back(this_line);
-  }
-  if (!have_header) Fail("{}: empty file (expected a CSV header line)", head.source);
+  ScanHeader(text, head, store, pos, line);
+  ScanRows(text, head, store, pos, line,
+           [&](long this_line, const std::vector<std::string_view>& fields) {
+             on_row(fields);
+             head.lines.push_back(this_line);
+           });
 }
 
 // CsvTable::Number and Integer of one field's text.
@@ -229,6 +255,60 @@ void ForEachCsvRow(
     on_row(row++, fields);
     store.clear();
   });
+}
+
+CsvTable CsvHeader(std::string_view text, std::string source) {
+  CsvTable t;
+  t.source = std::move(source);
+  std::deque<std::string> store;
+  size_t pos = 0;
+  long line = 1;
+  ScanHeader(text, t, store, pos, line);
+  return t;
+}
+
+bool ForEachCsvRowInParts(
+    std::string_view text, const CsvTable& head, size_t parts,
+    const std::function<bool(size_t part, const std::vector<std::string_view>& fields)>& on_row) {
+  // A quote can open a field that spans lines, so a line start is not known to be a record
+  // start: such texts (and those with a NUL byte, an error) are left to the serial reader.
+  if (text.find('"') != std::string_view::npos || text.find('\0') != std::string_view::npos) {
+    return false;
+  }
+  std::deque<std::string> store;  // stays empty: no record has a quote
+  size_t begin = 0;
+  long line = 1;
+  CsvTable scratch;  // the header again, to find where the data rows begin
+  scratch.source = head.source;
+  try {
+    ScanHeader(text, scratch, store, begin, line);
+  } catch (const Error&) {
+    return false;
+  }
+  if (scratch.header.size() != head.header.size()) return false;
+  // Part k ends at the first line start at or after k/parts of the data: every part is whole
+  // lines, and the parts in order are the text.
+  parts = std::max<size_t>(1, parts);
+  std::vector<size_t> cut(parts + 1, text.size());
+  cut[0] = begin;
+  for (size_t k = 1; k < parts; ++k) {
+    const size_t at = std::max(cut[k - 1], begin + (text.size() - begin) * k / parts);
+    const size_t eol = at == 0 ? 0 : text.find('\n', at - 1);
+    cut[k] = eol == std::string_view::npos ? text.size() : eol + 1;
+  }
+  std::vector<char> ok(parts, 1);
+  ParallelFor(parts, [&](size_t k) {
+    try {
+      std::deque<std::string> none;
+      ScanRows(text.substr(0, cut[k + 1]), head, none, cut[k], 0,
+               [&](long, const std::vector<std::string_view>& fields) {
+                 if (ok[k] && !on_row(k, fields)) ok[k] = 0;
+               });
+    } catch (const Error&) {
+      ok[k] = 0;
+    }
+  });
+  return std::all_of(ok.begin(), ok.end(), [](char c) { return c != 0; });
 }
 
 double CsvNumber(const CsvTable& table, std::string_view field, size_t row, int col) {

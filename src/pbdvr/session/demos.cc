@@ -1,5 +1,6 @@
 #include "pbdvr/session/demos.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/csv_view.h"
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 
 namespace pbdvr::session {
@@ -114,12 +116,12 @@ std::string DemoCsvOptions::Check() const {
   return input.Check();
 }
 
-std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
-                                                 const DemoCsvOptions& options) {
-  if (std::string why = options.Check(); !why.empty()) throw Error(why);
-  // Fields as views into the text, one row at a time: a string per field cost ten times the
-  // parse itself. The whole text is checked first, so errors come in ReadCsv's order.
-  const std::string text = ReadRegularFile(path, "a CSV file");
+namespace {
+
+// The reference reader: the whole text checked first, then the rows in order, each error
+// named at the first row that has it (ReadCsv's order).
+std::vector<Demonstration> ReadDemosSerial(const std::string& text, const std::string& path,
+                                           const DemoCsvOptions& options, bool& times_assumed) {
   CsvTable t = CheckCsv(text, path);  // header and lines (the column map renames the header)
   ApplyColumnMap(t, options.input);
   const int c_demo = t.RequireColumn("demo");
@@ -134,6 +136,7 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
          fmt::join(t.header, ","));
   }
   const int c_t = t.Column("t");
+  times_assumed = c_t < 0;
   if (t.lines.empty()) Fail("{}: no samples (header only)", path);
   std::map<int64_t, size_t> slot;
   std::vector<Demonstration> demos;
@@ -173,7 +176,112 @@ std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
     d.position_m.push_back(ToMetres(
         Eigen::Vector3d(number(c_x), number(c_y), c_z >= 0 ? number(c_z) : 0.0), options.input));
   });
-  CheckPlausibleDemonstrations(demos, path, options.input, c_t < 0, false);
+  return demos;
+}
+
+// CsvNumber's and CsvInteger's tests without a message: false for what they would refuse.
+bool PlainNumber(std::string_view s, double& v) {
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
+}
+bool PlainInteger(std::string_view s, int64_t& v) {
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && ec == std::errc() && ptr == s.data() + s.size();
+}
+
+// ReadDemosSerial's result for a text with no problem, the numbers parsed on every core
+// (ForEachCsvRowInParts) and the rows then grouped in file order. False at the first thing
+// the serial reader would report (any error, in whichever part): it then reads the text again
+// and names the first one in file order.
+bool ReadDemosInParts(const std::string& text, const std::string& path,
+                      const DemoCsvOptions& options, std::vector<Demonstration>& demos,
+                      bool& times_assumed) {
+  int c_demo = -1, c_x = -1, c_y = -1, c_z = -1, c_t = -1;
+  CsvTable t;
+  try {
+    t = CsvHeader(text, path);
+    ApplyColumnMap(t, options.input);
+    c_demo = t.RequireColumn("demo");
+    c_x = t.RequireColumn("x");
+    c_y = t.RequireColumn("y");
+    c_z = t.Column("z");
+    c_t = t.Column("t");
+  } catch (const Error&) {
+    return false;
+  }
+  if (options.planar ? c_z >= 0 : c_z < 0) return false;
+  times_assumed = c_t < 0;
+  // Each part's rows as runs of one demo id (a demo's samples, or the part of them that lies
+  // in this part of the file), in metres; then the runs joined in file order.
+  const size_t parts = static_cast<size_t>(DefaultThreads());
+  std::vector<std::vector<Demonstration>> runs(parts);
+  const bool plain = ForEachCsvRowInParts(
+      text, t, parts, [&](size_t part, const std::vector<std::string_view>& f) {
+        int64_t id = 0;
+        double time = 0.0, x = 0.0, y = 0.0, z = 0.0;
+        auto number = [&](int c, double& v) { return PlainNumber(f[static_cast<size_t>(c)], v); };
+        if (!PlainInteger(f[static_cast<size_t>(c_demo)], id) || id < 0 || id > 1'000'000'000) {
+          return false;
+        }
+        if (c_t >= 0 && !number(c_t, time)) return false;
+        if (!number(c_x, x) || !number(c_y, y) || (c_z >= 0 && !number(c_z, z))) return false;
+        std::vector<Demonstration>& mine = runs[part];
+        if (mine.empty() || mine.back().index != id) {
+          const size_t expect = mine.empty() ? 0 : mine.back().t_s.size();
+          mine.emplace_back().index = static_cast<int>(id);
+          mine.back().t_s.reserve(expect);
+          mine.back().position_m.reserve(expect);
+        }
+        Demonstration& d = mine.back();
+        // Without a t column the time is the sample's place in its demo: set again below
+        // for a run that continues an earlier one.
+        if (c_t < 0) time = static_cast<double>(d.t_s.size()) / options.rate_hz;
+        if (!d.t_s.empty() && time <= d.t_s.back()) return false;
+        d.t_s.push_back(time);
+        d.position_m.push_back(ToMetres(Eigen::Vector3d(x, y, z), options.input));
+        return true;
+      });
+  if (!plain) return false;
+  demos.clear();
+  std::map<int64_t, size_t> slot;
+  for (auto& part : runs) {
+    for (Demonstration& run : part) {
+      const auto [it, fresh] = slot.emplace(run.index, demos.size());
+      if (fresh) {
+        run.source = path;
+        demos.push_back(std::move(run));
+        continue;
+      }
+      Demonstration& d = demos[it->second];
+      if (c_t < 0) {
+        for (size_t k = 0; k < run.t_s.size(); ++k) {
+          run.t_s[k] = static_cast<double>(d.t_s.size() + k) / options.rate_hz;
+        }
+      }
+      if (run.t_s.front() <= d.t_s.back()) return false;
+      d.t_s.insert(d.t_s.end(), run.t_s.begin(), run.t_s.end());
+      d.position_m.insert(d.position_m.end(), run.position_m.begin(), run.position_m.end());
+    }
+  }
+  return !demos.empty();
+}
+
+}  // namespace
+
+std::vector<Demonstration> ReadDemonstrationsCsv(const std::string& path,
+                                                 const DemoCsvOptions& options) {
+  if (std::string why = options.Check(); !why.empty()) throw Error(why);
+  std::vector<Demonstration> demos;
+  bool times_assumed = false;
+  {
+    // Fields as views into the text, one row at a time: a string per field cost ten times the
+    // parse itself. The text is freed before the check, which reuses its pages.
+    const std::string text = ReadRegularFile(path, "a CSV file");
+    if (!ReadDemosInParts(text, path, options, demos, times_assumed)) {
+      demos = ReadDemosSerial(text, path, options, times_assumed);
+    }
+  }
+  CheckPlausibleDemonstrations(demos, path, options.input, times_assumed, false);
   return demos;
 }
 

@@ -10,6 +10,7 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
 
 namespace pbdvr::session {
 namespace {
@@ -150,34 +151,55 @@ std::vector<std::string> ApplyColumnMap(CsvTable& table, const PositionInputOpti
 
 PlausibilityStats MeasurePositions(const std::vector<PositionTrack>& tracks) {
   PlausibilityStats s;
-  std::vector<double> steps, speeds;
-  size_t samples = 0;  // reserved: 300,000 steps grown by doubling were a tenth of reading
-  for (const auto& track : tracks) samples += track.position_m->size();
-  steps.reserve(samples);
-  speeds.reserve(samples);
-  for (const auto& track : tracks) {
-    const auto& p = *track.position_m;
-    if (p.empty()) continue;
+  // Track k's steps and speeds go to slots [first[k], first[k + 1]) (one per step, speeds
+  // counted in speed_count[k]), the tracks spread over the cores; the quantiles do not depend
+  // on the order of the values, the widest track is the first of the largest span as before.
+  std::vector<size_t> first(tracks.size() + 1, 0);
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    const size_t n = tracks[k].position_m->size();
+    first[k + 1] = first[k] + (n > 0 ? n - 1 : 0);
+  }
+  std::vector<double> steps(first.back()), speeds(first.back());
+  std::vector<size_t> speed_count(tracks.size(), 0);
+  std::vector<double> span(tracks.size(), -1.0);  // -1: an empty track
+  ParallelFor(tracks.size(), [&](size_t k) {
+    const auto& p = *tracks[k].position_m;
+    if (p.empty()) return;
+    const std::vector<double>* t = tracks[k].t_s;
+    const bool timed = t && t->size() == p.size();
     Eigen::Vector3d lo = p.front(), hi = p.front();
+    size_t out = first[k], fast = first[k];
     for (size_t i = 0; i < p.size(); ++i) {
       lo = lo.cwiseMin(p[i]);
       hi = hi.cwiseMax(p[i]);
       if (i == 0) continue;
       const double step = (p[i] - p[i - 1]).norm();
-      steps.push_back(step);
-      const double dt =
-          track.t_s && track.t_s->size() == p.size() ? (*track.t_s)[i] - (*track.t_s)[i - 1] : 0.0;
-      if (dt > 0) speeds.push_back(step / dt);
+      steps[out++] = step;
+      const double dt = timed ? (*t)[i] - (*t)[i - 1] : 0.0;
+      if (dt > 0) speeds[fast++] = step / dt;
     }
-    const double span = (hi - lo).norm();
-    if (span > s.span_m || s.widest.empty()) {
-      s.span_m = span;
-      s.widest = track.name;
+    speed_count[k] = fast - first[k];
+    span[k] = (hi - lo).norm();
+  });
+  size_t kept = 0;  // the speeds packed to the front, track by track
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    std::copy_n(speeds.begin() + static_cast<std::ptrdiff_t>(first[k]), speed_count[k],
+                speeds.begin() + static_cast<std::ptrdiff_t>(kept));
+    kept += speed_count[k];
+    if (span[k] >= 0.0 && (span[k] > s.span_m || s.widest.empty())) {
+      s.span_m = span[k];
+      s.widest = tracks[k].name;
     }
   }
+  speeds.resize(kept);
   s.steps = steps.size();
-  s.median_step_m = Quantile(std::move(steps), 0.5);
-  s.p95_speed_m_s = Quantile(std::move(speeds), 0.95);
+  ParallelFor(2, [&](size_t q) {
+    if (q == 0) {
+      s.median_step_m = Quantile(std::move(steps), 0.5);
+    } else {
+      s.p95_speed_m_s = Quantile(std::move(speeds), 0.95);
+    }
+  });
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/memory.h"
 #include "pbdvr/core/options.h"
 
 namespace pbdvr::traj {
@@ -71,7 +72,9 @@ int Find(std::vector<int>& parent, int x) {
 // copy (kept symmetric), which is contiguous in Eigen's column-major storage.
 std::vector<LinkageRow> AverageLinkMerges(const Eigen::MatrixXd& distances) {
   const int m = static_cast<int>(distances.rows());
-  Eigen::MatrixXd work = distances;
+  Eigen::MatrixXd work(m, m);
+  AdviseHugePages(work.data(), static_cast<size_t>(work.size()) * sizeof(double));
+  work = distances;
   double* const d = work.data();
   auto at = [&](int row, int col) -> double& { return d[row + static_cast<ptrdiff_t>(col) * m]; };
   std::vector<LinkageRow> linkage;

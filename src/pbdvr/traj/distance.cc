@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/memory.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/traj/distance_kernels.h"
@@ -77,6 +78,7 @@ Eigen::MatrixXd MeanDistanceMatrix(const std::vector<Path3>& paths) {
   CheckEqualLengths(paths);
   const Eigen::Index m = static_cast<Eigen::Index>(paths.size());
   Eigen::MatrixXd d(m, m);  // every entry is written below
+  AdviseHugePages(d.data(), static_cast<size_t>(d.size()) * sizeof(double));
   d.diagonal().setZero();
   if (m < 2) return d;
   const PackedPaths packed = PackPaths(paths);

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 
+#include "pbdvr/core/memory.h"
+#include "pbdvr/core/parallel.h"
+
 namespace pbdvr::traj {
 
 PackedPaths PackPaths(const std::vector<Path3>& paths) {
@@ -11,9 +14,12 @@ PackedPaths PackPaths(const std::vector<Path3>& paths) {
   p.count = paths.size();
   p.samples = paths.empty() ? 0 : paths[0].size();
   const std::size_t n_blocks = (p.count + kLanes - 1) / kLanes;
-  p.blocks.resize(n_blocks * p.samples * 3 * kLanes);
-  p.coords.resize(p.count * p.samples * 3);
-  for (std::size_t b = 0; b < n_blocks; ++b) {
+  // Advised before the first write (7 MB for 1,500 x 200); each block writes only its own
+  // range, and every entry.
+  const std::size_t size = n_blocks * p.samples * 3 * kLanes;
+  p.blocks.reset(new double[size]);
+  AdviseHugePages(p.blocks.get(), size * sizeof(double));
+  ParallelFor(n_blocks, [&](std::size_t b) {
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       const Path3& path = paths[std::min(b * kLanes + lane, p.count - 1)];
       for (std::size_t n = 0; n < p.samples; ++n) {
@@ -22,12 +28,10 @@ PackedPaths PackPaths(const std::vector<Path3>& paths) {
         }
       }
     }
-  }
-  for (std::size_t i = 0; i < p.count; ++i) {
-    for (std::size_t n = 0; n < p.samples; ++n) {
-      for (std::size_t c = 0; c < 3; ++c) p.coords[(i * p.samples + n) * 3 + c] = paths[i][n](c);
-    }
-  }
+  });
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Vector3d is not packed");
+  p.coords.reserve(p.count);
+  for (const Path3& path : paths) p.coords.push_back(path.data()->data());
   return p;
 }
 
@@ -56,7 +60,7 @@ void StoreBlock(const PackedPaths& p, std::size_t first_row, std::size_t block,
     const std::size_t last = p.count - 1, samples = p.samples;                                    \
     const double* own[kRowTile];                                                                  \
     for (std::size_t r = 0; r < kRowTile; ++r) {                                                  \
-      own[r] = p.coords.data() + std::min(first_row + r, last) * samples * 3;                     \
+      own[r] = p.coords[std::min(first_row + r, last)];                                           \
     }                                                                                             \
     const std::size_t n_blocks = (p.count + kLanes - 1) / kLanes;                                 \
     for (std::size_t b = (first_row + 1) / kLanes; b < n_blocks; ++b) {                           \
@@ -64,7 +68,7 @@ void StoreBlock(const PackedPaths& p, std::size_t first_row, std::size_t block,
       for (std::size_t r = 0; r < kRowTile; ++r) {                                                \
         for (std::size_t v = 0; v < kV; ++v) acc[r][v] = ZERO();                                  \
       }                                                                                           \
-      const double* block = p.blocks.data() + b * samples * 3 * kLanes;                           \
+      const double* block = p.blocks.get() + b * samples * 3 * kLanes;                            \
       for (std::size_t n = 0; n < samples; ++n) {                                                 \
         const double* s = block + n * 3 * kLanes;                                                 \
         for (std::size_t v = 0; v < kV; ++v) {                                                    \

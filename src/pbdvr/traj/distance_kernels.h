@@ -9,6 +9,7 @@
 // scalar MeanPointDistance.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,12 @@ struct PackedPaths {
   std::size_t samples = 0;  // N samples each
   // blocks[((b * N + n) * 3 + c) * kLanes + lane] = coordinate c of sample n of trajectory
   // b * kLanes + lane (lanes past the end repeat the last trajectory).
-  std::vector<double> blocks;
-  // coords[(i * N + n) * 3 + c]: the same values, one trajectory after the other.
-  std::vector<double> coords;
+  // Not a std::vector: its zero fill was a serial first write of every page before the
+  // parallel one.
+  std::unique_ptr<double[]> blocks;
+  // coords[i][n * 3 + c]: the same values of trajectory i, in the Path3's own storage (an
+  // Eigen::Vector3d is three packed doubles), so the paths must outlive the packing.
+  std::vector<const double*> coords;
 };
 
 // Paths must be non-empty and of equal length (checked by the caller).

@@ -146,7 +146,10 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
   ClusterStageResult r;
   r.demo_names = DemoNames(demos);
   AddLabels(demos, r);
-  for (size_t i = 0; i < demos.size(); ++i) {
+  // One demonstration per item, each into its own slot; the error of the lowest failing index
+  // is the one reported, as in a serial loop.
+  r.filtered.resize(demos.size());
+  ParallelFor(demos.size(), [&](size_t i) {
     const auto& d = demos[i];
     if (d.position_m.size() < 2) {
       Fail("{}: demonstration {} has {} sample(s); at least 2 are needed", d.source,
@@ -165,21 +168,20 @@ ClusterStageResult RunClusterStage(const ClusterStageOptions& options,
       Fail("{}: demonstration {} keeps {} sample(s) after the distance filter (min {} m)", d.source,
            r.demo_names[i], f.rows(), options.filter.min_distance_m);
     }
-    r.filtered.push_back(std::move(f));
-  }
+    r.filtered[i] = std::move(f);
+  });
   signal::EqualizeResult eq = signal::Equalize(options.equalize, r.filtered);
   r.equalized = std::move(eq.demos);
   r.equalized_length = eq.length;
   // DTW compares the filtered demonstrations as recorded; eq. 4.1 needs the equalized ones.
   const auto& for_distance =
       options.distance.metric == DistanceMetric::kDtw ? r.filtered : r.equalized;
-  std::vector<Path3> paths;
-  for (const auto& m : for_distance) {
-    Path3 p;
-    p.reserve(static_cast<size_t>(m.rows()));
-    for (Eigen::Index k = 0; k < m.rows(); ++k) p.emplace_back(m.row(k).transpose());
-    paths.push_back(std::move(p));
-  }
+  std::vector<Path3> paths(for_distance.size());
+  ParallelFor(for_distance.size(), [&](size_t i) {
+    const Eigen::MatrixXd& m = for_distance[i];
+    paths[i].reserve(static_cast<size_t>(m.rows()));
+    for (Eigen::Index k = 0; k < m.rows(); ++k) paths[i].emplace_back(m.row(k).transpose());
+  });
   r.distances = DistanceMatrix(options.distance, paths);
   r.clustering = AverageLinkCluster(options.cluster, r.distances);
   r.summary = fmt::format("{} (equalized to {} samples by {}, {} distance)", r.clustering.summary,
