@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
@@ -68,11 +69,14 @@ void BM_Eq41Matrix1500x200(benchmark::State& state) {
   SetDefaultThreads(0);
 }
 
+// Argument: threads (the checks of the matrix and its working copy run on every core; the
+// merges are serial).
 void BM_AverageLink1500(benchmark::State& state) {
-  Paths1500();
+  Threads(state);
   const Eigen::MatrixXd d = traj::DistanceMatrix({}, Paths1500());
   traj::ClusterOptions o;
   for (auto _ : state) benchmark::DoNotOptimize(traj::AverageLinkCluster(o, d));
+  SetDefaultThreads(0);
 }
 
 void BM_ClusterStage1500x200(benchmark::State& state) {
@@ -92,21 +96,57 @@ void BM_DtwMatrix150x200(benchmark::State& state) {
 }
 
 // Reading the demonstrations CSV of `pbdvr cluster` (1,500 x 200 samples, ~11 MB): in the
-// whole command it costs more CPU than the distance matrix.
+// whole command it cost more CPU than the distance matrix. Arguments: threads (1 = one core,
+// 0 = every core), then 1 for the serial reader alone (a quote in a last comment line, which
+// the parallel path leaves to it), 0 for the default path.
 void BM_ReadDemosCsv1500x200(benchmark::State& state) {
+  Threads(state);
+  const bool serial = state.range(1) == 1;
   const std::string path =
       (std::filesystem::temp_directory_path() / "pbdvr_cluster_bench_demos.csv").string();
   session::WriteDemonstrationsCsv(path, Demos1500(), {});
+  if (serial) std::ofstream(path, std::ios::app) << "# \"serial\"\n";
+  state.SetLabel(std::string(state.range(0) == 1 ? "1 thread" : "all threads") +
+                 (serial ? ", serial reader" : ""));
   for (auto _ : state) {
     benchmark::DoNotOptimize(session::LoadDemonstrations(std::vector<std::string>{path}, {}));
   }
   std::filesystem::remove(path);
+  SetDefaultThreads(0);
 }
 
-BENCHMARK(BM_Eq41Matrix1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_AverageLink1500)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReadDemosCsv1500x200)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ClusterStage1500x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DtwMatrix150x200)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+// Threaded benchmarks: wall time (the goal of issue 14 is wall time on two cores) beside the
+// CPU time of every thread.
+BENCHMARK(BM_Eq41Matrix1500x200)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_AverageLink1500)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_ReadDemosCsv1500x200)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_ClusterStage1500x200)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_DtwMatrix150x200)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace

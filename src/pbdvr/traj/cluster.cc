@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/memory.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/parallel.h"
 
 namespace pbdvr::traj {
 
@@ -49,18 +51,24 @@ void FailAtFirstBadEntry(const Eigen::MatrixXd& d) {
 void CheckDistances(const Eigen::MatrixXd& d) {
   if (d.rows() != d.cols()) Fail("distance matrix is {} x {}, not square", d.rows(), d.cols());
   // NaN fails both >= 0 and the finiteness test; symmetry compared tile by tile so that the
-  // transposed reads stay in cache.
-  bool ok = d.allFinite() && (d.array() >= 0.0).all();
+  // transposed reads stay in cache. One column strip of tiles per item, on every core.
   constexpr Eigen::Index kTile = 64;
-  for (Eigen::Index j0 = 0; ok && j0 < d.cols(); j0 += kTile) {
-    for (Eigen::Index i0 = j0; ok && i0 < d.rows(); i0 += kTile) {
-      const Eigen::Index rows = std::min(kTile, d.rows() - i0),
-                         cols = std::min(kTile, d.cols() - j0);
-      ok = (d.block(i0, j0, rows, cols).array() == d.block(j0, i0, cols, rows).transpose().array())
-               .all();
+  const size_t strips = static_cast<size_t>((d.cols() + kTile - 1) / kTile);
+  std::vector<char> ok(strips, 1);
+  ParallelFor(strips, [&](size_t s) {
+    const Eigen::Index j0 = static_cast<Eigen::Index>(s) * kTile;
+    const Eigen::Index cols = std::min(kTile, d.cols() - j0);
+    const auto strip = d.middleCols(j0, cols).array();
+    bool good = strip.allFinite() && (strip >= 0.0).all();
+    for (Eigen::Index i0 = j0; good && i0 < d.rows(); i0 += kTile) {
+      const Eigen::Index rows = std::min(kTile, d.rows() - i0);
+      good =
+          (d.block(i0, j0, rows, cols).array() == d.block(j0, i0, cols, rows).transpose().array())
+              .all();
     }
-  }
-  if (!ok) FailAtFirstBadEntry(d);
+    ok[s] = good;
+  });
+  if (std::count(ok.begin(), ok.end(), 0) > 0) FailAtFirstBadEntry(d);
 }
 
 int Find(std::vector<int>& parent, int x) {
@@ -74,7 +82,11 @@ std::vector<LinkageRow> AverageLinkMerges(const Eigen::MatrixXd& distances) {
   const int m = static_cast<int>(distances.rows());
   Eigen::MatrixXd work(m, m);
   AdviseHugePages(work.data(), static_cast<size_t>(work.size()) * sizeof(double));
-  work = distances;
+  constexpr int kCopyCols = 64;  // the copy on every core, a strip of columns per item
+  ParallelFor(static_cast<size_t>((m + kCopyCols - 1) / kCopyCols), [&](size_t s) {
+    const int j0 = static_cast<int>(s) * kCopyCols, cols = std::min(kCopyCols, m - j0);
+    work.middleCols(j0, cols) = distances.middleCols(j0, cols);
+  });
   double* const d = work.data();
   auto at = [&](int row, int col) -> double& { return d[row + static_cast<ptrdiff_t>(col) * m]; };
   std::vector<LinkageRow> linkage;
