@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 
 namespace pbdvr::signal {
@@ -38,6 +39,26 @@ TEST(Equalize, RandomKeepsEndpointsOrderAndLength) {
   EXPECT_EQ(Equalize(opt, demos).kept_indices, r.kept_indices);
   opt.random_seed = 2;
   EXPECT_NE(Equalize(opt, demos).kept_indices[0], r.kept_indices[0]);
+}
+
+// The demos are equalized in parallel, each from its own stream: any thread count gives the
+// serial loop's draws (one thread), for both methods.
+TEST(Equalize, SameDemosForAnyThreadCount) {
+  std::vector<Eigen::MatrixXd> demos;
+  for (int d = 0; d < 300; ++d) demos.push_back(Ramp(30 + (d * 7) % 50));
+  for (const EqualizeMethod method : {EqualizeMethod::kRandom, EqualizeMethod::kArcLength}) {
+    EqualizeOptions opt;
+    opt.method = method;
+    SetDefaultThreads(1);
+    const EqualizeResult one = Equalize(opt, demos);
+    SetDefaultThreads(3);
+    const EqualizeResult three = Equalize(opt, demos);
+    SetDefaultThreads(0);
+    EXPECT_EQ(one.demos, three.demos);
+    EXPECT_EQ(one.kept_indices, three.kept_indices);
+    EXPECT_EQ(one.kept_indices.size(), method == EqualizeMethod::kRandom ? demos.size() : 0u);
+    EXPECT_EQ(one.status, EqualizeStatus::kOk);
+  }
 }
 
 TEST(Equalize, RandomUndersamplingIsUniformOverInteriorSamples) {

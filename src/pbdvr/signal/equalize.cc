@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 
 namespace pbdvr::signal {
@@ -117,16 +118,19 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
          shortest);
   }
   result.length = length;
-  bool changed = false;
-  for (size_t i = 0; i < demos.size(); ++i) {
+  // One demo per item, each into its own slot: demo i draws from its own stream (seed, i), so
+  // the result does not depend on the thread count.
+  const bool arc = options.method == EqualizeMethod::kArcLength;
+  bool changed = arc;  // arc length respaces every demo, the shortest too
+  for (const auto& d : demos) changed = changed || d.rows() != length;
+  result.demos.resize(demos.size());
+  if (!arc) result.kept_indices.resize(demos.size());
+  ParallelFor(demos.size(), [&](size_t i) {
     const auto& d = demos[i];
     const int n = static_cast<int>(d.rows());
-    changed = changed || n != length;
-    if (options.method == EqualizeMethod::kArcLength) {
-      // Every demo, the shortest too, so all are spaced uniformly along their paths.
-      result.demos.push_back(ResampleArcLength(d, length));
-      changed = true;
-      continue;
+    if (arc) {
+      result.demos[i] = ResampleArcLength(d, length);
+      return;
     }
     std::vector<int> kept;
     if (n == length) {
@@ -137,9 +141,9 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
     }
     Eigen::MatrixXd out(length, cols);
     for (int k = 0; k < length; ++k) out.row(k) = d.row(kept[static_cast<size_t>(k)]);
-    result.demos.push_back(std::move(out));
-    result.kept_indices.push_back(std::move(kept));
-  }
+    result.demos[i] = std::move(out);
+    result.kept_indices[i] = std::move(kept);
+  });
   result.status = changed ? EqualizeStatus::kOk : EqualizeStatus::kUnchanged;
   result.message = changed ? "" : "all demos already had the common length";
   result.summary = fmt::format("equalized {} demos to N = {} samples ({})", demos.size(), length,
