@@ -136,7 +136,18 @@ BENCHMARK(BM_Selection)
     ->Args({0, 2})
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Learn)->Args({0, 1})->Args({0, 0})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Learn)->Args({1, 0})->Unit(benchmark::kSecond)->Iterations(1);
+// Wall time (issue 14's goals are wall time on two cores) beside the CPU time of every thread.
+BENCHMARK(BM_Learn)
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_Learn)
+    ->Args({1, 0})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
