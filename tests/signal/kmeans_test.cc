@@ -109,14 +109,6 @@ TEST(KMeans, HamerlyLloydEqualsThePlainLoopExactly) {
   ExpectSameAsPlain(Blobs(800, 16, 40, 0.3, 3), 40, 9, 5);  // stopped before convergence
 }
 
-// More points than one chunk of the assignment scans: at the top level they run on 3 threads,
-// with the same labels and bits as the plain loop.
-TEST(KMeans, ChunkedScansOnSeveralThreadsEqualThePlainLoop) {
-  SetDefaultThreads(3);
-  ExpectSameAsPlain(Blobs(7000, 16, 12, 1.5, 5), 24, 11, 60);
-  SetDefaultThreads(0);
-}
-
 TEST(KMeans, ExactTiesAreDecidedLikeThePlainLoop) {
   // Integer grid points: many points sit exactly half-way between two centres.
   Rng rng(4);

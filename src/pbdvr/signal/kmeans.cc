@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "pbdvr/core/error.h"
-#include "pbdvr/core/parallel.h"
 #include "pbdvr/core/random.h"
 
 namespace pbdvr::signal {
@@ -236,50 +235,22 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
   const int k = static_cast<int>(initial.rows()), dim = static_cast<int>(x.cols());
   if (k < 1 || initial.cols() != dim) Fail("k-means: {} initial centres of dim {}", k, dim);
   RowMatrix centers = initial;
-  std::vector<double> ct;
+  std::vector<double> ct, dist(static_cast<size_t>(k));
   std::vector<int> labels(static_cast<size_t>(n));
   std::vector<double> upper(static_cast<size_t>(n)), lower(static_cast<size_t>(n)),
       bound(static_cast<size_t>(n));
   std::vector<Eigen::Index> pending;  // points whose bounds do not settle them
-  // Full comparison of point i with every centre (dist: k slots of the caller's); returns its
-  // new label.
-  auto scan = [&](Eigen::Index i, double* dist) {
-    DistancesToCenters(x.row(i).data(), ct.data(), k, dim, dist);
+  // Full comparison of point i with every centre; returns its new label.
+  auto scan = [&](Eigen::Index i) {
+    DistancesToCenters(x.row(i).data(), ct.data(), k, dim, dist.data());
     double second = kInf;
-    const int best = ArgMin(dist, k, &second);
-    upper[static_cast<size_t>(i)] = std::sqrt(dist[best]);
+    const int best = ArgMin(dist.data(), k, &second);
+    upper[static_cast<size_t>(i)] = std::sqrt(dist[static_cast<size_t>(best)]);
     lower[static_cast<size_t>(i)] = std::sqrt(second);
     return best;
   };
-  // The scans of a list of points in chunks, each point's state its own: a nested ParallelFor,
-  // which gets a core only when another k-means attempt has left one idle (the last attempts
-  // of a batch), and otherwise runs the chunks in order on this thread.
-  auto scan_all = [&](Eigen::Index count, const auto& point_at, const auto& settled) {
-    constexpr Eigen::Index kChunk = 2048;
-    const size_t chunks = static_cast<size_t>((count + kChunk - 1) / kChunk);
-    std::vector<int> changed(chunks, 0);
-    ParallelFor(chunks, [&](size_t c) {
-      std::vector<double> dist(static_cast<size_t>(k));
-      const Eigen::Index end = std::min(count, static_cast<Eigen::Index>(c + 1) * kChunk);
-      for (Eigen::Index q = static_cast<Eigen::Index>(c) * kChunk; q < end; ++q) {
-        const Eigen::Index i = point_at(q);
-        const size_t si = static_cast<size_t>(i);
-        if (settled(si)) continue;
-        const int b = scan(i, dist.data());
-        if (b != labels[si]) {
-          labels[si] = b;
-          ++changed[c];
-        }
-      }
-    });
-    int total = 0;
-    for (const int c : changed) total += c;
-    return total;
-  };
   Transpose(centers, &ct);
-  std::fill(labels.begin(), labels.end(), -1);
-  scan_all(
-      n, [](Eigen::Index q) { return q; }, [](size_t) { return false; });
+  for (Eigen::Index i = 0; i < n; ++i) labels[static_cast<size_t>(i)] = scan(i);
   LloydResult result;
   for (int it = 1; it <= max_iterations; ++it) {
     const RowMatrix next = Means(x, labels, centers);
@@ -320,10 +291,16 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
       upper[static_cast<size_t>(i)] = std::sqrt(SquaredDistance(
           x.row(i).data(), centers.row(labels[static_cast<size_t>(i)]).data(), dim));
     }
-    const int changed = scan_all(
-        static_cast<Eigen::Index>(pending.size()),
-        [&](Eigen::Index q) { return pending[static_cast<size_t>(q)]; },
-        [&](size_t si) { return ProvablyNearest(upper[si], bound[si]); });
+    int changed = 0;
+    for (const Eigen::Index i : pending) {
+      const size_t si = static_cast<size_t>(i);
+      if (ProvablyNearest(upper[si], bound[si])) continue;
+      const int b = scan(i);
+      if (b != labels[si]) {
+        labels[si] = b;
+        ++changed;
+      }
+    }
     if (changed == 0) {
       result.converged = true;
       break;
