@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "pbdvr/nurbs/basis_loop.h"
+
 namespace pbdvr::nurbs {
 
 int FindSpan(int degree, const std::vector<double>& knots, int num_control_points, double u) {
@@ -30,36 +32,15 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
   return low;
 }
 
-namespace {
-
-// A2.2, one loop for every degree. P > 0 fixes the degree at compile time, so the compiler
-// unrolls it (the fits evaluate it millions of times at degree 3); P = 0 takes `degree` at run
-// time. Either way the same operations in the same order, so the same bits.
-template <int P>
-void BasisFunctionsLoop(int span, double u, int degree, const double* knots, double* basis,
-                        double* left, double* right) {
-  const int p = P > 0 ? P : degree;
-  basis[0] = 1.0;
-  for (int j = 1; j <= p; ++j) {
-    left[j] = u - knots[span + 1 - j];
-    right[j] = knots[span + j] - u;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      const double temp = basis[r] / (right[r + 1] + left[j - r]);
-      basis[r] = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    basis[j] = saved;
-  }
-}
-
-}  // namespace
+using internal::BasisFunctionsLoop;
 
 void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
                         double* scratch) {
   double* left = scratch;
   double* right = scratch + degree + 1;
   switch (degree) {
+    case 1:
+      return BasisFunctionsLoop<1>(span, u, degree, knots, basis, left, right);
     case 2:
       return BasisFunctionsLoop<2>(span, u, degree, knots, basis, left, right);
     case 3:
@@ -82,9 +63,14 @@ std::vector<double> BasisFunctions(int span, double u, int degree,
 
 int BasisDerivativesScratch(int degree) { return (degree + 1) * (degree + 1) + 4 * (degree + 1); }
 
-void BasisDerivativesInto(int span, double u, int degree, int order, const double* knots,
+namespace {
+
+// A2.3, as BasisFunctionsLoop: P > 0 fixes the degree at compile time (the projections call it
+// millions of times at degree 3), P = 0 takes `degree`; the same operations either way.
+template <int P>
+void BasisDerivativesLoop(int span, double u, int degree, int order, const double* knots,
                           double* ders, double* scratch) {
-  const int p = degree, cols = p + 1;
+  const int p = P > 0 ? P : degree, cols = p + 1;
   double* ndu = scratch;  // (p+1) x (p+1), ndu[r * cols + c] = ndu(r, c)
   double* left = ndu + cols * cols;
   double* right = left + cols;
@@ -135,6 +121,26 @@ void BasisDerivativesInto(int span, double u, int degree, int order, const doubl
   for (int k = 1; k <= top; ++k) {
     for (int j = 0; j <= p; ++j) ders[k * cols + j] *= factor;
     factor *= (p - k);
+  }
+}
+
+}  // namespace
+
+void BasisDerivativesInto(int span, double u, int degree, int order, const double* knots,
+                          double* ders, double* scratch) {
+  switch (degree) {
+    case 1:
+      return BasisDerivativesLoop<1>(span, u, degree, order, knots, ders, scratch);
+    case 2:
+      return BasisDerivativesLoop<2>(span, u, degree, order, knots, ders, scratch);
+    case 3:
+      return BasisDerivativesLoop<3>(span, u, degree, order, knots, ders, scratch);
+    case 4:
+      return BasisDerivativesLoop<4>(span, u, degree, order, knots, ders, scratch);
+    case 5:
+      return BasisDerivativesLoop<5>(span, u, degree, order, knots, ders, scratch);
+    default:
+      return BasisDerivativesLoop<0>(span, u, degree, order, knots, ders, scratch);
   }
 }
 

@@ -9,38 +9,46 @@
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
 #include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/basis_loop.h"
 #include "pbdvr/nurbs/fit.h"
 #include "pbdvr/nurbs/fit_internal.h"
 
 namespace pbdvr::nurbs {
 namespace internal {
 
-Curve SolveLeastSquares(const Points& points, const std::vector<double>& params, int degree,
-                        std::vector<double> knots) {
-  const int p = degree;
+namespace {
+
+// The next point's span: parameters usually increase, so walk on from the last span (the span
+// FindSpan gives, the last one with knots[span] <= u); otherwise, and at the right end, search.
+int NextSpan(int p, const std::vector<double>& knots, int n, double u, int span) {
+  if (u >= knots[n + 1] || u < knots[span]) return FindSpan(p, knots, n + 1, u);
+  while (span < n && knots[span + 1] <= u) ++span;
+  return span;
+}
+
+// N^T N by band (band(i, d) = row i, column i + d of the unknowns P_1..P_{n-1}) and N^T R,
+// summed over the points 1..m-1 in order, at run-time degree p (P = 0) or compile-time P. With P
+// fixed, the entries a run of points in one span adds to are held in locals from the run's first
+// point to its last: each entry still receives the same products in the same order (the same
+// bits), without a store and reload per point.
+template <int P>
+void AccumulateNormalEquations(const Points& points, const std::vector<double>& params, int p_rt,
+                               const std::vector<double>& knots, Eigen::MatrixXd& band,
+                               Eigen::MatrixXd& rhs) {
+  const int p = P > 0 ? P : p_rt;
   const int n = static_cast<int>(knots.size()) - p - 2;
   const int m = static_cast<int>(points.size()) - 1;
   const Eigen::Vector3d q0 = points.front(), qm = points.back();
-  Points ctrl(n + 1);
-  ctrl.front() = q0;
-  ctrl.back() = qm;
-  const int unknowns = n - 1;
-  if (unknowns > 0) {
-    // N^T N is banded (half-bandwidth p): accumulate it densely by band, then solve sparse.
-    Eigen::MatrixXd band = Eigen::MatrixXd::Zero(unknowns, p + 1);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
-    std::vector<double> basis(p + 1), scratch(2 * (p + 1));
-    int span = p;
+  int span = p;
+  if constexpr (P == 0) {
+    std::vector<double> basis_v(p + 1), left_v(p + 1), right_v(p + 1);
+    double* basis = basis_v.data();
+    double* left = left_v.data();
+    double* right = right_v.data();
     for (int k = 1; k < m; ++k) {
       const double u = params[k];
-      // Parameters usually increase: walk on from the last span (the span FindSpan gives, the
-      // last one with knots[span] <= u); otherwise, and at the right end, search.
-      if (u >= knots[n + 1] || u < knots[span]) {
-        span = FindSpan(p, knots, n + 1, u);
-      } else {
-        while (span < n && knots[span + 1] <= u) ++span;
-      }
-      BasisFunctionsInto(span, u, p, knots.data(), basis.data(), scratch.data());
+      span = NextSpan(p, knots, n, u, span);
+      BasisFunctionsLoop<0>(span, u, p, knots.data(), basis, left, right);
       Eigen::Vector3d r = points[k];
       const int first = span - p;
       if (first == 0) r -= basis[0] * q0;
@@ -56,6 +64,90 @@ Curve SolveLeastSquares(const Points& points, const std::vector<double>& params,
         }
       }
     }
+  } else {
+    // Locals, not heap buffers: the compiler then knows no store to them changes a knot.
+    double basis[P + 1], left[P + 1], right[P + 1];
+    double acc[P + 1][P + 1], racc[P + 1][3];
+    int k = 1;
+    while (k < m) {
+      span = NextSpan(p, knots, n, params[k], span);
+      const int first = span - p;
+      // The entries of this span: a runs over the unknowns P_{first+a} (1 <= first + a <= n - 1),
+      // b from a over those up to P_{n-1}.
+      const int a0 = std::max(0, 1 - first), a1 = std::min(p, n - 1 - first);
+      for (int a = a0; a <= a1; ++a) {
+        for (int c = 0; c < 3; ++c) racc[a][c] = rhs(first + a - 1, c);
+        for (int b = a; b <= a1; ++b) acc[a][b] = band(first + a - 1, b - a);
+      }
+      // The run: the points from k on whose span is this one. Inside the curve (every P_{first+a}
+      // unknown, neither end point in the residual) the loops have fixed bounds, so they unroll.
+      if (a0 == 0 && a1 == P && first != 0 && span != n) {
+        for (;;) {
+          const double u = params[k];
+          BasisFunctionsLoop<P>(span, u, p, knots.data(), basis, left, right);
+          const Eigen::Vector3d& r = points[k];
+          for (int a = 0; a <= P; ++a) {
+            for (int c = 0; c < 3; ++c) racc[a][c] += basis[a] * r[c];
+            for (int b = a; b <= P; ++b) acc[a][b] += basis[a] * basis[b];
+          }
+          if (++k >= m || NextSpan(p, knots, n, params[k], span) != span) break;
+        }
+      } else {
+        for (;;) {
+          const double u = params[k];
+          BasisFunctionsLoop<P>(span, u, p, knots.data(), basis, left, right);
+          Eigen::Vector3d r = points[k];
+          if (first == 0) r -= basis[0] * q0;
+          if (span == n) r -= basis[p] * qm;
+          for (int a = a0; a <= a1; ++a) {
+            for (int c = 0; c < 3; ++c) racc[a][c] += basis[a] * r[c];
+            for (int b = a; b <= a1; ++b) acc[a][b] += basis[a] * basis[b];
+          }
+          if (++k >= m || NextSpan(p, knots, n, params[k], span) != span) break;
+        }
+      }
+      for (int a = a0; a <= a1; ++a) {
+        for (int c = 0; c < 3; ++c) rhs(first + a - 1, c) = racc[a][c];
+        for (int b = a; b <= a1; ++b) band(first + a - 1, b - a) = acc[a][b];
+      }
+    }
+  }
+}
+
+void AccumulateNormalEquations(const Points& points, const std::vector<double>& params, int p,
+                               const std::vector<double>& knots, Eigen::MatrixXd& band,
+                               Eigen::MatrixXd& rhs) {
+  switch (p) {
+    case 1:
+      return AccumulateNormalEquations<1>(points, params, p, knots, band, rhs);
+    case 2:
+      return AccumulateNormalEquations<2>(points, params, p, knots, band, rhs);
+    case 3:
+      return AccumulateNormalEquations<3>(points, params, p, knots, band, rhs);
+    case 4:
+      return AccumulateNormalEquations<4>(points, params, p, knots, band, rhs);
+    default:
+      return AccumulateNormalEquations<0>(points, params, p, knots, band, rhs);
+  }
+}
+
+}  // namespace
+
+Curve SolveLeastSquares(const Points& points, const std::vector<double>& params, int degree,
+                        std::vector<double> knots) {
+  const int p = degree;
+  const int n = static_cast<int>(knots.size()) - p - 2;
+  const int m = static_cast<int>(points.size()) - 1;
+  const Eigen::Vector3d q0 = points.front(), qm = points.back();
+  Points ctrl(n + 1);
+  ctrl.front() = q0;
+  ctrl.back() = qm;
+  const int unknowns = n - 1;
+  if (unknowns > 0) {
+    // N^T N is banded (half-bandwidth p): accumulate it densely by band, then solve sparse.
+    Eigen::MatrixXd band = Eigen::MatrixXd::Zero(unknowns, p + 1);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
+    AccumulateNormalEquations(points, params, p, knots, band, rhs);
     std::vector<Eigen::Triplet<double>> triplets;
     triplets.reserve(static_cast<size_t>(unknowns) * (2 * p + 1));
     for (int i = 0; i < unknowns; ++i) {
