@@ -5,6 +5,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/nurbs/basis.h"
+#include "pbdvr/nurbs/basis_loop.h"
 #include "pbdvr/nurbs/fit_internal.h"
 
 namespace pbdvr::nurbs {
@@ -110,14 +111,18 @@ Point internal::EvaluateNear(const Curve& curve, double u, int* span) {
   return EvaluateInSpan(curve, u, *span);
 }
 
-Point internal::EvaluateInSpan(const Curve& curve, double u, int span) {
-  const int degree_ = curve.degree();
+namespace {
+
+// EvaluateInSpan at run-time degree (P = 0) or compile-time P (A2.2 inlined and unrolled; the
+// same operations, so the same bits); n holds 3 (degree + 1) doubles.
+template <int P>
+Point EvaluateInSpanLoop(const Curve& curve, double u, int span, double* n) {
+  const int degree_ = P > 0 ? P : curve.degree();
   const auto& knots_ = curve.knots();
   const auto& weights_ = curve.weights();
   const auto& points_ = curve.control_points();
-  Scratch buffer(3 * (degree_ + 1));
-  double* n = buffer.data();
-  BasisFunctionsInto(span, u, degree_, knots_.data(), n, n + degree_ + 1);
+  internal::BasisFunctionsLoop<P>(span, u, degree_, knots_.data(), n, n + degree_ + 1,
+                                  n + 2 * (degree_ + 1));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double wsum = 0.0;
   for (int j = 0; j <= degree_; ++j) {
@@ -129,27 +134,23 @@ Point internal::EvaluateInSpan(const Curve& curve, double u, int span) {
   return sum / wsum;
 }
 
-std::vector<Eigen::Vector3d> Curve::Derivatives(double u, int order) const {
-  std::vector<Eigen::Vector3d> c(order + 1);
-  internal::DerivativesTo(*this, u, order, c.data());
-  return c;
+// DerivativesTo after the span search, at run-time degree (P = 0) or compile-time P (A2.3
+// inlined); buffer holds DerivativesBuffer(degree, order) doubles.
+size_t DerivativesBuffer(int degree, int order) {
+  return (order + 1) * (degree + 1) + BasisDerivativesScratch(degree) + 4 * (order + 1);
 }
 
-void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* c,
-                             int* span_hint) {
-  const int degree_ = curve.degree();
+template <int P>
+void DerivativesLoop(const Curve& curve, double u, int span, int order, Eigen::Vector3d* c,
+                     double* buffer) {
+  const int degree_ = P > 0 ? P : curve.degree();
   const auto& knots_ = curve.knots();
   const auto& weights_ = curve.weights();
   const auto& points_ = curve.control_points();
-  u = std::clamp(u, curve.u_min(), curve.u_max());
-  const int span =
-      span_hint
-          ? (*span_hint = FindSpanFrom(degree_, knots_, curve.num_control_points(), u, *span_hint))
-          : FindSpan(degree_, knots_, curve.num_control_points(), u);
   const int cols = degree_ + 1;
-  Scratch buffer((order + 1) * cols + BasisDerivativesScratch(degree_) + 4 * (order + 1));
-  double* nd = buffer.data();
-  BasisDerivativesInto(span, u, degree_, order, knots_.data(), nd, nd + (order + 1) * cols);
+  double* nd = buffer;
+  internal::BasisDerivativesLoop<P>(span, u, degree_, order, knots_.data(), nd,
+                                    nd + (order + 1) * cols);
   // Derivatives of the homogeneous curve A(u) = sum N w P and w(u) = sum N w (A4.2).
   double* w = nd + (order + 1) * cols + BasisDerivativesScratch(degree_);
   std::vector<Eigen::Vector3d> a_heap;
@@ -174,6 +175,62 @@ void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vec
     }
     c[k] = v / w[0];
   }
+}
+
+}  // namespace
+
+Point internal::EvaluateInSpan(const Curve& curve, double u, int span) {
+  switch (curve.degree()) {
+    case 1: {
+      double n[6];
+      return EvaluateInSpanLoop<1>(curve, u, span, n);
+    }
+    case 2: {
+      double n[9];
+      return EvaluateInSpanLoop<2>(curve, u, span, n);
+    }
+    case 3: {
+      double n[12];
+      return EvaluateInSpanLoop<3>(curve, u, span, n);
+    }
+    default: {
+      Scratch buffer(3 * (curve.degree() + 1));
+      return EvaluateInSpanLoop<0>(curve, u, span, buffer.data());
+    }
+  }
+}
+
+std::vector<Eigen::Vector3d> Curve::Derivatives(double u, int order) const {
+  std::vector<Eigen::Vector3d> c(order + 1);
+  internal::DerivativesTo(*this, u, order, c.data());
+  return c;
+}
+
+void internal::DerivativesTo(const Curve& curve, double u, int order, Eigen::Vector3d* c,
+                             int* span_hint) {
+  const int degree_ = curve.degree();
+  const auto& knots_ = curve.knots();
+  u = std::clamp(u, curve.u_min(), curve.u_max());
+  const int span =
+      span_hint
+          ? (*span_hint = FindSpanFrom(degree_, knots_, curve.num_control_points(), u, *span_hint))
+          : FindSpan(degree_, knots_, curve.num_control_points(), u);
+  // The projections' case (degree <= 3, order <= 2) on the stack, at compile-time degree.
+  double small[64];
+  if (order <= 2 && DerivativesBuffer(degree_, order) <= sizeof(small) / sizeof(double)) {
+    switch (degree_) {
+      case 1:
+        return DerivativesLoop<1>(curve, u, span, order, c, small);
+      case 2:
+        return DerivativesLoop<2>(curve, u, span, order, c, small);
+      case 3:
+        return DerivativesLoop<3>(curve, u, span, order, c, small);
+      default:
+        break;
+    }
+  }
+  Scratch buffer(DerivativesBuffer(degree_, order));
+  DerivativesLoop<0>(curve, u, span, order, c, buffer.data());
 }
 
 double Curve::Curvature(double u) const {
