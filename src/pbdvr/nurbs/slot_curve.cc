@@ -1,5 +1,7 @@
 #include "pbdvr/nurbs/slot_curve.h"
 
+#include <algorithm>
+
 #include "pbdvr/core/error.h"
 
 namespace pbdvr::nurbs::internal {
@@ -29,20 +31,25 @@ Window SlotCurve::Cut(int id, int back, int fwd) const {
 }
 
 void SlotCurve::CutInto(int id, int back, int fwd, Window* w) const {
-  int first = id, last = id;
-  for (int k = 0; k < back && slots_[first].prev >= 0; ++k) first = slots_[first].prev;
-  for (int k = 0; k < fwd && slots_[last].next >= 0; ++k) last = slots_[last].next;
-  w->ids.clear();
-  w->knots.clear();
-  w->pw.clear();
+  // Sized once and filled by index (the removal cuts millions of windows of a dozen slots).
+  int first = id, before = 0;
+  while (before < back && slots_[first].prev >= 0) first = slots_[first].prev, ++before;
+  const int most = before + fwd + 1;
+  w->ids.resize(most);  // (RemoveKnotH may have shortened knots: size each one)
+  w->knots.resize(most);
+  int count = 0;
   for (int cur = first;; cur = slots_[cur].next) {
-    if (cur == id) w->r = static_cast<int>(w->ids.size());
-    w->ids.push_back(cur);
-    w->knots.push_back(slots_[cur].knot);
-    if (cur == last) break;
+    w->ids[count] = cur;
+    w->knots[count] = slots_[cur].knot;
+    ++count;
+    if (count == most || slots_[cur].next < 0) break;
   }
-  const int points = static_cast<int>(w->ids.size()) - p_ - 1;
-  for (int j = 0; j < points; ++j) w->pw.push_back(slots_[w->ids[j]].pw);
+  w->ids.resize(count);
+  w->knots.resize(count);
+  w->r = before;
+  const int points = std::max(0, count - p_ - 1);
+  w->pw.resize(points);
+  for (int j = 0; j < points; ++j) w->pw[j] = slots_[w->ids[j]].pw;
 }
 
 void SlotCurve::CommitRemoval(const Window& w, bool rational) {
