@@ -183,6 +183,18 @@ class BoundQueue {
   std::vector<int> pos_;  // index in heap_ of each slot's entry, -1 when it has none
 };
 
+// Whether the bound of the knot at `offset` (its place after the removal counted from the slot
+// in front of the removed one) is the same as before: it is a function of its window alone,
+// the knots of the slots from p + 1 before it to p + 2 after and the points of those up to 1
+// after it, and that window held the removed slot (between places 0 and 1) when -(p + 1) <=
+// offset <= p + 1; `changed` are the first and last places whose point changed. A knot still
+// queued with an unchanged bound would be left as it is.
+bool SameBound(int p, int offset, const std::pair<int, int>& changed) {
+  if (offset >= -(p + 1) && offset <= p + 1) return false;
+  return changed.first > changed.second || offset - (p + 1) > changed.second ||
+         offset + 1 < changed.first;
+}
+
 }  // namespace
 
 Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& params,
@@ -235,6 +247,21 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
     if (slot.queued) queue.Append(id, slot.bound);
   }
   queue.Heapify();
+  // A blocked knot away from the removal (its bound unchanged) whose error test reads no knot and
+  // no error the removal changed would fail that test again: it stays blocked rather than being
+  // queued, popped and blocked again. `offset` is its place after the removal counted from the
+  // slot in front of the removed one (0); the test reads its window's knots (TestBack(p) slots
+  // before it, TestAhead(p) after) and the errors of its support's points; the removal changed
+  // the errors [k0, k1). Whenever a later removal changes what it reads, that removal's walk
+  // queues it with the bound it would have kept in the queue, so the pops are the same.
+  const auto same_test = [&](int id, int offset, size_t k0, size_t k1) {
+    // The removed slot sat between offsets 0 and 1: -offset + 1 slots after a knot at offset
+    // <= 0, offset slots before one at offset >= 1.
+    if (!(offset < 1 - TestAhead(p) || offset > TestBack(p))) return false;
+    int lo = id, hi = id;
+    for (int j = 0; j <= p; ++j) lo = list.slot(lo).prev, hi = list.slot(hi).next;
+    return first_after[hi] <= k0 || first_at[lo] >= k1;
+  };
   std::vector<double> updated;
   Window w;
   while (!queue.empty()) {
@@ -260,7 +287,8 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
     }
     std::copy(updated.begin(), updated.end(), errors.begin() + k0);
     const int before = w.ids[r - 1];  // the slot in front of the removed one survives
-    list.CommitRemoval(w, rational);
+    std::pair<int, int> changed;
+    list.CommitRemoval(w, rational, &changed);
     // Re-queue the knots whose bound may have changed, and the blocked ones whose test may have.
     int first = before, distance = 0;
     while (distance < TestReach(p) && list.slot(first).prev >= 0) {
@@ -270,7 +298,8 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
          cur = list.slot(cur).next, ++offset) {
       if (!list.IsKnotEnd(cur)) continue;
       const bool near = offset >= -BoundReach(p) && offset <= BoundReach(p) + 1;
-      if (near || list.slot(cur).blocked) enqueue(cur);
+      if (near && list.slot(cur).queued && SameBound(p, offset, changed)) continue;
+      if (near || (list.slot(cur).blocked && !same_test(cur, offset, k0, k1))) enqueue(cur);
     }
   }
   std::vector<double> knots;

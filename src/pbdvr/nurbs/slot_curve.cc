@@ -1,6 +1,7 @@
 #include "pbdvr/nurbs/slot_curve.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "pbdvr/core/error.h"
 
@@ -16,12 +17,6 @@ SlotCurve::SlotCurve(int degree, const std::vector<double>& knots, const HPoints
     slots_[i].prev = i - 1;
     slots_[i].next = i + 1 < count ? i + 1 : -1;
   }
-}
-
-bool SlotCurve::IsKnotEnd(int id) const {
-  const Slot& s = slots_[id];
-  return s.alive && s.knot > u_min_ && s.knot < u_max_ && s.next >= 0 &&
-         slots_[s.next].knot != s.knot;
 }
 
 Window SlotCurve::Cut(int id, int back, int fwd) const {
@@ -52,22 +47,33 @@ void SlotCurve::CutInto(int id, int back, int fwd, Window* w) const {
   for (int j = 0; j < points; ++j) w->pw[j] = slots_[w->ids[j]].pw;
 }
 
-void SlotCurve::CommitRemoval(const Window& w, bool rational) {
+void SlotCurve::CommitRemoval(const Window& w, bool rational, std::pair<int, int>* changed) {
   Slot& gone = slots_[w.ids[w.r]];
   gone.alive = false;
   if (gone.prev >= 0) slots_[gone.prev].next = gone.next;
   if (gone.next >= 0) slots_[gone.next].prev = gone.prev;
+  int first = 1, last = 0;
   for (size_t j = 0; j < w.pw.size(); ++j) {
-    const int id = w.ids[static_cast<int>(j) < w.r ? j : j + 1];
+    const int local = static_cast<int>(j) < w.r ? static_cast<int>(j) : static_cast<int>(j) + 1;
+    const int id = w.ids[local];
     const Eigen::Vector4d& q = w.pw[j];
     const Eigen::Vector3d x = q.head<3>() / q[3];
     if (!x.allFinite()) Fail("knot removal: a control point is not finite");
+    Eigen::Vector4d stored;
     if (rational) {
-      slots_[id].pw << q[3] * x, q[3];
+      stored << q[3] * x, q[3];
     } else {
-      slots_[id].pw << x, 1.0;
+      stored << x, 1.0;
     }
+    if (changed && std::memcmp(stored.data(), slots_[id].pw.data(), sizeof(double) * 4) != 0) {
+      // Places after the removed slot move up by one.
+      const int place = local < w.r ? local - (w.r - 1) : local - w.r;
+      if (first > last) first = last = place;
+      first = std::min(first, place), last = std::max(last, place);
+    }
+    slots_[id].pw = stored;
   }
+  if (changed) *changed = {first, last};
 }
 
 void SlotCurve::Replace(const Window& w, const std::vector<double>& knots, const HPoints& pw) {

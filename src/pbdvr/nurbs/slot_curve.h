@@ -7,6 +7,7 @@
 // A5.1/A5.8 work on), runs the array algorithm on it and puts the result back: the arithmetic is
 // exactly that of the algorithm on the whole arrays, at O(window) cost.
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,8 +45,13 @@ class SlotCurve {
   Slot& slot(int id) { return slots_[id]; }
   const Slot& slot(int id) const { return slots_[id]; }
 
-  // The last slot of a distinct interior knot?
-  bool IsKnotEnd(int id) const;
+  // The last slot of a distinct interior knot? (Inline: the removal asks it of every slot it
+  // walks past.)
+  bool IsKnotEnd(int id) const {
+    const Slot& s = slots_[id];
+    return s.alive && s.knot > u_min_ && s.knot < u_max_ && s.next >= 0 &&
+           slots_[s.next].knot != s.knot;
+  }
   // Slots from `back` before `id` to `fwd` after it (fewer at the ends of the list).
   Window Cut(int id, int back, int fwd) const;
   // The same into *w, reusing its buffers.
@@ -54,7 +60,9 @@ class SlotCurve {
   // ids[r] and stores the window's new points in the surviving slots (so every other slot keeps
   // its knot, and queue entries keyed by slot stay valid). `rational` keeps weights; otherwise
   // points are stored as x / w with weight 1 (as a non-rational Curve would hold them).
-  void CommitRemoval(const Window& w, bool rational);
+  // `changed` (optional): the first and last place, counted from slot ids[r - 1] (0) in the new
+  // list, of the slots whose point changed bit for bit (first > last when none did).
+  void CommitRemoval(const Window& w, bool rational, std::pair<int, int>* changed = nullptr);
   // The window's slots replaced by knots/pw (any length): slot ids are reused in order, added or
   // unlinked at the window's end.
   void Replace(const Window& w, const std::vector<double>& knots, const HPoints& pw);
