@@ -26,6 +26,9 @@ Curve PolylineThrough(const Points& points, const std::vector<double>& params,
                       std::vector<double>& errors) {
   std::vector<double> knots = {0.0, 0.0};
   Points ctrl;
+  // Sized for one group per point: no regrowth (and its copies) on a million points.
+  knots.reserve(points.size() + 2);
+  ctrl.reserve(points.size());
   errors.assign(points.size(), 0.0);
   size_t k = 0;
   while (k < points.size()) {
