@@ -90,6 +90,8 @@ class BoundQueue {
  public:
   explicit BoundQueue(int slots) : pos_(slots, -1) {}
   bool empty() const { return heap_.empty(); }
+  // The id of the smallest entry (-1 when empty): usually the next one popped.
+  int TopId() const { return heap_.empty() ? -1 : heap_.front().id; }
   // Unordered until Heapify.
   void Append(int id, double bound) {
     pos_[id] = static_cast<int>(heap_.size());
@@ -183,6 +185,15 @@ class BoundQueue {
   std::vector<int> pos_;  // index in heap_ of each slot's entry, -1 when it has none
 };
 
+// A hint to the cache (no effect on any value).
+inline void Prefetch(const void* address) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+
 // Whether the bound of the knot at `offset` (its place after the removal counted from the slot
 // in front of the removed one) is the same as before: it is a function of its window alone,
 // the knots of the slots from p + 1 before it to p + 2 after and the points of those up to 1
@@ -266,6 +277,20 @@ Curve RemoveKnotsWithinBound(const Curve& curve, const std::vector<double>& para
   Window w;
   while (!queue.empty()) {
     const auto [bound, id] = queue.PopMin();
+    // A pop lands anywhere in tens of megabytes of slots, indices and data: ask for the next
+    // one's slot and indices now (a prefetch changes no result), and for the data around this
+    // one's points, whose index the last round's prefetch brought in.
+    if (const int next = queue.TopId(); next >= 0) {
+      Prefetch(&list.slot(next));
+      Prefetch(&first_at[std::max(0, next - p - 1)]);
+      Prefetch(&first_after[std::min(slots - 1, next + p + 1)]);
+    }
+    {
+      const size_t k = first_at[id];
+      Prefetch(params.data() + k);
+      Prefetch(errors.data() + k);
+      if (k >= 8) Prefetch(params.data() + k - 8), Prefetch(errors.data() + k - 8);
+    }
     Slot& slot = list.slot(id);
     const double u = slot.knot;
     slot.queued = false;
