@@ -1,5 +1,8 @@
 #include "pbdvr/nurbs/slot_curve.h"
 
+#include <algorithm>
+#include <cstring>
+
 #include "pbdvr/core/error.h"
 
 namespace pbdvr::nurbs::internal {
@@ -16,12 +19,6 @@ SlotCurve::SlotCurve(int degree, const std::vector<double>& knots, const HPoints
   }
 }
 
-bool SlotCurve::IsKnotEnd(int id) const {
-  const Slot& s = slots_[id];
-  return s.alive && s.knot > u_min_ && s.knot < u_max_ && s.next >= 0 &&
-         slots_[s.next].knot != s.knot;
-}
-
 Window SlotCurve::Cut(int id, int back, int fwd) const {
   Window w;
   CutInto(id, back, fwd, &w);
@@ -29,38 +26,54 @@ Window SlotCurve::Cut(int id, int back, int fwd) const {
 }
 
 void SlotCurve::CutInto(int id, int back, int fwd, Window* w) const {
-  int first = id, last = id;
-  for (int k = 0; k < back && slots_[first].prev >= 0; ++k) first = slots_[first].prev;
-  for (int k = 0; k < fwd && slots_[last].next >= 0; ++k) last = slots_[last].next;
-  w->ids.clear();
-  w->knots.clear();
-  w->pw.clear();
+  // Sized once and filled by index (the removal cuts millions of windows of a dozen slots).
+  int first = id, before = 0;
+  while (before < back && slots_[first].prev >= 0) first = slots_[first].prev, ++before;
+  const int most = before + fwd + 1;
+  w->ids.resize(most);  // (RemoveKnotH may have shortened knots: size each one)
+  w->knots.resize(most);
+  int count = 0;
   for (int cur = first;; cur = slots_[cur].next) {
-    if (cur == id) w->r = static_cast<int>(w->ids.size());
-    w->ids.push_back(cur);
-    w->knots.push_back(slots_[cur].knot);
-    if (cur == last) break;
+    w->ids[count] = cur;
+    w->knots[count] = slots_[cur].knot;
+    ++count;
+    if (count == most || slots_[cur].next < 0) break;
   }
-  const int points = static_cast<int>(w->ids.size()) - p_ - 1;
-  for (int j = 0; j < points; ++j) w->pw.push_back(slots_[w->ids[j]].pw);
+  w->ids.resize(count);
+  w->knots.resize(count);
+  w->r = before;
+  const int points = std::max(0, count - p_ - 1);
+  w->pw.resize(points);
+  for (int j = 0; j < points; ++j) w->pw[j] = slots_[w->ids[j]].pw;
 }
 
-void SlotCurve::CommitRemoval(const Window& w, bool rational) {
+void SlotCurve::CommitRemoval(const Window& w, bool rational, std::pair<int, int>* changed) {
   Slot& gone = slots_[w.ids[w.r]];
   gone.alive = false;
   if (gone.prev >= 0) slots_[gone.prev].next = gone.next;
   if (gone.next >= 0) slots_[gone.next].prev = gone.prev;
+  int first = 1, last = 0;
   for (size_t j = 0; j < w.pw.size(); ++j) {
-    const int id = w.ids[static_cast<int>(j) < w.r ? j : j + 1];
+    const int local = static_cast<int>(j) < w.r ? static_cast<int>(j) : static_cast<int>(j) + 1;
+    const int id = w.ids[local];
     const Eigen::Vector4d& q = w.pw[j];
     const Eigen::Vector3d x = q.head<3>() / q[3];
     if (!x.allFinite()) Fail("knot removal: a control point is not finite");
+    Eigen::Vector4d stored;
     if (rational) {
-      slots_[id].pw << q[3] * x, q[3];
+      stored << q[3] * x, q[3];
     } else {
-      slots_[id].pw << x, 1.0;
+      stored << x, 1.0;
     }
+    if (changed && std::memcmp(stored.data(), slots_[id].pw.data(), sizeof(double) * 4) != 0) {
+      // Places after the removed slot move up by one.
+      const int place = local < w.r ? local - (w.r - 1) : local - w.r;
+      if (first > last) first = last = place;
+      first = std::min(first, place), last = std::max(last, place);
+    }
+    slots_[id].pw = stored;
   }
+  if (changed) *changed = {first, last};
 }
 
 void SlotCurve::Replace(const Window& w, const std::vector<double>& knots, const HPoints& pw) {
