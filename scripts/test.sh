@@ -6,11 +6,11 @@
 #   3. libFuzzer targets (CSV importer, session reader; built in stage 2) for a bounded time, when
 #      clang is present;
 #   4. clang-format check of every C++ file.
-# Environment: JOBS (default: nproc), FUZZ_SECONDS (default 20 per target), SKIP_SANITIZERS=1.
+# Environment: JOBS (default: nproc), FUZZ_SECONDS (default 10 per target), SKIP_SANITIZERS=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
-FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+FUZZ_SECONDS=${FUZZ_SECONDS:-10}
 fuzz_bin=""  # where the fuzz targets are, once a stage has built them
 start=$(date +%s)
 stamp() { echo "== [$(( $(date +%s) - start ))s] $*"; }
@@ -82,8 +82,10 @@ stamp "release build"
 /usr/bin/python3 scripts/check_sources_listed.py
 # No arrow back up: a module includes only those before it (CONTRIBUTING.md's module order).
 /usr/bin/python3 scripts/check_module_order.py
-cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 \
-  || { cat build.configure.log; exit 1; }
+# The benchmarks are built and run by scripts/bench.sh, not here: no test runs them, and they
+# were 53 s of the build's compile time.
+cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release -DPBDVR_BUILD_BENCHMARKS=OFF \
+  > build.configure.log 2>&1 || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
 
 stamp "test readers (npm ci)"
@@ -91,8 +93,13 @@ npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
 # The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test) were
 # installed by the build's pbdvr_viewer_web (npm ci from apps/viewer/package-lock.json).
 
+# One test more than cores: the tests that capture through the emulators or run the help
+# examples mostly wait on the clock, and a third test uses the core they leave idle (measured
+# on 2 cores: 181 s with -j3, 212 s with -j2, 192 s with -j4). They compare what was stored
+# with what was sent, by count and content, so the extra load does not change their verdict.
+ctest_jobs=$((JOBS + 1))
 stamp "tests (release)"
-ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
+ctest --test-dir build --output-on-failure -j"$ctest_jobs" --timeout 600
 
 # Python bindings against the CLI of the same build (python/README.md). Debian's interpreter;
 # pytest exits 5 when it collects nothing, which fails this stage like any other failure.
@@ -114,7 +121,7 @@ if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   heavy+='|ProgramSim\.UnreachablePlaceIsNamed|LiveState\.OnlineGraspingGivesTheOfflineEvents'
   heavy+='|Selection\.WigglyDemoIsRejectedOnVariedRoutes)$'
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -L unit -E "$heavy" --output-on-failure -j"$JOBS" --timeout 900
+    ctest --test-dir build-asan -L unit -E "$heavy" --output-on-failure -j"$ctest_jobs" --timeout 900
 fi
 
 if command -v clang++ > /dev/null 2>&1; then

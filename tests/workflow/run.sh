@@ -118,8 +118,11 @@ step "local Slurm: start"
 scripts/slurm-local.sh start
 study "$WORK/slurm-study"
 step "the same workflow through Slurm (profile workflow/profiles/slurm)"
+# Snakemake 7.21 looks at its cluster jobs' states every 10 s, or every 1 s when CI=true (its
+# executors' sleep()): its wait, not the jobs, was most of this step (66 s for 10 jobs of 1-3 s
+# in a chain of five levels). The outputs and the job list checked below do not depend on it.
 (cd "$WORK/slurm-study" &&
-  "$ROOT/scripts/slurm-local.sh" exec snakemake --profile "$ROOT/workflow/profiles/slurm" -j 4) \
+  CI=true "$ROOT/scripts/slurm-local.sh" exec snakemake --profile "$ROOT/workflow/profiles/slurm" -j 4) \
   > "$WORK/snake.log" 2>&1 || {
   tail -n 40 "$WORK/snake.log"
   fail "snakemake through Slurm"
