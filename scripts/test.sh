@@ -93,13 +93,8 @@ npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
 # The viewer's packages (three, esbuild, Prettier, playwright-core for its browser test) were
 # installed by the build's pbdvr_viewer_web (npm ci from apps/viewer/package-lock.json).
 
-# One test more than cores: the tests that capture through the emulators or run the help
-# examples mostly wait on the clock, and a third test uses the core they leave idle (measured
-# on 2 cores: 181 s with -j3, 212 s with -j2, 192 s with -j4). They compare what was stored
-# with what was sent, by count and content, so the extra load does not change their verdict.
-ctest_jobs=$((JOBS + 1))
 stamp "tests (release)"
-ctest --test-dir build --output-on-failure -j"$ctest_jobs" --timeout 600
+ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
 # Python bindings against the CLI of the same build (python/README.md). Debian's interpreter;
 # pytest exits 5 when it collects nothing, which fails this stage like any other failure.
@@ -121,7 +116,7 @@ if [ "${SKIP_SANITIZERS:-0}" != "1" ]; then
   heavy+='|ProgramSim\.UnreachablePlaceIsNamed|LiveState\.OnlineGraspingGivesTheOfflineEvents'
   heavy+='|Selection\.WigglyDemoIsRejectedOnVariedRoutes)$'
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -L unit -E "$heavy" --output-on-failure -j"$ctest_jobs" --timeout 900
+    ctest --test-dir build-asan -L unit -E "$heavy" --output-on-failure -j"$JOBS" --timeout 900
 fi
 
 if command -v clang++ > /dev/null 2>&1; then
