@@ -26,13 +26,11 @@ function(pbdvr_add_test_binary_dependency name)
   endif()
 endfunction()
 
-# pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets> [LABELS ...] [COST C])
+# pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
 #   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
-#   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders). COST: ctest
-#   starts the tests of higher cost first; a clean build has no timing history, so the binaries
-#   of long tests give one and the many short unit tests fill the cores at the end.
+#   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders).
 function(pbdvr_add_test name)
-  cmake_parse_arguments(ARG "" "COST" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT PBDVR_BUILD_TESTS)
     return()
   endif()
@@ -55,11 +53,7 @@ function(pbdvr_add_test name)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
   endif()
-  set(cost 0)
-  if(ARG_COST)
-    set(cost ${ARG_COST})
-  endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" COST ${cost} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   # The sanitizer build compiles only the unit tests: `cmake --build B --target pbdvr_unit_tests`.
   if(NOT TARGET pbdvr_unit_tests)
     add_custom_target(pbdvr_unit_tests)

@@ -8,4 +8,4 @@ set(_synth_tests
   scene_session_test.cc)
 pbdvr_add_test(synth_test SOURCES ${_synth_tests} DEPS pbdvr_synth)
 # The ch3 experiments over 100 seeds (minutes of virtual grasping): label slow.
-pbdvr_add_test(synth_slow_test SOURCES ch3_seeds_slow_test.cc DEPS pbdvr_synth LABELS slow COST 100)
+pbdvr_add_test(synth_slow_test SOURCES ch3_seeds_slow_test.cc DEPS pbdvr_synth LABELS slow)
