@@ -32,26 +32,16 @@ int FindSpan(int degree, const std::vector<double>& knots, int num_control_point
   return low;
 }
 
+using internal::AtCompileTimeDegree;
 using internal::BasisFunctionsLoop;
 
 void BasisFunctionsInto(int span, double u, int degree, const double* knots, double* basis,
                         double* scratch) {
   double* left = scratch;
   double* right = scratch + degree + 1;
-  switch (degree) {
-    case 1:
-      return BasisFunctionsLoop<1>(span, u, degree, knots, basis, left, right);
-    case 2:
-      return BasisFunctionsLoop<2>(span, u, degree, knots, basis, left, right);
-    case 3:
-      return BasisFunctionsLoop<3>(span, u, degree, knots, basis, left, right);
-    case 4:
-      return BasisFunctionsLoop<4>(span, u, degree, knots, basis, left, right);
-    case 5:
-      return BasisFunctionsLoop<5>(span, u, degree, knots, basis, left, right);
-    default:
-      return BasisFunctionsLoop<0>(span, u, degree, knots, basis, left, right);
-  }
+  AtCompileTimeDegree<5>(degree, [&](auto p) {
+    BasisFunctionsLoop<decltype(p)::value>(span, u, degree, knots, basis, left, right);
+  });
 }
 
 std::vector<double> BasisFunctions(int span, double u, int degree,
@@ -67,20 +57,9 @@ using internal::BasisDerivativesLoop;
 
 void BasisDerivativesInto(int span, double u, int degree, int order, const double* knots,
                           double* ders, double* scratch) {
-  switch (degree) {
-    case 1:
-      return BasisDerivativesLoop<1>(span, u, degree, order, knots, ders, scratch);
-    case 2:
-      return BasisDerivativesLoop<2>(span, u, degree, order, knots, ders, scratch);
-    case 3:
-      return BasisDerivativesLoop<3>(span, u, degree, order, knots, ders, scratch);
-    case 4:
-      return BasisDerivativesLoop<4>(span, u, degree, order, knots, ders, scratch);
-    case 5:
-      return BasisDerivativesLoop<5>(span, u, degree, order, knots, ders, scratch);
-    default:
-      return BasisDerivativesLoop<0>(span, u, degree, order, knots, ders, scratch);
-  }
+  AtCompileTimeDegree<5>(degree, [&](auto p) {
+    BasisDerivativesLoop<decltype(p)::value>(span, u, degree, order, knots, ders, scratch);
+  });
 }
 
 Eigen::MatrixXd BasisDerivatives(int span, double u, int degree, int order,

@@ -4,9 +4,24 @@
 // BasisFunctionsInto and BasisDerivativesInto run this same code, so all give the same bits.
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 
 namespace pbdvr::nurbs::internal {
+
+// Calls f(std::integral_constant<int, P>{}) with P = degree when 1 <= degree <= kMax, the loops
+// unrolled at that degree, and with P = 0, the run-time degree, otherwise: the one place a
+// run-time degree picks a template instance.
+template <int kMax, typename F>
+inline void AtCompileTimeDegree(int degree, F&& f) {
+  if constexpr (kMax == 0) {
+    f(std::integral_constant<int, 0>{});
+  } else if (degree == kMax) {
+    f(std::integral_constant<int, kMax>{});
+  } else {
+    AtCompileTimeDegree<kMax - 1>(degree, f);
+  }
+}
 
 // A2.2, one loop for every degree. P > 0 fixes the degree at compile time, so the compiler
 // unrolls it (the fits evaluate it millions of times at degree 3); P = 0 takes `degree` at run

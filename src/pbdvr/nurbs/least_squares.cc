@@ -117,18 +117,9 @@ void AccumulateNormalEquations(const Points& points, const std::vector<double>& 
 void AccumulateNormalEquations(const Points& points, const std::vector<double>& params, int p,
                                const std::vector<double>& knots, Eigen::MatrixXd& band,
                                Eigen::MatrixXd& rhs) {
-  switch (p) {
-    case 1:
-      return AccumulateNormalEquations<1>(points, params, p, knots, band, rhs);
-    case 2:
-      return AccumulateNormalEquations<2>(points, params, p, knots, band, rhs);
-    case 3:
-      return AccumulateNormalEquations<3>(points, params, p, knots, band, rhs);
-    case 4:
-      return AccumulateNormalEquations<4>(points, params, p, knots, band, rhs);
-    default:
-      return AccumulateNormalEquations<0>(points, params, p, knots, band, rhs);
-  }
+  internal::AtCompileTimeDegree<4>(p, [&](auto degree) {
+    AccumulateNormalEquations<decltype(degree)::value>(points, params, p, knots, band, rhs);
+  });
 }
 
 }  // namespace
