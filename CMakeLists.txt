@@ -18,6 +18,8 @@ option(PBDVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 # nlohmann/json, GoogleTest) once per file: compiling each target as batches of 16 files
 # roughly halves it. Names at file scope (anonymous namespaces) must therefore be unique within
 # a module (or a test binary). -DPBDVR_UNITY_BUILD=OFF for quicker rebuilds of one file.
+# Precompiled standard, Eigen, JSON, fmt and GoogleTest headers (cmake/precompiled_headers.cmake).
+option(PBDVR_PRECOMPILED_HEADERS "Parse the common heavy headers once per flag set" ON)
 option(PBDVR_UNITY_BUILD "Compile each target in batches of 16 files (faster clean builds)" ON)
 set(CMAKE_UNITY_BUILD ${PBDVR_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
@@ -109,4 +111,10 @@ if(PBDVR_BUILD_TESTS OR PBDVR_BUILD_BENCHMARKS OR PBDVR_BUILD_FUZZERS)
       add_subdirectory(tests/${d})
     endif()
   endforeach()
+endif()
+
+# After every target exists: which precompiled header each one reuses depends on its flags.
+if(PBDVR_PRECOMPILED_HEADERS)
+  include(precompiled_headers)
+  pbdvr_use_precompiled_headers()
 endif()

@@ -8,6 +8,7 @@ function(pbdvr_add_library module)
   target_include_directories(pbdvr_${module} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(pbdvr_${module} PUBLIC ${ARG_DEPS})
   target_compile_features(pbdvr_${module} PUBLIC cxx_std_20)
+  set_property(GLOBAL APPEND PROPERTY PBDVR_LIBRARY_TARGETS pbdvr_${module})
 endfunction()
 
 # The pbdvr binary the tests run (PBDVR_BINARY): this build's, or PBDVR_TEST_BINARY when given.
@@ -26,16 +27,9 @@ function(pbdvr_add_test_binary_dependency name)
   endif()
 endfunction()
 
-# pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
-#   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
-#   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders).
-function(pbdvr_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
-  if(NOT PBDVR_BUILD_TESTS)
-    return()
-  endif()
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} pbdvr_testing GTest::gtest GTest::gtest_main)
+# pbdvr_test_compile_options(<target>): the compile options of every GoogleTest executable (and
+# of the host of their precompiled header, cmake/precompiled_headers.cmake, which must match).
+function(pbdvr_test_compile_options name)
   # Tests set the options they vary by designated initializers ({.features = "all"}); GCC 12
   # warns about every field left to its default there.
   target_compile_options(${name} PRIVATE
@@ -46,6 +40,20 @@ function(pbdvr_add_test name)
   # -ffast-math or FMA flags every optimisation level rounds the same, so tests compute the
   # same numbers.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+endfunction()
+
+# pbdvr_add_test(<name> SOURCES a_test.cc ... DEPS <targets>)
+#   a GoogleTest executable registered with ctest (each TEST a ctest case). Label "unit".
+#   Linked with pbdvr_testing (tests/testing: scratch folders, scene builders).
+function(pbdvr_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT PBDVR_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} pbdvr_testing GTest::gtest GTest::gtest_main)
+  pbdvr_test_compile_options(${name})
+  set_property(GLOBAL APPEND PROPERTY PBDVR_TEST_TARGETS ${name})
   target_compile_definitions(${name} PRIVATE
     PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PBDVR_BINARY="${PBDVR_TEST_BINARY_PATH}")
