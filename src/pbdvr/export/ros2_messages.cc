@@ -167,7 +167,10 @@ std::string Ros2MsgSchema(const std::string& type) {
   std::set<std::string> seen{key};
   CollectUses(key, &order, &seen);
   for (const auto& dep : order) {
-    text += std::string(80, '=') + "\nMSG: " + dep + "\n" + Definitions().at(dep).text;
+    // Appended piece by piece: GCC 12 warns (-Warray-bounds, a false positive) on a chain of
+    // std::string operator+ that starts from a temporary.
+    text.append(80, '=').append("\nMSG: ").append(dep).append("\n").append(
+        Definitions().at(dep).text);
   }
   return text;
 }

@@ -2,11 +2,15 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "pbdvr/core/error.h"
 
 namespace pbdvr::robot {
 
-std::string RobotsDir() { return std::string(PBDVR_SOURCE_DIR) + "/datasets/robots"; }
+// fmt, not std::string's operator+ on a temporary: GCC 12 takes that for an out-of-bounds memcpy
+// (-Warray-bounds, the false positive -Wno-restrict silences for -Wrestrict).
+std::string RobotsDir() { return fmt::format("{}/datasets/robots", PBDVR_SOURCE_DIR); }
 
 double ModelNumber(const Json& j, const std::string& key, const std::string& where, double fallback,
                    bool required) {

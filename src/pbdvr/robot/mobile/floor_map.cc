@@ -270,7 +270,7 @@ double SignedDistanceToPolygon(const Polygon2& polygon, const Eigen::Vector2d& p
 }
 
 Eigen::Vector2d Centroid(const Polygon2& polygon) {
-  BPoint c;
+  BPoint c(0.0, 0.0);  // set by bg::centroid; initialised so GCC sees no uninitialised read
   bg::centroid(ToBoost(polygon), c);
   return {c.x(), c.y()};
 }
