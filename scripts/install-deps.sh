@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package pbdvr builds, tests and draws figures with.
 # Idempotent: when every package is already present it does nothing. Only apt-get, only Debian.
+# Usage: scripts/install-deps.sh [--build-only]
 set -euo pipefail
 
-PACKAGES=(
+# What the Release build needs (compiler, libraries, Python headers for the bindings).
+BUILD_PACKAGES=(
   # build tools
-  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev
+  build-essential cmake pkg-config git
   # Ninja compiles a module's objects while the modules it needs still link (Make waits for
   # them), which keeps both cores busy on the unity batches: scripts/test.sh and demo.sh use it
   ninja-build
@@ -19,23 +21,40 @@ PACKAGES=(
   libzstd-dev liblz4-dev zlib1g-dev
   libsqlite3-dev sqlite3 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libspdlog-dev
-  # tests, benchmarks, figures
-  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
-  # independent readers in the export tests: PyYAML; Node.js runs the MCAP reader (npm ci)
-  python3-yaml
+  # tests and benchmarks (compiled in the build)
+  libgtest-dev libgmock-dev libbenchmark-dev python3
+  # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import
+  libmatio-dev libzip-dev
+  # Python bindings (python/)
+  pybind11-dev python3-dev
+)
+# What only running the tests, the sanitizer and format checks and the figures needs.
+TEST_PACKAGES=(
+  # the sanitizer and fuzz builds (clang, its sanitizer runtimes) and the format check
+  clang clang-format libclang-rt-14-dev
+  # figures; the independent readers in the export tests: PyYAML; Node.js runs the MCAP
+  # reader (npm ci)
+  python3-matplotlib python3-numpy python3-yaml
   # the viewer's browser tests (tests/viewer/browser): Debian's chromium, headless, driven by
   # playwright-core from npm; fonts for the page's text in its screenshots
   chromium fonts-dejavu-core
-  # MATLAB .mat (v5/v7/v7.3) and NumPy .npz import; Octave and h5py write the test files
-  libmatio-dev libzip-dev octave python3-h5py
+  # Octave and h5py write the .mat test files
+  octave python3-h5py
   # the Python side-by-side of the learning pipeline (scripts/bench_python_pipeline.py)
   python3-scipy python3-sklearn
-  # Python bindings (python/) and their tests
-  pybind11-dev python3-dev python3-pytest python3-scipy
+  # the Python bindings' tests
+  python3-pytest
   # batch workflow (workflow/): Snakemake, and a local single-node Slurm with accounting for
   # its tests (scripts/slurm-local.sh; iproute2 for its loopback-only network namespace)
   snakemake slurmctld slurmd slurmdbd slurm-client munge mariadb-server iproute2
 )
+# --build-only: the first group alone (scripts/test.sh installs the second during the build).
+PACKAGES=("${BUILD_PACKAGES[@]}")
+case "${1:-}" in
+  --build-only) ;;
+  "") PACKAGES+=("${TEST_PACKAGES[@]}") ;;
+  *) echo "usage: scripts/install-deps.sh [--build-only]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -58,7 +58,9 @@ start_sanitizer_build() {
   sanitizer_pid=$!
   set +m
 }
-trap '[ -z "$sanitizer_pid" ] || kill -- -"$sanitizer_pid" 2> /dev/null || true' EXIT
+deps_pid=""
+trap '[ -z "$sanitizer_pid" ] || kill -- -"$sanitizer_pid" 2> /dev/null || true
+      [ -z "$deps_pid" ] || wait "$deps_pid" || true' EXIT
 wait_for_sanitizer_build() {
   local status=0
   wait "$sanitizer_pid" || status=$?
@@ -72,8 +74,27 @@ wait_for_sanitizer_build() {
   [ ${#fuzz_targets[@]} -eq 0 ] || fuzz_bin=build-asan/bin
 }
 
-stamp "dependencies"
-scripts/install-deps.sh
+stamp "dependencies (build)"
+scripts/install-deps.sh --build-only
+# The packages only the tests need (chromium, Octave, Slurm, Snakemake, clang, ...) install
+# while the Release build compiles: on a fresh machine they were most of the dependency stage
+# (about 250 s here), which dpkg spends mostly unpacking and byte-compiling on one core. The
+# build reads none of them. If the script stops first, the EXIT trap waits for it: a dpkg
+# stopped halfway would leave the machine's packages half-configured.
+stamp "dependencies (tests, in the background: install-deps.log)"
+scripts/install-deps.sh > install-deps.log 2>&1 &
+deps_pid=$!
+wait_for_test_dependencies() {
+  local status=0
+  wait "$deps_pid" || status=$?
+  deps_pid=""
+  if [ "$status" -ne 0 ]; then
+    cat install-deps.log
+    echo "installing the test dependencies failed (above)" >&2
+    exit 1
+  fi
+  stamp "dependencies (tests) done: $(tail -n 1 install-deps.log)"
+}
 
 stamp "release build"
 # Unity builds (PBDVR_UNITY_BUILD): names that would clash in a batch, before the compiler.
@@ -87,6 +108,7 @@ stamp "release build"
 cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release -DPBDVR_BUILD_BENCHMARKS=OFF \
   > build.configure.log 2>&1 || { cat build.configure.log; exit 1; }
 cmake --build build -j"$JOBS"
+wait_for_test_dependencies
 
 stamp "test readers (npm ci)"
 npm ci --prefix tests/export/mcap_reader --no-audit --no-fund > /dev/null
