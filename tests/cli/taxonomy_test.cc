@@ -2,6 +2,7 @@
 // degrees and postures without contacts. The reference for the predictions is a brute-force
 // 1-nearest-neighbour written here over the CSV text.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -161,7 +162,7 @@ class TaxonomyCli : public ::testing::Test {
     delete test_;
   }
   static std::string Repo(const std::string& rel) {
-    return std::string(PBDVR_SOURCE_DIR) + "/" + rel;
+    return fmt::format("{}/{}", PBDVR_SOURCE_DIR, rel);
   }
   static TempDir* dir_;
   static Csv* train_;

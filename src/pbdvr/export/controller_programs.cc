@@ -190,11 +190,12 @@ std::string UrScriptProgram(const ControllerExportOptions& o, const std::string&
 
 std::string JointsCsv(const JointTrajectoryData& tr) {
   std::string s = "t";
-  for (const auto& n : tr.joint_names) s += "," + n;
+  // Appended, not "," + x: GCC 12 reports a false out-of-bounds memcpy in that operator+.
+  for (const auto& n : tr.joint_names) s.append(",").append(n);
   s += "\n";
   for (std::size_t i = 0; i < tr.q.size(); ++i) {
     s += Num(tr.t_s[i]);
-    for (double v : tr.q[i]) s += "," + Num(v);
+    for (double v : tr.q[i]) s.append(",").append(Num(v));
     s += "\n";
   }
   return s;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "pbdvr/core/error.h"
@@ -16,7 +17,7 @@
 namespace pbdvr::robot {
 namespace {
 
-std::string Source(const std::string& rel) { return std::string(PBDVR_SOURCE_DIR) + "/" + rel; }
+std::string Source(const std::string& rel) { return fmt::format("{}/{}", PBDVR_SOURCE_DIR, rel); }
 
 // Independent clearance: point-to-segment distances by hand, 0 inside (crossing number).
 double ReferenceClearance(const FloorMap& map, const Eigen::Vector2d& p) {

@@ -4,9 +4,15 @@
 #include <filesystem>
 #include <limits>
 
+// Boost 1.74's get_rescale_policy leaves its factor unset for an empty geometry, and GCC 12
+// reports that (-Wmaybe-uninitialized) once it is inlined into is_valid and covered_by here;
+// every polygon here has at least 3 vertices (checked when read). Silenced for these headers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
+#pragma GCC diagnostic pop
 
 #include "pbdvr/core/atomic_file.h"
 #include "pbdvr/core/error.h"
