@@ -36,7 +36,6 @@ function(_pbdvr_pch_host name)
   target_precompile_headers(${name} PRIVATE ${headers})
 endfunction()
 
-# Called once, after every target is defined (top-level CMakeLists.txt).
 # A host is made only when some target uses it.
 function(_pbdvr_reuse_pch target host)
   if(NOT TARGET ${host})
@@ -45,6 +44,7 @@ function(_pbdvr_reuse_pch target host)
   target_precompile_headers(${target} REUSE_FROM ${host})
 endfunction()
 
+# Called once, after every target is defined (top-level CMakeLists.txt).
 function(pbdvr_use_precompiled_headers)
   get_property(libraries GLOBAL PROPERTY PBDVR_LIBRARY_TARGETS)
   foreach(t ${libraries} pbdvr)

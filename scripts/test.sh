@@ -61,15 +61,21 @@ start_sanitizer_build() {
 deps_pid=""
 trap '[ -z "$sanitizer_pid" ] || kill -- -"$sanitizer_pid" 2> /dev/null || true
       [ -z "$deps_pid" ] || wait "$deps_pid" || true' EXIT
-wait_for_sanitizer_build() {
+# wait_or_stop PID LOG WHAT: waits for a background stage; if it failed, prints the end of its
+# log and stops the script.
+wait_or_stop() {
   local status=0
-  wait "$sanitizer_pid" || status=$?
-  sanitizer_pid=""
+  wait "$1" || status=$?
   if [ "$status" -ne 0 ]; then
-    tail -n 150 build-asan.build.log
-    echo "sanitizer build failed (whole log: build-asan.build.log)" >&2
+    tail -n 150 "$2"
+    echo "$3 failed (whole log: $2)" >&2
     exit 1
   fi
+}
+wait_for_sanitizer_build() {
+  local pid=$sanitizer_pid
+  sanitizer_pid=""
+  wait_or_stop "$pid" build-asan.build.log "sanitizer build"
   stamp "sanitizer build done ($(grep -c '^\[' build-asan.build.log) steps)"
   [ ${#fuzz_targets[@]} -eq 0 ] || fuzz_bin=build-asan/bin
 }
@@ -85,14 +91,9 @@ stamp "dependencies (tests, in the background: install-deps.log)"
 scripts/install-deps.sh > install-deps.log 2>&1 &
 deps_pid=$!
 wait_for_test_dependencies() {
-  local status=0
-  wait "$deps_pid" || status=$?
+  local pid=$deps_pid
   deps_pid=""
-  if [ "$status" -ne 0 ]; then
-    cat install-deps.log
-    echo "installing the test dependencies failed (above)" >&2
-    exit 1
-  fi
+  wait_or_stop "$pid" install-deps.log "installing the test dependencies"
   stamp "dependencies (tests) done: $(tail -n 1 install-deps.log)"
 }
 
