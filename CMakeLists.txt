@@ -64,6 +64,9 @@ if(PBDVR_BUILD_TESTS)
 endif()
 
 configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/version.h @ONLY)
+# Plugins (pbdvr/core/plugin.h): libpbdvr_<name>.so, in lib/pbdvr beside bin/ as the loader looks.
+set(PBDVR_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/pbdvr)
+configure_file(cmake/build_paths.h.in ${PROJECT_BINARY_DIR}/generated/pbdvr/build_paths.h @ONLY)
 
 # Modules, bottom-up (DESIGN.md). A module may use only those listed before it; the
 # dependency edges themselves are declared in each module's CMakeLists.txt.

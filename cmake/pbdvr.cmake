@@ -11,6 +11,31 @@ function(pbdvr_add_library module)
   set_property(GLOBAL APPEND PROPERTY PBDVR_LIBRARY_TARGETS pbdvr_${module})
 endfunction()
 
+# pbdvr_add_plugin(<name> FOR <module> SOURCES a.cc ... LIBS <targets>)
+#   the shared module libpbdvr_<name>.so (pbdvr/core/plugin.h) in PBDVR_PLUGIN_OUTPUT_DIR, which
+#   links LIBS (the dependency it keeps out of every other process) and no pbdvr library.
+#   Building pbdvr_<module>, which loads it, builds it.
+function(pbdvr_add_plugin name)
+  cmake_parse_arguments(ARG "" "FOR" "SOURCES;LIBS" ${ARGN})
+  add_library(pbdvr_plugin_${name} MODULE ${ARG_SOURCES})
+  set_target_properties(pbdvr_plugin_${name} PROPERTIES
+    OUTPUT_NAME pbdvr_${name}
+    LIBRARY_OUTPUT_DIRECTORY ${PBDVR_PLUGIN_OUTPUT_DIR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    UNITY_BUILD OFF)
+  target_include_directories(pbdvr_plugin_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pbdvr_plugin_${name} PRIVATE ${ARG_LIBS})
+  target_compile_features(pbdvr_plugin_${name} PRIVATE cxx_std_20)
+  # Every symbol resolved at build time: a plugin missing one fails to link, not to load.
+  # (Not under the sanitizers: their runtime is linked into the executable only.)
+  if(NOT PBDVR_SANITIZE)
+    target_link_options(pbdvr_plugin_${name} PRIVATE -Wl,--no-undefined)
+  endif()
+  add_dependencies(pbdvr_${ARG_FOR} pbdvr_plugin_${name})
+  set_property(GLOBAL APPEND PROPERTY PBDVR_PLUGIN_TARGETS pbdvr_plugin_${name})
+endfunction()
+
 # The pbdvr binary the tests run (PBDVR_BINARY): this build's, or PBDVR_TEST_BINARY when given.
 # The sanitizer build of the unit tests gives the Release build's, so it does not compile the
 # command-line program only for the viewer tests to make their data with it.

@@ -3,12 +3,8 @@
 #include <cmath>
 #include <memory>
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
-
+#include "pbdvr/core/plugin.h"
+#include "pbdvr/scene/fcl_plugin_api.h"
 #include "pbdvr/scene/penetration.h"
 
 namespace pbdvr::scene {
@@ -25,39 +21,13 @@ Isometry3d CapsuleFrame(double length_m) {
   return m;
 }
 
-// A libccd object (FCL's shape with its world pose) and its support function.
-class GjkObject {
- public:
-  template <typename Shape>
-  GjkObject(const Shape& shape, const fcl::Transform3d& world_from_shape)
-      : object_(
-            fcl::detail::GJKInitializer<double, Shape>::createGJKObject(shape, world_from_shape)),
-        support_(fcl::detail::GJKInitializer<double, Shape>::getSupportFunction()),
-        destroy_(&fcl::detail::GJKInitializer<double, Shape>::deleteGJKObject) {}
-  GjkObject(const GjkObject&) = delete;
-  GjkObject& operator=(const GjkObject&) = delete;
-  ~GjkObject() { destroy_(object_); }
-  void* object() const { return object_; }
-  fcl::detail::GJKSupportFunction support() const { return support_; }
-
- private:
-  void* object_;
-  fcl::detail::GJKSupportFunction support_;
-  void (*destroy_)(void*);
-};
-
-std::unique_ptr<GjkObject> MakeGjkObject(const ConvexPart& p, const fcl::Transform3d& tf) {
-  switch (p.kind) {
-    case ConvexPart::Kind::kBox:
-      return std::make_unique<GjkObject>(fcl::Boxd(p.size_m.x(), p.size_m.y(), p.size_m.z()), tf);
-    case ConvexPart::Kind::kCylinder:
-      return std::make_unique<GjkObject>(fcl::Cylinderd(p.size_m.x(), p.size_m.z()), tf);
-    case ConvexPart::Kind::kSphere:
-      return std::make_unique<GjkObject>(fcl::Sphered(p.size_m.x()), tf);
-    case ConvexPart::Kind::kCapsule:
-      return std::make_unique<GjkObject>(fcl::Capsuled(p.size_m.x(), p.size_m.z()), tf);
-  }
-  return nullptr;
+// FCL's shape of a part at world_from_part (FCL's frame differs for capsules).
+GjkShape FclShape(const ConvexPart& p, const Isometry3d& world_from_shape) {
+  GjkShape s;
+  s.kind = static_cast<int>(p.kind);
+  for (int i = 0; i < 3; ++i) s.size_m[i] = p.size_m[i];
+  Eigen::Map<Eigen::Matrix4d>(s.world_from_shape) = world_from_shape.matrix();
+  return s;
 }
 
 Isometry3d ShapeFrame(const ConvexPart& p) {
@@ -198,13 +168,12 @@ PartDistance Distance(const ConvexPart& a, const Isometry3d& world_from_a, const
                       const Isometry3d& world_from_b) {
   // libccd's GJK alone, exactly as fcl::distance runs it for separated primitives (1000
   // iterations, tolerance 1e-6); it reports -1 for intersecting parts, whose depth is ours.
-  const auto ga = MakeGjkObject(a, world_from_a * ShapeFrame(a));
-  const auto gb = MakeGjkObject(b, world_from_b * ShapeFrame(b));
   constexpr unsigned kIterations = 1000;
   constexpr double kTolerance = 1e-6;
   PartDistance d;
-  if (fcl::detail::GJKDistance(ga->object(), ga->support(), gb->object(), gb->support(),
-                               kIterations, kTolerance, &d.distance_m, &d.point_a, &d.point_b)) {
+  if (Plugin<FclApi>().gjk_distance(
+          FclShape(a, world_from_a * ShapeFrame(a)), FclShape(b, world_from_b * ShapeFrame(b)),
+          kIterations, kTolerance, &d.distance_m, d.point_a.data(), d.point_b.data())) {
     return d;
   }
   return PenetrationDistance(a, world_from_a, b, world_from_b);
