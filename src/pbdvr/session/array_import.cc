@@ -11,11 +11,10 @@
 #include <memory>
 
 #include <fmt/format.h>
-#include <matio.h>
-#include <zip.h>
-
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/plugin.h"
+#include "pbdvr/session/arrays_plugin_api.h"
 
 namespace pbdvr::session {
 namespace {
@@ -204,132 +203,71 @@ std::vector<Demonstration> DemosFromMatrices(const std::vector<NumArray>& list,
   return demos;
 }
 
-// ---- MATLAB (libmatio) ----------------------------------------------------------------------
+// ---- MATLAB (libmatio, in the arrays plugin) -----------------------------------------------
 
-struct MatCloser {
-  void operator()(mat_t* m) const { Mat_Close(m); }
-};
-struct VarFreer {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
-};
-using MatPtr = std::unique_ptr<mat_t, MatCloser>;
-using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
+const ArraysApi& Arrays() { return Plugin<ArraysApi>(); }
 
-template <class T>
-void Widen(const void* src, size_t n, std::vector<double>& out) {
-  const T* p = static_cast<const T*>(src);
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]);
-}
-
-NumArray FromMatVar(const matvar_t* v, const std::string& where) {
+NumArray FromMatValue(const MatValue& v, const std::string& where) {
   NumArray a;
   a.where = where;
   a.column_major = true;
-  for (int i = 0; i < v->rank; ++i) a.dims.push_back(v->dims[i]);
+  a.dims = v.dims;
   size_t n = 1;
   for (size_t d : a.dims) n *= d;
-  if (v->isComplex) Fail("{}: complex numbers are not positions", where);
-  if (v->isLogical || v->class_type == MAT_C_CHAR || v->class_type == MAT_C_SPARSE) {
-    Fail("{}: holds text, logical or sparse data, not a numeric matrix", where);
-  }
+  if (v.is_complex) Fail("{}: complex numbers are not positions", where);
+  if (v.is_logical) Fail("{}: holds text, logical or sparse data, not a numeric matrix", where);
   if (n == 0) return a;
-  if (v->data == nullptr) Fail("{}: no data could be read", where);
-  switch (v->data_type) {
-    case MAT_T_DOUBLE:
-      Widen<double>(v->data, n, a.data);
-      break;
-    case MAT_T_SINGLE:
-      Widen<float>(v->data, n, a.data);
-      break;
-    case MAT_T_INT8:
-      Widen<int8_t>(v->data, n, a.data);
-      break;
-    case MAT_T_UINT8:
-      Widen<uint8_t>(v->data, n, a.data);
-      break;
-    case MAT_T_INT16:
-      Widen<int16_t>(v->data, n, a.data);
-      break;
-    case MAT_T_UINT16:
-      Widen<uint16_t>(v->data, n, a.data);
-      break;
-    case MAT_T_INT32:
-      Widen<int32_t>(v->data, n, a.data);
-      break;
-    case MAT_T_UINT32:
-      Widen<uint32_t>(v->data, n, a.data);
-      break;
-    case MAT_T_INT64:
-      Widen<int64_t>(v->data, n, a.data);
-      break;
-    case MAT_T_UINT64:
-      Widen<uint64_t>(v->data, n, a.data);
-      break;
-    default:
-      Fail("{}: not a numeric matrix (matio data type {})", where, int(v->data_type));
+  if (v.data_missing) Fail("{}: no data could be read", where);
+  if (v.bad_data_type >= 0) {
+    Fail("{}: not a numeric matrix (matio data type {})", where, v.bad_data_type);
   }
+  a.data = v.data;
   return a;
 }
 
-bool IsNumericClass(matio_classes c) {
-  return c == MAT_C_DOUBLE || c == MAT_C_SINGLE || c == MAT_C_INT8 || c == MAT_C_UINT8 ||
-         c == MAT_C_INT16 || c == MAT_C_UINT16 || c == MAT_C_INT32 || c == MAT_C_UINT32 ||
-         c == MAT_C_INT64 || c == MAT_C_UINT64;
-}
-
-size_t NumElements(const matvar_t* v) {
+size_t NumElements(const MatValue& v) {
   size_t n = 1;
-  for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
+  for (size_t d : v.dims) n *= d;
   return n;
 }
 
-std::string StructField(const matvar_t* v, const ArrayImportOptions& o, const std::string& where) {
-  const unsigned nfields = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(v));
-  char* const* names = Mat_VarGetStructFieldnames(v);
-  std::vector<std::string> all, numeric;
-  for (unsigned i = 0; i < nfields; ++i) {
-    all.emplace_back(names[i]);
-    matvar_t* f = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(v), i, 0);
-    if (f && IsNumericClass(f->class_type)) numeric.emplace_back(names[i]);
+// The field holding each demo: o.field, else the only numeric one (judged on element 1).
+size_t StructField(const MatValue& v, const ArrayImportOptions& o, const std::string& where) {
+  std::vector<std::string> numeric;
+  for (size_t f = 0; f < v.fields.size(); ++f) {
+    if (f < v.items.size() && v.items[f].kind == MatValue::kNumeric) numeric.push_back(v.fields[f]);
   }
-  if (!o.field.empty()) {
-    if (std::find(all.begin(), all.end(), o.field) == all.end()) {
-      Fail("{}: struct has no field '{}' (fields: {})", where, o.field, fmt::join(all, ", "));
-    }
-    return o.field;
+  const std::string field = o.field.empty() && numeric.size() == 1 ? numeric.front() : o.field;
+  if (!o.field.empty() && std::find(v.fields.begin(), v.fields.end(), o.field) == v.fields.end()) {
+    Fail("{}: struct has no field '{}' (fields: {})", where, o.field, fmt::join(v.fields, ", "));
   }
-  if (numeric.size() != 1) {
-    Fail("{}: struct fields {}: {} numeric; give --field NAME", where, fmt::join(all, ", "),
+  if (o.field.empty() && numeric.size() != 1) {
+    Fail("{}: struct fields {}: {} numeric; give --field NAME", where, fmt::join(v.fields, ", "),
          numeric.size());
   }
-  return numeric.front();
+  return static_cast<size_t>(std::find(v.fields.begin(), v.fields.end(), field) - v.fields.begin());
 }
 
-std::vector<Demonstration> DemosFromMatVar(const matvar_t* v, const std::string& where,
-                                           const ArrayImportOptions& o) {
+std::vector<Demonstration> DemosFromMatValue(const MatValue& v, const std::string& where,
+                                             const ArrayImportOptions& o) {
   std::vector<NumArray> list;
-  if (v->class_type == MAT_C_CELL) {
-    const size_t n = NumElements(v);
-    for (size_t i = 0; i < n; ++i) {
-      const matvar_t* c = Mat_VarGetCell(const_cast<matvar_t*>(v), static_cast<int>(i));
-      const std::string w = fmt::format("{}{{{}}}", where, i + 1);
-      if (c == nullptr || !IsNumericClass(c->class_type)) {
+  if (v.kind == MatValue::kCell) {
+    for (size_t i = 0; i < v.items.size(); ++i) {
+      if (v.items[i].kind != MatValue::kNumeric) {
         Fail("{}: cell {} is not a numeric matrix", where, i + 1);
       }
-      list.push_back(FromMatVar(c, w));
+      list.push_back(FromMatValue(v.items[i], fmt::format("{}{{{}}}", where, i + 1)));
     }
-  } else if (v->class_type == MAT_C_STRUCT) {
-    const std::string field = StructField(v, o, where);
-    const size_t n = NumElements(v);
-    for (size_t i = 0; i < n; ++i) {
-      const matvar_t* f = Mat_VarGetStructFieldByName(const_cast<matvar_t*>(v), field.c_str(), i);
-      const std::string w = fmt::format("{}({}).{}", where, i + 1, field);
-      if (f == nullptr || !IsNumericClass(f->class_type)) Fail("{}: not a numeric matrix", w);
-      list.push_back(FromMatVar(f, w));
+  } else if (v.kind == MatValue::kStruct) {
+    const size_t f = StructField(v, o, where), nfields = v.fields.size();
+    for (size_t i = 0; i < NumElements(v); ++i) {
+      const MatValue& item = v.items[i * nfields + f];
+      const std::string w = fmt::format("{}({}).{}", where, i + 1, v.fields[f]);
+      if (item.kind != MatValue::kNumeric) Fail("{}: not a numeric matrix", w);
+      list.push_back(FromMatValue(item, w));
     }
-  } else if (IsNumericClass(v->class_type)) {
-    NumArray a = FromMatVar(v, where);
+  } else if (v.kind == MatValue::kNumeric) {
+    NumArray a = FromMatValue(v, where);
     if (a.dims.size() == 3) return DemosFrom3D(a, o);
     list.push_back(std::move(a));
   } else {
@@ -340,12 +278,9 @@ std::vector<Demonstration> DemosFromMatVar(const matvar_t* v, const std::string&
 }
 
 std::vector<Demonstration> ReadMat(const std::string& path, const ArrayImportOptions& o) {
-  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) Fail("{}: not a MATLAB file that libmatio can read (v4, v5/v7 or v7.3)", path);
   std::vector<std::string> names;
-  while (matvar_t* info = Mat_VarReadNextInfo(mat.get())) {
-    if (info->name) names.emplace_back(info->name);
-    Mat_VarFree(info);
+  if (!Arrays().mat_variables(path, &names)) {
+    Fail("{}: not a MATLAB file that libmatio can read (v4, v5/v7 or v7.3)", path);
   }
   std::string name = o.variable;
   if (name.empty()) {
@@ -357,9 +292,9 @@ std::vector<Demonstration> ReadMat(const std::string& path, const ArrayImportOpt
   } else if (std::find(names.begin(), names.end(), name) == names.end()) {
     Fail("{}: no variable '{}' (variables: {})", path, name, fmt::join(names, ", "));
   }
-  VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
-  if (!v) Fail("{}: variable '{}' could not be read", path, name);
-  return DemosFromMatVar(v.get(), fmt::format("{}: variable '{}'", path, name), o);
+  MatValue v;
+  if (!Arrays().mat_read(path, name, &v)) Fail("{}: variable '{}' could not be read", path, name);
+  return DemosFromMatValue(v, fmt::format("{}: variable '{}'", path, name), o);
 }
 
 // ---- NumPy .npy / .npz ----------------------------------------------------------------------
@@ -496,36 +431,22 @@ std::vector<Demonstration> DemosFromArrays(std::vector<NumArray> arrays, const s
   return DemosFromMatrices(arrays, o);
 }
 
-struct ZipCloser {
-  void operator()(zip_t* z) const { zip_discard(z); }
-};
-
 std::vector<Demonstration> ReadNpz(const std::string& path, const ArrayImportOptions& o) {
+  std::vector<NpzMember> members;
   int error = 0;
-  std::unique_ptr<zip_t, ZipCloser> z(zip_open(path.c_str(), ZIP_RDONLY, &error));
-  if (!z) Fail("{}: not a NumPy .npz archive (zip error {})", path, error);
+  if (!Arrays().npz_members(path, o.variable, &members, &error)) {
+    Fail("{}: not a NumPy .npz archive (zip error {})", path, error);
+  }
   std::vector<NumArray> arrays;
   std::vector<std::string> names;
-  const zip_int64_t n = zip_get_num_entries(z.get(), 0);
-  for (zip_int64_t i = 0; i < n; ++i) {
-    std::string name = zip_get_name(z.get(), static_cast<zip_uint64_t>(i), 0);
-    if (name.size() < 4 || name.compare(name.size() - 4, 4, ".npy") != 0) continue;
-    name.resize(name.size() - 4);
-    names.push_back(name);
-    if (!o.variable.empty() && name != o.variable) continue;
-    zip_stat_t st;
-    if (zip_stat_index(z.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0) {
-      Fail("{}: cannot read archive member '{}'", path, name);
+  for (const NpzMember& m : members) {
+    names.push_back(m.name);
+    if (m.status == NpzMember::kSkipped) continue;
+    if (m.status == NpzMember::kUnreadable) {
+      Fail("{}: cannot read archive member '{}'", path, m.name);
     }
-    zip_file_t* f = zip_fopen_index(z.get(), static_cast<zip_uint64_t>(i), 0);
-    if (!f) Fail("{}: cannot read archive member '{}'", path, name);
-    std::string bytes(static_cast<size_t>(st.size), '\0');
-    const zip_int64_t got = zip_fread(f, bytes.data(), st.size);
-    zip_fclose(f);
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) {
-      Fail("{}: archive member '{}' is damaged", path, name);
-    }
-    arrays.push_back(ParseNpy(bytes, fmt::format("{}: array '{}'", path, name)));
+    if (m.status == NpzMember::kDamaged) Fail("{}: archive member '{}' is damaged", path, m.name);
+    arrays.push_back(ParseNpy(m.bytes, fmt::format("{}: array '{}'", path, m.name)));
   }
   if (!o.variable.empty() && arrays.empty()) {
     Fail("{}: no array '{}' (arrays: {})", path, o.variable, fmt::join(names, ", "));

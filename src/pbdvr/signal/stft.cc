@@ -2,10 +2,11 @@
 
 #include <cmath>
 #include <numbers>
-
-#include <opencv2/core.hpp>
+#include <vector>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/plugin.h"
+#include "pbdvr/signal/opencv_plugin_api.h"
 
 namespace pbdvr::signal {
 
@@ -54,19 +55,22 @@ Eigen::MatrixXd StftMagnitude(const StftOptions& options,
   const Eigen::VectorXd window = HammingWindow(options.window_samples);
   const int bins = options.NumBins();
   // All frames in one matrix and one cv::dft call (DFT_ROWS): each row a zero-padded frame.
-  cv::Mat input = cv::Mat::zeros(frames, options.fft_length, CV_64F);
+  const int n = options.fft_length;
+  std::vector<double> input(static_cast<size_t>(frames) * n, 0.0), spectrum(input.size() * 2);
   for (int f = 0; f < frames; ++f) {
-    double* row = input.ptr<double>(f);
+    double* row = input.data() + static_cast<size_t>(f) * n;
     for (int k = 0; k < options.window_samples; ++k) {
       row[k] = window(k) * signal(f * options.hop_samples + k);
     }
   }
-  cv::Mat spectrum;
-  cv::dft(input, spectrum, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  std::string error;
+  if (!Plugin<OpencvApi>().dft_rows(input.data(), frames, n, spectrum.data(), &error)) {
+    Fail("stft: OpenCV's DFT failed: {}", error);
+  }
   Eigen::MatrixXd out(frames, bins);
   for (int f = 0; f < frames; ++f) {
-    const cv::Vec2d* row = spectrum.ptr<cv::Vec2d>(f);
-    for (int b = 0; b < bins; ++b) out(f, b) = std::hypot(row[b][0], row[b][1]);
+    const double* row = spectrum.data() + static_cast<size_t>(f) * 2 * n;
+    for (int b = 0; b < bins; ++b) out(f, b) = std::hypot(row[2 * b], row[2 * b + 1]);
   }
   return out;
 }
