@@ -41,5 +41,8 @@ set(PBDVR_PYTHON_INSTALL_DIR
     "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
     CACHE STRING "Install folder of the pbdvr Python package, relative to the prefix")
 install(TARGETS pbdvr_python LIBRARY DESTINATION ${PBDVR_PYTHON_INSTALL_DIR}/pbdvr)
+# The plugins the module loads on first use (pbdvr/core/plugin.h looks beside the module).
+get_property(_plugins GLOBAL PROPERTY PBDVR_PLUGIN_TARGETS)
+install(TARGETS ${_plugins} LIBRARY DESTINATION ${PBDVR_PYTHON_INSTALL_DIR}/pbdvr)
 list(TRANSFORM _py_files PREPEND pbdvr/)
 install(FILES ${_py_files} DESTINATION ${PBDVR_PYTHON_INSTALL_DIR}/pbdvr)

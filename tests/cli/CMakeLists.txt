@@ -10,6 +10,7 @@ set(_cli_tests
   mobile_test.cc
   models_test.cc
   nurbs_test.cc
+  plugins_test.cc
   realdata_test.cc
   robot_test.cc
   session_test.cc
