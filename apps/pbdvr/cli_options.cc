@@ -8,8 +8,14 @@
 namespace pbdvr::cli {
 
 OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry_(registry) {
+  cmd->add_option("--config", config_files_,
+                  "experiment TOML file(s); keys [section] name = value, same as the flags")
+      ->check(CLI::ExistingFile);
+}
+
+void OptionBinding::AddFieldFlags(CLI::App* cmd) {
   // Old names of keys (hidden): a usage error that names the new one.
-  for (const auto& r : registry->renamed()) {
+  for (const auto& r : registry_->renamed()) {
     cmd->add_option_function<std::string>(
            "--" + r.old_key,
            [r](const std::string&) {
@@ -17,10 +23,7 @@ OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry
            })
         ->group("");
   }
-  cmd->add_option("--config", config_files_,
-                  "experiment TOML file(s); keys [section] name = value, same as the flags")
-      ->check(CLI::ExistingFile);
-  for (const auto& f : registry->fields()) {
+  for (const auto& f : registry_->fields()) {
     std::string names = "--" + f.key;
     for (const auto& a : f.aliases) names += ",--" + a;
     std::string help = f.help + " (default " + f.default_text + ")";
@@ -55,6 +58,10 @@ void OptionBinding::Resolve() {
 void Flags::Bind(CLI::App* cmd) {
   if (binding_) Fail("Flags::Bind called twice");
   binding_ = std::make_unique<OptionBinding>(cmd, &registry);
+  cmd->preparse_callback([this, cmd](std::size_t) {
+    binding_->AddFieldFlags(cmd);
+    for (const auto& f : after_bind_) f();
+  });
 }
 
 void Flags::Resolve() {

@@ -19,12 +19,13 @@ struct Context {
   std::string argv_line;  // the command line as typed, for resolved configs
 };
 
-// Adds `--config FILE` (repeatable) and one `--<section>.<name>` flag (plus aliases) per
-// registry field to `cmd`, each with its comment and default in --help; Resolve() applies the
-// config files, then the flags given. Commands use it through Flags (below).
+// Adds `--config FILE` (repeatable) to `cmd`, and on AddFieldFlags() one `--<section>.<name>`
+// flag (plus aliases) per registry field, each with its comment and default in --help;
+// Resolve() applies the config files, then the flags given. Commands use it through Flags.
 class OptionBinding {
  public:
   OptionBinding(CLI::App* cmd, OptionRegistry* registry);
+  void AddFieldFlags(CLI::App* cmd);
   void Resolve();
   const std::vector<std::string>& config_files() const { return config_files_; }
 
@@ -75,8 +76,13 @@ class Flags {
   void AddCheck(std::function<std::string()> check) { checks_.push_back(std::move(check)); }
   // A short flag name for an existing key: `--states` for `hmm.states`.
   void Alias(std::string_view key, std::string_view alias) { registry.Alias(key, alias); }
-  // Adds --config and one flag per registered field to `cmd`; call after every Add and Alias.
+  // Adds --config to `cmd`, and one flag per registered field when `cmd` is parsed (CLI11 checks
+  // each new flag against every earlier one of its command: binding every command's flags at
+  // start was half of each run's start-up). Call after every Add and Alias.
   void Bind(CLI::App* cmd);
+  // Runs `f` once the field flags exist (before `cmd` parses its arguments), e.g. to make two
+  // of them exclusive.
+  void AfterBind(std::function<void()> f) { after_bind_.push_back(std::move(f)); }
   void Resolve();
 
   OptionRegistry registry;  // every field added, for ResolvedConfig
@@ -84,6 +90,7 @@ class Flags {
  private:
   std::unique_ptr<OptionBinding> binding_;
   std::vector<std::function<std::string()>> checks_;
+  std::vector<std::function<void()>> after_bind_;
 };
 
 template <typename Options>

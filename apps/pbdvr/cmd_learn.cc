@@ -100,7 +100,7 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
     st->Add(st->options);
     st->positions.AddTo(*st);
     st->Bind(cmd);
-    ExcludeThresholdAndCount(cmd);
+    st->AfterBind([cmd] { ExcludeThresholdAndCount(cmd); });
     cmd->callback([st] {
       st->Resolve();
       st->options.ApplySeed();  // after Check(): a seed is never invalid
@@ -145,7 +145,7 @@ void AddCommands_learn(CLI::App& app, Context& ctx) {
     st->Add(st->options);
     st->positions.AddTo(*st);
     st->Bind(cmd);
-    ExcludeThresholdAndCount(cmd);
+    st->AfterBind([cmd] { ExcludeThresholdAndCount(cmd); });
     cmd->callback([st, &ctx] {
       st->Resolve();
       st->options.ApplySeed();  // after Check(): a seed is never invalid
