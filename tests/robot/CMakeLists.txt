@@ -4,6 +4,7 @@ set(_robot_tests
   arm/kinematics_test.cc
   arm/model_test.cc
   arm/urdf_test.cc
+  common/ompl_plugin_test.cc
   gripper/gripper_test.cc
   mobile/floor_map_test.cc
   mobile/mobile_base_test.cc

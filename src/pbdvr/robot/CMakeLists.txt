@@ -1,8 +1,8 @@
 # Robot models (arms, grippers, mobile base), kinematics, IK, planning (OMPL), simulation.
 # One library in sub-folders by what they hold, in this order; a sub-folder includes only the
 # ones before it (mobile and sim do not use each other):
-#   common/   helpers of the model-file readers (model_files) and the seeded OMPL RRT-Connect
-#             (ompl_rrt, used by mobile/ and repair/)
+#   common/   helpers of the model-file readers (model_files) and the interface of the OMPL
+#             plugin (ompl_plugin_api.h, used by mobile/ and repair/)
 #   gripper/  gripper models and finger kinematics
 #   arm/      the arm model (DH JSON, URDF), kinematics and IK, capsules, model info, IK along
 #             a path
@@ -10,7 +10,7 @@
 #   sim/      trajectory and task-program simulation checks
 #   repair/   repair of colliding trajectories (uses sim/)
 set(_robot_sources
-  common/model_files.cc common/ompl_rrt.cc
+  common/model_files.cc
   gripper/gripper.cc
   arm/capsules.cc arm/ik_trajectory.cc arm/kinematics.cc arm/model.cc arm/model_info.cc
   arm/urdf.cc
@@ -20,6 +20,11 @@ set(_robot_sources
   repair/repair.cc repair/repair_io.cc)
 pbdvr_add_library(robot SOURCES ${_robot_sources}
   DEPS pbdvr_core pbdvr_scene pbdvr_nurbs pbdvr_task pbdvr_traj)
-# OMPL, urdfdom and FCL stay private: none of their types appears in a public header.
-target_link_libraries(pbdvr_robot PRIVATE pbdvr::ompl pbdvr::urdfdom)
+# OMPL (with ODE, Boost serialization and filesystem, libccd) loads only in processes that
+# plan: the plugin libpbdvr_ompl.so (pbdvr/core/plugin.h; the seeded RRT-Connect plans of
+# repair/ and mobile/, common/ompl_rrt.h) alone links it.
+pbdvr_add_plugin(ompl FOR robot SOURCES common/ompl_plugin.cc common/ompl_rrt.cc
+  LIBS pbdvr::ompl)
+# urdfdom stays private: none of its types appears in a public header.
+target_link_libraries(pbdvr_robot PRIVATE pbdvr::urdfdom)
 target_compile_definitions(pbdvr_robot PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,10 +1,11 @@
 #pragma once
-// The one way robot/ plans with OMPL (included by robot .cc files only: OMPL stays out of the
-// public headers). RRT-Connect with its own locally seeded generator, a linear nearest-neighbour
-// structure (GNAT draws random pivots from its own RNG) and a stop after a number of
-// iterations, never a time limit: the same request gives the same path on an idle or a loaded
-// machine, whatever was planned before in the process. OMPL's global seed can be set only
-// once per process, so callers give each plan its own seeded state sampler too.
+// The one way robot/ plans with OMPL, compiled into libpbdvr_ompl.so only (common/
+// ompl_plugin.cc; the rest of robot/ plans through common/ompl_plugin_api.h and never includes
+// OMPL). RRT-Connect with its own locally seeded generator, a linear nearest-neighbour structure
+// (GNAT draws random pivots from its own RNG) and a stop after a number of iterations, never a
+// time limit: the same request gives the same path on an idle or a loaded machine, whatever was
+// planned before in the process. OMPL's global seed can be set only once per process, so
+// callers give each plan its own seeded state sampler too.
 
 #include <cstdint>
 

@@ -1,11 +1,12 @@
 #pragma once
 // Non-holonomic replanning of one colliding section of a base path with OMPL: a Reeds-Shepp
-// state space and RRT-Connect. OMPL stays inside robot's .cc files (common/ompl_rrt.h). (Why not
-// Dubins: see MobilePlanOptions::state_space.)
+// state space and RRT-Connect. OMPL runs in the plugin libpbdvr_ompl.so (common/
+// ompl_plugin_api.h), loaded on the first replanning. (Why not Dubins: see
+// MobilePlanOptions::state_space.)
 //
 // Determinism: every plan gets its own state sampler whose RNG is seeded locally from
-// `random_seed`, the planner is internal::SolveRrtConnect (ompl_rrt.h: seeded, linear nearest
-// neighbours, bounded by iterations, never by a timer) and the path is shortened by a
+// `random_seed`, the planner is internal::SolveRrtConnect (common/ompl_rrt.h: seeded, linear
+// nearest neighbours, bounded by iterations, never by a timer) and the path is shortened by a
 // deterministic shortcut instead of OMPL's random simplifier. When the direct motion is free it
 // is taken without planning.
 // Same request, same path, whatever was planned before in the process.

@@ -1,51 +1,26 @@
 #include "pbdvr/robot/repair/repair.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
 #include <fmt/format.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ScopedState.h>
-#include <ompl/base/SpaceInformation.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/PathSimplifier.h>
-#include <ompl/util/Console.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/plugin.h"
 #include "pbdvr/nurbs/curve_io.h"
 #include "pbdvr/nurbs/curve_split.h"
 #include "pbdvr/nurbs/fit.h"
-#include "pbdvr/robot/common/ompl_rrt.h"
+#include "pbdvr/robot/common/ompl_plugin_api.h"
 #include "pbdvr/scene/geometry.h"
 #include "pbdvr/scene/scene.h"
 
 namespace pbdvr::robot {
 namespace {
-
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
-
-// OMPL's uniform sampler with its own seeded generator (one per plan: deterministic).
-class SeededSampler : public ob::RealVectorStateSampler {
- public:
-  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
-      : ob::RealVectorStateSampler(space) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-// OMPL's path simplifier (random partial shortcuts) with its own seeded generator.
-class SeededSimplifier : public og::PathSimplifier {
- public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
-      : og::PathSimplifier(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
 
 // The checks shared by detection, planning and verification.
 class Checker {
@@ -183,50 +158,33 @@ std::vector<Eigen::Vector3d> Resample(const std::vector<Eigen::Vector3d>& path, 
   return out;
 }
 
-// RRT-Connect from a to b in the box; empty when no exact solution was found.
+// RRT-Connect from a to b in the box and OMPL's seeded simplifier (libpbdvr_ompl.so); empty
+// when no exact solution was found.
 std::vector<Eigen::Vector3d> Plan(const RepairOptions& options, const Checker& check,
                                   const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                   const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                                   const Eigen::VectorXd& seed, double margin, uint64_t seed_u64) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
-  ob::RealVectorBounds bounds(3);
+  OmplBoxPlanRequest request;
   for (int i = 0; i < 3; ++i) {
-    bounds.setLow(static_cast<unsigned>(i), lo[i]);
-    bounds.setHigh(static_cast<unsigned>(i), hi[i]);
+    request.lo[static_cast<size_t>(i)] = lo[i];
+    request.hi[static_cast<size_t>(i)] = hi[i];
+    request.start[static_cast<size_t>(i)] = a[i];
+    request.goal[static_cast<size_t>(i)] = b[i];
   }
-  space->setBounds(bounds);
+  request.check_step_m = options.check_step_m;
+  request.max_iterations = options.max_planner_iterations;
   const auto seed32 = static_cast<std::uint_fast32_t>(seed_u64 ^ (seed_u64 >> 32)) | 1u;
-  space->setStateSamplerAllocator([seed32](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-    return std::make_shared<SeededSampler>(s, seed32);
-  });
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&](const ob::State* s) {
-    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    return check.PlanValid(Eigen::Vector3d(v->values[0], v->values[1], v->values[2]), seed, margin);
-  });
-  si->setStateValidityCheckingResolution(options.check_step_m / space->getMaximumExtent());
-  si->setup();
-  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
-  for (int i = 0; i < 3; ++i) {
-    start[static_cast<unsigned>(i)] = a[i];
-    goal[static_cast<unsigned>(i)] = b[i];
-  }
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(start, goal, 1e-9);
-  const ob::PlannerStatus status =
-      internal::SolveRrtConnect(si, pdef, seed32 + 1, options.max_planner_iterations);
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) return {};
-  og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
-  // Partial shortcuts between random points of the path (a fixed number of attempts).
-  SeededSimplifier simplifier(si, seed32 + 2);
-  simplifier.shortcutPath(solution, 200, 50);
-  simplifier.reduceVertices(solution, 200, 50);
+  request.sampler_seed = seed32;
+  request.planner_seed = seed32 + 1;
+  request.simplifier_seed = seed32 + 2;
+  request.is_valid = [&](const std::array<double, 3>& p) {
+    return check.PlanValid(Eigen::Vector3d(p[0], p[1], p[2]), seed, margin);
+  };
+  const OmplBoxPlanResult planned = Plugin<OmplApi>().plan_box(request);
+  if (!planned.error.empty()) Fail("repair: planning (OMPL): {}", planned.error);
+  if (!planned.solved) return {};
   std::vector<Eigen::Vector3d> path;
-  for (const ob::State* s : solution.getStates()) {
-    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    path.emplace_back(v->values[0], v->values[1], v->values[2]);
-  }
+  for (const std::array<double, 3>& p : planned.path) path.emplace_back(p[0], p[1], p[2]);
   path.front() = a;
   path.back() = b;
   return path;
