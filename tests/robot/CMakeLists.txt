@@ -3,6 +3,7 @@ set(_robot_tests
   arm/ik_test.cc
   arm/kinematics_test.cc
   arm/model_test.cc
+  arm/urdf_plugin_test.cc
   arm/urdf_test.cc
   common/ompl_plugin_test.cc
   gripper/gripper_test.cc

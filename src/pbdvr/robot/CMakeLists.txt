@@ -20,11 +20,12 @@ set(_robot_sources
   repair/repair.cc repair/repair_io.cc)
 pbdvr_add_library(robot SOURCES ${_robot_sources}
   DEPS pbdvr_core pbdvr_scene pbdvr_nurbs pbdvr_task pbdvr_traj)
-# OMPL (with ODE, Boost serialization and filesystem, libccd) loads only in processes that
-# plan: the plugin libpbdvr_ompl.so (pbdvr/core/plugin.h; the seeded RRT-Connect plans of
-# repair/ and mobile/, common/ompl_rrt.h) alone links it.
+# OMPL (with ODE, Boost serialization and filesystem, libccd) and urdfdom (with TinyXML and
+# console_bridge) load only in processes that plan or read a URDF file: plugins
+# (pbdvr/core/plugin.h) that alone link them. pbdvr_robot links neither.
+#   libpbdvr_ompl.so  the seeded RRT-Connect plans of repair/ and mobile/ (common/ompl_rrt.h)
+#   libpbdvr_urdf.so  urdf::parseURDF into a plain tree for arm/urdf.cc
 pbdvr_add_plugin(ompl FOR robot SOURCES common/ompl_plugin.cc common/ompl_rrt.cc
   LIBS pbdvr::ompl)
-# urdfdom stays private: none of its types appears in a public header.
-target_link_libraries(pbdvr_robot PRIVATE pbdvr::urdfdom)
+pbdvr_add_plugin(urdf FOR robot SOURCES arm/urdf_plugin.cc LIBS pbdvr::urdfdom)
 target_compile_definitions(pbdvr_robot PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,39 +4,21 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <sstream>
-
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
+#include <vector>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/options.h"
+#include "pbdvr/core/plugin.h"
+#include "pbdvr/robot/arm/urdf_plugin_api.h"
 
 namespace pbdvr::robot {
 namespace {
 
-// urdfdom reports parse errors through console_bridge (to stderr, several lines); capture them
-// so that the user sees one line, ours, naming the file.
-class CaptureHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) {
-      first_error = text;
-    }
-  }
-  std::string first_error;
-};
-
-std::mutex& ParserMutex() {
-  static std::mutex m;
-  return m;
-}
-
-Eigen::Isometry3d ToEigen(const urdf::Pose& p) {
+Eigen::Isometry3d ToEigen(const UrdfPose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  t.translation() = Eigen::Vector3d(p.xyz[0], p.xyz[1], p.xyz[2]);
+  Eigen::Quaterniond q(p.wxyz[0], p.wxyz[1], p.wxyz[2], p.wxyz[3]);
   t.linear() = q.normalized().toRotationMatrix();
   return t;
 }
@@ -47,20 +29,13 @@ std::string OneLine(std::string s) {
   return s;
 }
 
-double CollisionRadius(const urdf::Link& link, double fallback) {
+double CollisionRadius(const UrdfLinkNode& link, double fallback) {
   double r = -1;
-  std::vector<urdf::CollisionSharedPtr> all = link.collision_array;
-  if (all.empty() && link.collision) all.push_back(link.collision);
-  for (const auto& c : all) {
-    if (!c || !c->geometry) continue;
-    const urdf::Geometry& g = *c->geometry;
-    if (g.type == urdf::Geometry::CYLINDER) {
-      r = std::max(r, static_cast<const urdf::Cylinder&>(g).radius);
-    } else if (g.type == urdf::Geometry::SPHERE) {
-      r = std::max(r, static_cast<const urdf::Sphere&>(g).radius);
-    } else if (g.type == urdf::Geometry::BOX) {
-      const urdf::Vector3& d = static_cast<const urdf::Box&>(g).dim;
-      double dims[3] = {d.x, d.y, d.z};
+  for (const UrdfGeometry& g : link.collisions) {
+    if (g.kind == UrdfGeometry::kCylinder || g.kind == UrdfGeometry::kSphere) {
+      r = std::max(r, g.radius_m);
+    } else if (g.kind == UrdfGeometry::kBox) {
+      double dims[3] = {g.box_size_m[0], g.box_size_m[1], g.box_size_m[2]};
       std::sort(dims, dims + 3);
       r = std::max(r, 0.5 * dims[1]);
     }
@@ -68,51 +43,44 @@ double CollisionRadius(const urdf::Link& link, double fallback) {
   return r >= 0 ? r : fallback;
 }
 
-// The URDF model of `xml`; urdfdom's first error (one line, naming `source`) otherwise.
-urdf::ModelInterfaceSharedPtr ParseUrdfXml(const std::string& xml, const std::string& source) {
-  urdf::ModelInterfaceSharedPtr urdf;
-  std::string parse_error;
-  {
-    std::lock_guard<std::mutex> lock(ParserMutex());
-    CaptureHandler capture;
-    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-    console_bridge::useOutputHandler(&capture);
-    try {
-      urdf = urdf::parseURDF(xml);
-    } catch (const std::exception& e) {
-      capture.first_error = e.what();
-      urdf.reset();
-    }
-    console_bridge::useOutputHandler(previous);
-    parse_error = capture.first_error;
-  }
-  if (!urdf) {
-    Fail("{}: not a valid URDF{}", source, parse_error.empty() ? "" : ": " + OneLine(parse_error));
+// The URDF tree of `xml` (urdfdom, in libpbdvr_urdf.so); its first error (one line, naming
+// `source`) otherwise.
+UrdfTree ParseUrdfXml(const std::string& xml, const std::string& source) {
+  UrdfTree urdf = Plugin<UrdfApi>().parse(xml);
+  if (!urdf.ok) {
+    Fail("{}: not a valid URDF{}", source, urdf.error.empty() ? "" : ": " + OneLine(urdf.error));
   }
   return urdf;
 }
 
+// The index of the link named `name`, or -1.
+int FindLink(const UrdfTree& urdf, const std::string& name) {
+  for (size_t i = 0; i < urdf.links.size(); ++i) {
+    if (urdf.links[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 // The link named `tip_name`, or the only leaf link when the name is empty.
-urdf::LinkConstSharedPtr FindTip(const urdf::ModelInterface& urdf,
-                                 const urdf::LinkConstSharedPtr& root, const std::string& tip_name,
-                                 const std::string& source) {
-  urdf::LinkConstSharedPtr tip;
+int FindTip(const UrdfTree& urdf, int root, const std::string& tip_name,
+            const std::string& source) {
+  int tip = -1;
   if (!tip_name.empty()) {
-    tip = urdf.getLink(tip_name);
-    if (!tip) Fail("{}: unknown tip link '{}'", source, tip_name);
+    tip = FindLink(urdf, tip_name);
+    if (tip < 0) Fail("{}: unknown tip link '{}'", source, tip_name);
     return tip;
   }
-  std::vector<urdf::LinkSharedPtr> links;
-  urdf.getLinks(links);
   std::vector<std::string> leaves;
-  for (const auto& l : links) {
-    if (l->child_links.empty() && l != root) {
-      leaves.push_back(l->name);
-      tip = l;
+  for (size_t i = 0; i < urdf.links.size(); ++i) {
+    if (urdf.links[i].child_links == 0 && static_cast<int>(i) != root) {
+      leaves.push_back(urdf.links[i].name);
+      tip = static_cast<int>(i);
     }
   }
-  if (leaves.empty())
-    Fail("{}: URDF has no chain (the root link '{}' has no child)", source, root->name);
+  if (leaves.empty()) {
+    Fail("{}: URDF has no chain (the root link '{}' has no child)", source,
+         urdf.links[static_cast<size_t>(root)].name);
+  }
   if (leaves.size() > 1) {
     std::sort(leaves.begin(), leaves.end());
     std::string names;
@@ -124,13 +92,14 @@ urdf::LinkConstSharedPtr FindTip(const urdf::ModelInterface& urdf,
 }
 
 // The joints from root to tip (walked tip -> root, then reversed).
-std::vector<urdf::JointConstSharedPtr> ChainToTip(const urdf::LinkConstSharedPtr& root,
-                                                  const urdf::LinkConstSharedPtr& tip,
-                                                  const std::string& source) {
-  std::vector<urdf::JointConstSharedPtr> chain;
-  for (urdf::LinkConstSharedPtr l = tip; l && l != root; l = l->getParent()) {
-    if (!l->parent_joint) Fail("{}: link '{}' has no parent joint", source, l->name);
-    chain.push_back(l->parent_joint);
+std::vector<const UrdfJointNode*> ChainToTip(const UrdfTree& urdf, int root, int tip,
+                                             const std::string& source) {
+  std::vector<const UrdfJointNode*> chain;
+  for (int l = tip; l >= 0 && l != root;) {
+    const UrdfLinkNode& link = urdf.links[static_cast<size_t>(l)];
+    if (link.parent_joint < 0) Fail("{}: link '{}' has no parent joint", source, link.name);
+    chain.push_back(&urdf.joints[static_cast<size_t>(link.parent_joint)]);
+    l = link.parent_link;
   }
   std::reverse(chain.begin(), chain.end());
   return chain;
@@ -138,37 +107,38 @@ std::vector<urdf::JointConstSharedPtr> ChainToTip(const urdf::LinkConstSharedPtr
 
 // A moving URDF joint's axis, limits, speed limit and child link radius (the caller sets its
 // parent_from_origin).
-Joint MovingJoint(const urdf::ModelInterface& urdf, const urdf::Joint& uj,
-                  const UrdfOptions& options, const std::string& where) {
-  if (uj.type != urdf::Joint::REVOLUTE && uj.type != urdf::Joint::CONTINUOUS &&
-      uj.type != urdf::Joint::PRISMATIC) {
+Joint MovingJoint(const UrdfTree& urdf, const UrdfJointNode& uj, const UrdfOptions& options,
+                  const std::string& where) {
+  if (uj.type != UrdfJointNode::kRevolute && uj.type != UrdfJointNode::kContinuous &&
+      uj.type != UrdfJointNode::kPrismatic) {
     Fail("{}: only revolute, continuous, prismatic and fixed joints form a serial arm", where);
   }
   Joint j;
   j.name = uj.name;
-  j.prismatic = uj.type == urdf::Joint::PRISMATIC;
-  j.axis = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
+  j.prismatic = uj.type == UrdfJointNode::kPrismatic;
+  j.axis = Eigen::Vector3d(uj.axis[0], uj.axis[1], uj.axis[2]);
   if (!j.axis.allFinite() || j.axis.norm() < 1e-9)
     Fail("{}: axis must be a non-zero vector", where);
   j.axis.normalize();
-  if (uj.type == urdf::Joint::CONTINUOUS) {
+  if (uj.type == UrdfJointNode::kContinuous) {
     j.lower = -M_PI;  // one turn either way: enough for IK, and Home() stays at 0
     j.upper = M_PI;
   } else {
-    if (!uj.limits) Fail("{}: missing <limit>", where);
-    j.lower = uj.limits->lower;
-    j.upper = uj.limits->upper;
+    if (!uj.has_limits) Fail("{}: missing <limit>", where);
+    j.lower = uj.lower;
+    j.upper = uj.upper;
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower < j.upper)) {
       Fail("{}: <limit> lower must be below upper", where);
     }
   }
   j.max_velocity = options.default_max_velocity;
-  if (uj.limits && uj.limits->velocity > 0 && std::isfinite(uj.limits->velocity)) {
-    j.max_velocity = uj.limits->velocity;
+  if (uj.has_limits && uj.velocity > 0 && std::isfinite(uj.velocity)) {
+    j.max_velocity = uj.velocity;
   }
-  const urdf::LinkConstSharedPtr child = urdf.getLink(uj.child_link_name);
-  j.link_radius_m = child ? CollisionRadius(*child, options.default_link_radius_m)
-                          : options.default_link_radius_m;
+  const int child = FindLink(urdf, uj.child_link);
+  j.link_radius_m = child >= 0 ? CollisionRadius(urdf.links[static_cast<size_t>(child)],
+                                                 options.default_link_radius_m)
+                               : options.default_link_radius_m;
   return j;
 }
 
@@ -191,25 +161,24 @@ void UrdfOptions::Describe(OptionRegistry& r, std::string_view s) {
 RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
                           const UrdfOptions& options) {
   if (const std::string e = options.Check(); !e.empty()) Fail("{}: {}", source, e);
-  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdfXml(xml, source);
-  const urdf::LinkConstSharedPtr root = urdf->getRoot();
-  if (!root) Fail("{}: URDF has no root link", source);
-  const urdf::LinkConstSharedPtr tip = FindTip(*urdf, root, options.tip, source);
-  const std::vector<urdf::JointConstSharedPtr> chain = ChainToTip(root, tip, source);
+  const UrdfTree urdf = ParseUrdfXml(xml, source);
+  const int root = urdf.root_link;
+  if (root < 0) Fail("{}: URDF has no root link", source);
+  const int tip = FindTip(urdf, root, options.tip, source);
+  const std::vector<const UrdfJointNode*> chain = ChainToTip(urdf, root, tip, source);
 
   RobotModel m;
-  m.name =
-      urdf->getName().empty() ? std::filesystem::path(source).stem().string() : urdf->getName();
+  m.name = urdf.name.empty() ? std::filesystem::path(source).stem().string() : urdf.name;
   m.source = source;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed joints not yet folded
-  for (const auto& uj : chain) {
+  for (const UrdfJointNode* uj : chain) {
     const std::string where = fmt::format("{}: joint '{}'", source, uj->name);
-    const Eigen::Isometry3d origin = ToEigen(uj->parent_to_joint_origin_transform);
-    if (uj->type == urdf::Joint::FIXED) {
+    const Eigen::Isometry3d origin = ToEigen(uj->parent_from_joint);
+    if (uj->type == UrdfJointNode::kFixed) {
       pending = pending * origin;
       continue;
     }
-    Joint j = MovingJoint(*urdf, *uj, options, where);
+    Joint j = MovingJoint(urdf, *uj, options, where);
     if (m.joints.empty()) {
       m.base_from_link0 = pending;
       j.parent_from_origin = origin;
@@ -220,8 +189,8 @@ RobotModel ParseUrdfRobot(const std::string& xml, const std::string& source,
     m.joints.push_back(j);
   }
   if (m.joints.empty()) {
-    Fail("{}: no moving joint between root link '{}' and tip link '{}'", source, root->name,
-         tip->name);
+    Fail("{}: no moving joint between root link '{}' and tip link '{}'", source,
+         urdf.links[static_cast<size_t>(root)].name, urdf.links[static_cast<size_t>(tip)].name);
   }
   m.joints.back().origin_from_child = pending;
   return m;

@@ -1,6 +1,7 @@
 #pragma once
-// A serial arm from a URDF file, read with Debian's urdfdom: the chain of joints from the root
-// link to the tip link (the only leaf, or UrdfOptions::tip). Each revolute, continuous or
+// A serial arm from a URDF file, read with Debian's urdfdom (in the plugin libpbdvr_urdf.so,
+// arm/urdf_plugin_api.h, loaded on the first URDF): the chain of joints from the root link to
+// the tip link (the only leaf, or UrdfOptions::tip). Each revolute, continuous or
 // prismatic joint becomes a model.h Joint with its <origin> as parent_from_origin and its
 // <axis>; fixed joints are folded into their neighbours (before the first moving joint into
 // base_from_link0, after the last into its origin_from_child). Limits and velocities come from
