@@ -65,18 +65,26 @@ void Transpose(const RowMatrix& centers, std::vector<double>* ct) {
   }
 }
 
+// sums[label i] += row i of x (n x dim, row-major), in point order: each coordinate's sum is
+// its own sequence of additions, so any vector width gives the same bits.
+__attribute__((target_clones("default", "avx2", "avx512f"))) void AccumulateRows(
+    const double* x, Eigen::Index n, Eigen::Index dim, const int* labels, double* sums,
+    int* counts) {
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int l = labels[i];
+    double* sum = sums + l * dim;
+    const double* xi = x + i * dim;
+    for (Eigen::Index c = 0; c < dim; ++c) sum[c] += xi[c];
+    ++counts[l];
+  }
+}
+
 // Means of the points of each label; a centre without points keeps its previous place.
 RowMatrix Means(const RowMatrix& x, const std::vector<int>& labels, const RowMatrix& previous) {
   const Eigen::Index dim = x.cols();
   RowMatrix sums = RowMatrix::Zero(previous.rows(), dim);
   std::vector<int> counts(static_cast<size_t>(previous.rows()), 0);
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    const int l = labels[static_cast<size_t>(i)];
-    double* sum = sums.data() + l * dim;
-    const double* xi = x.data() + i * dim;
-    for (Eigen::Index c = 0; c < dim; ++c) sum[c] += xi[c];
-    ++counts[static_cast<size_t>(l)];
-  }
+  AccumulateRows(x.data(), x.rows(), dim, labels.data(), sums.data(), counts.data());
   for (Eigen::Index j = 0; j < sums.rows(); ++j) {
     const int count = counts[static_cast<size_t>(j)];
     if (count > 0) {
@@ -278,15 +286,20 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
     // point's bounds and label are its own): the bounds alone; the exact distance to the own
     // centre of the points they do not settle (a loop without branches, whose independent
     // sums overlap); the full scan of the points still unsettled.
-    pending.clear();
+    // Without a branch per point (which of them stay pending is not predictable): every
+    // index is written, the count advances past the unsettled ones only.
+    pending.resize(static_cast<size_t>(n));
+    size_t unsettled = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const size_t si = static_cast<size_t>(i);
       const int a = labels[si];
       upper[si] += move[static_cast<size_t>(a)];
       lower[si] -= a == far ? second_move : max_move;
       bound[si] = std::max(half[static_cast<size_t>(a)], lower[si]);
-      if (!ProvablyNearest(upper[si], bound[si])) pending.push_back(i);
+      pending[unsettled] = i;
+      unsettled += !ProvablyNearest(upper[si], bound[si]);
     }
+    pending.resize(unsettled);
     for (const Eigen::Index i : pending) {
       upper[static_cast<size_t>(i)] = std::sqrt(SquaredDistance(
           x.row(i).data(), centers.row(labels[static_cast<size_t>(i)]).data(), dim));
