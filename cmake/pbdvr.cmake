@@ -104,7 +104,10 @@ function(pbdvr_add_bench name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main)
-  target_compile_definitions(${name} PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # PBDVR_BINARY: the program, for benchmarks of whole commands (cli_bench.cc).
+  target_compile_definitions(${name} PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             PBDVR_BINARY="$<TARGET_FILE:pbdvr>")
+  add_dependencies(${name} pbdvr)
   # The header-only builders of tests/testing (the bench and test set-ups are the same).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

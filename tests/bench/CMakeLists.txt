@@ -2,6 +2,7 @@
 # speed is measured, not asserted.
 set(_benches
   capture_bench.cc
+  cli_bench.cc
   cluster_bench.cc
   guidance_bench.cc
   learn_bench.cc
