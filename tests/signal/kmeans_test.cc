@@ -120,6 +120,27 @@ TEST(KMeans, ExactTiesAreDecidedLikeThePlainLoop) {
   for (uint64_t seed : {1u, 2u, 3u, 4u}) ExpectSameAsPlain(x, 6, seed, 100);
 }
 
+TEST(KMeans, AnnulusScansEqualThePlainLoopWhenNormsTieOrSpread) {
+  // Points on the circle of radius 5 with integer coordinates (and their multiples by 2):
+  // centres among them share norms exactly, so a scan's run of centres by norm holds many
+  // equal norms, and points tie between centres of one norm.
+  const int circle[12][2] = {{5, 0},  {4, 3},   {3, 4},   {0, 5},  {-3, 4}, {-4, 3},
+                             {-5, 0}, {-4, -3}, {-3, -4}, {0, -5}, {3, -4}, {4, -3}};
+  Rng rng(6);
+  Eigen::MatrixXd ring(480, 2);
+  for (int i = 0; i < 480; ++i) {
+    const int* p = circle[rng.UniformInt(0, 11)];
+    const double scale = rng.UniformInt(0, 1) == 0 ? 1.0 : 2.0;
+    ring(i, 0) = scale * p[0];
+    ring(i, 1) = scale * p[1];
+  }
+  for (uint64_t seed : {1u, 2u, 3u}) ExpectSameAsPlain(ring, 10, seed, 100);
+  // Blobs far apart in norm (the run is a few centres) and one blob around the origin.
+  Eigen::MatrixXd spread = Blobs(1200, 8, 16, 0.8, 5);
+  for (int i = 0; i < spread.rows(); i += 3) spread.row(i) *= 0.05 * (i % 7);
+  ExpectSameAsPlain(spread, 24, 11, 100);
+}
+
 TEST(KMeans, DistanceKernelsAgreeBitForBit) {
   const Eigen::MatrixXd x = Blobs(50, 13, 3, 1.0, 5);
   const Eigen::MatrixXd c = Blobs(11, 13, 3, 1.0, 6);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/random.h"
@@ -107,8 +108,12 @@ double SquaredDistance(const double* a, const double* b, int dim) {
   return sum;
 }
 
+namespace {
+
+// DistancesToCenters for `k` centres of a column-by-column table whose columns are `stride`
+// apart: ct[c * stride + j] (a run of centres out of a longer table).
 __attribute__((target_clones("default", "avx2", "avx512f") PBDVR_KMEANS_NO_CONTRACT)) void
-DistancesToCenters(const double* x, const double* ct, int k, int dim, double* out) {
+DistancesToRun(const double* x, const double* ct, int k, ptrdiff_t stride, int dim, double* out) {
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #endif
@@ -119,7 +124,7 @@ DistancesToCenters(const double* x, const double* ct, int k, int dim, double* ou
     V8d acc = {};
     for (int c = 0; c < dim; ++c) {
       V8d row;
-      std::memcpy(&row, ct + static_cast<ptrdiff_t>(c) * k + j, sizeof row);
+      std::memcpy(&row, ct + c * stride + j, sizeof row);
       const V8d diff = x[c] - row;
       acc += diff * diff;
     }
@@ -128,11 +133,17 @@ DistancesToCenters(const double* x, const double* ct, int k, int dim, double* ou
   for (; j < k; ++j) {
     double sum = 0.0;
     for (int c = 0; c < dim; ++c) {
-      const double diff = x[c] - ct[static_cast<ptrdiff_t>(c) * k + j];
+      const double diff = x[c] - ct[c * stride + j];
       sum += diff * diff;
     }
     out[j] = sum;
   }
+}
+
+}  // namespace
+
+void DistancesToCenters(const double* x, const double* ct, int k, int dim, double* out) {
+  DistancesToRun(x, ct, k, k, dim, out);
 }
 
 __attribute__((target_clones("default", "avx2", "avx512f"))) int ArgMin(const double* values, int k,
@@ -203,6 +214,82 @@ std::vector<double> HalfSeparations(const RowMatrix& c, const std::vector<double
   return s;
 }
 
+// The centres sorted by norm, for Drake and Hamerly's annulus ("Accelerated k-means with
+// adaptive distance bounds", 2012): a centre within distance r of x has a norm within r of
+// |x|, so a scan that must find the two nearest centres, both known to be within r, compares x
+// with that run of centres only. The run's distances are the kernel's, the same bits as a
+// full scan, and ties go to the lower centre index as in ArgMin: the result is the full scan's.
+class NormOrder {
+ public:
+  struct Nearest {
+    int best = -1, second = -1;  // centre indices (second -1: there is no other centre)
+    double best_d2 = kInf, second_d2 = kInf;
+  };
+
+  void Build(const RowMatrix& centers) {
+    k_ = static_cast<int>(centers.rows());
+    dim_ = static_cast<int>(centers.cols());
+    std::vector<double> norm(static_cast<size_t>(k_));
+    for (int j = 0; j < k_; ++j) norm[static_cast<size_t>(j)] = centers.row(j).norm();
+    order_.resize(static_cast<size_t>(k_));
+    std::iota(order_.begin(), order_.end(), 0);
+    std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+      return norm[static_cast<size_t>(a)] != norm[static_cast<size_t>(b)]
+                 ? norm[static_cast<size_t>(a)] < norm[static_cast<size_t>(b)]
+                 : a < b;
+    });
+    sorted_norm_.resize(static_cast<size_t>(k_));
+    table_.resize(static_cast<size_t>(k_) * static_cast<size_t>(dim_));
+    for (int p = 0; p < k_; ++p) {
+      const int j = order_[static_cast<size_t>(p)];
+      sorted_norm_[static_cast<size_t>(p)] = norm[static_cast<size_t>(j)];
+      for (int c = 0; c < dim_; ++c) table_[static_cast<size_t>(c * k_ + p)] = centers(j, c);
+    }
+    distances_.resize(static_cast<size_t>(k_));
+  }
+
+  // The two nearest centres of x (norm x_norm) among those whose norm is within r of it
+  // (r = infinity: all), widened far beyond rounding.
+  Nearest Scan(const double* x, double x_norm, double r) {
+    int lo = 0, hi = k_;
+    if (std::isfinite(r)) {
+      const double reach = r + 1e-9 * (r + x_norm);
+      lo = static_cast<int>(
+          std::lower_bound(sorted_norm_.begin(), sorted_norm_.end(), x_norm - reach) -
+          sorted_norm_.begin());
+      hi = static_cast<int>(
+          std::upper_bound(sorted_norm_.begin(), sorted_norm_.end(), x_norm + reach) -
+          sorted_norm_.begin());
+    }
+    DistancesToRun(x, table_.data() + lo, hi - lo, k_, dim_, distances_.data());
+    Nearest n;
+    for (int p = lo; p < hi; ++p) {
+      const double v = distances_[static_cast<size_t>(p - lo)];
+      const int j = order_[static_cast<size_t>(p)];
+      if (n.best < 0 || v < n.best_d2 || (v == n.best_d2 && j < n.best)) {
+        n.second_d2 = n.best_d2;
+        n.second = n.best;
+        n.best_d2 = v;
+        n.best = j;
+      } else if (v < n.second_d2 || n.second < 0) {
+        n.second_d2 = v;
+        n.second = j;
+      }
+    }
+    // Never empty when r holds the two nearest (it holds the point's own centre); should
+    // rounding ever prove that wrong, the whole table decides.
+    if (n.best < 0 && std::isfinite(r)) return Scan(x, x_norm, kInf);
+    return n;
+  }
+
+ private:
+  int k_ = 0, dim_ = 0;
+  std::vector<int> order_;           // centre index at each sorted position
+  std::vector<double> sorted_norm_;  // their norms, increasing
+  std::vector<double> table_;        // their coordinates column by column (c * k + position)
+  std::vector<double> distances_;
+};
+
 }  // namespace
 
 Eigen::MatrixXd KMeansPlusPlus(const Eigen::Ref<const Eigen::MatrixXd>& points, int k,
@@ -243,22 +330,28 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
   const int k = static_cast<int>(initial.rows()), dim = static_cast<int>(x.cols());
   if (k < 1 || initial.cols() != dim) Fail("k-means: {} initial centres of dim {}", k, dim);
   RowMatrix centers = initial;
-  std::vector<double> ct, dist(static_cast<size_t>(k));
+  std::vector<double> ct;
   std::vector<int> labels(static_cast<size_t>(n));
   std::vector<double> upper(static_cast<size_t>(n)), lower(static_cast<size_t>(n)),
       bound(static_cast<size_t>(n));
-  std::vector<Eigen::Index> pending;  // points whose bounds do not settle them
-  // Full comparison of point i with every centre; returns its new label.
-  auto scan = [&](Eigen::Index i) {
-    DistancesToCenters(x.row(i).data(), ct.data(), k, dim, dist.data());
-    double second = kInf;
-    const int best = ArgMin(dist.data(), k, &second);
-    upper[static_cast<size_t>(i)] = std::sqrt(dist[static_cast<size_t>(best)]);
-    lower[static_cast<size_t>(i)] = std::sqrt(second);
-    return best;
+  std::vector<Eigen::Index> pending;                   // points whose bounds do not settle them
+  std::vector<int> second_of(static_cast<size_t>(n));  // second nearest centre at the last scan
+  std::vector<double> x_norm(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) x_norm[static_cast<size_t>(i)] = x.row(i).norm();
+  NormOrder by_norm;
+  // Comparison of point i with the centres within r of it (every centre for r = infinity),
+  // which must hold its two nearest; returns its new label.
+  auto scan = [&](Eigen::Index i, double r) {
+    const size_t si = static_cast<size_t>(i);
+    const NormOrder::Nearest near = by_norm.Scan(x.row(i).data(), x_norm[si], r);
+    upper[si] = std::sqrt(near.best_d2);
+    lower[si] = std::sqrt(near.second_d2);
+    second_of[si] = near.second;
+    return near.best;
   };
   Transpose(centers, &ct);
-  for (Eigen::Index i = 0; i < n; ++i) labels[static_cast<size_t>(i)] = scan(i);
+  by_norm.Build(centers);
+  for (Eigen::Index i = 0; i < n; ++i) labels[static_cast<size_t>(i)] = scan(i, kInf);
   LloydResult result;
   for (int it = 1; it <= max_iterations; ++it) {
     const RowMatrix next = Means(x, labels, centers);
@@ -281,6 +374,7 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
     }
     centers = next;
     Transpose(centers, &ct);
+    by_norm.Build(centers);
     const std::vector<double> half = HalfSeparations(centers, ct);
     // Three passes over the points, each point's steps in the same order as one loop (every
     // point's bounds and label are its own): the bounds alone; the exact distance to the own
@@ -308,7 +402,14 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
     for (const Eigen::Index i : pending) {
       const size_t si = static_cast<size_t>(i);
       if (ProvablyNearest(upper[si], bound[si])) continue;
-      const int b = scan(i);
+      // Its centre (at upper, exact now) and the second nearest of its last scan bound the
+      // distance of its two nearest centres.
+      const int s = second_of[si];
+      const double r =
+          s < 0 ? kInf
+                : std::max(upper[si],
+                           std::sqrt(SquaredDistance(x.row(i).data(), centers.row(s).data(), dim)));
+      const int b = scan(i, r);
       if (b != labels[si]) {
         labels[si] = b;
         ++changed;
