@@ -4,7 +4,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +55,30 @@ TEST(Plugins, ClusterRunsWithoutThemLearnStopsWithOneLine) {
   const RunResult learn = RunPbdvr({"learn", demos, "-o", dir.Path("learned")});
   ExpectOneLineError(learn, 1, "cannot load the opencv plugin (libpbdvr_opencv.so)");
   EXPECT_NE(learn.err.find(empty.dir()), std::string::npos) << learn.err;
+  EXPECT_FALSE(Exists(dir.Path("learned")));
+}
+
+// The plugins are looked up beside the program's real file, however it was started: a copy in
+// DIR/bin run by its bare name from PATH reads DIR/lib/pbdvr (where a broken opencv plugin
+// shows which file it took).
+TEST(Plugins, AMovedProgramRunByNameLooksInItsOwnLibFolder) {
+  TempDir dir;
+  namespace fs = std::filesystem;
+  fs::create_directories(dir.Path("bin"));
+  fs::create_directories(dir.Path("lib/pbdvr"));
+  fs::copy_file(PBDVR_BINARY, dir.Path("bin/pbdvr"));
+  const std::string broken = dir.Path("lib/pbdvr/libpbdvr_opencv.so");
+  WriteText(broken, "not a shared object\n");
+  const std::string demos = dir.Path("demos.csv");
+  ASSERT_EQ(RunPbdvr({"synth", "ch4-exp4", "--seed", "1", "-o", demos}).exit_code, 0);
+  const std::string run = "cd '" + dir.dir() + "' && env -u PBDVR_PLUGIN_DIR PATH='" +
+                          dir.Path("bin") + ":/usr/bin:/bin' pbdvr ";
+  EXPECT_EQ(std::system((run + "cluster demos.csv -o c.csv >/dev/null 2>&1").c_str()), 0);
+  const int learn = std::system((run + "learn demos.csv -o learned >/dev/null 2>err.txt").c_str());
+  EXPECT_TRUE(WIFEXITED(learn) && WEXITSTATUS(learn) == 1) << learn;
+  const std::string err = ReadText(dir.Path("err.txt"));
+  EXPECT_EQ(CountLines(err), 1) << err;
+  EXPECT_NE(err.find("cannot load the opencv plugin " + broken + ": "), std::string::npos) << err;
   EXPECT_FALSE(Exists(dir.Path("learned")));
 }
 

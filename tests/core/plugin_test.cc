@@ -66,8 +66,10 @@ TEST(Plugin, AFileThatIsNotASharedObjectGivesTheLoadersReason) {
   WriteText(dir_files.Path("libpbdvr_broken.so"), "not an ELF file\n");
   const PluginDir dir(dir_files.dir());
   const std::string e = LoadError("broken", 1);
-  EXPECT_NE(e.find("cannot load the broken plugin"), std::string::npos) << e;
-  EXPECT_EQ(e.find(": not found"), std::string::npos) << e;  // dlopen's reason instead
+  EXPECT_NE(e.find("cannot load the broken plugin " + dir_files.Path("libpbdvr_broken.so") + ": "),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("not found"), std::string::npos) << e;  // dlopen's reason instead
   EXPECT_EQ(e.find('\n'), std::string::npos);
 }
 

@@ -1,6 +1,7 @@
 #include "pbdvr/core/plugin.h"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,12 +16,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The folder of the executable or shared object this function was linked into.
+// The folder of the executable or shared object this function was linked into. For the
+// executable the loader knows only argv[0] (a bare "pbdvr" found on PATH, or a symlink), so
+// the kernel's /proc/self/exe names it instead.
 fs::path ImageFolder() {
   Dl_info info{};
-  if (dladdr(reinterpret_cast<const void*>(&ImageFolder), &info) == 0 || !info.dli_fname) return {};
+  link_map* map = nullptr;
+  if (dladdr1(reinterpret_cast<const void*>(&ImageFolder), &info, reinterpret_cast<void**>(&map),
+              RTLD_DL_LINKMAP) == 0 ||
+      map == nullptr) {
+    return {};
+  }
   std::error_code ec;
-  const fs::path image = fs::canonical(info.dli_fname, ec);
+  const bool executable = map->l_name == nullptr || map->l_name[0] == '\0';
+  const fs::path image =
+      executable ? fs::read_symlink("/proc/self/exe", ec) : fs::canonical(map->l_name, ec);
   return ec ? fs::path() : image.parent_path();
 }
 
@@ -48,18 +58,16 @@ const void* LoadPlugin(std::string_view name, int abi_version) {
   static std::mutex mutex;
   const std::lock_guard<std::mutex> lock(mutex);
   const std::string file = fmt::format("libpbdvr_{}.so", name);
-  std::string reason = "not found";
   for (const fs::path& folder : SearchFolders()) {
     const fs::path path = folder / file;
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) continue;
-    // RTLD_LOCAL: the plugin's libraries do not join the symbols the rest of pbdvr resolves
-    // against. Never closed: its tables are used until exit.
+    // The first folder that holds the file decides: a broken or stale plugin there is an
+    // error, not a reason to load another build's. RTLD_LOCAL: the plugin's libraries do not
+    // join the symbols the rest of pbdvr resolves against. Never closed: its tables are used
+    // until exit.
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      reason = dlerror();
-      continue;
-    }
+    if (!handle) Fail("cannot load the {} plugin {}: {}", name, path.string(), dlerror());
     const std::string entry = fmt::format("pbdvr_plugin_{}", name);
     auto* get = reinterpret_cast<const void* (*)(int)>(dlsym(handle, entry.c_str()));
     if (!get) Fail("plugin {}: no {} in it (not a pbdvr plugin)", path.string(), entry);
@@ -67,8 +75,8 @@ const void* LoadPlugin(std::string_view name, int abi_version) {
     Fail("plugin {} was built from other sources than this pbdvr (interface {} asked); rebuild",
          path.string(), abi_version);
   }
-  Fail("cannot load the {} plugin ({}): {}; searched {} (PBDVR_PLUGIN_DIR overrides)", name, file,
-       reason, PluginSearchPath());
+  Fail("cannot load the {} plugin ({}): not found; searched {} (PBDVR_PLUGIN_DIR overrides)", name,
+       file, PluginSearchPath());
 }
 
 }  // namespace pbdvr

@@ -22,7 +22,8 @@ namespace pbdvr {
 // returns (nullptr: built from other headers, an error). Looks in $PBDVR_PLUGIN_DIR when set,
 // else in <folder of the binary holding this code>/../lib/pbdvr (build/bin/pbdvr ->
 // build/lib/pbdvr), beside that binary (an installed Python package), and in the build tree
-// this code was compiled in. Fails with one line naming the plugin and the loader's reason.
+// this code was compiled in; the first folder holding the file is used. Fails with one line
+// naming the plugin and the loader's reason.
 const void* LoadPlugin(std::string_view name, int abi_version);
 
 // The folders LoadPlugin searches, in order (for messages and tests).
