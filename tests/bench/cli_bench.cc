@@ -14,10 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "pbdvr/core/random.h"
+#include "bench_routes.h"
 #include "pbdvr/session/demos.h"
-#include "pbdvr/synth/ch4_learning.h"
-#include "pbdvr/synth/motion.h"
 
 extern char** environ;
 
@@ -60,28 +58,11 @@ void RunTimed(benchmark::State& state, const std::vector<std::string>& args) {
       benchmark::Counter(ChildrenCpuSeconds() - cpu0, benchmark::Counter::kAvgIterations);
 }
 
-// The three routes of ch4-exp4 in turn, as cluster_bench.cc makes them, written as a CSV.
+// bench_routes.h's demonstrations (cluster_bench.cc's input) written as a CSV.
 std::string RoutesCsv(int count, int samples) {
   const std::string path =
       (fs::temp_directory_path() / ("pbdvr_cli_bench_" + std::to_string(count) + ".csv")).string();
-  const auto base = synth::Ch4Exp4Demos(1);
-  synth::MotionOptions motion;
-  motion.via_jitter_m = 0.012;
-  std::vector<session::Demonstration> demos;
-  for (int i = 0; i < count; ++i) {
-    const auto& b = base[static_cast<size_t>(i % 3)];
-    std::vector<Eigen::Vector3d> via;
-    for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
-    Rng rng = Rng::Derive(11, static_cast<uint64_t>(i));
-    session::Demonstration d;
-    d.source = "bench";
-    d.index = i;
-    for (const auto& s : synth::HumanMotionSamples(via, samples, motion, rng)) {
-      d.t_s.push_back(s.t_s);
-      d.position_m.push_back(s.position_m);
-    }
-    demos.push_back(std::move(d));
-  }
+  const std::vector<session::Demonstration> demos = bench::Routes(count, samples);
   session::WriteDemonstrationsCsv(path, demos, {});
   return path;
 }

@@ -7,42 +7,17 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bench_routes.h"
 #include "pbdvr/core/parallel.h"
-#include "pbdvr/core/random.h"
 #include "pbdvr/session/demos.h"
-#include "pbdvr/synth/ch4_learning.h"
-#include "pbdvr/synth/motion.h"
 #include "pbdvr/traj/learn.h"
 
 namespace {
 
 using namespace pbdvr;
 
-// `count` demonstrations of `samples` samples, routes A, B, C in turn.
-std::vector<session::Demonstration> Routes(int count, int samples) {
-  std::vector<session::Demonstration> out;
-  const auto base = synth::Ch4Exp4Demos(1);
-  synth::MotionOptions motion;
-  motion.via_jitter_m = 0.012;
-  for (int i = 0; i < count; ++i) {
-    const auto& b = base[static_cast<size_t>(i % 3)];
-    std::vector<Eigen::Vector3d> via;
-    for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
-    Rng rng = Rng::Derive(11, static_cast<uint64_t>(i));
-    session::Demonstration d;
-    d.source = "bench";
-    d.index = i;
-    for (const auto& s : synth::HumanMotionSamples(via, samples, motion, rng)) {
-      d.t_s.push_back(s.t_s);
-      d.position_m.push_back(s.position_m);
-    }
-    out.push_back(std::move(d));
-  }
-  return out;
-}
-
 const std::vector<session::Demonstration>& Demos1500() {
-  static const auto demos = Routes(1500, 200);
+  static const auto demos = bench::Routes(1500, 200);
   return demos;
 }
 

@@ -12,16 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "cli_util.h"
+#include "testing/scoped_env.h"
 
 namespace pbdvr::testing {
 namespace {
-
-// PBDVR_PLUGIN_DIR for the pbdvr runs of one test (they inherit the environment).
-class PluginDir {
- public:
-  explicit PluginDir(const std::string& dir) { ::setenv("PBDVR_PLUGIN_DIR", dir.c_str(), 1); }
-  ~PluginDir() { ::unsetenv("PBDVR_PLUGIN_DIR"); }
-};
 
 std::string Command(const std::string& command) {
   std::string out;
@@ -47,7 +41,7 @@ TEST(Plugins, ClusterRunsWithoutThemLearnStopsWithOneLine) {
   const std::string demos = dir.Path("demos.csv");
   ASSERT_EQ(RunPbdvr({"synth", "ch4-exp4", "--seed", "1", "-o", demos}).exit_code, 0);
   TempDir empty;
-  const PluginDir plugins(empty.dir());
+  const ScopedEnv plugins("PBDVR_PLUGIN_DIR", empty.dir());
   const RunResult cluster = RunPbdvr({"cluster", demos, "-o", dir.Path("clusters.csv")});
   EXPECT_EQ(cluster.exit_code, 0) << cluster.err;
   EXPECT_TRUE(Exists(dir.Path("clusters.csv")));

@@ -12,17 +12,11 @@
 #include "pbdvr/build_paths.h"
 #include "pbdvr/core/error.h"
 #include "plugin_test_api.h"
+#include "testing/scoped_env.h"
 #include "testing/temp_dir.h"
 
 namespace pbdvr::testing {
 namespace {
-
-// PBDVR_PLUGIN_DIR set for one test, then unset again.
-class PluginDir {
- public:
-  explicit PluginDir(const std::string& dir) { ::setenv("PBDVR_PLUGIN_DIR", dir.c_str(), 1); }
-  ~PluginDir() { ::unsetenv("PBDVR_PLUGIN_DIR"); }
-};
 
 std::string LoadError(std::string_view name, int abi) {
   try {
@@ -34,7 +28,7 @@ std::string LoadError(std::string_view name, int abi) {
 }
 
 TEST(Plugin, LoadsFromPbdvrPluginDirAndCallsThroughItsTable) {
-  const PluginDir dir(PBDVR_TEST_PLUGIN_DIR);
+  const ScopedEnv dir("PBDVR_PLUGIN_DIR", PBDVR_TEST_PLUGIN_DIR);
   const auto* api = static_cast<const CoreTestApi*>(LoadPlugin("coretest", CoreTestApi::kAbi));
   ASSERT_NE(api, nullptr);
   EXPECT_EQ(api->twice(21), 42);
@@ -44,7 +38,7 @@ TEST(Plugin, LoadsFromPbdvrPluginDirAndCallsThroughItsTable) {
 }
 
 TEST(Plugin, AnotherInterfaceVersionIsRefused) {
-  const PluginDir dir(PBDVR_TEST_PLUGIN_DIR);
+  const ScopedEnv dir("PBDVR_PLUGIN_DIR", PBDVR_TEST_PLUGIN_DIR);
   const std::string e = LoadError("coretest", CoreTestApi::kAbi + 1);
   EXPECT_NE(e.find("libpbdvr_coretest.so was built from other sources"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos);
@@ -52,7 +46,7 @@ TEST(Plugin, AnotherInterfaceVersionIsRefused) {
 
 TEST(Plugin, AMissingPluginNamesTheFileAndTheFoldersSearched) {
   TempDir empty;
-  const PluginDir dir(empty.dir());
+  const ScopedEnv dir("PBDVR_PLUGIN_DIR", empty.dir());
   const std::string e = LoadError("nosuch", 1);
   EXPECT_NE(e.find("cannot load the nosuch plugin (libpbdvr_nosuch.so): not found"),
             std::string::npos)
@@ -64,7 +58,7 @@ TEST(Plugin, AMissingPluginNamesTheFileAndTheFoldersSearched) {
 TEST(Plugin, AFileThatIsNotASharedObjectGivesTheLoadersReason) {
   TempDir dir_files;
   WriteText(dir_files.Path("libpbdvr_broken.so"), "not an ELF file\n");
-  const PluginDir dir(dir_files.dir());
+  const ScopedEnv dir("PBDVR_PLUGIN_DIR", dir_files.dir());
   const std::string e = LoadError("broken", 1);
   EXPECT_NE(e.find("cannot load the broken plugin " + dir_files.Path("libpbdvr_broken.so") + ": "),
             std::string::npos)
