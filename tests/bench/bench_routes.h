@@ -1,7 +1,9 @@
 #pragma once
-// Issue 14's clustering input for the benchmarks: `count` demonstrations of `samples` samples
-// on the three routes of ch4-exp4 in turn (via points jittered by 12 mm, seeded per demo).
+// Issue 14's inputs for the benchmarks: `count` demonstrations of `samples` samples on the
+// three routes of ch4-exp4 in turn (A, B, C), via points jittered by 12 mm, each demo's
+// generator derived from `seed` and its index.
 
+#include <cstdint>
 #include <vector>
 
 #include "pbdvr/core/random.h"
@@ -11,7 +13,7 @@
 
 namespace pbdvr::bench {
 
-inline std::vector<session::Demonstration> Routes(int count, int samples) {
+inline std::vector<session::Demonstration> Routes(int count, int samples, uint64_t seed = 11) {
   std::vector<session::Demonstration> out;
   const auto base = synth::Ch4Exp4Demos(1);
   synth::MotionOptions motion;
@@ -20,7 +22,7 @@ inline std::vector<session::Demonstration> Routes(int count, int samples) {
     const auto& b = base[static_cast<size_t>(i % 3)];
     std::vector<Eigen::Vector3d> via;
     for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
-    Rng rng = Rng::Derive(11, static_cast<uint64_t>(i));
+    Rng rng = Rng::Derive(seed, static_cast<uint64_t>(i));
     session::Demonstration d;
     d.source = "bench";
     d.index = i;

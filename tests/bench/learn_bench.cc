@@ -5,11 +5,10 @@
 
 #include <string>
 
+#include "bench_routes.h"
 #include "pbdvr/core/parallel.h"
-#include "pbdvr/core/random.h"
 #include "pbdvr/signal/spectral_symbols.h"
 #include "pbdvr/synth/ch4_learning.h"
-#include "pbdvr/synth/motion.h"
 #include "pbdvr/traj/learn.h"
 
 namespace {
@@ -23,28 +22,7 @@ const std::vector<session::Demonstration>& Exp4() {
 
 // 1,000 demonstrations of 500 samples on the three routes of ch4-exp4.
 const std::vector<session::Demonstration>& Large() {
-  static const auto demos = [] {
-    std::vector<session::Demonstration> out;
-    const auto base = synth::Ch4Exp4Demos(1);
-    synth::MotionOptions motion;
-    motion.via_jitter_m = 0.012;
-    for (int i = 0; i < 1000; ++i) {
-      const auto& b = base[i % 3 == 0 ? 0 : i % 3 == 1 ? 1 : 2];  // demos 1, 2, 3: routes A, B, C
-      // Via points of the route: resample the route's first demo at 5 points.
-      std::vector<Eigen::Vector3d> via;
-      for (int k = 0; k < 5; ++k) via.push_back(b.position_m[k * (b.position_m.size() - 1) / 4]);
-      Rng rng = Rng::Derive(7, static_cast<uint64_t>(i));
-      session::Demonstration d;
-      d.source = "bench";
-      d.index = i;
-      for (const auto& s : synth::HumanMotionSamples(via, 500, motion, rng)) {
-        d.t_s.push_back(s.t_s);
-        d.position_m.push_back(s.position_m);
-      }
-      out.push_back(std::move(d));
-    }
-    return out;
-  }();
+  static const auto demos = bench::Routes(1000, 500, 7);
   return demos;
 }
 
