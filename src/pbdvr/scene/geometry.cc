@@ -1,7 +1,6 @@
 #include "pbdvr/scene/geometry.h"
 
 #include <cmath>
-#include <memory>
 
 #include "pbdvr/core/plugin.h"
 #include "pbdvr/scene/fcl_plugin_api.h"
@@ -21,7 +20,8 @@ Isometry3d CapsuleFrame(double length_m) {
   return m;
 }
 
-// FCL's shape of a part at world_from_part (FCL's frame differs for capsules).
+// A part as the FCL plugin takes it, posed by world_from_shape (FCL's own shape frame, which
+// ShapeFrame gives: it differs from the part's for capsules).
 GjkShape FclShape(const ConvexPart& p, const Isometry3d& world_from_shape) {
   GjkShape s;
   s.kind = static_cast<int>(p.kind);

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <memory>
 
 #include <fmt/format.h>
 #include "pbdvr/core/error.h"

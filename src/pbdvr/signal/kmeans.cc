@@ -379,9 +379,9 @@ LloydResult Lloyd(const Eigen::Ref<const Eigen::MatrixXd>& points, const Eigen::
     // Three passes over the points, each point's steps in the same order as one loop (every
     // point's bounds and label are its own): the bounds alone; the exact distance to the own
     // centre of the points they do not settle (a loop without branches, whose independent
-    // sums overlap); the full scan of the points still unsettled.
-    // Without a branch per point (which of them stay pending is not predictable): every
-    // index is written, the count advances past the unsettled ones only.
+    // sums overlap); the annulus scan of the points still unsettled. The first pass has no
+    // branch per point either (which points stay pending is not predictable): it writes every
+    // index and advances the count past the unsettled ones only.
     pending.resize(static_cast<size_t>(n));
     size_t unsettled = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
