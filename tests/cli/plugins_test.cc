@@ -36,24 +36,27 @@ TEST(Plugins, TheProgramNeedsNoneOfThePluginLibraries) {
   }
 }
 
-TEST(Plugins, ClusterRunsWithoutThemLearnStopsWithOneLine) {
+const std::string kExampleMat = std::string(PBDVR_SOURCE_DIR) + "/datasets/arrays/example_demos.mat";
+
+TEST(Plugins, LearnRunsWithoutThemImportStopsWithOneLine) {
   TempDir dir;
   const std::string demos = dir.Path("demos.csv");
   ASSERT_EQ(RunPbdvr({"synth", "ch4-exp4", "--seed", "1", "-o", demos}).exit_code, 0);
   TempDir empty;
   const ScopedEnv plugins("PBDVR_PLUGIN_DIR", empty.dir());
-  const RunResult cluster = RunPbdvr({"cluster", demos, "-o", dir.Path("clusters.csv")});
-  EXPECT_EQ(cluster.exit_code, 0) << cluster.err;
-  EXPECT_TRUE(Exists(dir.Path("clusters.csv")));
-  // learn computes spectra: OpenCV's DFT is in the opencv plugin.
   const RunResult learn = RunPbdvr({"learn", demos, "-o", dir.Path("learned")});
-  ExpectOneLineError(learn, 1, "cannot load the opencv plugin (libpbdvr_opencv.so)");
-  EXPECT_NE(learn.err.find(empty.dir()), std::string::npos) << learn.err;
-  EXPECT_FALSE(Exists(dir.Path("learned")));
+  EXPECT_EQ(learn.exit_code, 0) << learn.err;
+  EXPECT_TRUE(Exists(dir.Path("learned/trajectory_1.json")));
+  // Reading a .mat file takes libmatio, in the arrays plugin.
+  const RunResult import =
+      RunPbdvr({"import", kExampleMat, "--units", "mm", "-o", dir.Path("arr.db")});
+  ExpectOneLineError(import, 1, "cannot load the arrays plugin (libpbdvr_arrays.so)");
+  EXPECT_NE(import.err.find(empty.dir()), std::string::npos) << import.err;
+  EXPECT_FALSE(Exists(dir.Path("arr.db")));
 }
 
 // The plugins are looked up beside the program's real file, however it was started: a copy in
-// DIR/bin run by its bare name from PATH reads DIR/lib/pbdvr (where a broken opencv plugin
+// DIR/bin run by its bare name from PATH reads DIR/lib/pbdvr (where a broken arrays plugin
 // shows which file it took).
 TEST(Plugins, AMovedProgramRunByNameLooksInItsOwnLibFolder) {
   TempDir dir;
@@ -61,19 +64,19 @@ TEST(Plugins, AMovedProgramRunByNameLooksInItsOwnLibFolder) {
   fs::create_directories(dir.Path("bin"));
   fs::create_directories(dir.Path("lib/pbdvr"));
   fs::copy_file(PBDVR_BINARY, dir.Path("bin/pbdvr"));
-  const std::string broken = dir.Path("lib/pbdvr/libpbdvr_opencv.so");
+  fs::copy_file(kExampleMat, dir.Path("demos.mat"));
+  const std::string broken = dir.Path("lib/pbdvr/libpbdvr_arrays.so");
   WriteText(broken, "not a shared object\n");
-  const std::string demos = dir.Path("demos.csv");
-  ASSERT_EQ(RunPbdvr({"synth", "ch4-exp4", "--seed", "1", "-o", demos}).exit_code, 0);
   const std::string run = "cd '" + dir.dir() + "' && env -u PBDVR_PLUGIN_DIR PATH='" +
                           dir.Path("bin") + ":/usr/bin:/bin' pbdvr ";
-  EXPECT_EQ(std::system((run + "cluster demos.csv -o c.csv >/dev/null 2>&1").c_str()), 0);
-  const int learn = std::system((run + "learn demos.csv -o learned >/dev/null 2>err.txt").c_str());
-  EXPECT_TRUE(WIFEXITED(learn) && WEXITSTATUS(learn) == 1) << learn;
+  EXPECT_EQ(std::system((run + "--version >/dev/null 2>&1").c_str()), 0);
+  const int import =
+      std::system((run + "import demos.mat --units mm -o arr.db >/dev/null 2>err.txt").c_str());
+  EXPECT_TRUE(WIFEXITED(import) && WEXITSTATUS(import) == 1) << import;
   const std::string err = ReadText(dir.Path("err.txt"));
   EXPECT_EQ(CountLines(err), 1) << err;
-  EXPECT_NE(err.find("cannot load the opencv plugin " + broken + ": "), std::string::npos) << err;
-  EXPECT_FALSE(Exists(dir.Path("learned")));
+  EXPECT_NE(err.find("cannot load the arrays plugin " + broken + ": "), std::string::npos) << err;
+  EXPECT_FALSE(Exists(dir.Path("arr.db")));
 }
 
 }  // namespace

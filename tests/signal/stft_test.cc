@@ -4,6 +4,8 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -46,21 +48,35 @@ Eigen::MatrixXd DirectStft(const Eigen::VectorXd& x, int window, int hop, int ff
   return out;
 }
 
+StftOptions Options(int window, int hop, int fft) {
+  StftOptions opt;
+  opt.window_samples = window;
+  opt.hop_samples = hop;
+  opt.fft_length = fft;
+  return opt;
+}
+
+Eigen::VectorXd NoisyRamp(int n, uint64_t seed) {
+  Rng rng(seed);
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x(i) = rng.Normal() + 0.01 * i;
+  return x;
+}
+
+// Every FFT length from 1 to 64 and some longer ones, so each of KISS FFT's paths is taken:
+// lengths divisible by 4 (its real-input path), the radix-2, 3, 4 and 5 butterflies and the
+// generic one for prime factors (7, 11, 31, 97, 127).
 TEST(Stft, EqualsDirectDft) {
-  Rng rng(11);
-  Eigen::VectorXd x(159);
-  for (int i = 0; i < x.size(); ++i) x(i) = rng.Normal() + 0.01 * i;
-  for (const auto& [w, h, f] : {std::tuple{20, 10, 30}, std::tuple{20, 10, 20},
-                                std::tuple{20, 5, 32}, std::tuple{16, 8, 17}}) {
-    StftOptions opt;
-    opt.window_samples = w;
-    opt.hop_samples = h;
-    opt.fft_length = f;
-    const Eigen::MatrixXd s = StftMagnitude(opt, x);
+  const Eigen::VectorXd x = NoisyRamp(300, 11);
+  std::vector<std::tuple<int, int, int>> cases = {{20, 10, 30}, {20, 5, 32}, {16, 8, 17},
+                                                  {97, 50, 97}, {100, 50, 127}, {60, 30, 210}};
+  for (int f = 1; f <= 64; ++f) cases.emplace_back(std::min(f, 20), 10, f);
+  for (const auto& [w, h, f] : cases) {
+    const Eigen::MatrixXd s = StftMagnitude(Options(w, h, f), x);
     const Eigen::MatrixXd ref = DirectStft(x, w, h, f);
     ASSERT_EQ(s.rows(), ref.rows());
     ASSERT_EQ(s.cols(), ref.cols());
-    EXPECT_LT((s - ref).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + ref.cwiseAbs().maxCoeff()))
+    EXPECT_LT((s - ref).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + ref.cwiseAbs().maxCoeff()))
         << w << " " << h << " " << f;
   }
 }

@@ -2,7 +2,7 @@
 // Dependencies that bring many shared libraries load only when a command uses them.
 //
 // Debian's libmatio (HDF5, curl, GnuTLS, Kerberos), FCL and OMPL (octomap, ODE, Boost),
-// urdfdom and OpenCV (TBB, X11, LAPACK) bring about 55 shared libraries. Linked into pbdvr,
+// and urdfdom bring about 50 shared libraries. Linked into pbdvr,
 // every process mapped and relocated all of them before main(): 45 ms of each command on the
 // 2-core machine, more than `pbdvr cluster` needs for the eq. 4.1 matrix of 1,500 demos. So the
 // code that calls such a library is a plugin, libpbdvr_<name>.so, which links it; pbdvr calls

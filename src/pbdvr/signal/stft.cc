@@ -1,12 +1,13 @@
 #include "pbdvr/signal/stft.h"
 
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <vector>
 
+#include <unsupported/Eigen/FFT>
+
 #include "pbdvr/core/error.h"
-#include "pbdvr/core/plugin.h"
-#include "pbdvr/signal/opencv_plugin_api.h"
 
 namespace pbdvr::signal {
 
@@ -54,23 +55,25 @@ Eigen::MatrixXd StftMagnitude(const StftOptions& options,
   if (!signal.allFinite()) Fail("stft: the signal holds a non-finite value");
   const Eigen::VectorXd window = HammingWindow(options.window_samples);
   const int bins = options.NumBins();
-  // All frames in one matrix and one cv::dft call (DFT_ROWS): each row a zero-padded frame.
+  // Eigen's FFT module (KISS FFT, header-only): OpenCV's cv::dft gave the same spectra but cost
+  // every process that computes one 13 ms to load OpenCV's 20 libraries. HalfSpectrum: only the
+  // fft_length/2 + 1 bins of the one-sided spectrum are written.
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   const int n = options.fft_length;
-  std::vector<double> input(static_cast<size_t>(frames) * n, 0.0), spectrum(input.size() * 2);
-  for (int f = 0; f < frames; ++f) {
-    double* row = input.data() + static_cast<size_t>(f) * n;
-    for (int k = 0; k < options.window_samples; ++k) {
-      row[k] = window(k) * signal(f * options.hop_samples + k);
-    }
-  }
-  std::string error;
-  if (!Plugin<OpencvApi>().dft_rows(input.data(), frames, n, spectrum.data(), &error)) {
-    Fail("stft: OpenCV's DFT failed: {}", error);
-  }
+  std::vector<double> frame(static_cast<size_t>(n), 0.0);  // zero-padded past the window
+  std::vector<std::complex<double>> spectrum(static_cast<size_t>(n));
   Eigen::MatrixXd out(frames, bins);
   for (int f = 0; f < frames; ++f) {
-    const double* row = spectrum.data() + static_cast<size_t>(f) * 2 * n;
-    for (int b = 0; b < bins; ++b) out(f, b) = std::hypot(row[2 * b], row[2 * b + 1]);
+    for (int k = 0; k < options.window_samples; ++k) {
+      frame[k] = window(k) * signal(f * options.hop_samples + k);
+    }
+    if (n == 1) {
+      spectrum[0] = frame[0];  // Eigen 3.4's KISS FFT crashes on a length of 1
+    } else {
+      fft.fwd(spectrum.data(), frame.data(), n);
+    }
+    for (int b = 0; b < bins; ++b) out(f, b) = std::abs(spectrum[b]);
   }
   return out;
 }

@@ -13,7 +13,8 @@
 //
 // Frames: frame f covers samples [f*hop, f*hop + window); the number of frames is
 // floor((T - window) / hop) + 1 (MATLAB specgram's count; trailing samples that do not fill a
-// window are not used). The DFT is OpenCV's cv::dft.
+// window are not used). The DFT is Eigen's FFT module (KISS FFT); the tests compare it with the
+// definition and with OpenCV's cv::dft.
 
 #include <string>
 #include <string_view>
