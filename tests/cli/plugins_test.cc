@@ -36,7 +36,8 @@ TEST(Plugins, TheProgramNeedsNoneOfThePluginLibraries) {
   }
 }
 
-const std::string kExampleMat = std::string(PBDVR_SOURCE_DIR) + "/datasets/arrays/example_demos.mat";
+const std::string kExampleMat =
+    std::string(PBDVR_SOURCE_DIR) + "/datasets/arrays/example_demos.mat";
 
 TEST(Plugins, LearnRunsWithoutThemImportStopsWithOneLine) {
   TempDir dir;

@@ -39,9 +39,9 @@ TEST(StftPeer, MatchesOpencvDft) {
   Rng rng(5);
   Eigen::VectorXd x(400);
   for (int i = 0; i < x.size(); ++i) x(i) = 0.3 * rng.Normal() + std::sin(0.05 * i);
-  for (const auto& [w, h, f] : {std::tuple{20, 10, 30}, std::tuple{20, 10, 20},
-                                std::tuple{32, 16, 64}, std::tuple{31, 7, 31},
-                                std::tuple{50, 25, 150}}) {
+  for (const auto& [w, h, f] :
+       {std::tuple{20, 10, 30}, std::tuple{20, 10, 20}, std::tuple{32, 16, 64},
+        std::tuple{31, 7, 31}, std::tuple{50, 25, 150}}) {
     StftOptions o;
     o.window_samples = w;
     o.hop_samples = h;

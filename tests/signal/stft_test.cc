@@ -68,7 +68,7 @@ Eigen::VectorXd NoisyRamp(int n, uint64_t seed) {
 // generic one for prime factors (7, 11, 31, 97, 127).
 TEST(Stft, EqualsDirectDft) {
   const Eigen::VectorXd x = NoisyRamp(300, 11);
-  std::vector<std::tuple<int, int, int>> cases = {{20, 10, 30}, {20, 5, 32}, {16, 8, 17},
+  std::vector<std::tuple<int, int, int>> cases = {{20, 10, 30}, {20, 5, 32},    {16, 8, 17},
                                                   {97, 50, 97}, {100, 50, 127}, {60, 30, 210}};
   for (int f = 1; f <= 64; ++f) cases.emplace_back(std::min(f, 20), 10, f);
   for (const auto& [w, h, f] : cases) {
