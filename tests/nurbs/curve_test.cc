@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "pbdvr/core/error.h"
+#include "pbdvr/core/random.h"
 #include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/curve.h"
 #include "pbdvr/nurbs/curve_distances.h"
@@ -237,6 +240,35 @@ TEST(Curve, EqualArcLengthSampling) {
     EXPECT_NEAR(std::atan2(p.y(), p.x()) + (i > 4 ? 2 * std::numbers::pi : 0),
                 i * std::numbers::pi / 4, 1e-9)
         << i;
+  }
+}
+
+// Against the independent arc length of each parameter found (ArcLength, by quadrature from
+// u_min) and, on a circle, against the angle; targets out of order and past the ends too.
+TEST(Curve, ParametersAtArcLengths) {
+  for (bool rational : {false, true}) {
+    const Curve c = RandomCurve(3, 9, 21, rational);
+    const double length = c.Length();
+    Rng rng(4);
+    std::vector<double> s = {0.0, length};
+    for (int i = 0; i < 200; ++i) s.push_back(rng.Uniform(0.0, length));
+    std::sort(s.begin() + 2, s.begin() + 150);  // mostly ascending, then a shuffled tail
+    const std::vector<double> u = c.ParametersAtArcLengths(s);
+    ASSERT_EQ(u.size(), s.size());
+    for (size_t i = 0; i < s.size(); ++i) {
+      EXPECT_NEAR(c.ArcLength(c.u_min(), u[i]), s[i], 1e-13 * length) << i;
+    }
+    EXPECT_EQ(c.ParametersAtArcLengths({-1.0, 2.0 * length}),
+              (std::vector<double>{c.u_min(), c.u_max()}));
+  }
+  const Curve circle = FullCircle(1.0);
+  std::vector<double> angles;
+  for (int i = 0; i <= 360; ++i) angles.push_back(i * std::numbers::pi / 180.0);
+  const std::vector<double> u = circle.ParametersAtArcLengths(angles);
+  for (size_t i = 0; i + 1 < angles.size(); ++i) {
+    const Point p = circle.Evaluate(u[i]);
+    const double angle = std::atan2(p.y(), p.x());
+    EXPECT_NEAR(angle < -1e-12 ? angle + 2 * std::numbers::pi : angle, angles[i], 1e-13) << i;
   }
 }
 

@@ -79,6 +79,9 @@ class Curve {
   double Length() const { return ArcLength(u_min(), u_max()); }
   // `count` >= 2 parameters at equal arc-length spacing, both ends included.
   std::vector<double> EqualArcLengthParameters(int count) const;
+  // The parameter at each arc length s[i] from u_min() (clamped to the curve's ends): one
+  // table of the arc length, then Newton per value; fastest when s ascends.
+  std::vector<double> ParametersAtArcLengths(const std::vector<double>& s) const;
   // Largest curvature over the domain (dense sampling, 64 samples per non-empty span).
   double MaxCurvature() const;
   // Integral of |C''(s)|^2 ds with respect to arc length (1/m): 0 for a straight line; the

@@ -9,6 +9,7 @@
 #include "pbdvr/nurbs/curve.h"
 #include "pbdvr/nurbs/curve_distances.h"
 #include "pbdvr/nurbs/curve_sampling.h"
+#include "pbdvr/nurbs/fit_internal.h"
 
 namespace pbdvr::nurbs {
 
@@ -156,44 +157,95 @@ double Curve::ArcLength(double u0, double u1) const {
                             [this](double u) { return Derivatives(u, 1)[1].norm(); });
 }
 
-std::vector<double> Curve::EqualArcLengthParameters(int count) const {
-  if (count < 2) Fail("equal arc-length sampling needs at least 2 samples (got {})", count);
-  // Cumulative arc length at a fine grid, then Newton on s(u) - target within a cell.
-  const auto breaks = Breaks(*this);
-  std::vector<double> grid_u, grid_s;
-  grid_u.push_back(u_min());
-  grid_s.push_back(0.0);
+namespace {
+
+// 3-point Gauss-Legendre on [-1, 1], for the short steps of the Newton iterations below: exact
+// to degree 5, so to round-off on intervals that short.
+constexpr std::array<double, 3> kGauss3X = {-0.7745966692414834, 0.0, 0.7745966692414834};
+constexpr std::array<double, 3> kGauss3W = {0.5555555555555556, 0.8888888888888888,
+                                            0.5555555555555556};
+
+// |C'(u)| without allocating, its span searched from *span (the waypoints walk forward).
+double Speed(const Curve& c, double u, int* span) {
+  Eigen::Vector3d d[2];
+  internal::DerivativesTo(c, u, 1, d, span);
+  return d[1].norm();
+}
+
+// Cumulative arc length on a grid of kPiecesPerSpan pieces per span, 8-point Gauss-Legendre
+// on each: u[0] = u_min, s[0] = 0, s.back() = the length.
+struct ArcLengthGrid {
+  std::vector<double> u, s;
+};
+
+ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
+  const auto breaks = Breaks(c);
+  ArcLengthGrid g;
+  g.u.push_back(c.u_min());
+  g.s.push_back(0.0);
+  int span = -1;
   for (size_t k = 0; k + 1 < breaks.size(); ++k) {
     for (int i = 1; i <= kPiecesPerSpan; ++i) {
       const double u = breaks[k] + (breaks[k + 1] - breaks[k]) * i / kPiecesPerSpan;
-      grid_s.push_back(grid_s.back() + Integrate(grid_u.back(), u, [this](double x) {
-                         return Derivatives(x, 1)[1].norm();
-                       }));
-      grid_u.push_back(u);
+      g.s.push_back(g.s.back() +
+                    Integrate(g.u.back(), u, [&](double x) { return Speed(c, x, &span); }));
+      g.u.push_back(u);
     }
   }
-  const double total = grid_s.back();
+  return g;
+}
+
+// Newton on s(u) = target in the grid cell that holds it, from the linear interpolation. Each
+// step's s comes from the last one plus the short piece between them (3-point rule), not from
+// the cell's start again: 3 evaluations a step instead of 9. *cell moves from where the last
+// target left it, so ascending targets walk the grid once.
+double ParameterAt(const Curve& c, const ArcLengthGrid& g, double target, size_t* cell,
+                   int* span) {
+  while (*cell > 0 && g.s[*cell] > target) --*cell;
+  while (*cell + 2 < g.s.size() && g.s[*cell + 1] < target) ++*cell;
+  const double a = g.u[*cell], b = g.u[*cell + 1];
+  const double sa = g.s[*cell], sb = g.s[*cell + 1];
+  double u = sb > sa ? std::clamp(a + (b - a) * (target - sa) / (sb - sa), a, b) : a;
+  double s = sa + Integrate(a, u, [&](double x) { return Speed(c, x, span); });
+  for (int it = 0; it < 20; ++it) {
+    const double speed = Speed(c, u, span);
+    if (speed < 1e-300) break;
+    const double next = std::clamp(u - (s - target) / speed, a, b);
+    const double half = 0.5 * (next - u), mid = 0.5 * (next + u);
+    double piece = 0.0;
+    for (int i = 0; i < 3; ++i) piece += kGauss3W[i] * Speed(c, mid + half * kGauss3X[i], span);
+    const double step = std::abs(next - u);
+    u = next;
+    s += piece * half;
+    if (step < 1e-15) break;
+  }
+  return u;
+}
+
+}  // namespace
+
+std::vector<double> Curve::EqualArcLengthParameters(int count) const {
+  if (count < 2) Fail("equal arc-length sampling needs at least 2 samples (got {})", count);
+  const ArcLengthGrid grid = MakeArcLengthGrid(*this);
+  const double total = grid.s.back();
   std::vector<double> out(count);
   out.front() = u_min();
   out.back() = u_max();
   size_t cell = 0;
+  int span = -1;
   for (int j = 1; j + 1 < count; ++j) {
-    const double target = total * j / (count - 1);
-    while (cell + 2 < grid_s.size() && grid_s[cell + 1] < target) ++cell;
-    const double a = grid_u[cell], b = grid_u[cell + 1];
-    const double sa = grid_s[cell], sb = grid_s[cell + 1];
-    double u = sb > sa ? a + (b - a) * (target - sa) / (sb - sa) : a;
-    for (int it = 0; it < 20; ++it) {
-      const double s =
-          sa + Integrate(a, u, [this](double x) { return Derivatives(x, 1)[1].norm(); });
-      const double speed = Derivatives(u, 1)[1].norm();
-      if (speed < 1e-300) break;
-      const double next = std::clamp(u - (s - target) / speed, a, b);
-      const double step = std::abs(next - u);
-      u = next;
-      if (step < 1e-15) break;
-    }
-    out[j] = u;
+    out[j] = ParameterAt(*this, grid, total * j / (count - 1), &cell, &span);
+  }
+  return out;
+}
+
+std::vector<double> Curve::ParametersAtArcLengths(const std::vector<double>& s) const {
+  const ArcLengthGrid grid = MakeArcLengthGrid(*this);
+  std::vector<double> out(s.size());
+  size_t cell = 0;
+  int span = -1;
+  for (size_t i = 0; i < s.size(); ++i) {
+    out[i] = s[i] <= 0.0 ? u_min() : ParameterAt(*this, grid, s[i], &cell, &span);
   }
   return out;
 }

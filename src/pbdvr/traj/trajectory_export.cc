@@ -18,7 +18,6 @@ namespace {
 // Peak |s''| of the quintic minimum-jerk law per L / T^2: 10 / sqrt(3).
 constexpr double kMinJerkPeakAccel = 5.773502691896258;
 constexpr double kMinJerkPeakSpeed = 1.875;  // per L / T
-constexpr int kArcTable = 1024;
 
 struct Profile {
   double duration_s = 0.0, peak_speed = 0.0;
@@ -41,22 +40,6 @@ struct Profile {
     return {length - 0.5 * accel * tr * tr, accel * tr};
   }
 };
-
-// Arc length over a short interval (one cell of the equal-arc-length table): 8-point
-// Gauss-Legendre on |C'(u)|, exact to round-off on cells this small.
-double LocalArcLength(const nurbs::Curve& c, double a, double b) {
-  static constexpr double kX[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                                   0.9602898564975363};
-  static constexpr double kW[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                                   0.1012285362903763};
-  const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-  double sum = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    sum += kW[i] * (c.Derivatives(mid - half * kX[i], 1)[1].norm() +
-                    c.Derivatives(mid + half * kX[i], 1)[1].norm());
-  }
-  return sum * half;
-}
 
 Profile MakeProfile(const TrajectoryExportOptions& o, double length) {
   Profile p;
@@ -134,38 +117,28 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
   out.duration_s = profile.duration_s;
   out.peak_speed_m_s = profile.peak_speed;
 
-  // Arc length -> parameter: an equal-arc-length table refined by Newton steps.
-  const std::vector<double> table = c.EqualArcLengthParameters(kArcTable);
-  const double ds = out.length_m / (kArcTable - 1);
-  auto param_at = [&](double s) {
-    s = std::clamp(s, 0.0, out.length_m);
-    const int j = std::min(kArcTable - 2, static_cast<int>(s / ds));
-    const double s0 = j * ds;
-    double u = table[j] + (table[j + 1] - table[j]) * (s - s0) / ds;
-    for (int it = 0; it < 3; ++it) {
-      const double speed = c.Derivatives(u, 1)[1].norm();
-      if (!(speed > 1e-300)) break;
-      u = std::clamp(u - (LocalArcLength(c, table[j], u) - (s - s0)) / speed, table[j],
-                     table[j + 1]);
-    }
-    return u;
-  };
   const double dt = options.sample_period_s;
   const long steps = std::max(1L, static_cast<long>(std::ceil(out.duration_s / dt - 1e-9)));
-  out.waypoints.reserve(steps + 1);
+  out.waypoints.resize(steps + 1);
+  std::vector<double> arc_lengths(steps + 1);
+  std::vector<double> speeds(steps + 1);
   for (long i = 0; i <= steps; ++i) {
-    nurbs::Point pos;
-    Waypoint w;
+    Waypoint& w = out.waypoints[i];
     w.t_s = i == steps ? out.duration_s : i * dt;
     const auto [s, sdot] = profile.At(w.t_s);
     w.s_m = i == steps ? out.length_m : s;
-    w.u = i == 0 ? c.u_min() : (i == steps ? c.u_max() : param_at(w.s_m));
+    arc_lengths[i] = w.s_m;
+    speeds[i] = sdot;
+  }
+  const std::vector<double> params = c.ParametersAtArcLengths(arc_lengths);
+  for (long i = 0; i <= steps; ++i) {
+    Waypoint& w = out.waypoints[i];
+    w.u = i == 0 ? c.u_min() : (i == steps ? c.u_max() : params[i]);
     const auto d = c.Derivatives(w.u, 1);
     w.position_m = d[0];
     const double speed = d[1].norm();
     w.velocity_m_s =
-        speed > 1e-300 ? Eigen::Vector3d(d[1] * (sdot / speed)) : Eigen::Vector3d::Zero();
-    out.waypoints.push_back(w);
+        speed > 1e-300 ? Eigen::Vector3d(d[1] * (speeds[i] / speed)) : Eigen::Vector3d::Zero();
   }
   if (!demo_points.empty()) {
     nurbs::Points in_frame;
