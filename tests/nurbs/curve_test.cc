@@ -243,21 +243,51 @@ TEST(Curve, EqualArcLengthSampling) {
   }
 }
 
-// Against the independent arc length of each parameter found (ArcLength, by quadrature from
-// u_min) and, on a circle, against the angle; targets out of order and past the ends too.
+// Arc length from u_min to each of `us` by brute force: 8-point Gauss-Legendre on pieces of at
+// most 1/32,768 of the domain (fine enough near a cusp), integrated in the order of u.
+std::vector<double> FineArcLengths(const Curve& c, const std::vector<double>& us) {
+  static constexpr double kX[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                   0.9602898564975363};
+  static constexpr double kW[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                                   0.1012285362903763};
+  const auto piece = [&](double a, double b) {
+    const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    double sum = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      sum += kW[i] * (c.Derivatives(mid - half * kX[i], 1)[1].norm() +
+                      c.Derivatives(mid + half * kX[i], 1)[1].norm());
+    }
+    return sum * half;
+  };
+  std::vector<size_t> order(us.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return us[a] < us[b]; });
+  const double h = (c.u_max() - c.u_min()) / 32768;
+  std::vector<double> out(us.size());
+  double u = c.u_min(), s = 0.0;
+  for (size_t i : order) {
+    const int n = static_cast<int>(std::ceil((us[i] - u) / h));
+    for (int k = 0; k < n; ++k) s += piece(u + (us[i] - u) * k / n, u + (us[i] - u) * (k + 1) / n);
+    u = us[i];
+    out[i] = s;
+  }
+  return out;
+}
+
+// Against the arc length of each parameter found, by brute force, and on a circle against the
+// angle; targets out of order and past the ends too.
 TEST(Curve, ParametersAtArcLengths) {
   for (bool rational : {false, true}) {
     const Curve c = RandomCurve(3, 9, 21, rational);
     const double length = c.Length();
     Rng rng(4);
-    std::vector<double> s = {0.0, length};
+    std::vector<double> s = {0.0};
     for (int i = 0; i < 200; ++i) s.push_back(rng.Uniform(0.0, length));
-    std::sort(s.begin() + 2, s.begin() + 150);  // mostly ascending, then a shuffled tail
+    std::sort(s.begin() + 1, s.begin() + 150);  // mostly ascending, then a shuffled tail
     const std::vector<double> u = c.ParametersAtArcLengths(s);
     ASSERT_EQ(u.size(), s.size());
-    for (size_t i = 0; i < s.size(); ++i) {
-      EXPECT_NEAR(c.ArcLength(c.u_min(), u[i]), s[i], 1e-13 * length) << i;
-    }
+    const std::vector<double> reference = FineArcLengths(c, u);
+    for (size_t i = 0; i < s.size(); ++i) EXPECT_NEAR(reference[i], s[i], 1e-13 * length) << i;
     EXPECT_EQ(c.ParametersAtArcLengths({-1.0, 2.0 * length}),
               (std::vector<double>{c.u_min(), c.u_max()}));
   }

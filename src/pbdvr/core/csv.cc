@@ -2,6 +2,7 @@
 #include "pbdvr/core/csv_view.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <deque>
@@ -319,17 +320,28 @@ int64_t CsvInteger(const CsvTable& table, std::string_view field, size_t row, in
   return FieldInteger(table, field, row, col);
 }
 
-std::string FormatNumber(double value) {
+namespace {
+
+// FormatNumber's text in `buffer` (no allocation: a trajectory CSV writes ~20,000 numbers).
+std::string_view FormatNumberInto(double value, std::array<char, 32>& buffer) {
   if (!std::isfinite(value)) Fail("internal: refusing to write a non-finite number ({})", value);
   if (value == 0.0) return "0";  // also turns -0 into 0 so outputs compare byte for byte
-  return fmt::format("{}", value);
+  const auto end = fmt::format_to_n(buffer.data(), buffer.size(), "{}", value).out;
+  return {buffer.data(), static_cast<size_t>(end - buffer.data())};
+}
+
+}  // namespace
+
+std::string FormatNumber(double value) {
+  std::array<char, 32> buffer;
+  return std::string(FormatNumberInto(value, buffer));
 }
 
 void CsvWriter::Field(std::string_view field) {
   if (!first_) out_ << ',';
   first_ = false;
   if (field.find_first_of(",\"\n\r") == std::string_view::npos) {
-    out_ << field;
+    out_.write(field.data(), static_cast<std::streamsize>(field.size()));
     return;
   }
   out_ << '"';
@@ -350,7 +362,8 @@ CsvWriter& CsvWriter::operator<<(std::string_view field) {
   return *this;
 }
 CsvWriter& CsvWriter::operator<<(double value) {
-  Field(FormatNumber(value));
+  std::array<char, 32> buffer;
+  Field(FormatNumberInto(value, buffer));
   return *this;
 }
 CsvWriter& CsvWriter::operator<<(int64_t value) {

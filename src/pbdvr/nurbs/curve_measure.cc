@@ -106,8 +106,10 @@ double ClosestParameterFrom(const Curve& curve, const CoarseSamples& samples, co
   double best_u = candidates[0].second, best_d2 = candidates[0].first;
   for (size_t c = 0; c < keep; ++c) {
     double u = candidates[c].second;
+    int span = -1;
     for (int it = 0; it < 30; ++it) {
-      const auto d = curve.Derivatives(u, 2);
+      Eigen::Vector3d d[3];  // Curve::Derivatives(u, 2) without allocating
+      internal::DerivativesTo(curve, u, 2, d, &span);
       const Eigen::Vector3d diff = d[0] - q;
       const double f = d[1].dot(diff);
       const double fp = d[2].dot(diff) + d[1].squaredNorm();
@@ -172,11 +174,28 @@ double Speed(const Curve& c, double u, int* span) {
   return d[1].norm();
 }
 
-// Cumulative arc length on a grid of kPiecesPerSpan pieces per span, 8-point Gauss-Legendre
-// on each: u[0] = u_min, s[0] = 0, s.back() = the length.
+// Cumulative arc length on a grid of cells, u[0] = u_min, s[0] = 0, s.back() = the length:
+// kPiecesPerSpan pieces per span, each halved until 8-point Gauss-Legendre on the halves agrees
+// with it on the whole to 1e-14 (near a cusp |C'| is not smooth enough for one rule).
 struct ArcLengthGrid {
   std::vector<double> u, s;
 };
+
+void AppendCells(const Curve& c, double a, double b, double whole, int depth, ArcLengthGrid* g,
+                 int* span) {
+  const auto speed = [&](double x) { return Speed(c, x, span); };
+  const double mid = 0.5 * (a + b);
+  const double left = Integrate(a, mid, speed), right = Integrate(mid, b, speed);
+  if (depth < 16 && std::abs(left + right - whole) > 1e-14 * (left + right)) {
+    AppendCells(c, a, mid, left, depth + 1, g, span);
+    AppendCells(c, mid, b, right, depth + 1, g, span);
+    return;
+  }
+  g->u.push_back(mid);
+  g->s.push_back(g->s.back() + left);
+  g->u.push_back(b);
+  g->s.push_back(g->s.back() + right);
+}
 
 ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
   const auto breaks = Breaks(c);
@@ -186,10 +205,10 @@ ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
   int span = -1;
   for (size_t k = 0; k + 1 < breaks.size(); ++k) {
     for (int i = 1; i <= kPiecesPerSpan; ++i) {
-      const double u = breaks[k] + (breaks[k + 1] - breaks[k]) * i / kPiecesPerSpan;
-      g.s.push_back(g.s.back() +
-                    Integrate(g.u.back(), u, [&](double x) { return Speed(c, x, &span); }));
-      g.u.push_back(u);
+      const double a = g.u.back();
+      const double b = breaks[k] + (breaks[k + 1] - breaks[k]) * i / kPiecesPerSpan;
+      AppendCells(c, a, b, Integrate(a, b, [&](double x) { return Speed(c, x, &span); }), 0, &g,
+                  &span);
     }
   }
   return g;
@@ -199,8 +218,7 @@ ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
 // step's s comes from the last one plus the short piece between them (3-point rule), not from
 // the cell's start again: 3 evaluations a step instead of 9. *cell moves from where the last
 // target left it, so ascending targets walk the grid once.
-double ParameterAt(const Curve& c, const ArcLengthGrid& g, double target, size_t* cell,
-                   int* span) {
+double ParameterAt(const Curve& c, const ArcLengthGrid& g, double target, size_t* cell, int* span) {
   while (*cell > 0 && g.s[*cell] > target) --*cell;
   while (*cell + 2 < g.s.size() && g.s[*cell + 1] < target) ++*cell;
   const double a = g.u[*cell], b = g.u[*cell + 1];

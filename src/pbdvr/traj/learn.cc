@@ -332,6 +332,13 @@ void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
     }
     file.Commit();
   }
+  // The trajectory files (each 100-200 kB of JSON and CSV per cluster) over the cores.
+  ParallelFor(result.trajectories.size(), [&](size_t k) {
+    const ClusterTrajectory& t = result.trajectories[k];
+    if (!t.fitted) return;
+    const std::string stem = fmt::format("trajectory_{}", t.cluster);
+    WriteTrajectoryFiles(t.trajectory, dir.Path(stem + ".json"), dir.Path(stem + ".csv"));
+  });
   Json clusters = Json::array();
   for (const auto& c : result.selection.clusters) {
     Json j;
@@ -350,9 +357,7 @@ void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
     j["message"] = c.message;
     for (const auto& t : result.trajectories) {
       if (t.cluster != c.cluster || !t.fitted) continue;
-      const std::string stem = fmt::format("trajectory_{}", c.cluster);
-      WriteTrajectoryFiles(t.trajectory, dir.Path(stem + ".json"), dir.Path(stem + ".csv"));
-      j["trajectory"] = stem + ".json";
+      j["trajectory"] = fmt::format("trajectory_{}.json", c.cluster);
       j["control_points"] = t.fit.num_control_points;
       j["fit_max_error_m"] = t.fit.max_error_m;
       j["length_m"] = t.trajectory.length_m;
