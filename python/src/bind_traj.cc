@@ -143,7 +143,7 @@ py::dict TrajectoryDict(const RobotTrajectory& t) {
   d["max_deviation_m"] =
       t.max_deviation_m ? py::object(py::float_(*t.max_deviation_m)) : py::none();
   d["summary"] = t.summary();
-  d["json"] = TrajectoryToJson(t).dump(2) + "\n";
+  d["json"] = TrajectoryJsonText(t);
   return d;
 }
 

@@ -162,5 +162,34 @@ TEST(TrajectoryExport, ProfileJsonIsItsName) {
   EXPECT_EQ(o.Check(), "trajectory profile must be trapezoid or minjerk");
 }
 
+// The files' JSON text is dump(2) of TrajectoryToJson with the extra fields, byte for byte:
+// on real trajectories, with extra keys on both sides of "waypoints", and on the numbers that
+// nlohmann writes its own way (whole numbers as "1.0", -0.0, exponents, non-finite as null).
+TEST(TrajectoryExport, JsonTextIsDumpOfTheTree) {
+  const auto dump = [](const RobotTrajectory& t, const Json& extra) {
+    Json j = TrajectoryToJson(t);
+    for (const auto& [key, value] : extra.items()) j[key] = value;
+    return j.dump(2) + "\n";
+  };
+  TrajectoryExportOptions minjerk;
+  minjerk.profile = SpeedProfile::kMinJerk;
+  RobotTrajectory t = ExportTrajectory(minjerk, QuarterCircle(0.5), {{0.5, 0.1, 0.0}});
+  const Json extra = {{"aaa", 1}, {"joints", {{"names", {"j1", "j2"}}}}, {"zzz", {1.5, -2}}};
+  EXPECT_EQ(TrajectoryJsonText(t), dump(t, Json::object()));
+  EXPECT_EQ(TrajectoryJsonText(t, extra), dump(t, extra));
+  ASSERT_GE(t.waypoints.size(), 3u);
+  t.waypoints[1].position_m = {1.0, -0.0, 1e-300};
+  t.waypoints[1].velocity_m_s = {1e20, 123456789012345678.0, 0.0001};
+  t.waypoints[2].position_m = {NAN, INFINITY, 1e-5};
+  EXPECT_EQ(TrajectoryJsonText(t, extra), dump(t, extra));
+  const Json back = Json::parse(TrajectoryJsonText(t));
+  EXPECT_EQ(back["waypoints"][1]["y"].get<double>(), 0.0);
+  EXPECT_TRUE(back["waypoints"][2]["x"].is_null());
+  EXPECT_EQ(TrajectoryJsonText(t, {{"waypoints", "replaced"}}),
+            dump(t, {{"waypoints", "replaced"}}));
+  t.waypoints.clear();
+  EXPECT_EQ(TrajectoryJsonText(t), dump(t, Json::object()));
+}
+
 }  // namespace
 }  // namespace pbdvr::traj

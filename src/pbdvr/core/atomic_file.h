@@ -59,9 +59,12 @@ class AtomicDir {
   std::string Path(std::string_view relative) const;
   const std::string& temp_dir() const { return temp_dir_; }
   const std::string& dir() const { return dir_; }
+  // Syncs every file in the temporary folder to disk (their own Commit() leaves that to this),
+  // then swaps it into place.
   void Commit();
 
  private:
+  void Close();  // stops deferring the syncs of files inside
   std::string dir_, temp_dir_;
   bool committed_ = false;
 };

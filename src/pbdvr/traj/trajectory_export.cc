@@ -1,7 +1,10 @@
 #include "pbdvr/traj/trajectory_export.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iterator>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -155,7 +158,10 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
   return out;
 }
 
-Json TrajectoryToJson(const RobotTrajectory& t) {
+namespace {
+
+// Everything but the waypoints.
+Json TrajectoryHeadJson(const RobotTrajectory& t) {
   Json j;
   j["frame"] = t.frame;
   j["units"] = {{"length", "m"}, {"time", "s"}};
@@ -167,6 +173,52 @@ Json TrajectoryToJson(const RobotTrajectory& t) {
   j["length_m"] = t.length_m;
   j["duration_s"] = t.duration_s;
   j["max_deviation_m"] = t.max_deviation_m ? Json(*t.max_deviation_m) : Json(nullptr);
+  return j;
+}
+
+// One number as nlohmann's dump() writes it: its own to_chars (Grisu2, printf "%g"-like, "1.0"
+// for a whole number) and null for a non-finite value.
+void AppendJsonNumber(std::string& out, double x) {
+  if (!std::isfinite(x)) {
+    out += "null";
+    return;
+  }
+  std::array<char, 64> buffer;
+  const char* end = nlohmann::detail::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  out.append(buffer.data(), static_cast<size_t>(end - buffer.data()));
+}
+
+// The waypoints array as dump(2) writes it for a top-level key: keys in std::map order.
+std::string WaypointsJsonText(const std::vector<Waypoint>& waypoints) {
+  if (waypoints.empty()) return "[]";
+  std::string out = "[\n";
+  out.reserve(waypoints.size() * 200);
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& p = waypoints[i];
+    const std::pair<const char*, double> fields[] = {{"t", p.t_s},
+                                                     {"vx", p.velocity_m_s.x()},
+                                                     {"vy", p.velocity_m_s.y()},
+                                                     {"vz", p.velocity_m_s.z()},
+                                                     {"x", p.position_m.x()},
+                                                     {"y", p.position_m.y()},
+                                                     {"z", p.position_m.z()}};
+    out += "    {\n";
+    for (size_t k = 0; k < std::size(fields); ++k) {
+      out += "      \"";
+      out += fields[k].first;
+      out += "\": ";
+      AppendJsonNumber(out, fields[k].second);
+      out += k + 1 < std::size(fields) ? ",\n" : "\n";
+    }
+    out += i + 1 < waypoints.size() ? "    },\n" : "    }\n  ]";
+  }
+  return out;
+}
+
+}  // namespace
+
+Json TrajectoryToJson(const RobotTrajectory& t) {
+  Json j = TrajectoryHeadJson(t);
   Json w = Json::array();
   for (const auto& p : t.waypoints) {
     w.push_back({{"t", p.t_s},
@@ -197,14 +249,29 @@ std::string TwinPath(const std::string& json_path, const std::string& suffix) {
   return path + suffix;
 }
 
+std::string TrajectoryJsonText(const RobotTrajectory& t, const Json& extra) {
+  // The waypoints are most of the file (7 numbers each, 100 a second): a tree of 7-key objects
+  // through dump() took 8x as long as writing them here. The rest goes through dump(), with a
+  // null in the waypoints' place (the only top-level key at that indentation) replaced.
+  Json head = TrajectoryHeadJson(t);
+  for (const auto& [key, value] : extra.items()) head[key] = value;
+  if (extra.contains("waypoints")) return head.dump(2) + "\n";
+  head["waypoints"] = nullptr;
+  std::string text = head.dump(2);
+  constexpr std::string_view kSlot = "\n  \"waypoints\": null";
+  const size_t slot = text.find(kSlot);
+  if (slot == std::string::npos) Fail("internal: no waypoints slot in the trajectory JSON");
+  text.replace(slot + kSlot.size() - 4, 4, WaypointsJsonText(t.waypoints));
+  return text + "\n";
+}
+
 void WriteTrajectoryFiles(const RobotTrajectory& t, const std::string& json_path,
                           std::string csv_path, const Json& extra) {
   if (csv_path.empty()) csv_path = TwinPath(json_path, ".csv");
   if (csv_path == json_path) Fail("trajectory: the CSV and JSON outputs are the same file");
-  Json j = TrajectoryToJson(t);
-  for (const auto& [key, value] : extra.items()) j[key] = value;
+  const std::string text = TrajectoryJsonText(t, extra);
   AtomicFile json(json_path), csv(csv_path);
-  json.stream() << j.dump(2) << "\n";
+  json.stream() << text;
   WriteTrajectoryCsv(csv.stream(), t);
   csv.Commit();
   json.Commit();

@@ -94,6 +94,10 @@ RobotTrajectory ExportTrajectory(const TrajectoryExportOptions& options, const n
 //  "length_m", "duration_s", "max_deviation_m" (or null), "waypoints": [{"t","x","y","z","vx",
 //  "vy","vz"}...]}.
 Json TrajectoryToJson(const RobotTrajectory& trajectory);
+// TrajectoryToJson(trajectory) with `extra`'s top-level fields set, as dump(2) writes it plus a
+// newline (the same bytes), written faster: the trajectory JSON files' text.
+std::string TrajectoryJsonText(const RobotTrajectory& trajectory,
+                               const Json& extra = Json::object());
 // CSV `t,x,y,z,vx,vy,vz`, one row per waypoint.
 void WriteTrajectoryCsv(std::ostream& out, const RobotTrajectory& trajectory);
 // The CSV twin's default path: json_path with ".json" replaced by `suffix` (".csv").
