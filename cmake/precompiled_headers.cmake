@@ -26,7 +26,7 @@ function(_pbdvr_pch_host name)
   set_target_properties(${name} PROPERTIES UNITY_BUILD OFF POSITION_INDEPENDENT_CODE ${ARG_PIC})
   # The same usage requirements as the consumers (fmt's FMT_SHARED, toml++'s definitions).
   target_link_libraries(${name} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-                                        tomlplusplus::tomlplusplus)
+                                        pbdvr::toml)
   set(headers ${PBDVR_PCH_HEADERS})
   if(ARG_TEST)
     target_link_libraries(${name} PRIVATE GTest::gtest)

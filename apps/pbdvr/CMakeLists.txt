@@ -46,6 +46,6 @@ foreach(m ${PBDVR_MODULES})
     list(APPEND _module_targets pbdvr_${m})
   endif()
 endforeach()
-target_link_libraries(pbdvr PRIVATE ${_module_targets} CLI11::CLI11 tomlplusplus::tomlplusplus
+target_link_libraries(pbdvr PRIVATE ${_module_targets} CLI11::CLI11 pbdvr::toml
                                     nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 target_compile_definitions(pbdvr PRIVATE PBDVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
