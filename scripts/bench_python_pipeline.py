@@ -2,7 +2,11 @@
 """The learning pipeline as a researcher would write it in Python, timed beside pbdvr.
 
 Not a test: it prints wall-clock times of the Python stages and of the same pbdvr commands
-on the same CSV file, and their ratio. Stages (thesis algorithm 4, pbdvr's defaults):
+on the same CSV file, and their ratio, twice: the stages inside one Python process (best of
+--repeats, the imports and the interpreter already loaded), and whole processes as a
+researcher runs them (`python3 this_script.py learn demos.csv` against `pbdvr learn ...`: the
+interpreter's start and the imports of NumPy, SciPy and scikit-learn, about 1.5 s here,
+included; pbdvr's start and its writing of the output files included). Stages (thesis algorithm 4, pbdvr's defaults):
 random equalization to the shortest demo, the eq. 4.1 distance matrix (numpy), SciPy
 average linkage cut at a threshold, STFT per axis (Hamming 20, hop 10, FFT 30 -> 16 bins),
 scikit-learn KMeans (L = 64, 5 k-means++ starts, 100 iterations) per axis, a numpy
@@ -215,6 +219,16 @@ def timed(fn, repeats):
     return wall, cpu
 
 
+def process_time(argv, repeats):
+    """Best wall-clock seconds of `repeats` runs of the command line `argv`."""
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def pbdvr_time(args, repeats):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
@@ -248,9 +262,21 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.05)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--once", action="store_true",
+                    help="run the stage once and print nothing (what the whole-process time runs)")
     a = ap.parse_args()
     if a.what == "routes":
         write_routes(a.output, a.demos, a.samples, a.seed)
+        return
+    if a.once:
+        demos = read_demos(a.csv)
+        rng = np.random.default_rng(a.seed)
+        if a.what == "cluster":
+            cluster(demos, a.threshold, rng)
+        elif a.what == "vq":
+            symbols(equalize(demos, rng), a.seed)
+        else:
+            learn(demos, a.threshold, a.seed)
         return
     t0, c0 = time.perf_counter(), cpu_seconds()
     demos = read_demos(a.csv)
@@ -274,6 +300,14 @@ def main():
               f"{pb[0]:.3f} s wall, {pb[1]:.3f} s CPU")
         print(f"ratio python (with CSV reading) / pbdvr: {(py[0] + read_s) / pb[0]:.1f}x wall, "
               f"{(py[1] + read_cpu) / pb[1]:.1f}x CPU")
+        whole_py = process_time([sys.executable, os.path.abspath(__file__), a.what, a.csv,
+                                 "--once", "--threshold", str(a.threshold), "--seed",
+                                 str(a.seed)], a.repeats)
+        with tempfile.TemporaryDirectory() as tmp:
+            whole_pb = process_time([PBDVR] + cmd + ["-o", os.path.join(tmp, "out")],
+                                    max(a.repeats, 10))
+        print(f"whole processes (best of {a.repeats} / {max(a.repeats, 10)}): python "
+              f"{whole_py:.3f} s, pbdvr {whole_pb:.3f} s, ratio {whole_py / whole_pb:.1f}x")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/parallel.h"
+#include "pbdvr/nurbs/basis.h"
 #include "pbdvr/nurbs/curve.h"
 #include "pbdvr/nurbs/curve_distances.h"
 #include "pbdvr/nurbs/curve_sampling.h"
@@ -167,12 +168,54 @@ constexpr std::array<double, 3> kGauss3X = {-0.7745966692414834, 0.0, 0.77459666
 constexpr std::array<double, 3> kGauss3W = {0.5555555555555556, 0.8888888888888888,
                                             0.5555555555555556};
 
-// |C'(u)| without allocating, its span searched from *span (the waypoints walk forward).
-double Speed(const Curve& c, double u, int* span) {
-  Eigen::Vector3d d[2];
-  internal::DerivativesTo(c, u, 1, d, span);
-  return d[1].norm();
-}
+// |C'(u)| for the thousands of evaluations of an arc-length table: on each span the
+// homogeneous curve A(u) = sum N w P and the weight w(u) = sum N w are polynomials of the
+// degree, held as Taylor coefficients at the span's start (A2.3 once per span), so that an
+// evaluation is two Horner sums instead of A2.3 (a dozen flops per degree against ~900
+// instructions). C' = (A' w - A w') / w^2.
+class SpeedOnSpans {
+ public:
+  explicit SpeedOnSpans(const Curve& c) : c_(c), p_(c.degree()) {
+    const auto& knots = c.knots();
+    coefficients_.resize(knots.size() * (p_ + 1), Eigen::Vector4d::Zero());
+    for (int s = p_; s < c.num_control_points(); ++s) {
+      if (!(knots[s + 1] > knots[s])) continue;
+      const Eigen::MatrixXd nd = BasisDerivatives(s, knots[s], p_, p_, knots);
+      double factorial = 1.0;
+      for (int k = 0; k <= p_; ++k) {
+        if (k > 0) factorial *= k;
+        Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+        for (int j = 0; j <= p_; ++j) {
+          const int i = s - p_ + j;
+          const double nw = nd(k, j) * c.weights()[i];
+          sum.head<3>() += nw * c.control_points()[i];
+          sum(3) += nw;
+        }
+        coefficients_[s * (p_ + 1) + k] = sum / factorial;
+      }
+    }
+  }
+  double operator()(double u) {
+    const auto& knots = c_.knots();
+    u = std::clamp(u, c_.u_min(), c_.u_max());
+    span_ = internal::FindSpanFrom(p_, knots, c_.num_control_points(), u, span_);
+    const double t = u - knots[span_];
+    const Eigen::Vector4d* a = &coefficients_[span_ * (p_ + 1)];
+    Eigen::Vector4d value = a[p_], slope = Eigen::Vector4d::Zero();
+    for (int k = p_ - 1; k >= 0; --k) {
+      slope = slope * t + value;
+      value = value * t + a[k];
+    }
+    const double w = value(3);
+    return (slope.head<3>() * w - value.head<3>() * slope(3)).norm() / (w * w);
+  }
+
+ private:
+  const Curve& c_;
+  int p_;
+  std::vector<Eigen::Vector4d> coefficients_;  // (p + 1) per span, by span index
+  int span_ = -1;
+};
 
 // Cumulative arc length on a grid of cells, u[0] = u_min, s[0] = 0, s.back() = the length:
 // kPiecesPerSpan pieces per span, each halved until 8-point Gauss-Legendre on the halves agrees
@@ -181,14 +224,13 @@ struct ArcLengthGrid {
   std::vector<double> u, s;
 };
 
-void AppendCells(const Curve& c, double a, double b, double whole, int depth, ArcLengthGrid* g,
-                 int* span) {
-  const auto speed = [&](double x) { return Speed(c, x, span); };
+void AppendCells(SpeedOnSpans& speed, double a, double b, double whole, int depth,
+                 ArcLengthGrid* g) {
   const double mid = 0.5 * (a + b);
   const double left = Integrate(a, mid, speed), right = Integrate(mid, b, speed);
   if (depth < 16 && std::abs(left + right - whole) > 1e-14 * (left + right)) {
-    AppendCells(c, a, mid, left, depth + 1, g, span);
-    AppendCells(c, mid, b, right, depth + 1, g, span);
+    AppendCells(speed, a, mid, left, depth + 1, g);
+    AppendCells(speed, mid, b, right, depth + 1, g);
     return;
   }
   g->u.push_back(mid);
@@ -197,18 +239,16 @@ void AppendCells(const Curve& c, double a, double b, double whole, int depth, Ar
   g->s.push_back(g->s.back() + right);
 }
 
-ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
+ArcLengthGrid MakeArcLengthGrid(const Curve& c, SpeedOnSpans& speed) {
   const auto breaks = Breaks(c);
   ArcLengthGrid g;
   g.u.push_back(c.u_min());
   g.s.push_back(0.0);
-  int span = -1;
   for (size_t k = 0; k + 1 < breaks.size(); ++k) {
     for (int i = 1; i <= kPiecesPerSpan; ++i) {
       const double a = g.u.back();
       const double b = breaks[k] + (breaks[k + 1] - breaks[k]) * i / kPiecesPerSpan;
-      AppendCells(c, a, b, Integrate(a, b, [&](double x) { return Speed(c, x, &span); }), 0, &g,
-                  &span);
+      AppendCells(speed, a, b, Integrate(a, b, speed), 0, &g);
     }
   }
   return g;
@@ -218,20 +258,20 @@ ArcLengthGrid MakeArcLengthGrid(const Curve& c) {
 // step's s comes from the last one plus the short piece between them (3-point rule), not from
 // the cell's start again: 3 evaluations a step instead of 9. *cell moves from where the last
 // target left it, so ascending targets walk the grid once.
-double ParameterAt(const Curve& c, const ArcLengthGrid& g, double target, size_t* cell, int* span) {
+double ParameterAt(SpeedOnSpans& speed, const ArcLengthGrid& g, double target, size_t* cell) {
   while (*cell > 0 && g.s[*cell] > target) --*cell;
   while (*cell + 2 < g.s.size() && g.s[*cell + 1] < target) ++*cell;
   const double a = g.u[*cell], b = g.u[*cell + 1];
   const double sa = g.s[*cell], sb = g.s[*cell + 1];
   double u = sb > sa ? std::clamp(a + (b - a) * (target - sa) / (sb - sa), a, b) : a;
-  double s = sa + Integrate(a, u, [&](double x) { return Speed(c, x, span); });
+  double s = sa + Integrate(a, u, speed);
   for (int it = 0; it < 20; ++it) {
-    const double speed = Speed(c, u, span);
-    if (speed < 1e-300) break;
-    const double next = std::clamp(u - (s - target) / speed, a, b);
+    const double v = speed(u);
+    if (v < 1e-300) break;
+    const double next = std::clamp(u - (s - target) / v, a, b);
     const double half = 0.5 * (next - u), mid = 0.5 * (next + u);
     double piece = 0.0;
-    for (int i = 0; i < 3; ++i) piece += kGauss3W[i] * Speed(c, mid + half * kGauss3X[i], span);
+    for (int i = 0; i < 3; ++i) piece += kGauss3W[i] * speed(mid + half * kGauss3X[i]);
     const double step = std::abs(next - u);
     u = next;
     s += piece * half;
@@ -244,26 +284,26 @@ double ParameterAt(const Curve& c, const ArcLengthGrid& g, double target, size_t
 
 std::vector<double> Curve::EqualArcLengthParameters(int count) const {
   if (count < 2) Fail("equal arc-length sampling needs at least 2 samples (got {})", count);
-  const ArcLengthGrid grid = MakeArcLengthGrid(*this);
+  SpeedOnSpans speed(*this);
+  const ArcLengthGrid grid = MakeArcLengthGrid(*this, speed);
   const double total = grid.s.back();
   std::vector<double> out(count);
   out.front() = u_min();
   out.back() = u_max();
   size_t cell = 0;
-  int span = -1;
   for (int j = 1; j + 1 < count; ++j) {
-    out[j] = ParameterAt(*this, grid, total * j / (count - 1), &cell, &span);
+    out[j] = ParameterAt(speed, grid, total * j / (count - 1), &cell);
   }
   return out;
 }
 
 std::vector<double> Curve::ParametersAtArcLengths(const std::vector<double>& s) const {
-  const ArcLengthGrid grid = MakeArcLengthGrid(*this);
+  SpeedOnSpans speed(*this);
+  const ArcLengthGrid grid = MakeArcLengthGrid(*this, speed);
   std::vector<double> out(s.size());
   size_t cell = 0;
-  int span = -1;
   for (size_t i = 0; i < s.size(); ++i) {
-    out[i] = s[i] <= 0.0 ? u_min() : ParameterAt(*this, grid, s[i], &cell, &span);
+    out[i] = s[i] <= 0.0 ? u_min() : ParameterAt(speed, grid, s[i], &cell);
   }
   return out;
 }
