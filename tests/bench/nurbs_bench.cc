@@ -1,11 +1,14 @@
-// Speed of NURBS fitting and evaluation at 1e2..1e5 points (README "Benchmarks: NURBS").
+// Speed of NURBS fitting and evaluation at 1e2..1e5 points (README "Benchmarks: NURBS"), and of
+// the robot-ready trajectory made from a fit.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <vector>
 
 #include "pbdvr/core/random.h"
 #include "pbdvr/nurbs/fit.h"
+#include "pbdvr/traj/trajectory_export.h"
 
 namespace {
 
@@ -92,5 +95,44 @@ BENCHMARK(BM_EvaluateDerivatives)
     ->RangeMultiplier(10)
     ->Range(100, 100000)
     ->Unit(benchmark::kMillisecond);
+
+// The parameters at N equally spaced arc lengths of a 50-control-point fit (the trajectory
+// export's inversion: one adaptive arc-length table, then Newton per value).
+void BM_ParametersAtArcLengths(benchmark::State& state) {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const int n = static_cast<int>(state.range(0));
+  const double length = curve.Length();
+  std::vector<double> s(n);
+  for (int i = 0; i < n; ++i) s[i] = length * i / (n - 1);
+  for (auto _ : state) benchmark::DoNotOptimize(curve.ParametersAtArcLengths(s));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_ParametersAtArcLengths)
+    ->RangeMultiplier(10)
+    ->Range(100, 100000)
+    ->Unit(benchmark::kMillisecond);
+
+// A robot-ready trajectory from that fit at 100 Hz (about 1,000 waypoints, the deviation from
+// the 1,000 points included) and its JSON file's text.
+void BM_ExportTrajectory(benchmark::State& state) {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  const Points pts = NoisyPath(1000);
+  const auto curve = pbdvr::nurbs::FitLeastSquares(o, pts).curve;
+  for (auto _ : state) benchmark::DoNotOptimize(pbdvr::traj::ExportTrajectory({}, curve, pts));
+}
+BENCHMARK(BM_ExportTrajectory)->Unit(benchmark::kMillisecond);
+
+void BM_TrajectoryJsonText(benchmark::State& state) {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const auto trajectory = pbdvr::traj::ExportTrajectory({}, curve);
+  for (auto _ : state) benchmark::DoNotOptimize(pbdvr::traj::TrajectoryJsonText(trajectory));
+  state.SetItemsProcessed(state.iterations() * trajectory.waypoints.size());
+}
+BENCHMARK(BM_TrajectoryJsonText)->Unit(benchmark::kMillisecond);
 
 }  // namespace
