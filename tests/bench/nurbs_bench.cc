@@ -26,6 +26,14 @@ Points NoisyPath(int count) {
   return pts;
 }
 
+// The least-squares fit of 50 control points to NoisyPath(1000), which the evaluation and
+// trajectory benchmarks run on.
+pbdvr::nurbs::Curve Fit50() {
+  pbdvr::nurbs::LeastSquaresOptions o;
+  o.num_control_points = 50;
+  return pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+}
+
 // Least squares with 50 control points (clamped ends, knots by eq. 9.69, banded LDLT).
 void BM_FitLeastSquares(benchmark::State& state) {
   const Points pts = NoisyPath(static_cast<int>(state.range(0)));
@@ -79,9 +87,7 @@ BENCHMARK(BM_Evaluate)->RangeMultiplier(10)->Range(100, 100000)->Unit(benchmark:
 
 // Evaluation with first and second derivatives.
 void BM_EvaluateDerivatives(benchmark::State& state) {
-  pbdvr::nurbs::LeastSquaresOptions o;
-  o.num_control_points = 50;
-  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const auto curve = Fit50();
   const int n = static_cast<int>(state.range(0));
   for (auto _ : state) {
     double sum = 0.0;
@@ -99,9 +105,7 @@ BENCHMARK(BM_EvaluateDerivatives)
 // The parameters at N equally spaced arc lengths of a 50-control-point fit (the trajectory
 // export's inversion: one adaptive arc-length table, then Newton per value).
 void BM_ParametersAtArcLengths(benchmark::State& state) {
-  pbdvr::nurbs::LeastSquaresOptions o;
-  o.num_control_points = 50;
-  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const auto curve = Fit50();
   const int n = static_cast<int>(state.range(0));
   const double length = curve.Length();
   std::vector<double> s(n);
@@ -117,18 +121,14 @@ BENCHMARK(BM_ParametersAtArcLengths)
 // A robot-ready trajectory from that fit at 100 Hz (about 1,000 waypoints, the deviation from
 // the 1,000 points included) and its JSON file's text.
 void BM_ExportTrajectory(benchmark::State& state) {
-  pbdvr::nurbs::LeastSquaresOptions o;
-  o.num_control_points = 50;
   const Points pts = NoisyPath(1000);
-  const auto curve = pbdvr::nurbs::FitLeastSquares(o, pts).curve;
+  const auto curve = Fit50();
   for (auto _ : state) benchmark::DoNotOptimize(pbdvr::traj::ExportTrajectory({}, curve, pts));
 }
 BENCHMARK(BM_ExportTrajectory)->Unit(benchmark::kMillisecond);
 
 void BM_TrajectoryJsonText(benchmark::State& state) {
-  pbdvr::nurbs::LeastSquaresOptions o;
-  o.num_control_points = 50;
-  const auto curve = pbdvr::nurbs::FitLeastSquares(o, NoisyPath(1000)).curve;
+  const auto curve = Fit50();
   const auto trajectory = pbdvr::traj::ExportTrajectory({}, curve);
   for (auto _ : state) benchmark::DoNotOptimize(pbdvr::traj::TrajectoryJsonText(trajectory));
   state.SetItemsProcessed(state.iterations() * trajectory.waypoints.size());
