@@ -188,11 +188,13 @@ void AppendJsonNumber(std::string& out, double x) {
   out.append(buffer.data(), static_cast<size_t>(end - buffer.data()));
 }
 
-// The waypoints array as dump(2) writes it for a top-level key: keys in std::map order.
-std::string WaypointsJsonText(const std::vector<Waypoint>& waypoints) {
-  if (waypoints.empty()) return "[]";
-  std::string out = "[\n";
-  out.reserve(waypoints.size() * 200);
+// Appends the waypoints array as dump(2) writes it for a top-level key (keys in std::map order).
+void AppendWaypointsJson(std::string& out, const std::vector<Waypoint>& waypoints) {
+  if (waypoints.empty()) {
+    out += "[]";
+    return;
+  }
+  out += "[\n";
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const Waypoint& p = waypoints[i];
     const std::pair<const char*, double> fields[] = {{"t", p.t_s},
@@ -212,7 +214,6 @@ std::string WaypointsJsonText(const std::vector<Waypoint>& waypoints) {
     }
     out += i + 1 < waypoints.size() ? "    },\n" : "    }\n  ]";
   }
-  return out;
 }
 
 }  // namespace
@@ -261,8 +262,14 @@ std::string TrajectoryJsonText(const RobotTrajectory& t, const Json& extra) {
   constexpr std::string_view kSlot = "\n  \"waypoints\": null";
   const size_t slot = text.find(kSlot);
   if (slot == std::string::npos) Fail("internal: no waypoints slot in the trajectory JSON");
-  text.replace(slot + kSlot.size() - 4, 4, WaypointsJsonText(t.waypoints));
-  return text + "\n";
+  const size_t value = slot + kSlot.size() - 4;  // where "null" starts
+  std::string out;  // one allocation: the file is ~200 bytes a waypoint
+  out.reserve(text.size() + 200 * t.waypoints.size() + 1);
+  out.append(text, 0, value);
+  AppendWaypointsJson(out, t.waypoints);
+  out.append(text, value + 4);
+  out += '\n';
+  return out;
 }
 
 void WriteTrajectoryFiles(const RobotTrajectory& t, const std::string& json_path,
