@@ -291,12 +291,20 @@ TEST(Curve, ParametersAtArcLengths) {
     EXPECT_EQ(c.ParametersAtArcLengths({-1.0, 2.0 * length}),
               (std::vector<double>{c.u_min(), c.u_max()}));
   }
+  // The same curve on knots 1,000 times larger: 1,000 times the parameters.
+  const Curve c = RandomCurve(3, 9, 21);
+  std::vector<double> knots = c.knots();
+  for (double& k : knots) k *= 1000.0;
+  const Curve scaled(3, knots, c.control_points());
+  const std::vector<double> s = {0.1 * c.Length(), 0.5 * c.Length(), 0.9 * c.Length()};
+  const std::vector<double> u = c.ParametersAtArcLengths(s), v = scaled.ParametersAtArcLengths(s);
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_NEAR(v[i], 1000.0 * u[i], 1e-9) << i;
   const Curve circle = FullCircle(1.0);
   std::vector<double> angles;
   for (int i = 0; i <= 360; ++i) angles.push_back(i * std::numbers::pi / 180.0);
-  const std::vector<double> u = circle.ParametersAtArcLengths(angles);
+  const std::vector<double> w = circle.ParametersAtArcLengths(angles);
   for (size_t i = 0; i + 1 < angles.size(); ++i) {
-    const Point p = circle.Evaluate(u[i]);
+    const Point p = circle.Evaluate(w[i]);
     const double angle = std::atan2(p.y(), p.x());
     EXPECT_NEAR(angle < -1e-12 ? angle + 2 * std::numbers::pi : angle, angles[i], 1e-13) << i;
   }

@@ -275,7 +275,7 @@ double ParameterAt(SpeedOnSpans& speed, const ArcLengthGrid& g, double target, s
     const double step = std::abs(next - u);
     u = next;
     s += piece * half;
-    if (step < 1e-15) break;
+    if (step < 1e-15 * std::max(1.0, std::abs(u))) break;  // round-off, on any knot scale
   }
   return u;
 }
