@@ -93,17 +93,6 @@ void PlanBoxInto(const OmplBoxPlanRequest& request, OmplBoxPlanResult* result) {
   result->solved = true;
 }
 
-OmplBoxPlanResult PlanBox(const OmplBoxPlanRequest& request) {
-  OmplBoxPlanResult result;
-  try {
-    PlanBoxInto(request, &result);
-  } catch (const ompl::Exception& e) {
-    result = OmplBoxPlanResult{};
-    result.error = e.what();
-  }
-  return result;
-}
-
 // ---- mobile_replan.cc's ReplanSection: Reeds-Shepp SE(2) ----
 
 using Se2State = ob::SE2StateSpace::StateType;
@@ -282,18 +271,23 @@ void PlanReedsSheppInto(const OmplReedsSheppRequest& request, OmplReedsSheppResu
   FillSolvedPath(si, kept, request.resolution_m, result);
 }
 
-OmplReedsSheppResult PlanReedsShepp(const OmplReedsSheppRequest& request) {
-  OmplReedsSheppResult result;
+// An entry point of the table: plan_into's result, or an empty one with OMPL's message when it
+// throws (OMPL's exceptions do not cross into pbdvr).
+template <class Request, class Result, void (*plan_into)(const Request&, Result*)>
+Result CatchingOmpl(const Request& request) {
+  Result result;
   try {
-    PlanReedsSheppInto(request, &result);
+    plan_into(request, &result);
   } catch (const ompl::Exception& e) {
-    result = OmplReedsSheppResult{};
+    result = Result{};
     result.error = e.what();
   }
   return result;
 }
 
-const OmplApi kOmplApi{&PlanBox, &PlanReedsShepp};
+const OmplApi kOmplApi{
+    &CatchingOmpl<OmplBoxPlanRequest, OmplBoxPlanResult, &PlanBoxInto>,
+    &CatchingOmpl<OmplReedsSheppRequest, OmplReedsSheppResult, &PlanReedsSheppInto>};
 
 }  // namespace
 }  // namespace pbdvr::robot
