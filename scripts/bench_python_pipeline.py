@@ -219,16 +219,6 @@ def timed(fn, repeats):
     return wall, cpu
 
 
-def process_time(argv, repeats):
-    """Best wall-clock seconds of `repeats` runs of the command line `argv`."""
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def pbdvr_time(args, repeats):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
@@ -295,19 +285,16 @@ def main():
     print(f"python {a.what}: {py[0]:.3f} s wall, {py[1]:.3f} s CPU (best of {a.repeats}; "
           f"reading the CSV: {read_s:.3f} s wall, {read_cpu:.3f} s CPU more)")
     if cmd and os.path.exists(PBDVR):
-        pb = pbdvr_time(cmd, a.repeats)
+        pb = pbdvr_time(cmd, max(a.repeats, 10))
         print(f"pbdvr {a.what} (whole command, CSV reading and writing included): "
               f"{pb[0]:.3f} s wall, {pb[1]:.3f} s CPU")
         print(f"ratio python (with CSV reading) / pbdvr: {(py[0] + read_s) / pb[0]:.1f}x wall, "
               f"{(py[1] + read_cpu) / pb[1]:.1f}x CPU")
-        whole_py = process_time([sys.executable, os.path.abspath(__file__), a.what, a.csv,
-                                 "--once", "--threshold", str(a.threshold), "--seed",
-                                 str(a.seed)], a.repeats)
-        with tempfile.TemporaryDirectory() as tmp:
-            whole_pb = process_time([PBDVR] + cmd + ["-o", os.path.join(tmp, "out")],
-                                    max(a.repeats, 10))
+        once = [sys.executable, os.path.abspath(__file__), a.what, a.csv, "--once",
+                "--threshold", str(a.threshold), "--seed", str(a.seed)]
+        whole_py = timed(lambda: subprocess.run(once, check=True), a.repeats)[0]
         print(f"whole processes (best of {a.repeats} / {max(a.repeats, 10)}): python "
-              f"{whole_py:.3f} s, pbdvr {whole_pb:.3f} s, ratio {whole_py / whole_pb:.1f}x")
+              f"{whole_py:.3f} s, pbdvr {pb[0]:.3f} s, ratio {whole_py / pb[0]:.1f}x")
 
 
 if __name__ == "__main__":
