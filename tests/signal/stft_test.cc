@@ -94,10 +94,7 @@ TEST(Stft, ThesisDefaultsGiveSixteenBins) {
 
 TEST(Stft, SinusoidPeaksAtItsBin) {
   // A cosine at exactly bin 5 of a 30-point FFT, analysed with a 30-sample window.
-  StftOptions opt;
-  opt.window_samples = 30;
-  opt.hop_samples = 15;
-  opt.fft_length = 30;
+  const StftOptions opt = Options(30, 15, 30);
   Eigen::VectorXd x(90);
   for (int i = 0; i < 90; ++i) x(i) = std::cos(2 * std::numbers::pi * 5 * i / 30.0);
   const Eigen::MatrixXd s = StftMagnitude(opt, x);
