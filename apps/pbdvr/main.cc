@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   using namespace pbdvr;
   // Every command is a batch job or a server of bounded size: freed memory is kept for reuse.
   KeepFreedMemory();
-  // Never destroyed: taking apart 170 commands' options after the one that ran cost 1 ms of
-  // every run. Held by a static so that the leak checker sees it as reachable.
+  // Never destroyed: taking apart 170 commands' options after the one that ran took 1.6M of
+  // the 13.6M instructions of a short run (callgrind). Held by a static so that the leak checker
+  // sees it as reachable.
   static CLI::App& app = *new CLI::App{
       "pbdvr: robot programming by demonstration (J. Aleotti, 2006).\n"
       "Captures CyberGlove + FASTRAK sessions, learns trajectories, analyses grasps and\n"

@@ -43,8 +43,8 @@ void FsyncPath(const std::string& path) {
 
 // The temporary folders of the AtomicDirs not yet committed. A file written inside one is
 // synced by that folder's Commit, together with the others, not on its own: each fsync on ext4
-// waits for a journal commit of its own, and learn's 13 files took 10 ms one by one, 3 ms
-// together.
+// waits for a journal commit of its own: 13 files of learn's sizes took 6-11 ms one by one and
+// 3 ms together on the 2-core machine's ext4 disk.
 std::mutex g_open_dirs_mutex;
 std::vector<std::string> g_open_dirs;
 

@@ -1,12 +1,12 @@
 #pragma once
 // Dependencies that bring many shared libraries load only when a command uses them.
 //
-// Debian's libmatio (HDF5, curl, GnuTLS, Kerberos), FCL and OMPL (octomap, ODE, Boost),
-// and urdfdom bring about 50 shared libraries. Linked into pbdvr,
-// every process mapped and relocated all of them before main(): 45 ms of each command on the
-// 2-core machine, more than `pbdvr cluster` needs for the eq. 4.1 matrix of 1,500 demos. So the
-// code that calls such a library is a plugin, libpbdvr_<name>.so, which links it; pbdvr calls
-// it through a table of plain functions (`Api` below) and loads it the first time it is asked.
+// Debian's libmatio (HDF5, curl, GnuTLS, Kerberos), FCL and OMPL (octomap, ODE, Boost) and
+// urdfdom bring about 50 shared libraries. Linked into pbdvr, every process mapped and
+// relocated all of them before main(): 45 ms of each command on the 2-core machine, more than
+// `pbdvr cluster` needs for the eq. 4.1 matrix of 1,500 demos. So the code that calls such a
+// library is a plugin, libpbdvr_<name>.so, which links it; pbdvr calls it through a table of plain
+// functions (`Api` below) and loads it the first time it is asked.
 //
 // A plugin holds no pbdvr library code (so no second copy of pbdvr's state): it takes and gives
 // standard types, catches its library's exceptions, and reports failures as strings that the

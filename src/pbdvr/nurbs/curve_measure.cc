@@ -171,8 +171,8 @@ constexpr std::array<double, 3> kGauss3W = {0.5555555555555556, 0.88888888888888
 // |C'(u)| for the thousands of evaluations of an arc-length table: on each span the
 // homogeneous curve A(u) = sum N w P and the weight w(u) = sum N w are polynomials of the
 // degree, held as Taylor coefficients at the span's start (A2.3 once per span), so that an
-// evaluation is two Horner sums instead of A2.3 (a dozen flops per degree against ~900
-// instructions). C' = (A' w - A w') / w^2.
+// evaluation is two Horner sums instead of A2.3 (the table and Newton of ch4-exp4's three
+// trajectories: 44M instructions with A2.3, 9M). C' = (A' w - A w') / w^2.
 class SpeedOnSpans {
  public:
   explicit SpeedOnSpans(const Curve& c) : c_(c), p_(c.degree()) {

@@ -252,7 +252,8 @@ std::string TwinPath(const std::string& json_path, const std::string& suffix) {
 
 std::string TrajectoryJsonText(const RobotTrajectory& t, const Json& extra) {
   // The waypoints are most of the file (7 numbers each, 100 a second): a tree of 7-key objects
-  // through dump() took 8x as long as writing them here. The rest goes through dump(), with a
+  // through dump() took 5x the instructions of writing them here (83M against 16M for
+  // ch4-exp4's three trajectories). The rest goes through dump(), with a
   // null in the waypoints' place (the only top-level key at that indentation) replaced.
   Json head = TrajectoryHeadJson(t);
   for (const auto& [key, value] : extra.items()) head[key] = value;
