@@ -53,6 +53,12 @@ add_library(pbdvr_toml INTERFACE)
 target_compile_definitions(pbdvr_toml INTERFACE TOML_HEADER_ONLY=1)
 add_library(pbdvr::toml ALIAS pbdvr_toml)
 
+# fmt header-only too: no pbdvr process loads libfmt.so, which would bring the shared libstdc++
+# back into pbdvr, linked with its own copy (apps/pbdvr/CMakeLists.txt).
+add_library(pbdvr_fmt INTERFACE)
+target_link_libraries(pbdvr_fmt INTERFACE fmt::fmt-header-only)
+add_library(pbdvr::fmt ALIAS pbdvr_fmt)
+
 add_library(pbdvr_opencv INTERFACE)
 target_include_directories(pbdvr_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(pbdvr_opencv INTERFACE ${OpenCV_LIBS})

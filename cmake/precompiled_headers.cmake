@@ -24,8 +24,8 @@ function(_pbdvr_pch_host name)
   file(CONFIGURE OUTPUT ${source} CONTENT "// host of the precompiled header ${name}\n")
   add_library(${name} OBJECT ${source})
   set_target_properties(${name} PROPERTIES UNITY_BUILD OFF POSITION_INDEPENDENT_CODE ${ARG_PIC})
-  # The same usage requirements as the consumers (fmt's FMT_SHARED, toml++'s definitions).
-  target_link_libraries(${name} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+  # The same usage requirements as the consumers (fmt's and toml++'s header-only definitions).
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json pbdvr::fmt
                                         pbdvr::toml)
   set(headers ${PBDVR_PCH_HEADERS})
   if(ARG_TEST)

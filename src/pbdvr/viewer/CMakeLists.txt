@@ -6,4 +6,4 @@ pbdvr_add_library(viewer
           scene_robot.cc server.cc live.cc
   DEPS pbdvr_core pbdvr_session pbdvr_nurbs pbdvr_traj pbdvr_hand pbdvr_scene pbdvr_task
        pbdvr_robot pbdvr_capture pbdvr_guidance Threads::Threads)
-target_link_libraries(pbdvr_viewer PRIVATE fmt::fmt Boost::headers)
+target_link_libraries(pbdvr_viewer PRIVATE pbdvr::fmt Boost::headers)
