@@ -78,3 +78,23 @@ if(NOT zstd_FOUND OR NOT lz4_FOUND)
   message(FATAL_ERROR "pbdvr: missing dependency zstd or lz4: install the Debian packages "
                       "'libzstd-dev liblz4-dev' (or run scripts/install-deps.sh)")
 endif()
+
+# SQLite and the MCAP export's compressors are linked from their static archives into
+# executables (the pbdvr binary, the tests): loading each shared library cost 0.1-0.45 ms of
+# every pbdvr start on the 2-core machine. Shared objects (the Python module, the plugins) keep
+# the shared libraries, for which Debian's archives are not built; so do the sanitizer builds.
+function(pbdvr_static_in_executables alias target archive)
+  find_library(PBDVR_STATIC_${alias} NAMES ${archive})
+  add_library(pbdvr_${alias} INTERFACE)
+  if(PBDVR_STATIC_${alias} AND NOT PBDVR_SANITIZE)
+    target_link_libraries(pbdvr_${alias} INTERFACE
+      "$<IF:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>,${PBDVR_STATIC_${alias}},${target}>")
+  else()
+    target_link_libraries(pbdvr_${alias} INTERFACE ${target})
+  endif()
+  add_library(pbdvr::${alias} ALIAS pbdvr_${alias})
+endfunction()
+pbdvr_static_in_executables(sqlite3 SQLite::SQLite3 libsqlite3.a)
+pbdvr_static_in_executables(zstd PkgConfig::zstd libzstd.a)
+pbdvr_static_in_executables(lz4 PkgConfig::lz4 liblz4.a)
+pbdvr_static_in_executables(zlib ZLIB::ZLIB libz.a)

@@ -59,6 +59,35 @@ TEST(AtomicDir, ReplacesOnlyWhenComplete) {
   EXPECT_THROW(ReadFile((d / "missing").string()), Error);
 }
 
+// Inside an open folder a new file is written under its own name; one given up leaves nothing,
+// and one written again over a committed one goes through a temporary (the first stays whole
+// should the second fail).
+TEST(AtomicDir, FilesInsideAreWrittenInPlace) {
+  const fs::path d = Fresh("learned");
+  {
+    AtomicDir dir(d.string());
+    {
+      AtomicFile f(dir.Path("a.csv"));
+      EXPECT_EQ(f.temp_path(), f.path());
+      f.stream() << "1";
+      f.Commit();
+    }
+    {
+      AtomicFile f(dir.Path("given_up.csv"));
+      f.stream() << "partial";
+    }
+    {
+      AtomicFile f(dir.Path("a.csv"));
+      EXPECT_NE(f.temp_path(), f.path());
+      f.stream() << "not committed";
+    }
+    dir.Commit();
+  }
+  EXPECT_EQ(ReadFile((d / "a.csv").string()), "1");
+  EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(d.parent_path()), fs::directory_iterator()), 1);
+}
+
 // An empty path is a library Error (issue 17): the CLI and the bindings know whether it was typed.
 TEST(AtomicFile, EmptyPathsAreLibraryErrors) {
   using pbdvr::testing::LibraryErrorOf;

@@ -1,6 +1,11 @@
 #include "pbdvr/core/parallel.h"
 
+#include <sched.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <filesystem>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -96,6 +101,50 @@ TEST(ParallelFor, NeverMoreThreadsThanTheBudget) {
   SetDefaultThreads(0);
   EXPECT_LE(peak.load(), 3);
   EXPECT_GE(peak.load(), 1);
+}
+
+// Threads of this process now, helpers included.
+std::size_t ThreadsOfThisProcess() {
+  std::size_t count = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+    ++count;
+  }
+  return count;
+}
+
+TEST(ParallelFor, HelpersAreReusedByTheNextLoops) {
+  std::vector<int> out(3);
+  ParallelFor(3, [&](std::size_t i) { out[i] = 1; }, 3);
+  const std::size_t after_first = ThreadsOfThisProcess();
+  for (int loop = 0; loop < 50; ++loop) {
+    ParallelFor(3, [&](std::size_t i) { out[i] += 1; }, 3);
+  }
+  EXPECT_EQ(ThreadsOfThisProcess(), after_first);
+  EXPECT_EQ(out, std::vector<int>(3, 51));
+}
+
+TEST(ParallelFor, WorksInAForkedChild) {
+  ParallelFor(4, [](std::size_t) {}, 2);  // helpers exist in the parent, not in the child
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<int> out(8);
+    ParallelFor(8, [&](std::size_t i) { out[i] = static_cast<int>(i); }, 2);
+    int sum = 0;
+    for (int v : out) sum += v;
+    ::_exit(sum == 28 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+TEST(ParallelFor, DefaultIsTheCoresThisProcessMayUse) {
+  SetDefaultThreads(0);
+  cpu_set_t set;
+  ASSERT_EQ(::sched_getaffinity(0, sizeof(set), &set), 0);
+  EXPECT_EQ(DefaultThreads(), CPU_COUNT(&set));
 }
 
 TEST(ParallelFor, DefaultThreadsIsAtLeastOne) {

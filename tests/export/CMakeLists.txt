@@ -1,4 +1,4 @@
-pbdvr_add_test(export_test SOURCES cdr_test.cc mcap_writer_test.cc controller_programs_test.cc DEPS pbdvr_export ZLIB::ZLIB)
+pbdvr_add_test(export_test SOURCES cdr_test.cc mcap_writer_test.cc controller_programs_test.cc DEPS pbdvr_export pbdvr::zlib)
 # Debian's interpreter (python3-yaml) when the top CMakeLists found it.
 set(_pbdvr_py python3)
 if(Python3_EXECUTABLE)

@@ -92,7 +92,10 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw Error("empty output path");
   if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
-  temp_path_ = TempSibling(path_, "tmp");
+  // A new file inside an open AtomicDir is written under its own name: the folder is what
+  // appears whole, and a failure removes the file (the folder too, uncommitted). A rename per
+  // file was 13 of a learn's syscalls for nothing.
+  temp_path_ = InsideOpenDir(path_) && !fs::exists(path_) ? path_ : TempSibling(path_, "tmp");
   out_.open(temp_path_, std::ios::binary | std::ios::trunc);
   if (!out_) Fail("{}: cannot open for writing: {}", path_, std::strerror(errno));
 }
@@ -108,11 +111,15 @@ void AtomicFile::Commit() {
   out_.flush();
   if (!out_) Fail("{}: write failed (disk full?)", path_);
   out_.close();
+  committed_ = true;
+  if (temp_path_ == path_) return;
   SyncFinishedFile(temp_path_);
   std::error_code ec;
   fs::rename(temp_path_, path_, ec);
-  if (ec) Fail("{}: cannot move output into place: {}", path_, ec.message());
-  committed_ = true;
+  if (ec) {
+    committed_ = false;
+    Fail("{}: cannot move output into place: {}", path_, ec.message());
+  }
 }
 
 void WriteFileAtomic(const std::string& path, std::string_view contents) {

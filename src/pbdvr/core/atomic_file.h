@@ -19,6 +19,8 @@ class AtomicFile {
   const std::string& temp_path() const { return temp_path_; }
   const std::string& path() const { return path_; }
   // Flushes, fsyncs and renames the temporary onto path(); throws pbdvr::Error on failure.
+  // A new file inside an open AtomicDir is its own temporary (temp_path() == path()): the
+  // folder's Commit syncs it with the others.
   void Commit();
 
  private:

@@ -1,12 +1,12 @@
 #pragma once
 // Data-parallel loops over the cores the user allows (`pbdvr --threads N`, default all).
-// Why a small std::thread loop and not OpenMP or oneTBB: every parallel stage here is "n
-// independent items, each written to its own slot", which needs no scheduler, keeps results
-// byte-identical for any thread count (no reductions in thread order), and adds no dependency
-// the sanitizer builds would have to match. Nested loops are the common case (the report's
-// chapters run stages that are parallel themselves): a thread budget shared by all loops
-// lets an inner loop use the threads an outer one no longer needs, without ever running
-// more than the allowed number at once.
+// Why a small pool of std::threads (started on first need, then kept) and not OpenMP or oneTBB:
+// every parallel stage here is "n independent items, each written to its own slot", which needs
+// no scheduler, keeps results byte-identical for any thread count (no reductions in thread
+// order), and adds no dependency the sanitizer builds would have to match. Nested loops are the
+// common case (the report's chapters run stages that are parallel themselves): a thread budget
+// shared by all loops lets an inner loop use the threads an outer one no longer needs, without
+// ever running more than the allowed number at once.
 
 #include <cstddef>
 #include <functional>

@@ -4,4 +4,4 @@
 pbdvr_add_library(export
   SOURCES cdr.cc ros2_messages.cc mcap_writer.cc mcap_export.cc controller_programs.cc
   DEPS pbdvr_core pbdvr_session pbdvr_scene pbdvr_robot pbdvr_traj pbdvr_grasp)
-target_link_libraries(pbdvr_export PRIVATE PkgConfig::zstd PkgConfig::lz4 ZLIB::ZLIB)
+target_link_libraries(pbdvr_export PRIVATE pbdvr::zstd pbdvr::lz4 pbdvr::zlib)
