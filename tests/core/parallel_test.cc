@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <filesystem>
+#include <set>
+#include <string>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -103,24 +105,25 @@ TEST(ParallelFor, NeverMoreThreadsThanTheBudget) {
   EXPECT_GE(peak.load(), 1);
 }
 
-// Threads of this process now, helpers included.
-std::size_t ThreadsOfThisProcess() {
-  std::size_t count = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
-    ++count;
+// The ids of this process's threads now, helpers included.
+std::set<pid_t> ThreadsOfThisProcess() {
+  std::set<pid_t> ids;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+    ids.insert(static_cast<pid_t>(std::stol(entry.path().filename().string())));
   }
-  return count;
+  return ids;
 }
 
 TEST(ParallelFor, HelpersAreReusedByTheNextLoops) {
-  std::vector<int> out(3);
-  ParallelFor(3, [&](std::size_t i) { out[i] = 1; }, 3);
-  const std::size_t after_first = ThreadsOfThisProcess();
-  for (int loop = 0; loop < 50; ++loop) {
-    ParallelFor(3, [&](std::size_t i) { out[i] += 1; }, 3);
+  ParallelFor(3, [](std::size_t) {}, 3);
+  const std::set<pid_t> after_first = ThreadsOfThisProcess();
+  std::vector<pid_t> ran_on(50 * 3);
+  for (std::size_t loop = 0; loop < 50; ++loop) {
+    ParallelFor(3, [&](std::size_t i) { ran_on[loop * 3 + i] = ::gettid(); }, 3);
   }
+  // Every item ran on a thread that existed after the first loop: none was started since.
+  for (const pid_t id : ran_on) EXPECT_EQ(after_first.count(id), 1u) << id;
   EXPECT_EQ(ThreadsOfThisProcess(), after_first);
-  EXPECT_EQ(out, std::vector<int>(3, 51));
 }
 
 TEST(ParallelFor, WorksInAForkedChild) {
@@ -140,11 +143,30 @@ TEST(ParallelFor, WorksInAForkedChild) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
+// A Slurm job or `taskset -c 0` gets the cores it was given, not the machine's.
 TEST(ParallelFor, DefaultIsTheCoresThisProcessMayUse) {
   SetDefaultThreads(0);
   cpu_set_t set;
   ASSERT_EQ(::sched_getaffinity(0, sizeof(set), &set), 0);
   EXPECT_EQ(DefaultThreads(), CPU_COUNT(&set));
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+      if (CPU_ISSET(cpu, &set)) {
+        CPU_SET(cpu, &one);
+        break;
+      }
+    }
+    const bool ok = ::sched_setaffinity(0, sizeof(one), &one) == 0 && DefaultThreads() == 1;
+    ::_exit(ok ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 TEST(ParallelFor, DefaultThreadsIsAtLeastOne) {

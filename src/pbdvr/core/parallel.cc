@@ -20,16 +20,13 @@ std::atomic<int> g_default_threads{0};
 std::atomic<int> g_running{0};
 thread_local int t_depth = 0;  // > 0 while this thread runs an item
 
-// The cores this process may run on (a Slurm job's or taskset's share, not the machine's),
-// read once: std::thread::hardware_concurrency() reads /sys on every call, 90 times in a
-// learn of ch4-exp4.
+// The cores this process may run on: a Slurm job's or taskset's share, not the machine's. One
+// system call (std::thread::hardware_concurrency() reads a file in /sys: 90 times in a learn
+// of ch4-exp4).
 int HardwareThreads() {
-  static const int count = [] {
-    cpu_set_t set;
-    if (::sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
-    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  }();
-  return count;
+  cpu_set_t set;
+  if (::sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 // Up to `wanted` helpers for a nested loop, among the threads the budget leaves idle.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/core/parallel.h"
@@ -96,13 +97,19 @@ CoarseSamples CoarseSearchSamples(const Curve& c) {
 
 double ClosestParameterFrom(const Curve& curve, const CoarseSamples& samples, const Point& q,
                             double* distance) {
-  std::vector<std::pair<double, double>> candidates;  // (squared distance, u)
-  candidates.reserve(samples.u.size());
+  // The three nearest samples, as (squared distance, u) in increasing order: the same three a
+  // sort of all of them would give, without building and sorting a list per query.
+  using Candidate = std::pair<double, double>;
+  std::array<Candidate, 3> candidates;
+  size_t keep = 0;
   for (size_t i = 0; i < samples.u.size(); ++i) {
-    candidates.emplace_back((samples.p[i] - q).squaredNorm(), samples.u[i]);
+    const Candidate c((samples.p[i] - q).squaredNorm(), samples.u[i]);
+    if (keep == candidates.size() && !(c < candidates.back())) continue;
+    size_t at = std::min(keep, candidates.size() - 1);
+    for (; at > 0 && c < candidates[at - 1]; --at) candidates[at] = candidates[at - 1];
+    candidates[at] = c;
+    keep = std::min(keep + 1, candidates.size());
   }
-  const size_t keep = std::min<size_t>(3, candidates.size());
-  std::partial_sort(candidates.begin(), candidates.begin() + keep, candidates.end());
   const double u_min = curve.u_min(), u_max = curve.u_max();
   double best_u = candidates[0].second, best_d2 = candidates[0].first;
   for (size_t c = 0; c < keep; ++c) {
