@@ -1,11 +1,35 @@
 #include "cli_options.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "pbdvr/core/error.h"
 #include "pbdvr/version.h"
 
 namespace pbdvr::cli {
+namespace {
+
+// The command line's words after the program's name; while unset, or when help is asked for,
+// every flag counts as given.
+std::vector<std::string_view> g_words;
+bool g_every_flag = true;
+
+// Whether `--name` is among the words, alone or as `--name=value`.
+bool Given(std::string_view name) {
+  if (g_every_flag) return true;
+  return std::any_of(g_words.begin(), g_words.end(), [&](std::string_view w) {
+    return w.substr(0, name.size()) == name && (w.size() == name.size() || w[name.size()] == '=');
+  });
+}
+
+}  // namespace
+
+void SetCommandLine(int argc, char** argv) {
+  g_words.assign(argv + 1, argv + argc);
+  g_every_flag = std::any_of(g_words.begin(), g_words.end(),
+                             [](std::string_view w) { return w == "-h" || w == "--help"; });
+}
 
 OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry_(registry) {
   cmd->add_option("--config", config_files_,
@@ -16,6 +40,7 @@ OptionBinding::OptionBinding(CLI::App* cmd, OptionRegistry* registry) : registry
 void OptionBinding::AddFieldFlags(CLI::App* cmd) {
   // Old names of keys (hidden): a usage error that names the new one.
   for (const auto& r : registry_->renamed()) {
+    if (!Given("--" + r.old_key)) continue;
     cmd->add_option_function<std::string>(
            "--" + r.old_key,
            [r](const std::string&) {
@@ -24,6 +49,11 @@ void OptionBinding::AddFieldFlags(CLI::App* cmd) {
         ->group("");
   }
   for (const auto& f : registry_->fields()) {
+    if (!Given("--" + f.key) && std::none_of(f.aliases.begin(), f.aliases.end(), [](const auto& a) {
+          return Given("--" + a);
+        })) {
+      continue;
+    }
     std::string names = "--" + f.key;
     for (const auto& a : f.aliases) names += ",--" + a;
     std::string help = f.help + " (default " + f.default_text + ")";

@@ -19,6 +19,11 @@ struct Context {
   std::string argv_line;  // the command line as typed, for resolved configs
 };
 
+// The words of the command line being run (main sets them once), so that a command adds only
+// the `--<section>.<name>` flags given on it (all of them for --help): adding each of learn's
+// 120, CLI11 checked its names against all the earlier ones, 2M instructions of every run.
+void SetCommandLine(int argc, char** argv);
+
 // Adds `--config FILE` (repeatable) to `cmd`, and on AddFieldFlags() one `--<section>.<name>`
 // flag (plus aliases) per registry field, each with its comment and default in --help;
 // Resolve() applies the config files, then the flags given. Commands use it through Flags.

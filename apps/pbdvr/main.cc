@@ -134,6 +134,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024))
       ->trigger_on_parse();
   app.fallthrough();
+  cli::SetCommandLine(argc, argv);
   cli::Context ctx;
   for (int i = 0; i < argc; ++i) ctx.argv_line += (i ? " " : "") + std::string(argv[i]);
   try {
