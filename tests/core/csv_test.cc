@@ -1,8 +1,14 @@
 #include "pbdvr/core/csv.h"
 #include "pbdvr/core/csv_view.h"
 
+#include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -278,6 +284,33 @@ TEST(Csv, NumbersRoundTripExactly) {
   EXPECT_EQ(FormatNumber(-0.0), "0");
   EXPECT_THROW(FormatNumber(std::numeric_limits<double>::quiet_NaN()), Error);
   EXPECT_THROW(FormatNumber(std::numeric_limits<double>::infinity()), Error);
+}
+
+// The writer's numbers are fmt's "{}" (shortest round-trip digits), byte for byte, on numbers
+// of every magnitude and on the edges of the double range; mixed with text fields in a row.
+TEST(Csv, WriterNumbersAreFmtsShortestDigits) {
+  Rng rng(7);
+  std::vector<double> values = {std::numeric_limits<double>::min(),
+                                std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::denorm_min(),
+                                -std::numeric_limits<double>::max(),
+                                1e16, 1e15, 123456.0, 0.1, 1e-5, 1e-4};
+  for (int i = 0; i < 20000; ++i) {
+    const uint64_t bits = rng.NextU64();
+    double v = 0.0;
+    std::memcpy(&v, &bits, sizeof(v));
+    if (std::isfinite(v) && v != 0.0) values.push_back(v);
+    values.push_back(rng.Normal() * std::pow(10.0, rng.UniformInt(-12, 12)));
+  }
+  std::ostringstream ss;
+  CsvWriter w(ss);
+  std::string expected;
+  for (size_t i = 0; i < values.size(); ++i) {
+    w << "a" << values[i];
+    w.End();
+    expected += "a," + fmt::format("{}", values[i]) + "\n";
+  }
+  EXPECT_EQ(ss.str(), expected);
 }
 
 TEST(Csv, WriterQuotesOnlyWhenNeeded) {

@@ -191,5 +191,22 @@ TEST(TrajectoryExport, JsonTextIsDumpOfTheTree) {
   EXPECT_EQ(TrajectoryJsonText(t), dump(t, Json::object()));
 }
 
+// The files are written in pieces of 150 waypoints: the same bytes as the text built whole, on
+// trajectories of none, one, 150, 151 and several hundred waypoints.
+TEST(TrajectoryExport, JsonWrittenInPiecesIsTheWholeText) {
+  TrajectoryExportOptions slow;
+  slow.speed_m_s = 0.05;
+  const RobotTrajectory full = ExportTrajectory(slow, QuarterCircle(0.5), {});
+  ASSERT_GT(full.waypoints.size(), 400u);
+  const Json extra = {{"aaa", 1}, {"zzz", {1.5, -2}}};
+  for (const size_t n : {size_t{0}, size_t{1}, size_t{150}, size_t{151}, full.waypoints.size()}) {
+    RobotTrajectory t = full;
+    t.waypoints.resize(n);
+    std::ostringstream out;
+    WriteTrajectoryJson(out, t, extra);
+    EXPECT_EQ(out.str(), TrajectoryJsonText(t, extra)) << n;
+  }
+}
+
 }  // namespace
 }  // namespace pbdvr::traj

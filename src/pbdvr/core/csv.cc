@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include "pbdvr/core/atomic_file.h"
@@ -322,19 +323,23 @@ int64_t CsvInteger(const CsvTable& table, std::string_view field, size_t row, in
 
 namespace {
 
-// FormatNumber's text in `buffer` (no allocation: a trajectory CSV writes ~20,000 numbers).
-std::string_view FormatNumberInto(double value, std::array<char, 32>& buffer) {
+// FormatNumber's text written at `out` (at most 24 characters), returning its end. No
+// allocation, and the format string compiled (FMT_COMPILE: fmt's same shortest round-trip
+// digits, without parsing "{}" for each of the ~20,000 numbers of a trajectory CSV).
+char* FormatNumberAt(double value, char* out) {
   if (!std::isfinite(value)) Fail("internal: refusing to write a non-finite number ({})", value);
-  if (value == 0.0) return "0";  // also turns -0 into 0 so outputs compare byte for byte
-  const auto end = fmt::format_to_n(buffer.data(), buffer.size(), "{}", value).out;
-  return {buffer.data(), static_cast<size_t>(end - buffer.data())};
+  if (value == 0.0) {  // also turns -0 into 0 so outputs compare byte for byte
+    *out = '0';
+    return out + 1;
+  }
+  return fmt::format_to(out, FMT_COMPILE("{}"), value);
 }
 
 }  // namespace
 
 std::string FormatNumber(double value) {
   std::array<char, 32> buffer;
-  return std::string(FormatNumberInto(value, buffer));
+  return std::string(buffer.data(), FormatNumberAt(value, buffer.data()));
 }
 
 void CsvWriter::Field(std::string_view field) {
@@ -362,8 +367,13 @@ CsvWriter& CsvWriter::operator<<(std::string_view field) {
   return *this;
 }
 CsvWriter& CsvWriter::operator<<(double value) {
+  // The separator and the number in one write: a number never needs quotes.
   std::array<char, 32> buffer;
-  Field(FormatNumberInto(value, buffer));
+  char* begin = buffer.data() + 1;
+  if (!first_) *--begin = ',';
+  first_ = false;
+  const char* end = FormatNumberAt(value, buffer.data() + 1);
+  out_.write(begin, end - begin);
   return *this;
 }
 CsvWriter& CsvWriter::operator<<(int64_t value) {

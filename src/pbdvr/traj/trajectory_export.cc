@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <iterator>
+#include <ostream>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -188,14 +190,16 @@ void AppendJsonNumber(std::string& out, double x) {
   out.append(buffer.data(), static_cast<size_t>(end - buffer.data()));
 }
 
-// Appends the waypoints array as dump(2) writes it for a top-level key (keys in std::map order).
-void AppendWaypointsJson(std::string& out, const std::vector<Waypoint>& waypoints) {
+// Appends waypoints [begin, end) of the waypoints array as dump(2) writes it for a top-level
+// key (keys in std::map order): "[" before the first, "]" after the last.
+void AppendWaypointsJson(std::string& out, const std::vector<Waypoint>& waypoints, size_t begin,
+                         size_t end) {
   if (waypoints.empty()) {
     out += "[]";
     return;
   }
-  out += "[\n";
-  for (size_t i = 0; i < waypoints.size(); ++i) {
+  if (begin == 0) out += "[\n";
+  for (size_t i = begin; i < end; ++i) {
     const Waypoint& p = waypoints[i];
     const std::pair<const char*, double> fields[] = {{"t", p.t_s},
                                                      {"vx", p.velocity_m_s.x()},
@@ -214,6 +218,41 @@ void AppendWaypointsJson(std::string& out, const std::vector<Waypoint>& waypoint
     }
     out += i + 1 < waypoints.size() ? "    },\n" : "    }\n  ]";
   }
+}
+
+// The text of TrajectoryJsonText, handed to `emit` in pieces of up to kChunk waypoints, so that
+// a file is written through a buffer of 30 KB rather than built whole (200 KB, whose pages cost
+// more to fault in on this project's machines than the text costs to write).
+void EmitTrajectoryJson(const RobotTrajectory& t, const Json& extra,
+                        const std::function<void(std::string_view)>& emit) {
+  // The waypoints are most of the file (7 numbers each, 100 a second): a tree of 7-key objects
+  // through dump() took 5x the instructions of writing them here (83M against 16M for
+  // ch4-exp4's three trajectories). The rest goes through dump(), with a
+  // null in the waypoints' place (the only top-level key at that indentation) replaced.
+  Json head = TrajectoryHeadJson(t);
+  for (const auto& [key, value] : extra.items()) head[key] = value;
+  if (extra.contains("waypoints")) {
+    emit(head.dump(2) + "\n");
+    return;
+  }
+  head["waypoints"] = nullptr;
+  const std::string text = head.dump(2);
+  constexpr std::string_view kSlot = "\n  \"waypoints\": null";
+  const size_t slot = text.find(kSlot);
+  if (slot == std::string::npos) Fail("internal: no waypoints slot in the trajectory JSON");
+  const size_t value = slot + kSlot.size() - 4;  // where "null" starts
+  emit(std::string_view(text).substr(0, value));
+  constexpr size_t kChunk = 150;  // ~200 bytes a waypoint
+  std::string chunk;
+  chunk.reserve(200 * kChunk + 16);
+  const size_t n = t.waypoints.size();
+  for (size_t begin = 0; begin < std::max<size_t>(n, 1); begin += kChunk) {
+    chunk.clear();
+    AppendWaypointsJson(chunk, t.waypoints, begin, std::min(n, begin + kChunk));
+    emit(chunk);
+  }
+  emit(std::string_view(text).substr(value + 4));
+  emit("\n");
 }
 
 }  // namespace
@@ -251,35 +290,24 @@ std::string TwinPath(const std::string& json_path, const std::string& suffix) {
 }
 
 std::string TrajectoryJsonText(const RobotTrajectory& t, const Json& extra) {
-  // The waypoints are most of the file (7 numbers each, 100 a second): a tree of 7-key objects
-  // through dump() took 5x the instructions of writing them here (83M against 16M for
-  // ch4-exp4's three trajectories). The rest goes through dump(), with a
-  // null in the waypoints' place (the only top-level key at that indentation) replaced.
-  Json head = TrajectoryHeadJson(t);
-  for (const auto& [key, value] : extra.items()) head[key] = value;
-  if (extra.contains("waypoints")) return head.dump(2) + "\n";
-  head["waypoints"] = nullptr;
-  std::string text = head.dump(2);
-  constexpr std::string_view kSlot = "\n  \"waypoints\": null";
-  const size_t slot = text.find(kSlot);
-  if (slot == std::string::npos) Fail("internal: no waypoints slot in the trajectory JSON");
-  const size_t value = slot + kSlot.size() - 4;  // where "null" starts
   std::string out;  // one allocation: the file is ~200 bytes a waypoint
-  out.reserve(text.size() + 200 * t.waypoints.size() + 1);
-  out.append(text, 0, value);
-  AppendWaypointsJson(out, t.waypoints);
-  out.append(text, value + 4);
-  out += '\n';
+  out.reserve(4096 + 200 * t.waypoints.size());
+  EmitTrajectoryJson(t, extra, [&](std::string_view piece) { out += piece; });
   return out;
+}
+
+void WriteTrajectoryJson(std::ostream& out, const RobotTrajectory& t, const Json& extra) {
+  EmitTrajectoryJson(t, extra, [&](std::string_view piece) {
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+  });
 }
 
 void WriteTrajectoryFiles(const RobotTrajectory& t, const std::string& json_path,
                           std::string csv_path, const Json& extra) {
   if (csv_path.empty()) csv_path = TwinPath(json_path, ".csv");
   if (csv_path == json_path) Fail("trajectory: the CSV and JSON outputs are the same file");
-  const std::string text = TrajectoryJsonText(t, extra);
   AtomicFile json(json_path), csv(csv_path);
-  json.stream() << text;
+  WriteTrajectoryJson(json.stream(), t, extra);
   WriteTrajectoryCsv(csv.stream(), t);
   csv.Commit();
   json.Commit();

@@ -98,6 +98,9 @@ Json TrajectoryToJson(const RobotTrajectory& trajectory);
 // newline (the same bytes), written faster: the trajectory JSON files' text.
 std::string TrajectoryJsonText(const RobotTrajectory& trajectory,
                                const Json& extra = Json::object());
+// The same text written to `out` in pieces (the trajectory JSON files).
+void WriteTrajectoryJson(std::ostream& out, const RobotTrajectory& trajectory,
+                         const Json& extra = Json::object());
 // CSV `t,x,y,z,vx,vy,vz`, one row per waypoint.
 void WriteTrajectoryCsv(std::ostream& out, const RobotTrajectory& trajectory);
 // The CSV twin's default path: json_path with ".json" replaced by `suffix` (".csv").
