@@ -105,6 +105,44 @@ TEST(ParallelFor, NeverMoreThreadsThanTheBudget) {
   EXPECT_GE(peak.load(), 1);
 }
 
+// A caller whose own items are done lends its place while it waits for its helpers: here the
+// outer loop's caller finishes item 0 once item 1 has started, and the nested loop of item 1,
+// on the helper,
+// then gets a second thread (before, it ran alone on one core while the caller sat waiting).
+TEST(ParallelFor, AWaitingCallerLendsItsPlaceToANestedLoop) {
+  SetDefaultThreads(2);
+  bool concurrent = false;
+  std::atomic<bool> item1_started{false};
+  ParallelFor(2, [&](std::size_t item) {
+    if (item == 0) {  // so that item 1 is the helper's, then this caller has nothing left
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      while (!item1_started.load() && std::chrono::steady_clock::now() < until) {
+        std::this_thread::yield();
+      }
+      return;
+    }
+    item1_started = true;
+    // The caller gives its place back a moment after item 0: try until a nested loop gets it
+    // (each try waits at most 50 ms for its two items to meet).
+    for (int attempt = 0; attempt < 40 && !concurrent; ++attempt) {
+      std::atomic<int> started{0}, finished{0};
+      std::atomic<bool> met{false};
+      ParallelFor(2, [&](std::size_t) {
+        ++started;
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+        while (started.load() < 2 && std::chrono::steady_clock::now() < until) {
+          std::this_thread::yield();
+        }
+        if (started.load() == 2 && finished.load() == 0) met = true;  // both inside at once
+        ++finished;
+      });
+      concurrent = met.load();
+    }
+  });
+  SetDefaultThreads(0);
+  EXPECT_TRUE(concurrent);
+}
+
 // The ids of this process's threads now, helpers included.
 std::set<pid_t> ThreadsOfThisProcess() {
   std::set<pid_t> ids;
