@@ -3,6 +3,7 @@
 set(_benches
   capture_bench.cc
   cli_bench.cc
+  core_bench.cc
   cluster_bench.cc
   guidance_bench.cc
   learn_bench.cc

@@ -67,9 +67,14 @@ std::string RoutesCsv(int count, int samples) {
   return path;
 }
 
-// `pbdvr --version`: loading the program and building its command line, nothing else.
+// `pbdvr --version`: loading the program and building its whole command line, nothing else.
 void BM_ProgramStart(benchmark::State& state) { RunTimed(state, {"--version"}); }
 BENCHMARK(BM_ProgramStart)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// `pbdvr learn --version`: the same, building only the learn commands' group (what a command
+// line builds) and no --section.key flag (none is given).
+void BM_LearnStart(benchmark::State& state) { RunTimed(state, {"learn", "--version"}); }
+BENCHMARK(BM_LearnStart)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // `pbdvr cluster` of 1,500 x 200 (CSV reading, eq. 4.1, average link, clusters.csv).
 void BM_ClusterCommand1500x200(benchmark::State& state) {
