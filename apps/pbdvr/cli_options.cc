@@ -49,11 +49,8 @@ void OptionBinding::AddFieldFlags(CLI::App* cmd) {
         ->group("");
   }
   for (const auto& f : registry_->fields()) {
-    if (!Given("--" + f.key) && std::none_of(f.aliases.begin(), f.aliases.end(), [](const auto& a) {
-          return Given("--" + a);
-        })) {
-      continue;
-    }
+    const auto given = [](const std::string& name) { return Given("--" + name); };
+    if (!given(f.key) && std::none_of(f.aliases.begin(), f.aliases.end(), given)) continue;
     std::string names = "--" + f.key;
     for (const auto& a : f.aliases) names += ",--" + a;
     std::string help = f.help + " (default " + f.default_text + ")";

@@ -15,7 +15,8 @@ using pbdvr::ParallelFor;
 void BM_ParallelForTwoItems(benchmark::State& state) {
   std::atomic<std::size_t> sum{0};
   for (auto _ : state) {
-    ParallelFor(2, [&](std::size_t i) { sum += i; }, 2);
+    ParallelFor(
+        2, [&](std::size_t i) { sum += i; }, 2);
   }
   benchmark::DoNotOptimize(sum.load());
 }
@@ -25,13 +26,16 @@ BENCHMARK(BM_ParallelForTwoItems)->UseRealTime();
 void BM_ParallelForNestedUneven(benchmark::State& state) {
   std::atomic<std::size_t> sum{0};
   for (auto _ : state) {
-    ParallelFor(3, [&](std::size_t outer) {
-      ParallelFor(8, [&](std::size_t inner) {
-        std::size_t s = 0;
-        for (std::size_t k = 0; k < (outer + 1) * 20000; ++k) s += k ^ inner;
-        sum += s;
-      });
-    }, 2);
+    ParallelFor(
+        3,
+        [&](std::size_t outer) {
+          ParallelFor(8, [&](std::size_t inner) {
+            std::size_t s = 0;
+            for (std::size_t k = 0; k < (outer + 1) * 20000; ++k) s += k ^ inner;
+            sum += s;
+          });
+        },
+        2);
   }
   benchmark::DoNotOptimize(sum.load());
 }

@@ -294,7 +294,12 @@ TEST(Csv, WriterNumbersAreFmtsShortestDigits) {
                                 std::numeric_limits<double>::max(),
                                 std::numeric_limits<double>::denorm_min(),
                                 -std::numeric_limits<double>::max(),
-                                1e16, 1e15, 123456.0, 0.1, 1e-5, 1e-4};
+                                1e16,
+                                1e15,
+                                123456.0,
+                                0.1,
+                                1e-5,
+                                1e-4};
   for (int i = 0; i < 20000; ++i) {
     const uint64_t bits = rng.NextU64();
     double v = 0.0;

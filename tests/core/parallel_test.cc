@@ -5,11 +5,12 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <filesystem>
-#include <set>
-#include <string>
 #include <chrono>
+#include <filesystem>
+#include <functional>
+#include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -153,32 +154,37 @@ std::set<pid_t> ThreadsOfThisProcess() {
 }
 
 TEST(ParallelFor, HelpersAreReusedByTheNextLoops) {
-  ParallelFor(3, [](std::size_t) {}, 3);
+  ParallelFor(
+      3, [](std::size_t) {}, 3);
   const std::set<pid_t> after_first = ThreadsOfThisProcess();
   std::vector<pid_t> ran_on(50 * 3);
   for (std::size_t loop = 0; loop < 50; ++loop) {
-    ParallelFor(3, [&](std::size_t i) { ran_on[loop * 3 + i] = ::gettid(); }, 3);
+    ParallelFor(
+        3, [&](std::size_t i) { ran_on[loop * 3 + i] = ::gettid(); }, 3);
   }
   // Every item ran on a thread that existed after the first loop: none was started since.
   for (const pid_t id : ran_on) EXPECT_EQ(after_first.count(id), 1u) << id;
   EXPECT_EQ(ThreadsOfThisProcess(), after_first);
 }
 
-TEST(ParallelFor, WorksInAForkedChild) {
-  ParallelFor(4, [](std::size_t) {}, 2);  // helpers exist in the parent, not in the child
+// Whether `check` holds in a forked child (its only thread the one that forked).
+bool HoldsInAForkedChild(const std::function<bool()>& check) {
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    std::vector<int> out(8);
-    ParallelFor(8, [&](std::size_t i) { out[i] = static_cast<int>(i); }, 2);
-    int sum = 0;
-    for (int v : out) sum += v;
-    ::_exit(sum == 28 ? 0 : 1);
-  }
+  if (pid == 0) ::_exit(check() ? 0 : 1);
   int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  return pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status) &&
+         WEXITSTATUS(status) == 0;
+}
+
+TEST(ParallelFor, WorksInAForkedChild) {
+  ParallelFor(
+      4, [](std::size_t) {}, 2);  // helpers exist in the parent, not in the child
+  EXPECT_TRUE(HoldsInAForkedChild([] {
+    std::vector<int> out(8);
+    ParallelFor(
+        8, [&](std::size_t i) { out[i] = static_cast<int>(i); }, 2);
+    return out == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7};
+  }));
 }
 
 // A Slurm job or `taskset -c 0` gets the cores it was given, not the machine's.
@@ -187,9 +193,7 @@ TEST(ParallelFor, DefaultIsTheCoresThisProcessMayUse) {
   cpu_set_t set;
   ASSERT_EQ(::sched_getaffinity(0, sizeof(set), &set), 0);
   EXPECT_EQ(DefaultThreads(), CPU_COUNT(&set));
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
+  EXPECT_TRUE(HoldsInAForkedChild([&] {
     cpu_set_t one;
     CPU_ZERO(&one);
     for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
@@ -198,13 +202,8 @@ TEST(ParallelFor, DefaultIsTheCoresThisProcessMayUse) {
         break;
       }
     }
-    const bool ok = ::sched_setaffinity(0, sizeof(one), &one) == 0 && DefaultThreads() == 1;
-    ::_exit(ok ? 0 : 1);
-  }
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+    return ::sched_setaffinity(0, sizeof(one), &one) == 0 && DefaultThreads() == 1;
+  }));
 }
 
 TEST(ParallelFor, DefaultThreadsIsAtLeastOne) {
