@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -15,6 +18,7 @@
 #include "pbdvr/core/parallel.h"
 #include "pbdvr/core/progress.h"
 #include "pbdvr/nurbs/demo_points.h"
+#include "pbdvr/traj/trajectory_export.h"
 #include "pbdvr/version.h"
 
 namespace pbdvr::traj {
@@ -285,60 +289,48 @@ void WriteLinkageCsv(std::ostream& out, const ClusterResult& clustering) {
   }
 }
 
-void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
+namespace {
+
+void WriteSelectionCsv(const AtomicDir& dir, const LearnResult& result) {
   const auto& names = result.clusters.demo_names;
-  {
-    AtomicFile file(dir.Path("clusters.csv"));
-    WriteClustersCsv(file.stream(), result.clusters);
-    file.Commit();
-  }
-  {
-    AtomicFile file(dir.Path("linkage.csv"));
-    WriteLinkageCsv(file.stream(), result.clusters.clustering);
-    file.Commit();
-  }
-  {
-    AtomicFile file(dir.Path("selection.csv"));
-    CsvWriter csv(file.stream());
-    std::vector<std::string> header = {"cluster", "demo", "loglik", "selected"};
-    const auto& label_names = result.clusters.label_names;
-    header.insert(header.end(), label_names.begin(), label_names.end());
-    csv.Row(header);
-    for (const auto& c : result.selection.clusters) {
-      for (size_t k = 0; k < c.members.size(); ++k) {
-        csv << c.cluster << names[c.members[k]];
-        if (c.trained && std::isfinite(c.loglik[k])) {
-          csv << c.loglik[k];
-        } else {
-          csv << std::string_view();
-        }
-        csv << (c.selected[k] ? 1 : 0);
-        for (const auto& v : result.clusters.demo_labels[c.members[k]]) csv << v;
-        csv.End();
+  AtomicFile file(dir.Path("selection.csv"));
+  CsvWriter csv(file.stream());
+  std::vector<std::string> header = {"cluster", "demo", "loglik", "selected"};
+  const auto& label_names = result.clusters.label_names;
+  header.insert(header.end(), label_names.begin(), label_names.end());
+  csv.Row(header);
+  for (const auto& c : result.selection.clusters) {
+    for (size_t k = 0; k < c.members.size(); ++k) {
+      csv << c.cluster << names[c.members[k]];
+      if (c.trained && std::isfinite(c.loglik[k])) {
+        csv << c.loglik[k];
+      } else {
+        csv << std::string_view();
       }
+      csv << (c.selected[k] ? 1 : 0);
+      for (const auto& v : result.clusters.demo_labels[c.members[k]]) csv << v;
+      csv.End();
     }
-    file.Commit();
   }
-  {
-    AtomicFile file(dir.Path("convergence.csv"));
-    CsvWriter csv(file.stream());
-    csv.Row({"cluster", "iteration", "loglik"});
-    for (const auto& c : result.selection.clusters) {
-      for (size_t k = 0; k < c.convergence.size(); ++k) {
-        if (!std::isfinite(c.convergence[k])) continue;
-        csv << c.cluster << k << c.convergence[k];
-        csv.End();
-      }
+  file.Commit();
+}
+
+void WriteConvergenceCsv(const AtomicDir& dir, const LearnResult& result) {
+  AtomicFile file(dir.Path("convergence.csv"));
+  CsvWriter csv(file.stream());
+  csv.Row({"cluster", "iteration", "loglik"});
+  for (const auto& c : result.selection.clusters) {
+    for (size_t k = 0; k < c.convergence.size(); ++k) {
+      if (!std::isfinite(c.convergence[k])) continue;
+      csv << c.cluster << k << c.convergence[k];
+      csv.End();
     }
-    file.Commit();
   }
-  // The trajectory files (each 100-200 kB of JSON and CSV per cluster) over the cores.
-  ParallelFor(result.trajectories.size(), [&](size_t k) {
-    const ClusterTrajectory& t = result.trajectories[k];
-    if (!t.fitted) return;
-    const std::string stem = fmt::format("trajectory_{}", t.cluster);
-    WriteTrajectoryFiles(t.trajectory, dir.Path(stem + ".json"), dir.Path(stem + ".csv"));
-  });
+  file.Commit();
+}
+
+void WriteSummaryJson(const AtomicDir& dir, const LearnResult& result) {
+  const auto& names = result.clusters.demo_names;
   Json clusters = Json::array();
   for (const auto& c : result.selection.clusters) {
     Json j;
@@ -376,6 +368,43 @@ void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
   summary["trajectories_written"] = result.trajectories.size();
   summary["summary"] = result.summary;
   WriteJsonFile(dir.Path("summary.json"), summary);
+}
+
+}  // namespace
+
+void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
+  // Each file is a task, over the cores: the trajectories' JSON and CSV (100-200 kB each) first,
+  // so that the small files fill in around them (as one task per trajectory, 3 trajectories on
+  // 2 cores took the time of 2).
+  std::vector<std::function<void()>> tasks;
+  for (const ClusterTrajectory& t : result.trajectories) {
+    if (!t.fitted) continue;
+    const std::string stem = fmt::format("trajectory_{}", t.cluster);
+    tasks.emplace_back([&dir, &t, stem] {
+      AtomicFile file(dir.Path(stem + ".json"));
+      WriteTrajectoryJson(file.stream(), t.trajectory);
+      file.Commit();
+    });
+    tasks.emplace_back([&dir, &t, stem] {
+      AtomicFile file(dir.Path(stem + ".csv"));
+      WriteTrajectoryCsv(file.stream(), t.trajectory);
+      file.Commit();
+    });
+  }
+  tasks.emplace_back([&] {
+    AtomicFile file(dir.Path("clusters.csv"));
+    WriteClustersCsv(file.stream(), result.clusters);
+    file.Commit();
+  });
+  tasks.emplace_back([&] {
+    AtomicFile file(dir.Path("linkage.csv"));
+    WriteLinkageCsv(file.stream(), result.clusters.clustering);
+    file.Commit();
+  });
+  tasks.emplace_back([&] { WriteSelectionCsv(dir, result); });
+  tasks.emplace_back([&] { WriteConvergenceCsv(dir, result); });
+  tasks.emplace_back([&] { WriteSummaryJson(dir, result); });
+  ParallelFor(tasks.size(), [&](size_t k) { tasks[k](); });
 }
 
 }  // namespace pbdvr::traj
