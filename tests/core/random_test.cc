@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +21,19 @@ TEST(Rng, SameSeedSameNumbers) {
   }
   EXPECT_NE(Rng(42).NextU64(), Rng(43).NextU64());
   EXPECT_NE(Rng::Derive(1, 0).NextU64(), Rng::Derive(1, 1).NextU64());
+}
+
+// DeriveU64 computes the engine's first number from part of its state: it is the standard
+// engine's, on the seed range's edges and on random seeds and streams.
+TEST(Rng, DeriveU64IsTheFirstNumberOfTheDerivedEngine) {
+  std::mt19937_64 pick(3);
+  std::vector<std::pair<uint64_t, uint64_t>> cases = {
+      {0, 0}, {1, 0}, {1, 1}, {~uint64_t{0}, 0}, {0, ~uint64_t{0}}, {42, 0x6b6d65616e73}};
+  for (int i = 0; i < 20000; ++i) cases.emplace_back(pick(), pick() % 1000);
+  for (const auto& [seed, stream] : cases) {
+    ASSERT_EQ(Rng::DeriveU64(seed, stream), Rng::Derive(seed, stream).NextU64())
+        << seed << " " << stream;
+  }
 }
 
 TEST(Rng, DistributionsHaveTheirMoments) {

@@ -53,11 +53,40 @@ Eigen::Vector3d Rng::UniformVector3(double lo, double hi) {
   return {x, y, z};
 }
 
-Rng Rng::Derive(uint64_t seed, uint64_t stream) {
+namespace {
+
+// The seed of stream `stream` of `seed` (SplitMix64's mix).
+uint64_t StreamSeed(uint64_t seed, uint64_t stream) {
   uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return Rng(z ^ (z >> 31));
+  return z ^ (z >> 31);
+}
+
+// The first number std::mt19937_64(seed) gives, from the state words it depends on: words 0, 1
+// and 156 of the standard's seeding recurrence, one step of its twist and its tempering. The
+// engine computes all 312 words twice (seeding, then the twist) for it.
+uint64_t FirstOfMt19937_64(uint64_t seed) {
+  uint64_t word = seed, word1 = 0;
+  for (uint64_t i = 1; i <= 156; ++i) {
+    word = 6364136223846793005ull * (word ^ (word >> 62)) + i;
+    if (i == 1) word1 = word;
+  }
+  constexpr uint64_t kUpper = ~uint64_t{0} << 31;
+  const uint64_t y = (seed & kUpper) | (word1 & ~kUpper);
+  uint64_t z = word ^ (y >> 1) ^ ((y & 1) ? 0xB5026F5AA96619E9ull : 0);
+  z ^= (z >> 29) & 0x5555555555555555ull;
+  z ^= (z << 17) & 0x71D67FFFEDA60000ull;
+  z ^= (z << 37) & 0xFFF7EEE000000000ull;
+  return z ^ (z >> 43);
+}
+
+}  // namespace
+
+Rng Rng::Derive(uint64_t seed, uint64_t stream) { return Rng(StreamSeed(seed, stream)); }
+
+uint64_t Rng::DeriveU64(uint64_t seed, uint64_t stream) {
+  return FirstOfMt19937_64(StreamSeed(seed, stream));
 }
 
 }  // namespace pbdvr

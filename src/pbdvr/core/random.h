@@ -44,6 +44,9 @@ class Rng {
   // An independent stream derived from this generator's seed and `stream` (SplitMix64 mix),
   // so that sub-generators do not shift when another part draws more numbers.
   static Rng Derive(uint64_t seed, uint64_t stream);
+  // Derive(seed, stream).NextU64(), the seed of a sub-stage, in an eighth of the work (the
+  // engine's first number needs 157 of its 312 state words, and no twist of the others).
+  static uint64_t DeriveU64(uint64_t seed, uint64_t stream);
 
  private:
   std::mt19937_64 engine_;

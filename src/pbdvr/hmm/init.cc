@@ -51,7 +51,7 @@ void FitState(int j, const Eigen::MatrixXd& pts, const HmmTrainOptions& options,
           .matrix()
           .cwiseMax(floor);
   const signal::KMeansResult km =
-      signal::KMeans(pts, m, options.kmeans_attempts, 100, Rng::Derive(seed, j).NextU64());
+      signal::KMeans(pts, m, options.kmeans_attempts, 100, Rng::DeriveU64(seed, j));
   const int groups = static_cast<int>(km.centers.rows());
   Eigen::MatrixXd mu(m, d), var(m, d);
   Eigen::VectorXd count = Eigen::VectorXd::Zero(groups);

@@ -240,7 +240,7 @@ Rejection RepeatSelection(const traj::LearnOptions& settings, const std::string&
   std::vector<char> rejected(static_cast<size_t>(repetitions), 0);
   ParallelFor(rejected.size(), [&](size_t rep) {
     traj::FeatureOptions f = settings.features;
-    const uint64_t s = Rng::Derive(seed, rep).NextU64();
+    const uint64_t s = Rng::DeriveU64(seed, rep);
     f.vq.random_seed = s;
     f.hmm.random_seed = s;
     rejected[rep] = Rejected(

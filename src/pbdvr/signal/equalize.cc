@@ -137,7 +137,7 @@ EqualizeResult Equalize(const EqualizeOptions& options, const std::vector<Eigen:
       kept.resize(static_cast<size_t>(n));
       for (int k = 0; k < n; ++k) kept[static_cast<size_t>(k)] = k;
     } else {
-      kept = RandomUndersampleIndices(n, length, Rng::Derive(options.random_seed, i).NextU64());
+      kept = RandomUndersampleIndices(n, length, Rng::DeriveU64(options.random_seed, i));
     }
     Eigen::MatrixXd out(length, cols);
     for (int k = 0; k < length; ++k) out.row(k) = d.row(kept[static_cast<size_t>(k)]);

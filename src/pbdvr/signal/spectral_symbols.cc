@@ -52,7 +52,7 @@ SpectralSymbolsResult SpectralSymbols(const StftOptions& stft, const VqOptions& 
       p.middleRows(row, s[static_cast<size_t>(a)].rows()) = s[static_cast<size_t>(a)];
       row += s[static_cast<size_t>(a)].rows();
     }
-    seeds.push_back(Rng::Derive(vq.random_seed, static_cast<uint64_t>(a)).NextU64());
+    seeds.push_back(Rng::DeriveU64(vq.random_seed, static_cast<uint64_t>(a)));
   }
   std::vector<VqResult> codebooks = TrainCodebooks(vq, pooled, seeds);
   for (Eigen::Index a = 0; a < axes; ++a) {

@@ -26,7 +26,7 @@ struct SpectralSymbolsResult {
 };
 
 // The demos may have different lengths (each needs at least one window). Axis a's codebook
-// uses the seed Rng::Derive(vq.random_seed, a).NextU64(). Throws pbdvr::Error on empty input, a
+// uses the seed Rng::DeriveU64(vq.random_seed, a). Throws pbdvr::Error on empty input, a
 // demo shorter than one window, different column counts or non-finite values.
 SpectralSymbolsResult SpectralSymbols(const StftOptions& stft, const VqOptions& vq,
                                       const std::vector<Eigen::MatrixXd>& demos);

@@ -202,9 +202,9 @@ std::vector<KMeansResult> KMeansBatch(const std::vector<Eigen::MatrixXd>& sets, 
       [&](size_t r) {
         const size_t s = r / static_cast<size_t>(attempts);
         if (static_cast<int>(distinct[s].size()) <= k) return;
-        const uint64_t stream = Rng::Derive(seeds[s], 0x6b6d65616e73).NextU64();
+        const uint64_t stream = Rng::DeriveU64(seeds[s], 0x6b6d65616e73);
         runs[r] = RunAttempt(sets[s], k, max_iterations, epsilon,
-                             Rng::Derive(stream, r % static_cast<size_t>(attempts)).NextU64());
+                             Rng::DeriveU64(stream, r % static_cast<size_t>(attempts)));
       },
       threads);
   std::vector<KMeansResult> results(m);

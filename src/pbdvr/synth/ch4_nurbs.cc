@@ -75,7 +75,7 @@ std::string RunCh4Exp2(const GeneratorRequest& request) {
       {kPick, {0.36, -0.19, 0.12}, {0.35, 0.0, 0.15}, {0.32, 0.19, 0.11}, kPlace},
   };
   std::vector<session::Demonstration> sparse, dense;
-  Rng counts(Rng::Derive(request.random_seed, 100).NextU64());
+  Rng counts(Rng::DeriveU64(request.random_seed, 100));
   for (int d = 0; d < 4; ++d) {
     MotionOptions m;
     m.tremor_rms_m = 0.0015;

@@ -312,7 +312,7 @@ std::vector<CohortSession> PlanCohort(const CohortOptions& options) {
       s.path = fmt::format("sessions/{}_{}_{}.db", s.subject, j, s.kind);
       if (s.kind == kKinds[2]) s.experiment = fixture_sessions++ % 3 + 1;
       // One stream per (subject, session), whatever N and K are.
-      s.seed = Rng::Derive(options.random_seed, (static_cast<uint64_t>(i) << 20) + j).NextU64();
+      s.seed = Rng::DeriveU64(options.random_seed, (static_cast<uint64_t>(i) << 20) + j);
       out.push_back(s);
     }
   }

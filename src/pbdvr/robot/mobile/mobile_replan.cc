@@ -42,8 +42,7 @@ ReplanResult ReplanSection(const ReplanRequest& request) {
   const bool plannable = request.planner == ReplanPlanner::kRrtConnect && request.tries >= 1;
   for (int attempt = 0; plannable && attempt < request.tries; ++attempt) {
     // Each try's sampler seed and planner seed come from its own derived seed.
-    const uint64_t seed =
-        Rng::Derive(request.random_seed, static_cast<uint64_t>(attempt)).NextU64();
+    const uint64_t seed = Rng::DeriveU64(request.random_seed, static_cast<uint64_t>(attempt));
     OmplReedsSheppTry t;
     t.sampler_seed = SamplerSeed(seed);
     t.planner_seed = static_cast<std::uint_fast32_t>(seed ^ (seed >> 32)) | 1u;
