@@ -56,7 +56,10 @@ void GivePlaceBack() {
 }
 
 // A nested loop's caller, its helpers done, goes on with the item it runs: it first waits for
-// a place, should a loop elsewhere have taken the one it gave back while waiting.
+// a place, should a loop elsewhere have taken the one it gave back while waiting. This cannot
+// deadlock: a thread holds a place only while it runs item code (a caller waiting for helpers
+// and a helper out of items give theirs back), so every place is held by a thread that makes
+// progress and frees it when its item ends.
 void TakePlace() {
   int running = g_running.load();
   for (;;) {
