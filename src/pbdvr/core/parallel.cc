@@ -40,40 +40,6 @@ std::size_t ReserveIdle(std::size_t wanted) {
   }
 }
 
-// Threads waiting for a place in the budget (TakePlace), and how they are woken.
-std::mutex g_place_mutex;
-std::condition_variable g_place_freed;
-std::atomic<int> g_place_waiters{0};
-
-// The calling thread stops running items: a helper whose loop has no item left, or a caller
-// waiting for its helpers.
-void GivePlaceBack() {
-  --g_running;
-  if (g_place_waiters.load() > 0) {
-    const std::lock_guard<std::mutex> lock(g_place_mutex);
-    g_place_freed.notify_all();
-  }
-}
-
-// A nested loop's caller, its helpers done, goes on with the item it runs: it first waits for
-// a place, should a loop elsewhere have taken the one it gave back while waiting. This cannot
-// deadlock: a thread holds a place only while it runs item code (a caller waiting for helpers
-// and a helper out of items give theirs back), so every place is held by a thread that makes
-// progress and frees it when its item ends.
-void TakePlace() {
-  int running = g_running.load();
-  for (;;) {
-    if (running < DefaultThreads()) {
-      if (g_running.compare_exchange_weak(running, running + 1)) return;
-      continue;
-    }
-    std::unique_lock<std::mutex> lock(g_place_mutex);
-    ++g_place_waiters;
-    g_place_freed.wait(lock, [&] { return (running = g_running.load()) < DefaultThreads(); });
-    --g_place_waiters;
-  }
-}
-
 // Marks the calling thread as running items for as long as it lives.
 struct Running {
   explicit Running(bool count) : count_(count) {
@@ -179,7 +145,7 @@ class Helpers {
       // The place in the budget is given back as soon as no item is left, so that a nested
       // loop still running elsewhere can use it; and this helper counts as waiting before its
       // loop's caller can return, so that the caller's next loop starts no thread for it.
-      GivePlaceBack();
+      --g_running;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++waiting_;
@@ -223,14 +189,11 @@ void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int 
   loop.Work();
   // Waiting for its helpers, the caller runs no item: a nested loop elsewhere may use its place
   // meanwhile (in a learn of ch4-exp4, one of the two cores sat idle for 4 of its 20 ms while
-  // one cluster's HMM restarts ran one after the other).
-  GivePlaceBack();
+  // one cluster's HMM restarts ran one after the other). It takes the place back without
+  // waiting for it to be free: a caller may hold a lock that the place's new holder waits for.
+  --g_running;
   loop.Wait();
-  if (nested) {
-    TakePlace();
-  } else {
-    ++g_running;  // given back at once by `caller`: a top-level call runs nothing after this
-  }
+  ++g_running;
   loop.Rethrow();
 }
 

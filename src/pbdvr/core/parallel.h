@@ -21,9 +21,13 @@ int DefaultThreads();  // always >= 1
 // fn must write only to slots of its own index, so the outcome never depends on the thread
 // count or order. A ParallelFor inside another one (nested) gets only the threads of the
 // DefaultThreads() budget that are idle at that moment, possibly none (it then runs on its
-// caller alone): never more than DefaultThreads() threads run items at once, unless a
-// top-level call asks for more explicitly. If any call throws, the exception of the lowest
-// failing index is rethrown after all workers stop (the serial path stops at the first).
+// caller alone). A caller whose items are all taken lends its place while it waits for its
+// helpers, and takes it back at once when they are done: should a nested loop elsewhere have
+// used it meanwhile, one thread more than the budget runs until one of them finishes (taking
+// it back never waits, so that a caller holding a lock cannot deadlock). Otherwise never more
+// than DefaultThreads() threads run items at once, unless a top-level call asks for more
+// explicitly. If any call throws, the exception of the lowest failing index is rethrown after
+// all workers stop (the serial path stops at the first).
 void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int threads = 0);
 
 }  // namespace pbdvr
