@@ -26,6 +26,11 @@ Points NoisyPath(int count) {
   return pts;
 }
 
+// The sizes most benchmarks here run at: 1e2, 1e3, 1e4 and 1e5 points (or evaluations).
+void PointCounts(benchmark::internal::Benchmark* b) {
+  b->RangeMultiplier(10)->Range(100, 100000)->Unit(benchmark::kMillisecond);
+}
+
 // The least-squares fit of 50 control points to NoisyPath(1000), which the evaluation and
 // trajectory benchmarks run on.
 pbdvr::nurbs::Curve Fit50() {
@@ -42,10 +47,7 @@ void BM_FitLeastSquares(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pbdvr::nurbs::FitLeastSquares(o, pts));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_FitLeastSquares)
-    ->RangeMultiplier(10)
-    ->Range(100, 100000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitLeastSquares)->Apply(PointCounts);
 
 // Least squares where the control points grow with the data (one per 10 points, up to 10,000).
 void BM_FitLeastSquaresManyControlPoints(benchmark::State& state) {
@@ -55,10 +57,7 @@ void BM_FitLeastSquaresManyControlPoints(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pbdvr::nurbs::FitLeastSquares(o, pts));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_FitLeastSquaresManyControlPoints)
-    ->RangeMultiplier(10)
-    ->Range(100, 100000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitLeastSquaresManyControlPoints)->Apply(PointCounts);
 
 // Error-bounded global approximation (E = 5 mm).
 void BM_FitErrorBound(benchmark::State& state) {
@@ -83,7 +82,7 @@ void BM_Evaluate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_Evaluate)->RangeMultiplier(10)->Range(100, 100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Evaluate)->Apply(PointCounts);
 
 // Evaluation with first and second derivatives.
 void BM_EvaluateDerivatives(benchmark::State& state) {
@@ -97,10 +96,7 @@ void BM_EvaluateDerivatives(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_EvaluateDerivatives)
-    ->RangeMultiplier(10)
-    ->Range(100, 100000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateDerivatives)->Apply(PointCounts);
 
 // The parameters at N equally spaced arc lengths of a 50-control-point fit (the trajectory
 // export's inversion: one adaptive arc-length table, then Newton per value).
@@ -113,10 +109,7 @@ void BM_ParametersAtArcLengths(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(curve.ParametersAtArcLengths(s));
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_ParametersAtArcLengths)
-    ->RangeMultiplier(10)
-    ->Range(100, 100000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ParametersAtArcLengths)->Apply(PointCounts);
 
 // A robot-ready trajectory from that fit at 100 Hz (about 1,000 waypoints, the deviation from
 // the 1,000 points included) and its JSON file's text.

@@ -90,12 +90,13 @@ void RemoveQuietly(const std::string& path) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw Error("empty output path");
-  if (fs::is_directory(path_)) Fail("{} is a folder: expected a file to write", path_);
+  const fs::file_status status = fs::status(path_);  // one stat for both questions below
+  if (fs::is_directory(status)) Fail("{} is a folder: expected a file to write", path_);
   EnsureParent(path_);
   // A new file inside an open AtomicDir is written under its own name: the folder is what
   // appears whole, and a failure removes the file (the folder too, uncommitted). A rename per
   // file was 13 of a learn's syscalls for nothing.
-  temp_path_ = InsideOpenDir(path_) && !fs::exists(path_) ? path_ : TempSibling(path_, "tmp");
+  temp_path_ = InsideOpenDir(path_) && !fs::exists(status) ? path_ : TempSibling(path_, "tmp");
   out_.open(temp_path_, std::ios::binary | std::ios::trunc);
   if (!out_) Fail("{}: cannot open for writing: {}", path_, std::strerror(errno));
 }
@@ -111,15 +112,13 @@ void AtomicFile::Commit() {
   out_.flush();
   if (!out_) Fail("{}: write failed (disk full?)", path_);
   out_.close();
-  committed_ = true;
-  if (temp_path_ == path_) return;
-  SyncFinishedFile(temp_path_);
-  std::error_code ec;
-  fs::rename(temp_path_, path_, ec);
-  if (ec) {
-    committed_ = false;
-    Fail("{}: cannot move output into place: {}", path_, ec.message());
+  if (temp_path_ != path_) {
+    SyncFinishedFile(temp_path_);
+    std::error_code ec;
+    fs::rename(temp_path_, path_, ec);
+    if (ec) Fail("{}: cannot move output into place: {}", path_, ec.message());
   }
+  committed_ = true;
 }
 
 void WriteFileAtomic(const std::string& path, std::string_view contents) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -291,10 +292,9 @@ void WriteLinkageCsv(std::ostream& out, const ClusterResult& clustering) {
 
 namespace {
 
-void WriteSelectionCsv(const AtomicDir& dir, const LearnResult& result) {
+void WriteSelectionCsv(std::ostream& out, const LearnResult& result) {
   const auto& names = result.clusters.demo_names;
-  AtomicFile file(dir.Path("selection.csv"));
-  CsvWriter csv(file.stream());
+  CsvWriter csv(out);
   std::vector<std::string> header = {"cluster", "demo", "loglik", "selected"};
   const auto& label_names = result.clusters.label_names;
   header.insert(header.end(), label_names.begin(), label_names.end());
@@ -312,12 +312,10 @@ void WriteSelectionCsv(const AtomicDir& dir, const LearnResult& result) {
       csv.End();
     }
   }
-  file.Commit();
 }
 
-void WriteConvergenceCsv(const AtomicDir& dir, const LearnResult& result) {
-  AtomicFile file(dir.Path("convergence.csv"));
-  CsvWriter csv(file.stream());
+void WriteConvergenceCsv(std::ostream& out, const LearnResult& result) {
+  CsvWriter csv(out);
   csv.Row({"cluster", "iteration", "loglik"});
   for (const auto& c : result.selection.clusters) {
     for (size_t k = 0; k < c.convergence.size(); ++k) {
@@ -326,10 +324,9 @@ void WriteConvergenceCsv(const AtomicDir& dir, const LearnResult& result) {
       csv.End();
     }
   }
-  file.Commit();
 }
 
-void WriteSummaryJson(const AtomicDir& dir, const LearnResult& result) {
+Json SummaryJson(const LearnResult& result) {
   const auto& names = result.clusters.demo_names;
   Json clusters = Json::array();
   for (const auto& c : result.selection.clusters) {
@@ -367,44 +364,39 @@ void WriteSummaryJson(const AtomicDir& dir, const LearnResult& result) {
   summary["clusters"] = clusters;
   summary["trajectories_written"] = result.trajectories.size();
   summary["summary"] = result.summary;
-  WriteJsonFile(dir.Path("summary.json"), summary);
+  return summary;
 }
 
 }  // namespace
 
 void WriteLearnOutputs(const AtomicDir& dir, const LearnResult& result) {
-  // Each file is a task, over the cores: the trajectories' JSON and CSV (100-200 kB each) first,
-  // so that the small files fill in around them (as one task per trajectory, 3 trajectories on
-  // 2 cores took the time of 2).
-  std::vector<std::function<void()>> tasks;
+  // Each file is an item of one loop over the cores: the trajectories' JSON and CSV (100-200 kB
+  // each) first, so that the small files fill in around them (as one item per trajectory, 3
+  // trajectories on 2 cores took the time of 2).
+  struct Output {
+    std::string name;
+    std::function<void(std::ostream&)> write;
+  };
+  std::vector<Output> outputs;
   for (const ClusterTrajectory& t : result.trajectories) {
     if (!t.fitted) continue;
     const std::string stem = fmt::format("trajectory_{}", t.cluster);
-    tasks.emplace_back([&dir, &t, stem] {
-      AtomicFile file(dir.Path(stem + ".json"));
-      WriteTrajectoryJson(file.stream(), t.trajectory);
-      file.Commit();
-    });
-    tasks.emplace_back([&dir, &t, stem] {
-      AtomicFile file(dir.Path(stem + ".csv"));
-      WriteTrajectoryCsv(file.stream(), t.trajectory);
-      file.Commit();
-    });
+    outputs.push_back(
+        {stem + ".json", [&t](auto& out) { WriteTrajectoryJson(out, t.trajectory); }});
+    outputs.push_back({stem + ".csv", [&t](auto& out) { WriteTrajectoryCsv(out, t.trajectory); }});
   }
-  tasks.emplace_back([&] {
-    AtomicFile file(dir.Path("clusters.csv"));
-    WriteClustersCsv(file.stream(), result.clusters);
+  outputs.push_back({"clusters.csv", [&](auto& out) { WriteClustersCsv(out, result.clusters); }});
+  outputs.push_back(
+      {"linkage.csv", [&](auto& out) { WriteLinkageCsv(out, result.clusters.clustering); }});
+  outputs.push_back({"selection.csv", [&](auto& out) { WriteSelectionCsv(out, result); }});
+  outputs.push_back({"convergence.csv", [&](auto& out) { WriteConvergenceCsv(out, result); }});
+  outputs.push_back(
+      {"summary.json", [&](auto& out) { out << SummaryJson(result).dump(2) << "\n"; }});
+  ParallelFor(outputs.size(), [&](size_t k) {
+    AtomicFile file(dir.Path(outputs[k].name));
+    outputs[k].write(file.stream());
     file.Commit();
   });
-  tasks.emplace_back([&] {
-    AtomicFile file(dir.Path("linkage.csv"));
-    WriteLinkageCsv(file.stream(), result.clusters.clustering);
-    file.Commit();
-  });
-  tasks.emplace_back([&] { WriteSelectionCsv(dir, result); });
-  tasks.emplace_back([&] { WriteConvergenceCsv(dir, result); });
-  tasks.emplace_back([&] { WriteSummaryJson(dir, result); });
-  ParallelFor(tasks.size(), [&](size_t k) { tasks[k](); });
 }
 
 }  // namespace pbdvr::traj
