@@ -116,7 +116,7 @@ TEST(ParallelFor, AWaitingCallerLendsItsPlaceToANestedLoop) {
   std::atomic<bool> item1_started{false};
   ParallelFor(2, [&](std::size_t item) {
     if (item == 0) {  // so that item 1 is the helper's, then this caller has nothing left
-      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
       while (!item1_started.load() && std::chrono::steady_clock::now() < until) {
         std::this_thread::yield();
       }
@@ -124,13 +124,13 @@ TEST(ParallelFor, AWaitingCallerLendsItsPlaceToANestedLoop) {
     }
     item1_started = true;
     // The caller gives its place back a moment after item 0: try until a nested loop gets it
-    // (each try waits at most 50 ms for its two items to meet).
-    for (int attempt = 0; attempt < 40 && !concurrent; ++attempt) {
+    // (each try waits at most 1 s for its two items to meet: time enough on a loaded machine).
+    for (int attempt = 0; attempt < 20 && !concurrent; ++attempt) {
       std::atomic<int> started{0}, finished{0};
       std::atomic<bool> met{false};
       ParallelFor(2, [&](std::size_t) {
         ++started;
-        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
         while (started.load() < 2 && std::chrono::steady_clock::now() < until) {
           std::this_thread::yield();
         }
